@@ -1,0 +1,23 @@
+# wildocc_core: algorithms, data model and file I/O. No Qt widgets, no VTK.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+# libzip's CMake config on Debian 12 refers to /usr/bin/zipcmp, which libzip-dev
+# does not ship; pkg-config finds the library without it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# PCL's config pulls in VTK, whose config needs MPI::MPI_C (see MEASURED.md).
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+
+file(GLOB_RECURSE WILDOCC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(wildocc_core STATIC ${WILDOCC_CORE_SOURCES})
+set_target_properties(wildocc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(wildocc_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(wildocc_core PRIVATE -Wall -Wextra)
+target_link_libraries(wildocc_core
+  PUBLIC Eigen3::Eigen wildocc_resources
+  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

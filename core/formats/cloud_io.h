@@ -1,0 +1,36 @@
+#pragma once
+// Point clouds and triangle meshes as PLY (binary little-endian) and PCD, the
+// files CloudCompare, MeshLab and ParaView open. PCL does the format work;
+// its headers stay in cloud_io.cpp.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "core/ontology/ontology.h"
+
+namespace wildocc {
+
+// Optional attributes are empty or one per point.
+struct PointCloud {
+  std::vector<std::array<float, 3>> positions;
+  std::vector<float> intensity;
+  std::vector<uint16_t> labels;
+  std::vector<Rgb> colors;
+  size_t size() const { return positions.size(); }
+};
+
+struct TriangleMesh {
+  std::vector<std::array<float, 3>> vertices;
+  std::vector<std::array<uint32_t, 3>> faces;
+  std::vector<Rgb> vertex_colors;      // optional
+  std::vector<uint16_t> vertex_labels; // optional
+};
+
+// By extension (.ply or .pcd). Throws DataError naming the file.
+PointCloud read_point_cloud(const std::filesystem::path& file);
+void write_point_cloud(const std::filesystem::path& file, const PointCloud& cloud);  // atomic, binary
+TriangleMesh read_mesh(const std::filesystem::path& file);                          // .ply
+void write_mesh(const std::filesystem::path& file, const TriangleMesh& mesh);      // atomic, binary .ply
+
+}  // namespace wildocc

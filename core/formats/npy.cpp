@@ -1,0 +1,120 @@
+#include "core/formats/npy.h"
+
+#include <cstring>
+#include <numeric>
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+
+namespace wildocc {
+
+namespace {
+constexpr char kMagic[] = "\x93NUMPY";
+
+std::string header_value(const std::string& header, const std::string& key, const std::filesystem::path& origin) {
+  const auto pos = header.find("'" + key + "'");
+  if (pos == std::string::npos) throw DataError(origin, "npy header lacks '" + key + "'");
+  auto colon = header.find(':', pos);
+  if (colon == std::string::npos) throw DataError(origin, "npy header malformed near '" + key + "'");
+  return header.substr(colon + 1);
+}
+
+std::string parse_descr(const std::string& rest, const std::filesystem::path& origin) {
+  const auto q1 = rest.find('\'');
+  const auto q2 = q1 == std::string::npos ? q1 : rest.find('\'', q1 + 1);
+  if (q2 == std::string::npos) throw DataError(origin, "npy header: descr is not a string");
+  return rest.substr(q1 + 1, q2 - q1 - 1);
+}
+
+std::vector<size_t> parse_shape(const std::string& rest, const std::filesystem::path& origin) {
+  const auto open = rest.find('('), close = rest.find(')');
+  if (open == std::string::npos || close == std::string::npos || close < open)
+    throw DataError(origin, "npy header: shape is not a tuple");
+  std::vector<size_t> shape;
+  const std::string inner = rest.substr(open + 1, close - open - 1);
+  size_t pos = 0;
+  while (pos < inner.size()) {
+    while (pos < inner.size() && (inner[pos] == ' ' || inner[pos] == ',')) ++pos;
+    if (pos >= inner.size()) break;
+    size_t end = pos;
+    while (end < inner.size() && std::isdigit(static_cast<unsigned char>(inner[end]))) ++end;
+    if (end == pos) throw DataError(origin, "npy header: bad shape '" + inner + "'");
+    shape.push_back(std::stoull(inner.substr(pos, end - pos)));
+    pos = end;
+  }
+  return shape;
+}
+}  // namespace
+
+size_t NpyArray::element_count() const {
+  return std::accumulate(shape.begin(), shape.end(), size_t{1}, std::multiplies<>());
+}
+
+size_t NpyArray::item_size() const {
+  if (dtype.size() < 3) return 0;
+  return static_cast<size_t>(std::stoul(dtype.substr(2)));
+}
+
+std::string shape_string(const std::vector<size_t>& shape) {
+  std::string s = "(";
+  for (size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+  if (shape.size() == 1) s += ",";
+  return s + ")";
+}
+
+NpyArray parse_npy(std::string_view bytes, const std::filesystem::path& origin) {
+  if (bytes.size() < 10 || std::memcmp(bytes.data(), kMagic, 6) != 0)
+    throw DataError(origin, "not a .npy file (bad magic)");
+  const int major = static_cast<unsigned char>(bytes[6]);
+  size_t header_len = 0, offset = 0;
+  if (major == 1) {
+    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+    offset = 10;
+  } else if (major == 2 || major == 3) {
+    if (bytes.size() < 12) throw DataError(origin, "truncated .npy header");
+    for (int b = 0; b < 4; ++b) header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + b])) << (8 * b);
+    offset = 12;
+  } else {
+    throw DataError(origin, "unsupported .npy version " + std::to_string(major));
+  }
+  if (offset + header_len > bytes.size()) throw DataError(origin, "truncated .npy header");
+  const std::string header(bytes.substr(offset, header_len));
+  NpyArray array;
+  array.dtype = parse_descr(header_value(header, "descr", origin), origin);
+  array.fortran_order = header_value(header, "fortran_order", origin).find("True") < 6;
+  array.shape = parse_shape(header_value(header, "shape", origin), origin);
+  if (array.dtype.size() < 3 || (array.dtype[0] != '<' && array.dtype[0] != '|'))
+    throw DataError(origin, "dtype '" + array.dtype + "' is not a little-endian plain type");
+  const size_t data_bytes = array.element_count() * array.item_size();
+  const size_t start = offset + header_len;
+  if (bytes.size() - start != data_bytes)
+    throw DataError(origin, "data is " + std::to_string(bytes.size() - start) + " bytes, shape " +
+                                shape_string(array.shape) + " of " + array.dtype + " needs " + std::to_string(data_bytes));
+  array.data.assign(bytes.begin() + static_cast<std::ptrdiff_t>(start), bytes.end());
+  return array;
+}
+
+NpyArray read_npy(const std::filesystem::path& file) { return parse_npy(read_file(file), file); }
+
+std::string serialize_npy(const NpyArray& array) {
+  std::string header = "{'descr': '" + array.dtype + "', 'fortran_order': " + (array.fortran_order ? "True" : "False") +
+                       ", 'shape': " + shape_string(array.shape) + ", }";
+  // Pad with spaces so the data starts on a 64-byte boundary, newline last.
+  const size_t unpadded = 10 + header.size() + 1;
+  header.append((64 - unpadded % 64) % 64, ' ');
+  header += '\n';
+  std::string out(kMagic, 6);
+  out += '\x01';
+  out += '\x00';
+  out += static_cast<char>(header.size() & 0xFF);
+  out += static_cast<char>((header.size() >> 8) & 0xFF);
+  out += header;
+  out.append(array.data.begin(), array.data.end());
+  return out;
+}
+
+void write_npy(const std::filesystem::path& file, const NpyArray& array) {
+  write_file_atomically(file, serialize_npy(array));
+}
+
+}  // namespace wildocc

@@ -1,0 +1,76 @@
+#include "core/formats/npz.h"
+
+#include <zip.h>
+
+#include <memory>
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+namespace {
+struct ArchiveCloser {
+  void operator()(zip_t* z) const { zip_discard(z); }
+};
+using Archive = std::unique_ptr<zip_t, ArchiveCloser>;
+
+std::string read_member(zip_t* archive, zip_uint64_t index, const fs::path& file) {
+  zip_stat_t st;
+  if (zip_stat_index(archive, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE))
+    throw DataError(file, "cannot stat zip member " + std::to_string(index));
+  std::unique_ptr<zip_file_t, decltype(&zip_fclose)> member(zip_fopen_index(archive, index, 0), &zip_fclose);
+  if (!member) throw DataError(file, std::string("cannot open member ") + st.name);
+  std::string bytes(st.size, '\0');
+  const zip_int64_t got = zip_fread(member.get(), bytes.data(), st.size);
+  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) throw DataError(file, std::string("cannot read member ") + st.name);
+  return bytes;
+}
+}  // namespace
+
+std::map<std::string, NpyArray> read_npz(const fs::path& file) {
+  if (!fs::exists(file)) throw DataError(file, "file does not exist");
+  int error = 0;
+  Archive archive(zip_open(file.c_str(), ZIP_RDONLY, &error));
+  if (!archive) throw DataError(file, "not a readable .npz (zip) archive");
+  std::map<std::string, NpyArray> arrays;
+  const zip_int64_t count = zip_get_num_entries(archive.get(), 0);
+  for (zip_int64_t i = 0; i < count; ++i) {
+    std::string name = zip_get_name(archive.get(), static_cast<zip_uint64_t>(i), 0);
+    const std::string bytes = read_member(archive.get(), static_cast<zip_uint64_t>(i), file);
+    const fs::path origin = file.string() + ":" + name;
+    if (name.ends_with(".npy")) name.resize(name.size() - 4);
+    arrays.emplace(name, parse_npy(bytes, origin));
+  }
+  return arrays;
+}
+
+void write_npz(const fs::path& file, const std::map<std::string, NpyArray>& arrays) {
+  write_file_atomically(file, [&](const fs::path& tmp) {
+    int error = 0;
+    zip_t* archive = zip_open(tmp.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+    if (!archive) throw DataError(tmp, "cannot create zip archive");
+    // libzip reads the buffers at zip_close, so they must outlive the loop.
+    std::vector<std::string> buffers;
+    buffers.reserve(arrays.size());
+    for (const auto& [name, array] : arrays) {
+      buffers.push_back(serialize_npy(array));
+      zip_source_t* source = zip_source_buffer(archive, buffers.back().data(), buffers.back().size(), 0);
+      const zip_int64_t index = source ? zip_file_add(archive, (name + ".npy").c_str(), source, ZIP_FL_OVERWRITE) : -1;
+      if (index < 0) {
+        if (source) zip_source_free(source);
+        zip_discard(archive);
+        throw DataError(file, "cannot add member " + name);
+      }
+      zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), ZIP_CM_DEFLATE, 6);
+    }
+    if (zip_close(archive) != 0) {
+      std::string message = zip_strerror(archive);
+      zip_discard(archive);
+      throw DataError(file, "cannot write zip archive: " + message);
+    }
+  });
+}
+
+}  // namespace wildocc

@@ -1,0 +1,272 @@
+#include "core/formats/occupancy_io.h"
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+#include "core/formats/cloud_io.h"
+#include "core/formats/npy.h"
+#include "core/formats/npz.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_label(const Ontology& ontology, long label, const fs::path& file, const std::string& where) {
+  if (label < 0 || label > 255 || !ontology.is_known_occupancy(static_cast<uint8_t>(label)))
+    throw DataError(file, where + ": class id " + std::to_string(label) + " is not an occupancy class of " +
+                              ontology.name());
+}
+
+// ---- WildOcc / nuScenes-Occupancy sparse rows ------------------------------
+
+OccupancyGrid read_sparse_rows(const fs::path& file, bool z_first, const GridSpec& spec, const Ontology& ontology) {
+  const NpyArray a = read_npy(file);
+  if (a.dtype != "<i8") throw DataError(file, "dtype is " + a.dtype + ", expected int64 (<i8)");
+  if (a.shape.size() != 2 || a.shape[1] != 4)
+    throw DataError(file, "shape is " + shape_string(a.shape) + ", expected (n, 4) rows of [i, j, k, label]");
+  if (a.fortran_order) throw DataError(file, "Fortran-ordered arrays are not supported");
+  OccupancyGrid grid(spec.dims);
+  const int64_t* rows = a.as<int64_t>();
+  for (size_t r = 0; r < a.shape[0]; ++r) {
+    const int64_t* row = rows + 4 * r;
+    const int64_t i = z_first ? row[2] : row[0], j = row[1], k = z_first ? row[0] : row[2];
+    if (!grid.contains(i, j, k))
+      throw DataError(file, "row " + std::to_string(r) + ": voxel (" + std::to_string(i) + ", " + std::to_string(j) +
+                                ", " + std::to_string(k) + ") is outside the " + std::to_string(spec.dims[0]) + "×" +
+                                std::to_string(spec.dims[1]) + "×" + std::to_string(spec.dims[2]) + " grid");
+    const int64_t label = row[3] == 0 ? kIgnore : row[3];
+    check_label(ontology, label, file, "row " + std::to_string(r));
+    grid.set(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), static_cast<uint8_t>(label));
+  }
+  return grid;
+}
+
+void write_sparse_rows(const fs::path& file, const OccupancyGrid& grid, bool z_first) {
+  std::vector<int64_t> rows;
+  const auto& d = grid.dims();
+  for (int i = 0; i < d[0]; ++i)
+    for (int j = 0; j < d[1]; ++j)
+      for (int k = 0; k < d[2]; ++k) {
+        const uint8_t label = grid.at(i, j, k);
+        if (label == kEmpty) continue;
+        rows.insert(rows.end(), {z_first ? k : i, j, z_first ? i : k, label});
+      }
+  write_npy(file, make_npy("<i8", {rows.size() / 4, 4}, rows));
+}
+
+// ---- SemanticKITTI voxel files ----------------------------------------------
+
+fs::path kitti_stem(const fs::path& file) {
+  const auto ext = file.extension();
+  if (ext == ".bin" || ext == ".label" || ext == ".invalid" || ext == ".occluded") return fs::path(file).replace_extension();
+  return file;
+}
+
+std::vector<uint8_t> unpack_bits(const fs::path& file, size_t voxels) {
+  const std::string bytes = read_file(file);
+  const size_t expected = (voxels + 7) / 8;
+  if (bytes.size() != expected)
+    throw DataError(file, std::to_string(bytes.size()) + " bytes, a bit-packed grid of " + std::to_string(voxels) +
+                              " voxels needs " + std::to_string(expected));
+  std::vector<uint8_t> bits(voxels);
+  for (size_t n = 0; n < voxels; ++n) bits[n] = (static_cast<uint8_t>(bytes[n / 8]) >> (7 - n % 8)) & 1u;
+  return bits;
+}
+
+std::string pack_bits(const std::vector<uint8_t>& bits) {
+  std::string bytes((bits.size() + 7) / 8, '\0');
+  for (size_t n = 0; n < bits.size(); ++n)
+    if (bits[n]) bytes[n / 8] = static_cast<char>(static_cast<uint8_t>(bytes[n / 8]) | (0x80u >> (n % 8)));
+  return bytes;
+}
+
+OccupancyGrid read_semantic_kitti(const fs::path& file, const GridSpec& spec, const Ontology& ontology) {
+  const fs::path stem = kitti_stem(file);
+  OccupancyGrid grid(spec.dims);
+  const size_t n = grid.size();
+  const fs::path label_file = fs::path(stem).replace_extension(".label");
+  const fs::path bin_file = fs::path(stem).replace_extension(".bin");
+  if (fs::exists(label_file)) {
+    const std::string bytes = read_file(label_file);
+    if (bytes.size() != 2 * n)
+      throw DataError(label_file, std::to_string(bytes.size()) + " bytes, " + std::to_string(n) +
+                                      " uint16 voxel labels need " + std::to_string(2 * n));
+    const auto* labels = reinterpret_cast<const uint16_t*>(bytes.data());
+    for (size_t v = 0; v < n; ++v) {
+      check_label(ontology, labels[v], label_file, "voxel " + std::to_string(v));
+      grid.labels()[v] = static_cast<uint8_t>(labels[v]);
+    }
+  } else if (fs::exists(bin_file)) {
+    // Occupancy only: occupied voxels get "other".
+    const auto bits = unpack_bits(bin_file, n);
+    const OccupancyClass* other = ontology.find_occupancy("other");
+    for (size_t v = 0; v < n; ++v)
+      if (bits[v]) grid.labels()[v] = other ? other->id : kIgnore;
+  } else {
+    throw DataError(stem, "neither " + label_file.filename().string() + " nor " + bin_file.filename().string() + " exists");
+  }
+  for (const char* mask : {"invalid", "occluded"})
+    if (const fs::path f = fs::path(stem).replace_extension(std::string(".") + mask); fs::exists(f))
+      grid.set_mask(mask, unpack_bits(f, n));
+  return grid;
+}
+
+void write_semantic_kitti(const fs::path& file, const OccupancyGrid& grid) {
+  const fs::path stem = kitti_stem(file);
+  std::vector<uint8_t> occupied(grid.size());
+  std::vector<uint16_t> labels(grid.size());
+  for (size_t v = 0; v < grid.size(); ++v) {
+    const uint8_t l = grid.labels()[v];
+    occupied[v] = l != kEmpty && l != kIgnore;
+    labels[v] = l;
+  }
+  write_file_atomically(fs::path(stem).replace_extension(".bin"), pack_bits(occupied));
+  write_file_atomically(fs::path(stem).replace_extension(".label"),
+                        std::string_view(reinterpret_cast<const char*>(labels.data()), labels.size() * 2));
+  std::vector<uint8_t> invalid(grid.size());
+  for (size_t v = 0; v < grid.size(); ++v) invalid[v] = grid.labels()[v] == kIgnore;
+  if (const auto* m = grid.mask("invalid")) invalid = *m;
+  write_file_atomically(fs::path(stem).replace_extension(".invalid"), pack_bits(invalid));
+  if (const auto* m = grid.mask("occluded")) write_file_atomically(fs::path(stem).replace_extension(".occluded"), pack_bits(*m));
+}
+
+// ---- Occ3D labels.npz --------------------------------------------------------
+
+std::vector<uint8_t> dense_u8(const NpyArray& a, const GridSpec& spec, const fs::path& file, const std::string& name) {
+  if (a.dtype != "|u1" && a.dtype != "|b1")
+    throw DataError(file, name + ": dtype is " + a.dtype + ", expected uint8");
+  const std::vector<size_t> expected{static_cast<size_t>(spec.dims[0]), static_cast<size_t>(spec.dims[1]),
+                                     static_cast<size_t>(spec.dims[2])};
+  if (a.shape != expected)
+    throw DataError(file, name + ": shape is " + shape_string(a.shape) + ", the grid is " + shape_string(expected));
+  if (a.fortran_order) throw DataError(file, name + ": Fortran-ordered arrays are not supported");
+  return std::vector<uint8_t>(a.as<uint8_t>(), a.as<uint8_t>() + a.element_count());
+}
+
+OccupancyGrid read_occ3d(const fs::path& file, const GridSpec& spec, const Ontology& ontology, int free_label) {
+  const auto arrays = read_npz(file);
+  auto semantics = arrays.find("semantics");
+  if (semantics == arrays.end()) throw DataError(file, "no 'semantics' array");
+  OccupancyGrid grid(spec.dims);
+  grid.labels() = dense_u8(semantics->second, spec, file, "semantics");
+  for (size_t v = 0; v < grid.size(); ++v) {
+    uint8_t& l = grid.labels()[v];
+    if (l == free_label) l = kEmpty;
+    else check_label(ontology, l, file, "semantics voxel " + std::to_string(v));
+  }
+  for (const auto& [name, array] : arrays)
+    if (name.starts_with("mask")) grid.set_mask(name, dense_u8(array, spec, file, name));
+  return grid;
+}
+
+void write_occ3d(const fs::path& file, const OccupancyGrid& grid, int free_label) {
+  std::vector<size_t> shape{static_cast<size_t>(grid.dims()[0]), static_cast<size_t>(grid.dims()[1]),
+                            static_cast<size_t>(grid.dims()[2])};
+  std::vector<uint8_t> semantics = grid.labels();
+  for (auto& l : semantics)
+    if (l == kEmpty) l = static_cast<uint8_t>(free_label);
+  std::map<std::string, NpyArray> arrays;
+  arrays["semantics"] = make_npy("|u1", shape, semantics);
+  for (const auto& [name, mask] : grid.masks())
+    if (name.starts_with("mask")) arrays[name] = make_npy("|u1", shape, mask);
+  // Occ3D readers index both masks unconditionally.
+  for (const char* name : {"mask_lidar", "mask_camera"})
+    if (!arrays.count(name)) arrays[name] = make_npy("|u1", shape, std::vector<uint8_t>(grid.size(), 1));
+  write_npz(file, arrays);
+}
+
+}  // namespace
+
+std::string format_name(OccupancyFormat f) {
+  switch (f) {
+    case OccupancyFormat::WildOcc: return "wildocc";
+    case OccupancyFormat::NuScenes: return "nuscenes";
+    case OccupancyFormat::SemanticKitti: return "semantickitti";
+    case OccupancyFormat::Occ3D: return "occ3d";
+    case OccupancyFormat::Ply: return "ply";
+    case OccupancyFormat::Pcd: return "pcd";
+  }
+  return "?";
+}
+
+OccupancyFormat parse_format(const std::string& name) {
+  for (auto f : {OccupancyFormat::WildOcc, OccupancyFormat::NuScenes, OccupancyFormat::SemanticKitti,
+                 OccupancyFormat::Occ3D, OccupancyFormat::Ply, OccupancyFormat::Pcd})
+    if (format_name(f) == name) return f;
+  if (name == "surroundocc") return OccupancyFormat::WildOcc;
+  if (name == "openoccupancy") return OccupancyFormat::NuScenes;
+  throw Error("unknown occupancy format '" + name + "' (wildocc, nuscenes, semantickitti, occ3d, ply, pcd)");
+}
+
+std::optional<OccupancyFormat> guess_format(const fs::path& file) {
+  const auto ext = file.extension().string();
+  if (ext == ".npy") return OccupancyFormat::WildOcc;
+  if (ext == ".npz") return OccupancyFormat::Occ3D;
+  if (ext == ".bin" || ext == ".label" || ext == ".invalid" || ext == ".occluded") return OccupancyFormat::SemanticKitti;
+  if (ext == ".ply") return OccupancyFormat::Ply;
+  if (ext == ".pcd") return OccupancyFormat::Pcd;
+  return std::nullopt;
+}
+
+OccupancyGrid read_occupancy(const fs::path& file, OccupancyFormat format, const GridSpec& spec,
+                             const Ontology& ontology, const OccupancyIoOptions& options) {
+  if (format != OccupancyFormat::SemanticKitti && !fs::exists(file)) throw DataError(file, "file does not exist");
+  switch (format) {
+    case OccupancyFormat::WildOcc: return read_sparse_rows(file, false, spec, ontology);
+    case OccupancyFormat::NuScenes: return read_sparse_rows(file, true, spec, ontology);
+    case OccupancyFormat::SemanticKitti: return read_semantic_kitti(file, spec, ontology);
+    case OccupancyFormat::Occ3D: return read_occ3d(file, spec, ontology, options.occ3d_free_label);
+    case OccupancyFormat::Ply:
+    case OccupancyFormat::Pcd: return voxel_cloud_to_grid(read_point_cloud(file), spec, ontology, file);
+  }
+  throw Error("unreachable");
+}
+
+void write_occupancy(const fs::path& file, const OccupancyGrid& grid, OccupancyFormat format, const GridSpec& spec,
+                     const Ontology& ontology, const OccupancyIoOptions& options) {
+  if (grid.dims() != spec.dims) throw Error("write_occupancy: grid dimensions differ from the grid spec");
+  switch (format) {
+    case OccupancyFormat::WildOcc: return write_sparse_rows(file, grid, false);
+    case OccupancyFormat::NuScenes: return write_sparse_rows(file, grid, true);
+    case OccupancyFormat::SemanticKitti: return write_semantic_kitti(file, grid);
+    case OccupancyFormat::Occ3D: return write_occ3d(file, grid, options.occ3d_free_label);
+    case OccupancyFormat::Ply:
+    case OccupancyFormat::Pcd: return write_point_cloud(file, grid_to_voxel_cloud(grid, spec, ontology));
+  }
+}
+
+}  // namespace wildocc
+
+namespace wildocc {
+
+PointCloud grid_to_voxel_cloud(const OccupancyGrid& grid, const GridSpec& spec, const Ontology& ontology) {
+  PointCloud cloud;
+  for (size_t v = 0; v < grid.size(); ++v) {
+    const uint8_t label = grid.labels()[v];
+    if (label == kEmpty) continue;
+    const auto [i, j, k] = spec.unravel(v);
+    const Eigen::Vector3d c = spec.center(i, j, k);
+    cloud.positions.push_back({static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+    cloud.labels.push_back(label);
+    const OccupancyClass* cls = ontology.find_occupancy(label);
+    cloud.colors.push_back(cls ? cls->color : Rgb{0, 0, 0});
+  }
+  return cloud;
+}
+
+OccupancyGrid voxel_cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const Ontology& ontology,
+                                  const fs::path& origin) {
+  if (cloud.labels.size() != cloud.size()) throw DataError(origin, "cloud has no per-point 'label' field");
+  OccupancyGrid grid(spec.dims);
+  for (size_t p = 0; p < cloud.size(); ++p) {
+    const auto& q = cloud.positions[p];
+    const auto voxel = spec.voxel_of(Eigen::Vector3d(q[0], q[1], q[2]));
+    if (!voxel) throw DataError(origin, "point " + std::to_string(p) + " lies outside the grid");
+    check_label(ontology, cloud.labels[p], origin, "point " + std::to_string(p));
+    grid.set((*voxel)[0], (*voxel)[1], (*voxel)[2], static_cast<uint8_t>(cloud.labels[p]));
+  }
+  return grid;
+}
+
+}  // namespace wildocc

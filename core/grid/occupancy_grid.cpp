@@ -1,0 +1,32 @@
+#include "core/grid/occupancy_grid.h"
+
+#include <algorithm>
+
+#include "core/common/error.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc {
+
+OccupancyGrid::OccupancyGrid(VoxelIndex dims)
+    : dims_(dims), labels_(static_cast<size_t>(dims[0]) * dims[1] * dims[2], kEmpty) {
+  if (dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0) throw Error("occupancy grid: dimensions must be positive");
+}
+
+size_t OccupancyGrid::occupied_count() const {
+  return static_cast<size_t>(
+      std::count_if(labels_.begin(), labels_.end(), [](uint8_t l) { return l != kEmpty && l != kIgnore; }));
+}
+
+void OccupancyGrid::set_mask(const std::string& name, std::vector<uint8_t> mask) {
+  if (mask.size() != labels_.size())
+    throw Error("mask '" + name + "' has " + std::to_string(mask.size()) + " entries for " +
+                std::to_string(labels_.size()) + " voxels");
+  masks_[name] = std::move(mask);
+}
+
+const std::vector<uint8_t>* OccupancyGrid::mask(const std::string& name) const {
+  auto it = masks_.find(name);
+  return it == masks_.end() ? nullptr : &it->second;
+}
+
+}  // namespace wildocc
