@@ -1,1 +1,4 @@
-message(STATUS "cli: todo")
+find_package(CLI11 REQUIRED)
+add_executable(wildocc main.cpp cmd_synth.cpp cmd_info.cpp cmd_convert.cpp)
+target_link_libraries(wildocc PRIVATE wildocc_core CLI11::CLI11)
+target_compile_options(wildocc PRIVATE -Wall -Wextra)

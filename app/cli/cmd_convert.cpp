@@ -1,0 +1,48 @@
+#include <cstdio>
+
+#include "app/cli/commands.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/formats/occupancy_convert.h"
+#include "core/grid/grid_spec.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc::cli {
+
+namespace {
+struct ConvertOptions {
+  std::filesystem::path input, output;
+  std::optional<std::string> from, to;
+  std::optional<std::filesystem::path> grid, ontology;
+  int occ3d_free = 17;
+  bool quiet = false;
+};
+
+void run(const ConvertOptions& o) {
+  OccupancyConversion conversion;
+  conversion.grid = grid_from(o.grid);
+  conversion.options.occ3d_free_label = o.occ3d_free;
+  if (o.from) conversion.from = parse_format(*o.from);
+  if (o.to) conversion.to = parse_format(*o.to);
+  TerminalProgress progress(!o.quiet);
+  const size_t files = convert_occupancy(o.input, o.output, conversion, ontology_from(o.ontology), progress);
+  std::printf("converted %zu grid%s to %s\n", files, files == 1 ? "" : "s", o.output.c_str());
+}
+}  // namespace
+
+void add_convert(CLI::App& app) {
+  auto o = std::make_shared<ConvertOptions>();
+  auto* cmd = app.add_subcommand("convert", "Convert occupancy grids between WildOcc, nuScenes-Occupancy, SemanticKITTI, Occ3D, PLY and PCD");
+  cmd->add_option("IN", o->input, "grid file, or a folder of them")->required();
+  cmd->add_option("OUT", o->output, "grid file, or a folder when IN is one")->required();
+  const auto formats = CLI::IsMember({"wildocc", "surroundocc", "nuscenes", "openoccupancy", "semantickitti", "occ3d", "ply", "pcd"});
+  cmd->add_option("--from", o->from, "input format (default: from the extension; .npy is wildocc)")->check(formats);
+  cmd->add_option("--to", o->to, "output format (default: from the extension)")->check(formats);
+  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's 100x100x40 at 0.2 m)")->check(CLI::ExistingFile);
+  cmd->add_option("--ontology", o->ontology, "ontology YAML (default: built-in RELLIS-3D)")->check(CLI::ExistingFile);
+  cmd->add_option("--occ3d-free", o->occ3d_free, "label Occ3D files use for free voxels")->capture_default_str();
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace wildocc::cli

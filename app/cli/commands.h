@@ -1,0 +1,22 @@
+#pragma once
+// Each subcommand of the `wildocc` CLI registers itself on the app; the work
+// itself lives in wildocc_core.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <optional>
+
+namespace wildocc {
+class GridSpec;
+class Ontology;
+
+namespace cli {
+void add_synth(CLI::App& app);
+void add_info(CLI::App& app);
+void add_convert(CLI::App& app);
+
+// --grid FILE (YAML) or the paper default; shared by subcommands.
+GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file);
+// --ontology FILE or the built-in one. The returned reference lives for the run.
+const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontology_file);
+}  // namespace cli
+}  // namespace wildocc

@@ -1,0 +1,44 @@
+// wildocc: the command line of WildOcc Studio. Thin: parses options and calls core.
+#include <cstdio>
+
+#include "app/cli/commands.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/grid/grid_spec.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc::cli {
+
+GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file) {
+  return grid_file ? GridSpec::from_yaml_file(*grid_file) : GridSpec::paper_default();
+}
+
+const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontology_file) {
+  static std::optional<Ontology> loaded;
+  if (!ontology_file) return Ontology::default_ontology();
+  loaded = Ontology::load(*ontology_file);
+  return *loaded;
+}
+
+}  // namespace wildocc::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"wildocc — build, inspect and convert 3D semantic occupancy ground truth of off-road scenes"};
+  app.require_subcommand(1);
+  wildocc::cli::add_synth(app);
+  wildocc::cli::add_info(app);
+  wildocc::cli::add_convert(app);
+  wildocc::install_interrupt_handler();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const wildocc::Cancelled&) {
+    std::fprintf(stderr, "\ncancelled\n");
+    return 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
