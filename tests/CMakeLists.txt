@@ -1,1 +1,29 @@
-message(STATUS "tests: todo")
+# QtTest suites registered with CTest. Core tests need QtCore + QtTest only;
+# GUI tests run under Xvfb (see .ci/run).
+find_package(Qt5 REQUIRED COMPONENTS Core Test)
+set(CMAKE_AUTOMOC ON)
+
+add_library(wildocc_test_support STATIC support/test_support.cpp)
+target_link_libraries(wildocc_test_support PUBLIC wildocc_core Qt5::Core Qt5::Test)
+
+# wildocc_add_test(NAME SOURCE [LIBS ...])
+function(wildocc_add_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE wildocc_test_support ${ARGN})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+    "WILDOCC_CLI=$<TARGET_FILE:wildocc>;QT_QPA_PLATFORM=offscreen")
+endfunction()
+
+wildocc_add_test(test_ontology core/test_ontology.cpp)
+wildocc_add_test(test_rellis_io core/test_rellis_io.cpp)
+wildocc_add_test(test_occupancy_formats core/test_occupancy_formats.cpp)
+wildocc_add_test(test_cloud_io core/test_cloud_io.cpp)
+wildocc_add_test(test_synth core/test_synth.cpp)
+wildocc_add_test(test_cli cli/test_cli.cpp)
+add_dependencies(test_cli wildocc)
+
+if(WILDOCC_BUILD_GUI)
+  add_subdirectory(gui)
+endif()
+add_subdirectory(bench)

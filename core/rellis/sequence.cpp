@@ -6,6 +6,7 @@
 
 #include "core/common/error.h"
 #include "core/ontology/ontology.h"
+#include "core/rellis/jpeg_size.h"
 #include "core/rellis/layout.h"
 
 namespace wildocc {
@@ -113,6 +114,12 @@ void Sequence::read_calibration() {
     calibration_.camera =
         read_camera_info(info, fs::exists(distortion) ? std::optional<fs::path>(distortion) : std::nullopt);
     calibration_.has_camera_info = true;
+    // camera_info.txt holds no image size: take it from the first image.
+    for (size_t i = 0; i < frames_.size(); ++i)
+      if (auto image = image_path(i)) {
+        if (auto size = jpeg_size(*image)) std::tie(calibration_.camera.width, calibration_.camera.height) = *size;
+        break;
+      }
   }
   if (const fs::path t = root_ / layout::kCameraTransform; fs::exists(t)) {
     calibration_.camera_to_lidar = read_transform_yaml(t, layout::kCameraTransformKey);

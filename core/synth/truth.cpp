@@ -204,8 +204,27 @@ void add_observed_mask(OccupancyGrid& grid, const ObservedCells& observed, const
     lo = lo.cwiseMin(w.head<2>());
     hi = hi.cwiseMax(w.head<2>());
   }
+  // A cell marks every voxel its 5 cm cube touches (the cube's bounding box
+  // in the ego frame), so each voxel holding a return is marked, and a few
+  // within 2.5 cm of one.
+  const Eigen::Vector3d reach =
+      f.ego_from_world.linear().cwiseAbs() * Eigen::Vector3d::Constant(0.5 * ObservedCells::kCell);
+  auto index_range = [&](double lo_m, double hi_m, int axis, int& first, int& last) {
+    first = std::max(0, static_cast<int>(std::floor((lo_m - spec.min[axis]) / spec.voxel_size)));
+    last = std::min(spec.dims[static_cast<size_t>(axis)] - 1,
+                    static_cast<int>(std::floor((hi_m - spec.min[axis]) / spec.voxel_size)));
+    return first <= last;
+  };
   observed.for_each_in(lo, hi, [&](const Eigen::Vector3d& w) {
-    if (auto v = spec.voxel_of(f.ego_from_world * w)) mask[spec.linear_index((*v)[0], (*v)[1], (*v)[2])] = 1;
+    const Eigen::Vector3d c = f.ego_from_world * w;
+    int i0, i1, j0, j1, k0, k1;
+    if (!index_range(c.x() - reach.x(), c.x() + reach.x(), 0, i0, i1) ||
+        !index_range(c.y() - reach.y(), c.y() + reach.y(), 1, j0, j1) ||
+        !index_range(c.z() - reach.z(), c.z() + reach.z(), 2, k0, k1))
+      return;
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j)
+        for (int k = k0; k <= k1; ++k) mask[spec.linear_index(i, j, k)] = 1;
   });
   grid.set_mask("mask_lidar", std::move(mask));
 }

@@ -1,0 +1,50 @@
+#include "tests/support/test_support.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/rellis/poses.h"
+#include "core/rellis/sequence_writer.h"
+
+namespace wildocc::test {
+namespace fs = std::filesystem;
+
+void write_small_sequence(const fs::path& root, int scans, int records) {
+  SequenceWriter writer(root);
+  Poses poses;
+  const uint16_t classes[3] = {3, 4, 19};
+  for (int s = 0; s < scans; ++s) {
+    std::vector<LidarPoint> points(static_cast<size_t>(records));
+    std::vector<uint16_t> labels(static_cast<size_t>(records), 0);
+    for (int r = 0; r < records; ++r) {
+      if (r % 3 == 0) continue;  // a missing return
+      points[static_cast<size_t>(r)] = {1.0f + r, 0.5f * s, -0.25f, 0.01f};
+      labels[static_cast<size_t>(r)] = classes[r % 3];
+    }
+    writer.write_scan(static_cast<uint32_t>(s), points, labels);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(0.2 * s, 0, 0);
+    poses.push_back(pose);
+  }
+  writer.write_poses(poses);
+}
+
+void write_bytes(const fs::path& file, const std::string& bytes) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+std::string read_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string python_with_numpy() {
+  const std::string python = "/usr/bin/python3";
+  if (!fs::exists(python)) return {};
+  return std::system((python + " -c 'import numpy' 2>/dev/null").c_str()) == 0 ? python : std::string();
+}
+
+}  // namespace wildocc::test

@@ -1,0 +1,37 @@
+#pragma once
+// Helpers shared by the test suites: small sequences on disk, raw files,
+// and an assertion that a call throws DataError mentioning a text.
+#include <QtTest/QtTest>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/common/error.h"
+#include "core/rellis/scan.h"
+
+namespace wildocc::test {
+
+// `scans` organized scans of `records` records each (every third a zero
+// record), labels cycling through grass/tree/bush, identity-ish poses.
+void write_small_sequence(const std::filesystem::path& root, int scans, int records = 96);
+void write_bytes(const std::filesystem::path& file, const std::string& bytes);
+std::string read_bytes(const std::filesystem::path& file);
+// Path of Debian's python3 with numpy, or empty when absent.
+std::string python_with_numpy();
+
+}  // namespace wildocc::test
+
+// Fails unless `expr` throws wildocc::DataError whose message contains `text`.
+#define WILDOCC_EXPECT_DATA_ERROR(expr, text)                                                  \
+  do {                                                                                         \
+    bool thrown_ = false;                                                                      \
+    try {                                                                                      \
+      (void)(expr);                                                                            \
+    } catch (const wildocc::DataError& e_) {                                                   \
+      thrown_ = true;                                                                          \
+      const std::string what_ = e_.what();                                                     \
+      if (what_.find(text) == std::string::npos)                                               \
+        QFAIL(("message '" + what_ + "' lacks '" + std::string(text) + "'").c_str());          \
+    }                                                                                          \
+    if (!thrown_) QFAIL("expected a DataError mentioning '" + QByteArray(text) + "'");         \
+  } while (0)
