@@ -3,7 +3,7 @@
 find_package(Qt5 REQUIRED COMPONENTS Core Test)
 set(CMAKE_AUTOMOC ON)
 
-add_library(wildocc_test_support STATIC support/test_support.cpp)
+add_library(wildocc_test_support STATIC support/test_support.cpp support/test_support.h)
 target_link_libraries(wildocc_test_support PUBLIC wildocc_core Qt5::Core Qt5::Test)
 
 # wildocc_add_test(NAME SOURCE [LIBS ...])

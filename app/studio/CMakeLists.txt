@@ -1,0 +1,7 @@
+find_package(Qt5 REQUIRED COMPONENTS Widgets)
+set(CMAKE_AUTOMOC ON)
+add_library(wildocc_studio_ui STATIC main_window.cpp main_window.h screenshot.cpp screenshot.h)
+target_link_libraries(wildocc_studio_ui PUBLIC wildocc_widgets)
+target_include_directories(wildocc_studio_ui PUBLIC ${PROJECT_SOURCE_DIR})
+add_executable(wildocc-studio main.cpp)
+target_link_libraries(wildocc-studio PRIVATE wildocc_studio_ui)

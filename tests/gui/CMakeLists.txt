@@ -1,0 +1,7 @@
+# GUI tests: real widgets under Xvfb with Mesa's software OpenGL.
+find_package(Qt5 REQUIRED COMPONENTS Widgets Test)
+add_executable(test_studio test_studio.cpp)
+target_link_libraries(test_studio PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+add_test(NAME test_studio COMMAND test_studio)
+# Needs a real X display (Xvfb in CI): Qt's offscreen platform renders VTK grey.
+set_tests_properties(test_studio PROPERTIES LABELS gui)
