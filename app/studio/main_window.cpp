@@ -87,6 +87,10 @@ void MainWindow::build_docks() {
   auto* layout = new QVBoxLayout(panel);
   scan_list_ = new QListWidget(panel);
   timeline_ = new QSlider(Qt::Horizontal, panel);
+  // Arrow keys step through scans wherever the focus is; the list and the
+  // slider would otherwise take them.
+  scan_list_->setFocusPolicy(Qt::NoFocus);
+  timeline_->setFocusPolicy(Qt::NoFocus);
   layout->addWidget(scan_list_);
   layout->addWidget(timeline_);
   auto* sequence_dock = new QDockWidget(tr("Sequence"), this);

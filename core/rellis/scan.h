@@ -25,6 +25,10 @@ struct Scan {
 // naming the file for a size that is not a multiple of 16, NaN/Inf
 // coordinates, or a label count different from the record count.
 Scan read_scan(const std::filesystem::path& bin_file, const std::optional<std::filesystem::path>& label_file);
+// The same into an existing Scan, reusing its buffers (a viewer or a pipeline
+// stepping through scans avoids fresh allocations).
+void read_scan_into(Scan& scan, const std::filesystem::path& bin_file,
+                    const std::optional<std::filesystem::path>& label_file);
 
 // Record count of a .bin from its size alone (no read); throws DataError.
 uint32_t scan_record_count(const std::filesystem::path& bin_file);

@@ -156,14 +156,19 @@ size_t Sequence::image_count() const {
 }
 
 Scan Sequence::load_scan(size_t i) const {
+  Scan scan;
+  load_scan_into(i, scan);
+  return scan;
+}
+
+void Sequence::load_scan_into(size_t i, Scan& scan) const {
   const auto labels = label_path(i);
   if (labels && !fs::exists(*labels)) throw DataError(*labels, "missing label file for " + scan_files_.at(i));
-  Scan scan = read_scan(scan_path(i), labels);
+  read_scan_into(scan, scan_path(i), labels);
   for (size_t p = 0; p < scan.labels.size(); ++p)
     if (!ontology_->is_known_raw(scan.labels[p]))
       throw DataError(*labels, "record " + std::to_string(scan.record_index[p]) + " has class id " +
                                    std::to_string(scan.labels[p]) + ", unknown to ontology " + ontology_->name());
-  return scan;
 }
 
 }  // namespace wildocc

@@ -43,6 +43,8 @@ class Sequence {
   // Reads scan i with its labels when the sequence has them. Throws DataError
   // for any problem of the files, and for label ids the ontology lacks.
   Scan load_scan(size_t i) const;
+  // The same, reusing `scan`'s buffers.
+  void load_scan_into(size_t i, Scan& scan) const;
 
   // Problems found without reading scans (missing label or image files).
   const std::vector<std::string>& problems() const { return problems_; }

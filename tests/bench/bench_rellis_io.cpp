@@ -37,18 +37,23 @@ int main(int argc, char** argv) {
     }
     writer.write_poses(poses);
   }
-  double best_open = 1e9, best_read = 1e9;
+  double best_open = 1e9, best_read = 1e9, best_reuse = 1e9;
   size_t points = 0;
+  Scan reused;
   for (int repeat = 0; repeat < 5; ++repeat) {
     auto t0 = Clock::now();
     const Sequence seq = Sequence::open(dir);
     best_open = std::min(best_open, ms_since(t0));
     t0 = Clock::now();
-    const Scan scan = seq.load_scan(seq.size() / 2);
+    const Scan scan = seq.load_scan(seq.size() / 2 + static_cast<size_t>(repeat));
     best_read = std::min(best_read, ms_since(t0));
     points = scan.points.size();
+    t0 = Clock::now();
+    seq.load_scan_into(seq.size() / 3 + static_cast<size_t>(repeat), reused);
+    best_reuse = std::min(best_reuse, ms_since(t0));
   }
   std::printf("open sequence of %d scans: %.1f ms (best of 5)\n", scans, best_open);
-  std::printf("read one scan (%zu records, %zu returns) with labels: %.2f ms (best of 5)\n", kRecords, points, best_read);
+  std::printf("read one scan (%zu records, %zu returns) with labels: %.2f ms into a new Scan, %.2f ms reusing one (best of 5)\n",
+              kRecords, points, best_read, best_reuse);
   return 0;
 }

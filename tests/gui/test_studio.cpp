@@ -34,6 +34,9 @@ class TestStudio : public QObject {
     MainWindow window;
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
+    // Xvfb has no window manager to activate the window; Qt's shortcuts need
+    // an active window.
+    QApplication::setActiveWindow(&window);
     QVERIFY(!window.open_sequence(sequence_, false));
     QCOMPARE(window.scan_list()->count(), 4);
     QCOMPARE(window.current_scan(), 0);

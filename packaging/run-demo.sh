@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The main job on its built-in default: installs the dependencies, builds,
+# synthesizes a small off-road sequence with its exact ground truth, and opens
+# the studio on it — or, with no display, writes screenshots of it.
+set -euo pipefail
+top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$top/packaging/install-deps.sh"
+"$top/packaging/build.sh"
+demo=${WILDOCC_DEMO_DIR:-$top/wildocc-demo}
+bin="$top/build/app"
+if [ ! -f "$demo/00000/synth.yaml" ]; then
+  "$bin/cli/wildocc" synth --out "$demo" --size small
+fi
+"$bin/cli/wildocc" info -q "$demo/00000"
+if [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1; then
+  exec "$bin/studio/wildocc-studio" "$demo/00000"
+fi
+mkdir -p "$demo/screenshots"
+for scan in 0 100 199; do
+  "$top/packaging/with-display.sh" "$bin/studio/wildocc-studio" "$demo/00000" --scan $scan \
+    --screenshot "$demo/screenshots/scan-$scan.png"
+done
+echo "no display: screenshots are in $demo/screenshots/"
