@@ -141,7 +141,7 @@ class SceneBuilder {
     if (footprint_radius > 0) footprints_.emplace_back(footprint_center, footprint_radius);
   }
 
-  // Random position at least `clearance` metres off the trail's edge (negative: on it).
+  // Random position between min_off and max_off metres outside the trail's edge.
   Eigen::Vector2d random_spot(double min_off, double max_off) {
     const Eigen::Vector2d lo = scene_.terrain_.min(), hi = scene_.terrain_.max();
     for (int attempt = 0; attempt < 100; ++attempt) {
