@@ -11,6 +11,10 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 # PCL's config pulls in VTK, whose config needs MPI::MPI_C (see MEASURED.md).
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+# Open3D's Poisson: 2x faster than PCL's at depth 13 in half the memory, and it
+# returns densities for trimming (MEASURED.md).
+find_package(Open3D REQUIRED GLOBAL)
+find_package(nanoflann REQUIRED GLOBAL)
 
 file(GLOB_RECURSE WILDOCC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(wildocc_core STATIC ${WILDOCC_CORE_SOURCES})
@@ -19,5 +23,6 @@ target_include_directories(wildocc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(wildocc_core PRIVATE -Wall -Wextra)
 target_link_libraries(wildocc_core
   PUBLIC Eigen3::Eigen wildocc_resources
-  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP ${OpenCV_LIBS} ${PCL_LIBRARIES})
+  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP ${OpenCV_LIBS} ${PCL_LIBRARIES}
+          Open3D::Open3D nanoflann::nanoflann)
 target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

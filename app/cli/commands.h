@@ -13,6 +13,8 @@ namespace cli {
 void add_synth(CLI::App& app);
 void add_info(CLI::App& app);
 void add_convert(CLI::App& app);
+void add_generate(CLI::App& app);
+void add_eval(CLI::App& app);
 
 // --grid FILE (YAML) or the paper default; shared by subcommands.
 GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file);

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   wildocc::cli::add_synth(app);
   wildocc::cli::add_info(app);
   wildocc::cli::add_convert(app);
+  wildocc::cli::add_generate(app);
+  wildocc::cli::add_eval(app);
   wildocc::install_interrupt_handler();
   try {
     app.parse(argc, argv);

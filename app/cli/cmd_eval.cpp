@@ -1,0 +1,52 @@
+#include <cstdio>
+
+#include "app/cli/commands.h"
+#include "core/common/atomic_file.h"
+#include "core/common/progress.h"
+#include "core/metrics/evaluate.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc::cli {
+
+namespace {
+struct EvalCliOptions {
+  std::filesystem::path truth, prediction;
+  std::optional<std::string> truth_format, prediction_format;
+  std::string mask;
+  std::optional<std::filesystem::path> grid, ontology, json, csv;
+  bool quiet = false;
+};
+
+void run(const EvalCliOptions& o) {
+  EvalOptions options;
+  if (o.truth_format) options.truth_format = parse_format(*o.truth_format);
+  if (o.prediction_format) options.prediction_format = parse_format(*o.prediction_format);
+  options.mask = o.mask;
+  options.grid = grid_from(o.grid);
+  const Ontology& ontology = ontology_from(o.ontology);
+  TerminalProgress progress(!o.quiet);
+  const EvalResult result = evaluate_folders(o.truth, o.prediction, options, ontology, progress);
+  std::fputs(format_eval_table(result, ontology).c_str(), stdout);
+  if (o.json) write_file_atomically(*o.json, eval_json(result, ontology));
+  if (o.csv) write_file_atomically(*o.csv, eval_csv(result, ontology));
+}
+}  // namespace
+
+void add_eval(CLI::App& app) {
+  auto o = std::make_shared<EvalCliOptions>();
+  auto* cmd = app.add_subcommand("eval", "Score predicted occupancy against ground truth: geometry IoU, per-class IoU, mIoU");
+  cmd->add_option("--gt", o->truth, "folder of truth grids")->required();
+  cmd->add_option("--pred", o->prediction, "folder of predicted grids, paired with the truth by file stem")->required();
+  const auto formats = CLI::IsMember({"wildocc", "surroundocc", "nuscenes", "openoccupancy", "semantickitti", "occ3d"});
+  cmd->add_option("--gt-format", o->truth_format, "truth format (default: from the extension)")->check(formats);
+  cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: from the extension)")->check(formats);
+  cmd->add_option("--mask", o->mask, "score only voxels of this truth mask (e.g. mask_lidar, mask_camera)");
+  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's)")->check(CLI::ExistingFile);
+  cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
+  cmd->add_option("--json", o->json, "also write the metrics and the confusion matrix as JSON");
+  cmd->add_option("--csv", o->csv, "also write the metrics as CSV");
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace wildocc::cli

@@ -1,0 +1,81 @@
+#include <cstdio>
+
+#include "app/cli/commands.h"
+#include "core/common/progress.h"
+#include "core/grid/grid_spec.h"
+#include "core/ontology/ontology.h"
+#include "core/pipeline/generate.h"
+#include "core/rellis/sequence.h"
+
+namespace wildocc::cli {
+
+namespace {
+struct GenerateOptions {
+  std::filesystem::path sequence, out;
+  std::optional<std::filesystem::path> config, grid, ontology;
+  std::optional<std::string> mode, vote, trim, voxelize;
+  std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
+  std::optional<double> memory_cap_gb;
+  bool save_intermediate = false, quiet = false;
+};
+
+GtConfig make_config(const GenerateOptions& o) {
+  GtConfig c = o.config ? GtConfig::from_yaml_file(*o.config) : GtConfig{};
+  if (o.grid) c.grid = grid_from(o.grid);
+  if (o.mode) c.mode = parse_mode(*o.mode);
+  if (o.vote) c.vote = parse_vote(*o.vote);
+  if (o.trim) c.trim = *o.trim;
+  if (o.voxelize) c.voxelize = *o.voxelize == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
+  if (o.k) c.k = *o.k;
+  if (o.window) c.window = *o.window;
+  if (o.depth_ground) c.depth_ground = *o.depth_ground;
+  if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground;
+  if (o.depth_single) c.depth_single = *o.depth_single;
+  if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
+  c.save_intermediate = o.save_intermediate;
+  return c;
+}
+
+void run(const GenerateOptions& o) {
+  const GtConfig config = make_config(o);
+  const Sequence seq = Sequence::open(o.sequence, ontology_from(o.ontology));
+  TerminalProgress progress(!o.quiet);
+  const GenerateReport r = generate_ground_truth(seq, o.out, config, progress);
+  for (const auto& w : r.windows) {
+    std::printf("window %zu-%zu: %zu points (%zu raw), %zu ground / %zu non-ground, %zu faces, peak %.2f GB\n", w.first,
+                w.last - 1, w.points, w.raw_points, w.ground_points, w.non_ground_points, w.faces, w.peak_rss_gb);
+    for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
+  }
+  std::printf("%zu scans written, %zu skipped (already done), %.1f s: %.2f scans/s; vote %.2f M voxels/s\n",
+              r.scans_written, r.scans_skipped, r.seconds, r.scans_written / std::max(r.seconds, 1e-9),
+              r.voxels_voted / std::max(r.vote_seconds, 1e-9) / 1e6);
+}
+}  // namespace
+
+void add_generate(CLI::App& app) {
+  auto o = std::make_shared<GenerateOptions>();
+  auto* cmd = app.add_subcommand("generate", "Generate occupancy ground truth for every scan of a sequence (WildOcc pipeline)");
+  cmd->add_option("SEQ", o->sequence, "sequence folder")->required();
+  cmd->add_option("--out", o->out, "output folder (one NNNNNN.npy per scan)")->required();
+  cmd->add_option("--config", o->config, "pipeline YAML (resources/configs/generate.yaml)")->check(CLI::ExistingFile);
+  cmd->add_option("--mode", o->mode, "c2f: coarse ground + fine non-ground Poisson; single: one whole-scene Poisson")
+      ->check(CLI::IsMember({"c2f", "single"}));
+  cmd->add_option("--vote", o->vote, "knn: majority of the k nearest labelled points; nearest: the nearest one")
+      ->check(CLI::IsMember({"knn", "nearest"}));
+  cmd->add_option("--k", o->k, "neighbours in the vote (default 15)")->check(CLI::PositiveNumber);
+  cmd->add_option("--window", o->window, "scans reconstructed at once (default 400)")->check(CLI::PositiveNumber);
+  cmd->add_option("--depth-ground", o->depth_ground, "Poisson depth of the coarse ground mesh (default 8)")->check(CLI::Range(4, 14));
+  cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (default 13)")->check(CLI::Range(4, 14));
+  cmd->add_option("--depth-single", o->depth_single, "Poisson depth in single mode (default 10)")->check(CLI::Range(4, 14));
+  cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
+  cmd->add_option("--voxelize", o->voxelize, "faces: exact rasterization; vertices: SurroundOcc's binning")
+      ->check(CLI::IsMember({"faces", "vertices"}));
+  cmd->add_option("--memory-cap-gb", o->memory_cap_gb, "refuse a Poisson run estimated above this (default 70 % of free memory)");
+  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's)")->check(CLI::ExistingFile);
+  cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
+  cmd->add_flag("--save-intermediate", o->save_intermediate, "write the aggregated cloud and the meshes as PLY");
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace wildocc::cli

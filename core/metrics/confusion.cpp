@@ -1,0 +1,62 @@
+#include "core/metrics/confusion.h"
+
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/common/error.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc {
+
+void ConfusionMatrix::add(const OccupancyGrid& truth, const OccupancyGrid& prediction, const std::vector<uint8_t>* mask) {
+  if (truth.dims() != prediction.dims()) throw Error("truth and prediction grids differ in size");
+  if (mask && mask->size() != truth.size()) throw Error("mask size differs from the grid");
+  const auto& t = truth.labels();
+  const auto& p = prediction.labels();
+  for (size_t v = 0; v < t.size(); ++v) {
+    if (t[v] == kIgnore || (mask && !(*mask)[v])) continue;
+    ++cm_[index(t[v], p[v] == kIgnore ? kEmpty : p[v])];
+  }
+}
+
+uint64_t ConfusionMatrix::total() const { return std::accumulate(cm_.begin(), cm_.end(), uint64_t{0}); }
+
+double ConfusionMatrix::geometry_iou() const {
+  uint64_t tp = 0, fp = 0, fn = 0;
+  for (int t = 0; t < 256; ++t)
+    for (int p = 0; p < 256; ++p) {
+      const uint64_t n = cm_[index(static_cast<uint8_t>(t), static_cast<uint8_t>(p))];
+      const bool to = t != kEmpty, po = p != kEmpty;
+      tp += (to && po) ? n : 0;
+      fp += (!to && po) ? n : 0;
+      fn += (to && !po) ? n : 0;
+    }
+  const uint64_t denominator = tp + fp + fn;
+  return denominator ? static_cast<double>(tp) / static_cast<double>(denominator) : std::numeric_limits<double>::quiet_NaN();
+}
+
+double ConfusionMatrix::class_iou(uint8_t c) const {
+  uint64_t row = 0, col = 0;
+  for (int o = 0; o < 256; ++o) {
+    row += cm_[index(c, static_cast<uint8_t>(o))];
+    col += cm_[index(static_cast<uint8_t>(o), c)];
+  }
+  const uint64_t tp = cm_[index(c, c)];
+  const uint64_t denominator = row + col - tp;
+  return denominator ? static_cast<double>(tp) / static_cast<double>(denominator) : std::numeric_limits<double>::quiet_NaN();
+}
+
+double ConfusionMatrix::miou(const std::vector<uint8_t>& classes) const {
+  double sum = 0;
+  int n = 0;
+  for (uint8_t c : classes)
+    if (double iou = class_iou(c); !std::isnan(iou)) {
+      sum += iou;
+      ++n;
+    }
+  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace wildocc

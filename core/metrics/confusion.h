@@ -1,0 +1,33 @@
+#pragma once
+// Occupancy metrics as OpenOccupancy / SurroundOcc compute them (SPEC §5):
+// a confusion matrix cm[gt][pred] summed over a split, geometry IoU on
+// occupied-vs-empty, per-class IoU and mIoU over the evaluated classes.
+// Voxels whose truth is 255 (ignore) are dropped from every count.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace wildocc {
+
+class OccupancyGrid;
+
+class ConfusionMatrix {
+ public:
+  // `mask` (optional): only voxels with mask != 0 count. A prediction of 255
+  // counts as empty.
+  void add(const OccupancyGrid& truth, const OccupancyGrid& prediction, const std::vector<uint8_t>* mask = nullptr);
+  void add(uint8_t truth, uint8_t prediction, uint64_t count = 1) { cm_[index(truth, prediction)] += count; }
+  uint64_t at(uint8_t truth, uint8_t prediction) const { return cm_[index(truth, prediction)]; }
+  uint64_t total() const;
+
+  double geometry_iou() const;
+  double class_iou(uint8_t cls) const;  // NaN when the class is absent from truth and prediction
+  double miou(const std::vector<uint8_t>& classes) const;  // mean over classes with a defined IoU
+
+ private:
+  static std::size_t index(uint8_t t, uint8_t p) { return static_cast<size_t>(t) * 256 + p; }
+  std::vector<uint64_t> cm_ = std::vector<uint64_t>(256 * 256, 0);
+};
+
+}  // namespace wildocc

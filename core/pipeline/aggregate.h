@@ -1,0 +1,37 @@
+#pragma once
+// Stage 1–2: multi-frame aggregation of a window of scans in the world frame
+// (dynamic classes and the robot itself left out, cropped to the window's
+// grids, duplicates thinned) and the ground / non-ground split.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "core/pipeline/gt_config.h"
+
+namespace wildocc {
+
+class Sequence;
+class Progress;
+
+struct AggregatedCloud {
+  std::vector<Eigen::Vector3f> points;  // world frame
+  std::vector<uint16_t> labels;         // raw ids
+  std::vector<uint32_t> scan;           // index of the scan each point was seen from
+  std::vector<uint8_t> ground;          // 1: ground class
+  std::vector<Eigen::Vector3f> sensor_origin_of_scan;  // indexed by scan − first_scan
+  size_t first_scan = 0, last_scan = 0;                // [first, last)
+  size_t raw_points = 0;                               // before crop and thinning
+
+  size_t size() const { return points.size(); }
+  Eigen::Vector3f sensor_origin(size_t point) const { return sensor_origin_of_scan[scan[point] - first_scan]; }
+};
+
+// World-frame box holding every grid of the window, grown by `margin`.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> window_bounds(const Sequence& seq, size_t first, size_t last,
+                                                          const GridSpec& grid, double margin);
+
+// Throws DataError for an empty window or when no point falls in its grids.
+AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last, const GtConfig& config,
+                                 Progress& progress);
+
+}  // namespace wildocc

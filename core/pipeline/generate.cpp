@@ -1,0 +1,203 @@
+#include "core/pipeline/generate.h"
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/formats/cloud_io.h"
+#include "core/formats/npy.h"
+#include "core/formats/npz.h"
+#include "core/ontology/ontology.h"
+#include "core/pipeline/aggregate.h"
+#include "core/pipeline/reconstruct.h"
+#include "core/pipeline/voxelize.h"
+#include "core/pipeline/vote.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+constexpr const char* kVersion = "0.1.0";
+
+fs::path label_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + ".npy"); }
+
+std::string previous_hash(const fs::path& out) {
+  try {
+    const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
+    return manifest.value("config_hash", "");
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& vote, const GridSpec& grid) {
+  std::vector<int64_t> rows;
+  rows.reserve(vote.voxels.size() * 4);
+  for (size_t q = 0; q < vote.voxels.size(); ++q) {
+    const auto [i, j, k] = grid.unravel(vote.voxels[q]);
+    rows.insert(rows.end(), {i, j, k, vote.labels[q]});
+  }
+  // Side file first: a scan counts as done once its .npy exists.
+  write_npz(vote_side_path(out, frame), {{"confidence", make_npy("<f4", {vote.confidence.size()}, vote.confidence)},
+                                         {"nearest_distance", make_npy("<f4", {vote.nearest_distance.size()}, vote.nearest_distance)}});
+  write_npy(label_path(out, frame), make_npy("<i8", {vote.voxels.size(), 4}, rows));
+}
+
+// Coarse ground + fine non-ground meshes, or one whole-scene mesh.
+TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const GtConfig& c, double cap, WindowReport& report,
+                                const fs::path& intermediate) {
+  auto split = [&](int want) {
+    std::pair<std::vector<Eigen::Vector3f>, std::vector<Eigen::Vector3f>> part;
+    for (size_t i = 0; i < cloud.size(); ++i)
+      if (want < 0 || cloud.ground[i] == want) {
+        part.first.push_back(cloud.points[i]);
+        part.second.push_back(cloud.sensor_origin(i));
+      }
+    return part;
+  };
+  auto run = [&](int want, int depth, double distance, const std::string& name) {
+    auto [points, origins] = split(want);
+    PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap};
+    SurfaceResult r = reconstruct_surface(points, origins, s, name);
+    report.seconds["normals"] += r.seconds_normals;
+    report.seconds["poisson_" + name] += r.seconds_poisson;
+    report.seconds["trim"] += r.seconds_trim;
+    if (!intermediate.empty()) write_mesh(intermediate / (name + "_mesh.ply"), r.mesh);
+    return std::move(r.mesh);
+  };
+  if (c.mode == ReconstructionMode::Single) return run(-1, c.depth_single, c.trim_distance_non_ground, "scene");
+  if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
+  TriangleMesh mesh = run(1, c.depth_ground, c.trim_distance_ground, "ground");
+  if (report.non_ground_points >= 50) {
+    TriangleMesh fine = run(0, c.depth_non_ground, c.trim_distance_non_ground, "non_ground");
+    const auto offset = static_cast<uint32_t>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), fine.vertices.begin(), fine.vertices.end());
+    for (auto f : fine.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  }
+  return mesh;
+}
+
+void save_aggregate(const AggregatedCloud& cloud, const Ontology& ontology, const fs::path& file) {
+  PointCloud pc;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    pc.positions.push_back({cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()});
+    pc.labels.push_back(cloud.labels[i]);
+    const RawClass* cls = ontology.find_raw(cloud.labels[i]);
+    pc.colors.push_back(cls ? cls->color : Rgb{0, 0, 0});
+  }
+  write_point_cloud(file, pc);
+}
+
+nlohmann::json to_json(const WindowReport& w) {
+  return {{"first_scan", w.first}, {"last_scan", w.last}, {"raw_points", w.raw_points}, {"points", w.points},
+          {"ground_points", w.ground_points}, {"non_ground_points", w.non_ground_points}, {"faces", w.faces},
+          {"scans_written", w.scans_written}, {"seconds", w.seconds}, {"peak_rss_gb", w.peak_rss_gb}};
+}
+
+void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq, const GenerateReport& r) {
+  nlohmann::json windows = nlohmann::json::array();
+  for (const auto& w : r.windows) windows.push_back(to_json(w));
+  const nlohmann::json manifest = {{"tool", "wildocc generate"}, {"version", kVersion}, {"sequence", seq.root().string()},
+                                   {"config_hash", c.hash()}, {"config", nlohmann::json::parse(c.to_json())},
+                                   {"scans_written", r.scans_written}, {"scans_skipped", r.scans_skipped},
+                                   {"seconds", r.seconds}, {"windows", windows}};
+  write_file_atomically(out / "manifest.json", manifest.dump(2));
+}
+}  // namespace
+
+fs::path vote_side_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + "_vote.npz"); }
+
+double peak_rss_gb() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0;
+      status >> kb;
+      return kb / 1e6 * 1.024;
+    }
+    status.ignore(512, '\n');
+  }
+  return 0;
+}
+
+GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress) {
+  if (seq.size() == 0) throw DataError(seq.root(), "the sequence has no scans");
+  if (!seq.has_labels()) throw DataError(seq.root(), "the sequence has no labels to vote with");
+  if (c.window <= 0) throw Error("window must be positive");
+  const auto start = Clock::now();
+  fs::create_directories(out);
+  write_file_atomically(out / "grid.yaml", c.grid.to_yaml());
+  const bool resume = previous_hash(out) == c.hash();
+  const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
+  GenerateReport report;
+  for (size_t first = 0; first < seq.size(); first += static_cast<size_t>(c.window)) {
+    const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
+    std::vector<size_t> todo;
+    for (size_t i = first; i < last; ++i)
+      if (!(resume && fs::exists(label_path(out, seq.frame(i))) && fs::exists(vote_side_path(out, seq.frame(i))))) todo.push_back(i);
+    report.scans_skipped += (last - first) - todo.size();
+    if (todo.empty()) continue;
+
+    WindowReport w;
+    w.first = first;
+    w.last = last;
+    const fs::path intermediate = c.save_intermediate ? out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first))) : fs::path();
+    auto t = Clock::now();
+    const AggregatedCloud cloud = aggregate_window(seq, first, last, c, progress);
+    w.seconds["aggregate"] = since(t);
+    w.raw_points = cloud.raw_points;
+    w.points = cloud.size();
+    for (uint8_t g : cloud.ground) (g ? w.ground_points : w.non_ground_points)++;
+    if (!intermediate.empty()) save_aggregate(cloud, seq.ontology(), intermediate / "aggregated.ply");
+
+    const MeshIndex mesh(reconstruct_window(cloud, c, cap, w, intermediate));
+    w.faces = mesh.mesh().faces.size();
+    t = Clock::now();
+    const LabelledPoints labelled(cloud, seq.ontology());
+    w.seconds["vote_index"] = since(t);
+
+    progress.begin("grids " + std::to_string(first) + "-" + std::to_string(last - 1), todo.size());
+    size_t voxels = 0;
+    double vote_seconds = 0;
+    for (size_t n = 0; n < todo.size(); ++n) {
+      progress.check_cancelled();
+      const size_t i = todo[n];
+      const Eigen::Isometry3d world_from_ego = seq.poses()[i] * c.grid.sensor_to_ego.inverse();
+      t = Clock::now();
+      std::vector<uint8_t> occupied;
+      voxelize_mesh(mesh, world_from_ego.inverse(), c.grid, c.voxelize, occupied);
+      w.seconds["voxelize"] += since(t);
+      t = Clock::now();
+      const VoteResult vote = vote_labels(labelled, occupied, world_from_ego, c.grid, c.vote, c.k);
+      vote_seconds += since(t);
+      voxels += vote.voxels.size();
+      t = Clock::now();
+      write_scan_outputs(out, seq.frame(i), vote, c.grid);
+      w.seconds["write"] += since(t);
+      ++w.scans_written;
+      progress.advance(n + 1);
+    }
+    progress.end();
+    w.seconds["vote"] = vote_seconds;
+    w.peak_rss_gb = peak_rss_gb();
+    report.voxels_voted += voxels;
+    report.vote_seconds += vote_seconds;
+    report.scans_written += w.scans_written;
+    report.windows.push_back(w);
+    report.seconds = since(start);
+    write_manifest(out, c, seq, report);
+  }
+  report.seconds = since(start);
+  write_manifest(out, c, seq, report);
+  return report;
+}
+
+}  // namespace wildocc

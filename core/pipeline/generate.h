@@ -1,0 +1,45 @@
+#pragma once
+// `wildocc generate`: the ground-truth pipeline over a sequence, one world-
+// frame reconstruction per window, every scan's grid derived from it.
+//   OUT/NNNNNN.npy         WildOcc rows [i, j, k, label] (SPEC §3)
+//   OUT/NNNNNN_vote.npz    per row: confidence (winning votes / k), nearest_distance (m)
+//   OUT/grid.yaml, OUT/manifest.json (config, version, hash, per-window stage timings)
+//   OUT/intermediate/window_FFFFFF/  aggregated.ply and the meshes (--save-intermediate)
+// Resumable: a scan whose outputs exist under a manifest of the same config
+// hash is skipped, and a window with nothing left to do is not reconstructed.
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/pipeline/gt_config.h"
+
+namespace wildocc {
+
+class Sequence;
+class Progress;
+
+struct WindowReport {
+  size_t first = 0, last = 0;
+  size_t raw_points = 0, points = 0, ground_points = 0, non_ground_points = 0;
+  size_t faces = 0;
+  size_t scans_written = 0;
+  std::map<std::string, double> seconds;  // per stage
+  double peak_rss_gb = 0;
+};
+
+struct GenerateReport {
+  std::vector<WindowReport> windows;
+  size_t scans_written = 0, scans_skipped = 0;
+  double seconds = 0;
+  size_t voxels_voted = 0;
+  double vote_seconds = 0;
+};
+
+GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesystem::path& out, const GtConfig& config,
+                                     Progress& progress);
+
+std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t frame);
+double peak_rss_gb();
+
+}  // namespace wildocc

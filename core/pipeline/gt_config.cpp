@@ -1,0 +1,100 @@
+#include "core/pipeline/gt_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/common/error.h"
+#include "core/ontology/ontology.h"
+
+namespace wildocc {
+
+std::string mode_name(ReconstructionMode m) { return m == ReconstructionMode::CoarseToFine ? "c2f" : "single"; }
+std::string vote_name(VoteMode v) { return v == VoteMode::Knn ? "knn" : "nearest"; }
+ReconstructionMode parse_mode(const std::string& n) {
+  if (n == "c2f") return ReconstructionMode::CoarseToFine;
+  if (n == "single") return ReconstructionMode::Single;
+  throw Error("unknown mode '" + n + "' (c2f, single)");
+}
+VoteMode parse_vote(const std::string& n) {
+  if (n == "knn") return VoteMode::Knn;
+  if (n == "nearest") return VoteMode::Nearest;
+  throw Error("unknown vote '" + n + "' (knn, nearest)");
+}
+
+GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
+  GtConfig c;
+  try {
+    const YAML::Node y = YAML::LoadFile(file.string());
+    auto get = [&](const char* key, auto& field) {
+      if (y[key]) field = y[key].as<std::decay_t<decltype(field)>>();
+    };
+    get("window", c.window);
+    if (y["mode"]) c.mode = parse_mode(y["mode"].as<std::string>());
+    get("ground_classes", c.ground_classes);
+    get("thin_ground", c.thin_ground);
+    get("thin_non_ground", c.thin_non_ground);
+    get("crop_margin", c.crop_margin);
+    get("normal_k", c.normal_k);
+    get("depth_ground", c.depth_ground);
+    get("depth_non_ground", c.depth_non_ground);
+    get("depth_single", c.depth_single);
+    get("trim", c.trim);
+    get("trim_distance_ground", c.trim_distance_ground);
+    get("trim_distance_non_ground", c.trim_distance_non_ground);
+    get("trim_density_quantile", c.trim_density_quantile);
+    if (y["voxelize"]) c.voxelize = y["voxelize"].as<std::string>() == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
+    if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
+    get("k", c.k);
+    get("memory_cap_gb", c.memory_cap_gb);
+    if (y["grid"]) c.grid = GridSpec::from_yaml_file(file);
+  } catch (const YAML::Exception& e) {
+    throw DataError(file, std::string("invalid config YAML: ") + e.what());
+  } catch (const Error& e) {
+    throw DataError(file, e.what());
+  }
+  return c;
+}
+
+std::string GtConfig::to_json() const {
+  nlohmann::json j = {{"window", window},
+                      {"mode", mode_name(mode)},
+                      {"ground_classes", ground_classes},
+                      {"self_box", {self_box[0], self_box[1], self_box[2]}},
+                      {"thin_ground", thin_ground},
+                      {"thin_non_ground", thin_non_ground},
+                      {"crop_margin", crop_margin},
+                      {"normal_k", normal_k},
+                      {"depth_ground", depth_ground},
+                      {"depth_non_ground", depth_non_ground},
+                      {"depth_single", depth_single},
+                      {"trim", trim},
+                      {"trim_distance_ground", trim_distance_ground},
+                      {"trim_distance_non_ground", trim_distance_non_ground},
+                      {"trim_density_quantile", trim_density_quantile},
+                      {"voxelize", voxelize == VoxelizeMode::Faces ? "faces" : "vertices"},
+                      {"vote", vote_name(vote)},
+                      {"k", k},
+                      {"grid", grid.to_yaml()}};
+  return j.dump(2);
+}
+
+std::string GtConfig::hash() const {
+  std::ostringstream out;
+  out << std::hex << std::hash<std::string>{}(to_json());
+  return out.str();
+}
+
+std::vector<uint16_t> GtConfig::ground_raw_ids(const Ontology& ontology) const {
+  std::vector<uint16_t> ids;
+  for (const auto& name : ground_classes) {
+    const RawClass* cls = ontology.find_raw(name);
+    if (!cls) throw Error("ground class '" + name + "' is not in ontology " + ontology.name());
+    ids.push_back(cls->id);
+  }
+  return ids;
+}
+
+}  // namespace wildocc

@@ -1,0 +1,52 @@
+#pragma once
+// Settings of the ground-truth pipeline (paper §III, SPEC §4), declared once:
+// the CLI flags, the config file and the manifest all come from this struct.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/grid/grid_spec.h"
+
+namespace wildocc {
+
+class Ontology;
+
+enum class ReconstructionMode { CoarseToFine, Single };
+enum class VoteMode { Knn, Nearest };
+enum class VoxelizeMode { Faces, Vertices };
+
+struct GtConfig {
+  int window = 400;                       // consecutive scans reconstructed at once
+  ReconstructionMode mode = ReconstructionMode::CoarseToFine;
+  std::vector<std::string> ground_classes{"grass", "dirt", "mud", "puddle", "water", "asphalt", "concrete"};
+  double self_box[3] = {3.0, 3.0, 2.0};   // |x|,|y|,|z| of the robot itself, sensor frame
+  double thin_ground = 0.10;              // duplicate thinning cell, metres
+  double thin_non_ground = 0.04;
+  double crop_margin = 2.0;               // beyond the window's grids, metres
+  int normal_k = 50;                      // MEASURED.md: k = 20 leaves 21 % of ground normals > 30° off
+  int depth_ground = 8, depth_non_ground = 13, depth_single = 10;
+  std::string trim = "distance";          // distance | density | both | none
+  double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
+  double trim_density_quantile = 0.10;
+  VoxelizeMode voxelize = VoxelizeMode::Faces;
+  VoteMode vote = VoteMode::Knn;
+  int k = 15;
+  double memory_cap_gb = 0;               // 0: 70 % of the memory available at start
+  bool save_intermediate = false;
+  GridSpec grid;
+
+  // YAML with the same keys as the fields (see resources/configs/generate.yaml).
+  static GtConfig from_yaml_file(const std::filesystem::path& file);
+  std::string to_json() const;
+  // Changes whenever a setting that changes the output changes.
+  std::string hash() const;
+  std::vector<uint16_t> ground_raw_ids(const Ontology& ontology) const;
+};
+
+std::string mode_name(ReconstructionMode mode);
+std::string vote_name(VoteMode mode);
+ReconstructionMode parse_mode(const std::string& name);
+VoteMode parse_vote(const std::string& name);
+
+}  // namespace wildocc

@@ -1,0 +1,41 @@
+#pragma once
+// Stages 3–4: normals oriented toward each point's own sensor, screened
+// Poisson reconstruction (Open3D), trimming by density quantile and/or by
+// distance to the input points.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/formats/cloud_io.h"
+
+namespace wildocc {
+
+struct PoissonSettings {
+  int depth = 8;
+  int normal_k = 50;
+  std::string trim = "distance";  // distance | density | both | none
+  double trim_distance = 0.15;
+  double density_quantile = 0.10;
+  double memory_cap_bytes = 0;    // refuse above this estimate; 0: no cap
+};
+
+struct SurfaceResult {
+  TriangleMesh mesh;  // world frame
+  size_t input_points = 0, faces_untrimmed = 0;
+  double seconds_normals = 0, seconds_poisson = 0, seconds_trim = 0;
+  double estimated_bytes = 0;
+};
+
+// Estimated peak memory of a Poisson run, from MEASURED.md's Open3D figures
+// (0.18 KB a point at depth 8, 0.9 KB at 10, 4.4 KB at 13).
+double estimated_poisson_bytes(size_t points, int depth);
+
+// `origins[i]` is the sensor position point i was seen from. Throws Error
+// when there are too few points or the memory estimate exceeds the cap.
+SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
+                                  const PoissonSettings& settings, const std::string& what);
+
+// Memory available to this process now (MemAvailable), bytes.
+double available_memory_bytes();
+
+}  // namespace wildocc

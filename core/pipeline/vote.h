@@ -1,0 +1,44 @@
+#pragma once
+// Stage 6: each occupied voxel takes the majority class of its k nearest
+// labelled points (ties: the tied class with the nearest point), or the class
+// of the single nearest point (SurroundOcc). Keeps the vote confidence
+// (winning votes / k) and the distance to the nearest point for review.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "core/grid/grid_spec.h"
+#include "core/pipeline/gt_config.h"
+#include "core/pipeline/point_index.h"
+
+namespace wildocc {
+
+struct AggregatedCloud;
+class Ontology;
+
+// The labelled points of a window (ignored classes left out), indexed.
+class LabelledPoints {
+ public:
+  LabelledPoints(const AggregatedCloud& cloud, const Ontology& ontology);
+  size_t size() const { return points_.size(); }
+  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+  const std::vector<uint8_t>& classes() const { return classes_; }
+  const PointIndex& index() const { return *index_; }
+
+ private:
+  std::vector<Eigen::Vector3f> points_;
+  std::vector<uint8_t> classes_;  // occupancy ids
+  std::unique_ptr<PointIndex> index_;
+};
+
+struct VoteResult {
+  std::vector<uint32_t> voxels;  // linear indices, ascending (C order)
+  std::vector<uint8_t> labels;
+  std::vector<float> confidence;
+  std::vector<float> nearest_distance;
+};
+
+VoteResult vote_labels(const LabelledPoints& labelled, const std::vector<uint8_t>& occupied,
+                       const Eigen::Isometry3d& world_from_ego, const GridSpec& grid, VoteMode mode, int k);
+
+}  // namespace wildocc

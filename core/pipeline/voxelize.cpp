@@ -1,0 +1,125 @@
+#include "core/pipeline/voxelize.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace wildocc {
+
+namespace {
+Eigen::Vector3d vertex(const TriangleMesh& m, uint32_t v) {
+  const auto& p = m.vertices[v];
+  return {p[0], p[1], p[2]};
+}
+
+void mark(std::vector<uint8_t>& occupied, size_t v) {
+  std::atomic_ref<uint8_t>(occupied[v]).store(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+MeshIndex::MeshIndex(const TriangleMesh& mesh) : mesh_(mesh) {
+  if (mesh_.faces.empty()) return;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = Eigen::Vector2d::Constant(-1e18);
+  for (const auto& p : mesh_.vertices) {
+    lo = lo.cwiseMin(Eigen::Vector2d(p[0], p[1]));
+    hi = hi.cwiseMax(Eigen::Vector2d(p[0], p[1]));
+  }
+  origin_ = lo;
+  nx_ = static_cast<int>((hi.x() - lo.x()) / tile_) + 1;
+  ny_ = static_cast<int>((hi.y() - lo.y()) / tile_) + 1;
+  tiles_.assign(static_cast<size_t>(nx_) * ny_, {});
+  for (uint32_t f = 0; f < mesh_.faces.size(); ++f) {
+    const auto& face = mesh_.faces[f];
+    const Eigen::Vector3d a = vertex(mesh_, face[0]), b = vertex(mesh_, face[1]), c = vertex(mesh_, face[2]);
+    const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+    for (const auto* p : {&a, &b, &c}) max_extent_ = std::max(max_extent_, (p->head<2>() - centroid.head<2>()).norm());
+    const int tx = std::clamp(static_cast<int>((centroid.x() - origin_.x()) / tile_), 0, nx_ - 1);
+    const int ty = std::clamp(static_cast<int>((centroid.y() - origin_.y()) / tile_), 0, ny_ - 1);
+    tiles_[static_cast<size_t>(ty) * nx_ + tx].push_back(f);
+  }
+}
+
+std::vector<uint32_t> MeshIndex::faces_in(const Eigen::Vector2d& lo_in, const Eigen::Vector2d& hi_in) const {
+  std::vector<uint32_t> faces;
+  if (tiles_.empty()) return faces;
+  const Eigen::Vector2d lo = lo_in - Eigen::Vector2d::Constant(max_extent_), hi = hi_in + Eigen::Vector2d::Constant(max_extent_);
+  const int x0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / tile_)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - origin_.x()) / tile_)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / tile_)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() - origin_.y()) / tile_)));
+  for (int ty = y0; ty <= y1; ++ty)
+    for (int tx = x0; tx <= x1; ++tx) {
+      const auto& tile = tiles_[static_cast<size_t>(ty) * nx_ + tx];
+      faces.insert(faces.end(), tile.begin(), tile.end());
+    }
+  return faces;
+}
+
+bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& h, const Eigen::Vector3d& a_in,
+                           const Eigen::Vector3d& b_in, const Eigen::Vector3d& c_in) {
+  const Eigen::Vector3d v[3] = {a_in - centre, b_in - centre, c_in - centre};
+  for (int axis = 0; axis < 3; ++axis) {  // box normals
+    const double lo = std::min({v[0][axis], v[1][axis], v[2][axis]}), hi = std::max({v[0][axis], v[1][axis], v[2][axis]});
+    if (lo > h[axis] || hi < -h[axis]) return false;
+  }
+  const Eigen::Vector3d e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+  const Eigen::Vector3d normal = e[0].cross(e[1]);  // triangle normal
+  if (std::abs(normal.dot(v[0])) > h.dot(normal.cwiseAbs())) return false;
+  for (const auto& edge : e)  // edge × box axis
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d sep = Eigen::Vector3d::Unit(axis).cross(edge);
+      if (sep.squaredNorm() < 1e-18) continue;
+      const double p0 = sep.dot(v[0]), p1 = sep.dot(v[1]), p2 = sep.dot(v[2]);
+      const double r = h.dot(sep.cwiseAbs());
+      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
+    }
+  return true;
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> grid_footprint(const Eigen::Isometry3d& ego_from_world, const GridSpec& g) {
+  const Eigen::Isometry3d world_from_ego = ego_from_world.inverse();
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = Eigen::Vector2d::Constant(-1e18);
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d c((corner & 1) ? g.max().x() : g.min.x(), (corner & 2) ? g.max().y() : g.min.y(),
+                            (corner & 4) ? g.max().z() : g.min.z());
+    const Eigen::Vector3d w = world_from_ego * c;
+    lo = lo.cwiseMin(w.head<2>());
+    hi = hi.cwiseMax(w.head<2>());
+  }
+  return {lo, hi};
+}
+
+void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_world, const GridSpec& g, VoxelizeMode mode,
+                   std::vector<uint8_t>& occupied) {
+  occupied.assign(g.voxel_count(), 0);
+  const auto [lo, hi] = grid_footprint(ego_from_world, g);
+  const std::vector<uint32_t> faces = index.faces_in(lo, hi);
+  const TriangleMesh& mesh = index.mesh();
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.voxel_size);
+  tbb::parallel_for(size_t{0}, faces.size(), [&](size_t n) {
+    const auto& face = mesh.faces[faces[n]];
+    const Eigen::Vector3d a = ego_from_world * vertex(mesh, face[0]), b = ego_from_world * vertex(mesh, face[1]),
+                          c = ego_from_world * vertex(mesh, face[2]);
+    if (mode == VoxelizeMode::Vertices) {
+      for (const auto* p : {&a, &b, &c})
+        if (auto v = g.voxel_of(*p)) mark(occupied, g.linear_index((*v)[0], (*v)[1], (*v)[2]));
+      return;
+    }
+    const Eigen::Vector3d lo3 = a.cwiseMin(b).cwiseMin(c), hi3 = a.cwiseMax(b).cwiseMax(c);
+    VoxelIndex first, last;
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto s = static_cast<size_t>(axis);
+      first[s] = std::max(0, static_cast<int>(std::floor((lo3[axis] - g.min[axis]) / g.voxel_size)));
+      last[s] = std::min(g.dims[s] - 1, static_cast<int>(std::floor((hi3[axis] - g.min[axis]) / g.voxel_size)));
+      if (first[s] > last[s]) return;
+    }
+    for (int i = first[0]; i <= last[0]; ++i)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int k = first[2]; k <= last[2]; ++k)
+          if (triangle_overlaps_box(g.center(i, j, k), half, a, b, c)) mark(occupied, g.linear_index(i, j, k));
+  });
+}
+
+}  // namespace wildocc

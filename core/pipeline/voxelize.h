@@ -1,0 +1,46 @@
+#pragma once
+// Stage 5: a world-frame mesh into a scan's grid. Faces are rasterized
+// exactly (triangle–box overlap); SurroundOcc's vertex binning is kept for
+// parity (MEASURED.md: it misses 22–33 % of the voxels at depth 8).
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/formats/cloud_io.h"
+#include "core/grid/grid_spec.h"
+#include "core/pipeline/gt_config.h"
+
+namespace wildocc {
+
+// Faces bucketed by the 4 m xy tile of their centroid, so a scan touches only
+// the faces near its grid.
+class MeshIndex {
+ public:
+  explicit MeshIndex(const TriangleMesh& mesh);
+  const TriangleMesh& mesh() const { return mesh_; }
+  // Faces whose centroid lies in the xy box grown by the largest face extent.
+  std::vector<uint32_t> faces_in(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+
+ private:
+  TriangleMesh mesh_;
+  double tile_ = 4.0, max_extent_ = 0;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<uint32_t>> tiles_;
+};
+
+// Exact overlap of a triangle with an axis-aligned box (separating axes:
+// box normals, triangle normal, 9 edge cross products).
+bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, const Eigen::Vector3d& a,
+                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+// Sets occupied[v] = 1 for every voxel the mesh touches (faces) or holds a
+// vertex of (vertices). `ego_from_world` maps the mesh into the grid's frame.
+void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_world, const GridSpec& grid,
+                   VoxelizeMode mode, std::vector<uint8_t>& occupied);
+
+// World-frame xy box of a grid placed by ego_from_world.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> grid_footprint(const Eigen::Isometry3d& ego_from_world, const GridSpec& grid);
+
+}  // namespace wildocc
