@@ -12,6 +12,10 @@ if [ ! -f "$demo/00000/synth.yaml" ]; then
   "$bin/cli/wildocc" synth --out "$demo" --size small
 fi
 "$bin/cli/wildocc" info -q "$demo/00000"
+# The ground-truth pipeline on it (resumable: a rerun skips finished scans),
+# scored against the exact truth on the voxels the LiDAR observed.
+"$bin/cli/wildocc" generate "$demo/00000" --out "$demo/generated"
+"$bin/cli/wildocc" eval --gt "$demo/00000/wildocc_truth" --pred "$demo/generated" --mask mask_lidar -q
 if [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1; then
   exec "$bin/studio/wildocc-studio" "$demo/00000"
 fi

@@ -15,7 +15,7 @@ struct GenerateOptions {
   std::optional<std::filesystem::path> config, grid, ontology;
   std::optional<std::string> mode, vote, trim, voxelize;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
-  std::optional<double> memory_cap_gb;
+  std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   bool save_intermediate = false, quiet = false;
 };
 
@@ -32,6 +32,8 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground;
   if (o.depth_single) c.depth_single = *o.depth_single;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
+  if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
+  if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
   c.save_intermediate = o.save_intermediate;
   return c;
 }
@@ -68,6 +70,8 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (default 13)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-single", o->depth_single, "Poisson depth in single mode (default 10)")->check(CLI::Range(4, 14));
   cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
+  cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
+  cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");
   cmd->add_option("--voxelize", o->voxelize, "faces: exact rasterization; vertices: SurroundOcc's binning")
       ->check(CLI::IsMember({"faces", "vertices"}));
   cmd->add_option("--memory-cap-gb", o->memory_cap_gb, "refuse a Poisson run estimated above this (default 70 % of free memory)");

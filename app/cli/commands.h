@@ -15,6 +15,7 @@ void add_info(CLI::App& app);
 void add_convert(CLI::App& app);
 void add_generate(CLI::App& app);
 void add_eval(CLI::App& app);
+void add_bench(CLI::App& app);
 
 // --grid FILE (YAML) or the paper default; shared by subcommands.
 GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file);

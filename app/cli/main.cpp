@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   wildocc::cli::add_convert(app);
   wildocc::cli::add_generate(app);
   wildocc::cli::add_eval(app);
+  wildocc::cli::add_bench(app);
   wildocc::install_interrupt_handler();
   try {
     app.parse(argc, argv);

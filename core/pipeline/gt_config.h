@@ -25,8 +25,11 @@ struct GtConfig {
   double thin_non_ground = 0.04;
   double crop_margin = 2.0;               // beyond the window's grids, metres
   int normal_k = 50;                      // MEASURED.md: k = 20 leaves 21 % of ground normals > 30° off
-  int depth_ground = 8, depth_non_ground = 13, depth_single = 10;
-  std::string trim = "distance";          // distance | density | both | none
+  // Depths and trimming chosen against the synthetic truth (docs/ground-truth-pipeline.md):
+  // non-ground depth 10 scored as depth 13 at a third of the time; density + distance
+  // trimming beat either rule alone. The paper's 13 stays a setting.
+  int depth_ground = 8, depth_non_ground = 10, depth_single = 10;
+  std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;
   VoxelizeMode voxelize = VoxelizeMode::Faces;

@@ -13,7 +13,7 @@ namespace wildocc {
 struct PoissonSettings {
   int depth = 8;
   int normal_k = 50;
-  std::string trim = "distance";  // distance | density | both | none
+  std::string trim = "both";  // distance | density | both | none
   double trim_distance = 0.15;
   double density_quantile = 0.10;
   double memory_cap_bytes = 0;    // refuse above this estimate; 0: no cap

@@ -81,6 +81,24 @@ class TestCli : public QObject {
     r = run({"convert", QString::fromStdString(path("t.npy").string()), QString::fromStdString(path("t.ply").string())});
     QCOMPARE(r.code, 0);
     QVERIFY(fs::file_size(path("t.ply")) > 1000);
+    const QString generated = QString::fromStdString(path("generated").string());
+    r = run({"generate", "-q", out + "/00000", "--out", generated, "--depth-ground", "6", "--depth-non-ground", "7"});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.output.contains("3 scans written"));
+    r = run({"eval", "-q", "--gt", out + "/00000/wildocc_truth", "--pred", generated, "--mask", "mask_lidar", "--json",
+             QString::fromStdString(path("eval.json").string())});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.output.contains("geometry IoU") && r.output.contains("mIoU"));
+    QVERIFY(fs::exists(path("eval.json")));
+  }
+
+  void generate_rejects_a_scan_without_a_pose() {
+    test::write_small_sequence(path("nopose"), 3);
+    test::write_bytes(path("nopose") / "poses.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 0\n");
+    const Result r = run({"generate", "-q", QString::fromStdString(path("nopose").string()), "--out",
+                          QString::fromStdString(path("nopose-out").string())});
+    QCOMPARE(r.code, 1);
+    QVERIFY(r.output.contains("poses.txt: 2 poses for 3 scans"));
   }
 };
 

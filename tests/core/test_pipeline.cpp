@@ -1,0 +1,296 @@
+// The ground-truth pipeline stage by stage, then end to end against the
+// synthetic truth, with the bad inputs of the issue.
+#include <QtTest/QtTest>
+#include <cmath>
+
+#include "core/common/progress.h"
+#include "core/formats/npz.h"
+#include "core/formats/occupancy_io.h"
+#include "core/metrics/confusion.h"
+#include "core/metrics/evaluate.h"
+#include "core/ontology/ontology.h"
+#include "core/pipeline/aggregate.h"
+#include "core/pipeline/generate.h"
+#include "core/pipeline/reconstruct.h"
+#include "core/pipeline/voxelize.h"
+#include "core/pipeline/vote.h"
+#include "core/rellis/sequence.h"
+#include "core/rellis/sequence_writer.h"
+#include "core/synth/synth_sequence.h"
+#include "tests/support/test_support.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+namespace {
+GridSpec small_grid() { return GridSpec::from_range({-2, -2, -1, 2, 2, 1}, 0.2); }
+
+double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  size_t both = 0, either = 0;
+  for (size_t v = 0; v < a.size(); ++v) {
+    both += a[v] && b[v];
+    either += a[v] || b[v];
+  }
+  return either ? double(both) / either : 1.0;
+}
+
+// Points on the plane z = 0 (3 × 3 m) and on a sphere of radius 0.5 m at (0, 0, 0.8), seen from above.
+void plane_and_ball(std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& origins) {
+  for (float x = -1.5f; x <= 1.5f; x += 0.03f)
+    for (float y = -1.5f; y <= 1.5f; y += 0.03f) {
+      points.emplace_back(x, y, 0.0f);
+      origins.emplace_back(0.0f, 0.0f, 3.0f);
+    }
+  for (int i = 0; i < 4000; ++i) {
+    const double z = -1 + 2.0 * (i + 0.5) / 4000, phi = i * 2.399963;
+    const double r = std::sqrt(1 - z * z);
+    const Eigen::Vector3f p(0.5f * float(r * std::cos(phi)), 0.5f * float(r * std::sin(phi)), 0.8f + 0.5f * float(z));
+    points.push_back(p);
+    origins.push_back(p + (p - Eigen::Vector3f(0, 0, 0.8f)).normalized() * 2.0f);
+  }
+}
+}  // namespace
+
+class TestPipeline : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  SilentProgress quiet_;
+  fs::path seq_;
+  fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
+  const Ontology& ontology() { return Ontology::default_ontology(); }
+  GtConfig fast_config() {
+    GtConfig c;
+    c.depth_ground = 7;
+    c.depth_non_ground = 8;
+    c.depth_single = 8;
+    return c;
+  }
+
+ private slots:
+  void initTestCase() {
+    synth::SynthConfig config = synth::SynthConfig::preset("plot");
+    config.scans = 6;
+    config.lidar.columns = 1024;
+    config.image_every = 0;
+    synth::synthesize(path("world").string(), config, ontology(), quiet_);
+    seq_ = path("world") / "00000";
+  }
+
+  void triangle_box_overlap_is_exact() {
+    const Eigen::Vector3d c(0, 0, 0), h(0.1, 0.1, 0.1);
+    QVERIFY(triangle_overlaps_box(c, h, {-1, -1, 0.05}, {1, -1, 0.05}, {0, 1, 0.05}));    // through the box
+    QVERIFY(!triangle_overlaps_box(c, h, {-1, -1, 0.15}, {1, -1, 0.15}, {0, 1, 0.15}));   // above it
+    QVERIFY(!triangle_overlaps_box(c, h, {0.3, 0.3, -1}, {0.3, 0.3, 1}, {1, 1, 0}));      // beside it
+    // The plane passes the box's corner region but the triangle's edge stops short.
+    QVERIFY(!triangle_overlaps_box(c, h, {0.12, -1, 0}, {1, -1, 0}, {0.12 + 0.9, 1, 0}));
+    QVERIFY(triangle_overlaps_box(c, h, {0.09, 0.09, 0.09}, {2, 0, 0}, {0, 2, 0}));      // a corner inside
+  }
+
+  void faces_leave_no_holes_where_vertices_do() {
+    TriangleMesh m;
+    m.vertices = {{-1.9f, -1.9f, 0.05f}, {1.9f, -1.9f, 0.05f}, {-1.9f, 1.9f, 0.05f}};
+    m.faces = {{0, 1, 2}};
+    const MeshIndex index(m);
+    const GridSpec g = small_grid();
+    std::vector<uint8_t> faces, vertices;
+    voxelize_mesh(index, Eigen::Isometry3d::Identity(), g, VoxelizeMode::Faces, faces);
+    voxelize_mesh(index, Eigen::Isometry3d::Identity(), g, VoxelizeMode::Vertices, vertices);
+    const auto count = [](const std::vector<uint8_t>& v) { return std::count(v.begin(), v.end(), 1); };
+    QCOMPARE(count(vertices), 3L);
+    QVERIFY(count(faces) >= 190);  // half of the 20×20 layer at z ∈ [0, 0.2)
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j) {
+        // The hypotenuse is x + y = 0: voxels wholly below it are covered, wholly above it are not.
+        if (i + j <= 18) QCOMPARE(int(faces[g.linear_index(i, j, 5)]), 1);
+        if (i + j >= 21) QCOMPARE(int(faces[g.linear_index(i, j, 5)]), 0);
+      }
+    QCOMPARE(int(faces[g.linear_index(0, 0, 4)]), 0);  // the layer below stays empty
+  }
+
+  void vote_takes_the_majority_and_breaks_ties_by_the_nearest_point() {
+    AggregatedCloud cloud;
+    cloud.first_scan = 0;
+    cloud.last_scan = 1;
+    cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
+    auto add = [&](float x, uint16_t raw) {
+      cloud.points.emplace_back(x, 0.1f, 0.1f);
+      cloud.labels.push_back(raw);
+      cloud.scan.push_back(0);
+      cloud.ground.push_back(0);
+    };
+    // Around voxel centre (0.1, 0.1, 0.1): one bush (19) nearest, then 3 trees (4), 2 grass (3).
+    add(0.11f, 19);
+    add(0.15f, 4);
+    add(0.16f, 4);
+    add(0.17f, 4);
+    add(0.18f, 3);
+    add(0.19f, 3);
+    add(0.12f, 0);  // void: never votes
+    const LabelledPoints labelled(cloud, ontology());
+    QCOMPARE(labelled.size(), size_t(6));
+    const GridSpec g = small_grid();
+    std::vector<uint8_t> occupied(g.voxel_count(), 0);
+    occupied[g.linear_index(10, 10, 5)] = 1;  // centre (0.1, 0.1, 0.1)
+    VoteResult knn = vote_labels(labelled, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::Knn, 6);
+    QCOMPARE(int(knn.labels[0]), 2);  // tree
+    QCOMPARE(knn.confidence[0], 0.5f);
+    QVERIFY(std::abs(knn.nearest_distance[0] - 0.01f) < 1e-5f);
+    VoteResult nearest = vote_labels(labelled, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::Nearest, 6);
+    QCOMPARE(int(nearest.labels[0]), 3);  // bush
+    // k = 2: bush 1, tree 1 → tie → the bush is nearer.
+    VoteResult tie = vote_labels(labelled, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::Knn, 2);
+    QCOMPARE(int(tie.labels[0]), 3);
+  }
+
+  void aggregation_drops_dynamic_classes_the_robot_and_duplicates() {
+    const fs::path root = path("agg");
+    SequenceWriter writer(root);
+    std::vector<LidarPoint> records = {{5, 0, -1, 0.01f},  {5.01f, 0.001f, -1, 0.01f}, {6, 1, -1, 0.01f},
+                                       {1, 1, 0.5f, 0.01f}, {-7, 2, 0, 0.01f},        {0, 0, 0, 0}};
+    std::vector<uint16_t> labels = {3, 3, 17, 4, 19, 0};  // grass, grass (duplicate), person, robot, bush, zero
+    writer.write_scan(0, records, labels);
+    writer.write_poses({Eigen::Isometry3d::Identity()});
+    GtConfig c;
+    c.grid = GridSpec::from_range({-10, -10, -3, 10, 10, 3}, 0.2);
+    const Sequence seq = Sequence::open(root);
+    const AggregatedCloud cloud = aggregate_window(seq, 0, 1, c, quiet_);
+    QCOMPARE(cloud.raw_points, size_t(5));
+    QCOMPARE(cloud.size(), size_t(2));  // one grass (thinned), one bush
+    QCOMPARE(cloud.labels, (std::vector<uint16_t>{3, 19}));
+    QCOMPARE(cloud.ground, (std::vector<uint8_t>{1, 0}));
+    WILDOCC_EXPECT_DATA_ERROR(aggregate_window(seq, 1, 1, c, quiet_), "empty window");
+    c.grid = GridSpec::from_range({100, 100, 0, 110, 110, 2}, 0.2);
+    WILDOCC_EXPECT_DATA_ERROR(aggregate_window(seq, 0, 1, c, quiet_), "falls inside their grids");
+  }
+
+  void poisson_with_distance_trim_stays_on_the_surface() {
+    std::vector<Eigen::Vector3f> points, origins;
+    plane_and_ball(points, origins);
+    PoissonSettings s;
+    s.depth = 8;
+    s.trim_distance = 0.1;
+    const SurfaceResult r = reconstruct_surface(points, origins, s, "test");
+    QVERIFY(r.mesh.faces.size() > 1000);
+    QVERIFY(r.mesh.faces.size() < r.faces_untrimmed);
+    size_t far = 0;
+    for (const auto& v : r.mesh.vertices) {
+      const Eigen::Vector3f p(v[0], v[1], v[2]);
+      const float to_plane = std::abs(p.z()), to_ball = std::abs((p - Eigen::Vector3f(0, 0, 0.8f)).norm() - 0.5f);
+      far += std::min(to_plane, to_ball) > 0.1f;
+    }
+    qInfo("%zu of %zu trimmed-mesh vertices farther than 0.1 m from the true surface", far, r.mesh.vertices.size());
+    QVERIFY(far < r.mesh.vertices.size() / 100);
+    s.memory_cap_bytes = 1e6;
+    bool refused = false;
+    try {
+      reconstruct_surface(points, origins, s, "capped");
+    } catch (const Error& e) {
+      refused = std::string(e.what()).find("above the memory cap") != std::string::npos;
+    }
+    QVERIFY(refused);
+  }
+
+  // One world-frame reconstruction per window agrees with reconstructing the
+  // same points in the scan's own frame: measured occupancy IoU 0.877 (depth 8,
+  // 6 scans); Poisson's octree is not invariant to the frame, so not 1.
+  void window_reconstruction_agrees_with_a_per_scan_one() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = fast_config();
+    const AggregatedCloud cloud = aggregate_window(seq, 0, seq.size(), c, quiet_);
+    PoissonSettings s{8, c.normal_k, "distance", 0.15, 0.1, 0};
+    std::vector<Eigen::Vector3f> origins;
+    for (size_t i = 0; i < cloud.size(); ++i) origins.push_back(cloud.sensor_origin(i));
+    const MeshIndex world(reconstruct_surface(cloud.points, origins, s, "world").mesh);
+    const size_t scan = 3;
+    const Eigen::Isometry3d world_from_ego = seq.poses()[scan] * c.grid.sensor_to_ego.inverse();
+    const Eigen::Isometry3f ego_from_world = world_from_ego.inverse().cast<float>();
+    std::vector<Eigen::Vector3f> local_points, local_origins;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      local_points.push_back(ego_from_world * cloud.points[i]);
+      local_origins.push_back(ego_from_world * origins[i]);
+    }
+    const MeshIndex local(reconstruct_surface(local_points, local_origins, s, "scan").mesh);
+    std::vector<uint8_t> from_window, from_scan;
+    voxelize_mesh(world, world_from_ego.inverse(), c.grid, VoxelizeMode::Faces, from_window);
+    voxelize_mesh(local, Eigen::Isometry3d::Identity(), c.grid, VoxelizeMode::Faces, from_scan);
+    const double agreement = iou(from_window, from_scan);
+    qInfo("occupancy IoU, window reconstruction vs per-scan reconstruction: %.4f", agreement);
+    QVERIFY(agreement > 0.85);
+  }
+
+  void the_shipped_config_file_holds_the_defaults() {
+    const GtConfig shipped = GtConfig::from_yaml_file(WILDOCC_RESOURCE_DIR "/configs/generate.yaml");
+    QCOMPARE(shipped.to_json(), GtConfig{}.to_json());
+  }
+
+  void metrics_follow_spec_section_5() {
+    ConfusionMatrix m;
+    m.add(1, 1, 8);   // grass right
+    m.add(1, 2, 2);   // grass called tree
+    m.add(0, 1, 2);   // empty called grass
+    m.add(2, 0, 4);   // tree missed
+    m.add(2, 2, 4);   // tree right
+    m.add(0, 0, 80);  // empty right
+    QVERIFY(std::abs(m.geometry_iou() - 14.0 / 20.0) < 1e-12);  // TP 14, FP 2, FN 4
+    QVERIFY(std::abs(m.class_iou(1) - 8.0 / (10 + 10 - 8)) < 1e-12);
+    QVERIFY(std::abs(m.class_iou(2) - 4.0 / (8 + 6 - 4)) < 1e-12);
+    QVERIFY(std::isnan(m.class_iou(5)));
+    QVERIFY(std::abs(m.miou({1, 2, 5}) - (8.0 / 12 + 0.4) / 2) < 1e-12);
+    OccupancyGrid t({2, 1, 1}), p({2, 1, 1});
+    t.set(0, 0, 0, 255);
+    p.set(0, 0, 0, 1);
+    ConfusionMatrix ignored;
+    ignored.add(t, p);
+    QCOMPARE(ignored.total(), uint64_t(1));  // the ignored voxel is dropped
+  }
+
+  void generate_is_resumable_and_scores_well_against_the_truth() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = fast_config();
+    const fs::path out = path("gt");
+    const GenerateReport first = generate_ground_truth(seq, out, c, quiet_);
+    QCOMPARE(first.scans_written, size_t(6));
+    QVERIFY(fs::exists(out / "000005.npy") && fs::exists(out / "000005_vote.npz") && fs::exists(out / "manifest.json"));
+    const auto side = read_npz(out / "000005_vote.npz");
+    const OccupancyGrid grid = read_occupancy(out / "000005.npy", OccupancyFormat::WildOcc, c.grid, ontology());
+    QCOMPARE(side.at("confidence").element_count(), grid.occupied_count());
+    const GenerateReport again = generate_ground_truth(seq, out, c, quiet_);
+    QCOMPARE(again.scans_written, size_t(0));
+    QCOMPARE(again.scans_skipped, size_t(6));
+    EvalOptions o;
+    o.mask = "mask_lidar";
+    const EvalResult r = evaluate_folders(seq_ / "wildocc_truth", out, o, ontology(), quiet_);
+    qInfo("6-scan plot, depth 7/8: geometry IoU %.3f, mIoU %.3f on observed voxels", r.matrix.geometry_iou(),
+          r.matrix.miou(ontology().evaluated_ids()));
+    QCOMPARE(r.scans, size_t(6));
+    QVERIFY(r.matrix.geometry_iou() > 0.8);
+    QVERIFY(r.matrix.miou(ontology().evaluated_ids()) > 0.6);
+  }
+
+  void bad_inputs_give_clear_messages() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = fast_config();
+    c.ground_classes = {"asphalt"};
+    bool no_ground = false;
+    try {
+      generate_ground_truth(seq, path("noground"), c, quiet_);
+    } catch (const Error& e) {
+      no_ground = std::string(e.what()).find("no ground points") != std::string::npos;
+    }
+    QVERIFY(no_ground);
+    c = fast_config();
+    c.grid = GridSpec::from_range({200, 200, 0, 220, 220, 8}, 0.2);
+    WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, path("miss"), c, quiet_), "falls inside their grids");
+    EvalOptions o;
+    WILDOCC_EXPECT_DATA_ERROR(evaluate_folders(path("nowhere"), path("gt"), o, ontology(), quiet_), "folder does not exist");
+    test::write_bytes(path("lonely/000099.npy"), test::read_bytes(path("gt/000001.npy")));
+    WILDOCC_EXPECT_DATA_ERROR(evaluate_folders(seq_ / "wildocc_truth", path("lonely"), o, ontology(), quiet_),
+                              "no truth grid with stem 000099");
+    o.grid = GridSpec::from_range({0, -10, -2, 20, 10, 4}, 0.2);
+    WILDOCC_EXPECT_DATA_ERROR(evaluate_folders(seq_ / "wildocc_truth", path("gt"), o, ontology(), quiet_),
+                              "shape is (100, 100, 40), the grid is (100, 100, 30)");
+  }
+};
+
+QTEST_APPLESS_MAIN(TestPipeline)
+#include "test_pipeline.moc"
