@@ -70,7 +70,7 @@ void TerminalProgress::draw(bool final_line) {
   const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : -1.0;
   if (!tty_) {
     int decile = static_cast<int>(fraction * 10);
-    if (!final_line && decile == last_decile_) return;
+    if (decile == last_decile_ && (!final_line || decile == 10)) return;
     last_decile_ = decile;
     std::fprintf(stderr, "%s: %zu/%zu (%.0f%%) %.1f/s elapsed %s\n", label_.c_str(), done_, total_,
                  fraction * 100, rate, format_seconds(elapsed).c_str());

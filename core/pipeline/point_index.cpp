@@ -17,7 +17,7 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<fl
 
 struct PointIndex::Impl {
   explicit Impl(const std::vector<Eigen::Vector3f>& points)
-      : adaptor{points}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(32)) {
+      : adaptor{points}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12)) {
     tree.buildIndex();
   }
   Adaptor adaptor;
