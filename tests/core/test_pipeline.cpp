@@ -247,9 +247,14 @@ class TestPipeline : public QObject {
   void generate_is_resumable_and_scores_well_against_the_truth() {
     const Sequence seq = Sequence::open(seq_);
     GtConfig c = fast_config();
+    c.save_intermediate = true;
     const fs::path out = path("gt");
     const GenerateReport first = generate_ground_truth(seq, out, c, quiet_);
     QCOMPARE(first.scans_written, size_t(6));
+    const fs::path intermediate = out / "intermediate" / "window_000000";
+    for (const char* file : {"aggregated.ply", "ground_mesh.ply", "non_ground_mesh.ply"}) QVERIFY2(fs::exists(intermediate / file), file);
+    QVERIFY(read_mesh(intermediate / "ground_mesh.ply").faces.size() > 1000);
+    QCOMPARE(read_point_cloud(intermediate / "aggregated.ply").size(), aggregate_window(seq, 0, 6, c, quiet_).size());
     QVERIFY(fs::exists(out / "000005.npy") && fs::exists(out / "000005_vote.npz") && fs::exists(out / "manifest.json"));
     const auto side = read_npz(out / "000005_vote.npz");
     const OccupancyGrid grid = read_occupancy(out / "000005.npy", OccupancyFormat::WildOcc, c.grid, ontology());
