@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
   parser.addPositionalArgument("SEQ", "sequence folder to open");
   QCommandLineOption scan({"s", "scan"}, "scan index to show", "N", "0");
   QCommandLineOption screenshot("screenshot", "render the window to OUT.png and exit", "OUT.png");
-  parser.addOptions({scan, screenshot});
+  QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
+  QCommandLineOption layer("layer", "voxel layer: truth, labels or none", "LAYER");
+  parser.addOptions({scan, screenshot, labels, layer});
   parser.process(app);
 
   wildocc::MainWindow window;
@@ -30,6 +32,15 @@ int main(int argc, char** argv) {
       if (batch) return 1;
     }
     window.show_scan(parser.value(scan).toInt());
+    if (parser.isSet(labels))
+      if (auto error = window.open_labels(parser.value(labels), !batch)) {
+        std::fprintf(stderr, "error: %s\n", qPrintable(*error));
+        if (batch) return 1;
+      }
+    const QString chosen = parser.value(layer);
+    if (chosen == "truth") window.set_voxel_source(wildocc::VoxelSource::Truth);
+    if (chosen == "labels") window.set_voxel_source(wildocc::VoxelSource::Labels);
+    if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
   }
   if (batch) return wildocc::write_screenshot(window, parser.value(screenshot)) ? 0 : 2;
   window.show();

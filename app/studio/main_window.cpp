@@ -4,6 +4,7 @@
 #include <QActionGroup>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QHeaderView>
 #include <QLabel>
 #include <QListWidget>
 #include <QMenuBar>
@@ -12,19 +13,31 @@
 #include <QSlider>
 #include <QStatusBar>
 #include <QTimer>
+#include <QTreeWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "core/common/error.h"
+#include "core/formats/npz.h"
+#include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
-#include "widgets/views/cloud_view.h"
+#include "core/rellis/projection.h"
 #include "widgets/views/image_view.h"
+#include "widgets/views/scene_view.h"
 
 namespace wildocc {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kTruthDir = "wildocc_truth";
+
+QColor to_qcolor(const Rgb& c) { return QColor(c[0], c[1], c[2]); }
+}  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-  cloud_view_ = new CloudView(this);
-  setCentralWidget(cloud_view_);
+  scene_view_ = new SceneView(this);
+  setCentralWidget(scene_view_);
   status_ = new QLabel(this);
   statusBar()->addWidget(status_, 1);
   play_timer_ = new QTimer(this);
@@ -33,6 +46,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (sequence_ && current_ + 1 < static_cast<int>(sequence_->size())) step(+1);
     else toggle_play();
   });
+  connect(scene_view_, &SceneView::voxel_picked, this, &MainWindow::pick_voxel);
   build_docks();
   build_actions();
   update_title();
@@ -45,6 +59,8 @@ void MainWindow::build_actions() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   QAction* open = file->addAction(tr("&Open sequence…"), this, &MainWindow::choose_sequence);
   open->setShortcut(QKeySequence::Open);
+  QAction* open_labels = file->addAction(tr("Open &labels folder…"), this, &MainWindow::choose_labels);
+  open_labels->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -63,23 +79,70 @@ void MainWindow::build_actions() {
   play_action_ = scans->addAction(tr("&Play / pause"), this, &MainWindow::toggle_play);
   play_action_->setShortcut(Qt::Key_Space);
 
+  QMenu* layers = menuBar()->addMenu(tr("&Layers"));
+  QAction* points = layers->addAction(tr("Scan &points"), scene_view_, &SceneView::set_points_visible);
+  points->setCheckable(true);
+  points->setChecked(true);
+  points->setShortcut(Qt::Key_P);
+  layers->addSeparator();
+  auto* sources = new QActionGroup(this);
+  const std::tuple<const char*, VoxelSource, Qt::Key> voxel_layers[] = {
+      {"Voxels: &truth", VoxelSource::Truth, Qt::Key_T},
+      {"Voxels: generated &labels", VoxelSource::Labels, Qt::Key_L},
+      {"Voxels: &none", VoxelSource::None, Qt::Key_N}};
+  for (const auto& [label, source, key] : voxel_layers) {
+    QAction* a = layers->addAction(tr(label), this, [this, s = source] { set_voxel_source(s); });
+    a->setCheckable(true);
+    a->setChecked(source == source_);
+    a->setShortcut(key);
+    a->setData(static_cast<int>(source));
+    sources->addAction(a);
+    source_actions_.push_back(a);
+  }
+  layers->addSeparator();
+  QAction* overlay = layers->addAction(tr("Points on the camera &image"), this, [this](bool on) {
+    overlay_ = on;
+    show_scan(current_);
+  });
+  overlay->setCheckable(true);
+  overlay->setChecked(true);
+  overlay->setShortcut(Qt::Key_O);
+
   QMenu* view = menuBar()->addMenu(tr("&View"));
   auto* coloring = new QActionGroup(this);
   const std::pair<const char*, CloudColoring> modes[] = {
       {"Colour by &class", CloudColoring::Class}, {"Colour by &intensity", CloudColoring::Intensity},
       {"Colour by &height", CloudColoring::Height}};
   int n = 1;
+  std::vector<QAction*> all{open, open_labels, quit, next, previous, first, last, play_action_, points, overlay};
   for (const auto& [label, mode] : modes) {
-    QAction* a = view->addAction(tr(label), this, [this, mode = mode] { cloud_view_->set_coloring(mode); });
+    QAction* a = view->addAction(tr(label), this, [this, mode = mode] { scene_view_->set_coloring(mode); });
     a->setCheckable(true);
     a->setChecked(mode == CloudColoring::Class);
     a->setShortcut(QKeySequence(Qt::ALT | static_cast<Qt::Key>(Qt::Key_0 + n++)));
     coloring->addAction(a);
+    all.push_back(a);
   }
   view->addSeparator();
-  QAction* reset = view->addAction(tr("&Reset camera"), cloud_view_, &CloudView::reset_camera);
+  QAction* reset = view->addAction(tr("&Reset camera"), scene_view_, &SceneView::reset_camera);
   reset->setShortcut(Qt::Key_R);
-  for (QAction* a : {open, quit, next, previous, first, last, play_action_, reset}) addAction(a);
+  all.push_back(reset);
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QAction* shortcuts = help->addAction(tr("&Shortcuts"), this, &MainWindow::show_shortcuts);
+  shortcuts->setShortcut(QKeySequence::HelpContents);
+  all.push_back(shortcuts);
+  for (QAction* a : source_actions_) all.push_back(a);
+  for (QAction* a : all) addAction(a);
+}
+
+void MainWindow::show_shortcuts() {
+  QString text = "<table>";
+  for (QAction* menu : menuBar()->actions())
+    for (QAction* a : menu->menu()->actions())
+      if (!a->isSeparator())
+        text += QString("<tr><td>%1</td><td>&nbsp;&nbsp;<b>%2</b></td></tr>")
+                    .arg(a->text().remove('&'), a->shortcut().toString(QKeySequence::NativeText));
+  QMessageBox::information(this, tr("Shortcuts"), text + "</table>");
 }
 
 void MainWindow::build_docks() {
@@ -104,11 +167,49 @@ void MainWindow::build_docks() {
     if (value != current_) show_scan(value);
   });
 
-  image_view_ = new ImageView(this);
+  auto* camera_panel = new QWidget(this);
+  auto* camera_layout = new QVBoxLayout(camera_panel);
+  image_view_ = new ImageView(camera_panel);
+  opacity_ = new QSlider(Qt::Horizontal, camera_panel);
+  opacity_->setRange(0, 100);
+  opacity_->setValue(80);
+  opacity_->setFocusPolicy(Qt::NoFocus);
+  opacity_->setToolTip(tr("Opacity of the projected points"));
+  connect(opacity_, &QSlider::valueChanged, this, [this](int v) { image_view_->set_overlay_opacity(v / 100.0); });
+  camera_layout->addWidget(image_view_, 1);
+  camera_layout->addWidget(opacity_);
   auto* camera_dock = new QDockWidget(tr("Camera"), this);
   camera_dock->setObjectName("camera");
-  camera_dock->setWidget(image_view_);
+  camera_dock->setWidget(camera_panel);
   addDockWidget(Qt::RightDockWidgetArea, camera_dock);
+
+  legend_ = new QTreeWidget(this);
+  legend_->setHeaderLabels({tr("class"), tr("voxels")});
+  legend_->setRootIsDecorated(false);
+  legend_->setFocusPolicy(Qt::NoFocus);
+  for (const auto& cls : Ontology::default_ontology().occupancy_classes()) {
+    if (cls.id == kEmpty || cls.id == kIgnore) continue;
+    auto* item = new QTreeWidgetItem(legend_, {QString::fromStdString(cls.name), "0"});
+    item->setData(0, Qt::UserRole, cls.id);
+    item->setCheckState(0, Qt::Checked);
+    QPixmap swatch(12, 12);
+    swatch.fill(to_qcolor(cls.color));
+    item->setIcon(0, QIcon(swatch));
+  }
+  connect(legend_, &QTreeWidget::itemChanged, this, [this] { apply_legend_filter(); });
+  auto* legend_dock = new QDockWidget(tr("Classes"), this);
+  legend_dock->setObjectName("legend");
+  legend_dock->setWidget(legend_);
+  addDockWidget(Qt::RightDockWidgetArea, legend_dock);
+
+  properties_ = new QLabel(tr("Click a voxel to see its properties."), this);
+  properties_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  properties_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  properties_->setMargin(6);
+  auto* properties_dock = new QDockWidget(tr("Properties"), this);
+  properties_dock->setObjectName("properties");
+  properties_dock->setWidget(properties_);
+  addDockWidget(Qt::LeftDockWidgetArea, properties_dock);
   resizeDocks({sequence_dock, camera_dock}, {200, 420}, Qt::Horizontal);
 }
 
@@ -121,8 +222,8 @@ std::optional<QString> MainWindow::open_sequence(const QString& folder, bool int
     if (interactive) QMessageBox::critical(this, tr("Cannot open sequence"), message);
     return message;
   }
-  const std::filesystem::path grid_file = sequence_->root() / "wildocc_truth" / "grid.yaml";
-  grid_ = std::filesystem::exists(grid_file) ? GridSpec::from_yaml_file(grid_file) : GridSpec::paper_default();
+  const fs::path grid_file = sequence_->root() / kTruthDir / "grid.yaml";
+  grid_spec_ = fs::exists(grid_file) ? GridSpec::from_yaml_file(grid_file) : GridSpec::paper_default();
   QSettings().setValue("last_sequence", folder);
   current_ = -1;
   scan_list_->clear();
@@ -134,15 +235,118 @@ std::optional<QString> MainWindow::open_sequence(const QString& folder, bool int
   return std::nullopt;
 }
 
+std::optional<QString> MainWindow::open_labels(const QString& folder, bool interactive) {
+  const fs::path dir = folder.toStdString();
+  if (!fs::is_directory(dir)) {
+    const QString message = tr("%1: folder does not exist").arg(folder);
+    if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
+    return message;
+  }
+  labels_dir_ = dir;
+  if (fs::exists(dir / "grid.yaml")) grid_spec_ = GridSpec::from_yaml_file(dir / "grid.yaml");
+  set_voxel_source(VoxelSource::Labels);
+  return std::nullopt;
+}
+
+void MainWindow::choose_sequence() {
+  const QString start = QSettings().value("last_sequence").toString();
+  const QString folder = QFileDialog::getExistingDirectory(this, tr("Open RELLIS-3D sequence"), start);
+  if (!folder.isEmpty()) open_sequence(folder);
+}
+
+void MainWindow::choose_labels() {
+  const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a folder of WildOcc .npy grids"));
+  if (!folder.isEmpty()) open_labels(folder);
+}
+
+void MainWindow::set_voxel_source(VoxelSource source) {
+  source_ = source;
+  for (QAction* a : source_actions_) a->setChecked(a->data().toInt() == static_cast<int>(source));
+  show_scan(current_);
+}
+
+std::optional<fs::path> MainWindow::grid_file(VoxelSource source) const {
+  if (!sequence_ || current_ < 0) return std::nullopt;
+  const std::string frame = layout::frame_name(sequence_->frame(static_cast<size_t>(current_)));
+  if (source == VoxelSource::Truth) return sequence_->root() / kTruthDir / (frame + ".npz");
+  if (source == VoxelSource::Labels && labels_dir_) return *labels_dir_ / (frame + ".npy");
+  return std::nullopt;
+}
+
+void MainWindow::load_grid() {
+  grid_loaded_ = false;
+  grid_rows_.clear();
+  confidence_.clear();
+  nearest_.clear();
+  const auto file = grid_file(source_);
+  if (file && fs::exists(*file)) {
+    try {
+      grid_ = read_occupancy(*file, *guess_format(*file), grid_spec_, sequence_->ontology());
+      grid_loaded_ = true;
+      for (size_t v = 0; v < grid_.size(); ++v)
+        if (grid_.labels()[v] != kEmpty) grid_rows_.push_back(static_cast<uint32_t>(v));
+      fs::path side = *file;
+      side.replace_filename(file->stem().string() + "_vote.npz");
+      if (source_ == VoxelSource::Labels && fs::exists(side)) {
+        const auto arrays = read_npz(side);
+        const auto& c = arrays.at("confidence");
+        const auto& d = arrays.at("nearest_distance");
+        confidence_.assign(c.as<float>(), c.as<float>() + c.element_count());
+        nearest_.assign(d.as<float>(), d.as<float>() + d.element_count());
+      }
+    } catch (const std::exception& e) {
+      status_->setText(QString::fromStdString(e.what()));
+    }
+  }
+  scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, grid_spec_, sequence_->ontology());
+  update_legend();
+}
+
+void MainWindow::update_legend() {
+  std::array<size_t, 256> counts{};
+  if (grid_loaded_)
+    for (uint8_t l : grid_.labels()) ++counts[l];
+  const QSignalBlocker block(legend_);
+  for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
+    QTreeWidgetItem* item = legend_->topLevelItem(r);
+    item->setText(1, QString::number(counts[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())]));
+  }
+}
+
+void MainWindow::apply_legend_filter() {
+  VoxelFilter filter = scene_view_->voxel_filter();
+  for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
+    QTreeWidgetItem* item = legend_->topLevelItem(r);
+    filter.visible[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(0) == Qt::Checked;
+  }
+  scene_view_->set_voxel_filter(filter);
+}
+
+void MainWindow::update_overlay(const Scan& scan) {
+  std::vector<QPointF> points;
+  std::vector<QColor> colors;
+  if (overlay_) {
+    for (const ImagePoint& p : project_scan(scan, sequence_->calibration())) {
+      points.emplace_back(p.u, p.v);
+      const RawClass* cls = scan.labelled ? sequence_->ontology().find_raw(scan.labels[p.source]) : nullptr;
+      colors.push_back(cls ? to_qcolor(cls->color) : QColor(255, 255, 255));
+    }
+  }
+  image_view_->set_overlay(std::move(points), std::move(colors));
+}
+
 void MainWindow::show_scan(int index) {
   if (!sequence_ || index < 0 || index >= static_cast<int>(sequence_->size())) return;
   current_ = index;
   scan_list_->setCurrentRow(index);
   timeline_->setValue(index);
   const auto i = static_cast<size_t>(index);
+  const auto image = sequence_->image_path(i);
+  image_view_->show_image(image ? QString::fromStdString(image->string()) : QString());
   try {
     const Scan scan = sequence_->load_scan(i);
-    cloud_view_->show_scan(scan, grid_, sequence_->ontology());
+    scene_view_->show_scan(scan, grid_spec_, sequence_->ontology());
+    update_overlay(scan);
     status_->setText(tr("scan %1 of %2 · %3 points of %4 records")
                          .arg(index + 1)
                          .arg(sequence_->size())
@@ -151,15 +355,29 @@ void MainWindow::show_scan(int index) {
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
   }
-  const auto image = sequence_->image_path(i);
-  image_view_->show_image(image ? QString::fromStdString(image->string()) : QString());
+  load_grid();
 }
 
-void MainWindow::choose_sequence() {
-  const QString start = QSettings().value("last_sequence").toString();
-  const QString folder = QFileDialog::getExistingDirectory(this, tr("Open RELLIS-3D sequence"), start);
-  if (!folder.isEmpty()) open_sequence(folder);
+void MainWindow::pick_voxel(const VoxelIndex& v) {
+  if (!grid_loaded_ || !grid_.contains(v[0], v[1], v[2])) return;
+  const uint8_t label = grid_.at(v[0], v[1], v[2]);
+  const OccupancyClass* cls = sequence_->ontology().find_occupancy(label);
+  const Eigen::Vector3d c = grid_spec_.center(v[0], v[1], v[2]);
+  QString text = tr("voxel (%1, %2, %3)\ncentre (%4, %5, %6) m, ego frame\nclass %7 (%8)")
+                     .arg(v[0]).arg(v[1]).arg(v[2])
+                     .arg(c.x(), 0, 'f', 2).arg(c.y(), 0, 'f', 2).arg(c.z(), 0, 'f', 2)
+                     .arg(cls ? QString::fromStdString(cls->name) : "?").arg(label);
+  const auto linear = static_cast<uint32_t>(grid_spec_.linear_index(v[0], v[1], v[2]));
+  const auto row = std::lower_bound(grid_rows_.begin(), grid_rows_.end(), linear);
+  if (row != grid_rows_.end() && *row == linear) {
+    const auto r = static_cast<size_t>(row - grid_rows_.begin());
+    if (r < confidence_.size())
+      text += tr("\nvote confidence %1\nnearest point %2 m").arg(confidence_[r], 0, 'f', 2).arg(nearest_[r], 0, 'f', 3);
+  }
+  properties_->setText(text);
 }
+
+QString MainWindow::properties_text() const { return properties_->text(); }
 
 void MainWindow::step(int delta) {
   if (sequence_) show_scan(std::clamp(current_ + delta, 0, static_cast<int>(sequence_->size()) - 1));

@@ -1,11 +1,15 @@
 #pragma once
-// The studio's main window: a sequence panel (scan list, timeline, play),
-// the 3D view of the current scan and the camera image.
+// The studio's main window: sequence panel (scan list, timeline, play), the
+// 3D view (points and voxel layers), the camera image with projected points,
+// the class legend (colour, name, voxel count, show/hide) and the properties
+// of the picked voxel.
 #include <QMainWindow>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "core/grid/grid_spec.h"
+#include "core/grid/occupancy_grid.h"
 #include "core/rellis/sequence.h"
 
 class QListWidget;
@@ -13,11 +17,14 @@ class QSlider;
 class QTimer;
 class QLabel;
 class QAction;
+class QTreeWidget;
 
 namespace wildocc {
 
-class CloudView;
+class SceneView;
 class ImageView;
+
+enum class VoxelSource { None, Labels, Truth };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -25,33 +32,60 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Opens a sequence; on bad input shows the error (when interactive) and
-  // returns it. Returns empty on success.
+  // Open a sequence / a folder of WildOcc .npy grids for it. On bad input
+  // they show the error (when interactive) and return it; empty on success.
   std::optional<QString> open_sequence(const QString& folder, bool interactive = true);
+  std::optional<QString> open_labels(const QString& folder, bool interactive = true);
   void show_scan(int index);
+  void set_voxel_source(VoxelSource source);
+  void pick_voxel(const VoxelIndex& voxel);
+
   int current_scan() const { return current_; }
+  VoxelSource voxel_source() const { return source_; }
   const Sequence* sequence() const { return sequence_ ? &*sequence_ : nullptr; }
-  CloudView* cloud_view() const { return cloud_view_; }
+  const OccupancyGrid* shown_grid() const { return grid_loaded_ ? &grid_ : nullptr; }
+  SceneView* scene_view() const { return scene_view_; }
+  ImageView* image_view() const { return image_view_; }
   QListWidget* scan_list() const { return scan_list_; }
+  QTreeWidget* legend() const { return legend_; }
+  QString properties_text() const;
 
  private:
   void build_actions();
   void build_docks();
   void choose_sequence();
+  void choose_labels();
   void step(int delta);
   void toggle_play();
   void update_title();
+  void load_grid();
+  void update_legend();
+  void update_overlay(const Scan& scan);
+  void apply_legend_filter();
+  void show_shortcuts();
+  std::optional<std::filesystem::path> grid_file(VoxelSource source) const;
 
   std::optional<Sequence> sequence_;
-  GridSpec grid_;
+  std::optional<std::filesystem::path> labels_dir_;
+  GridSpec grid_spec_;
+  OccupancyGrid grid_;
+  bool grid_loaded_ = false;
+  std::vector<uint32_t> grid_rows_;  // occupied voxels in file order (C order)
+  std::vector<float> confidence_, nearest_;
+  VoxelSource source_ = VoxelSource::Truth;
   int current_ = -1;
-  CloudView* cloud_view_ = nullptr;
+  bool overlay_ = true;
+  SceneView* scene_view_ = nullptr;
   ImageView* image_view_ = nullptr;
   QListWidget* scan_list_ = nullptr;
   QSlider* timeline_ = nullptr;
+  QSlider* opacity_ = nullptr;
+  QTreeWidget* legend_ = nullptr;
+  QLabel* properties_ = nullptr;
   QTimer* play_timer_ = nullptr;
   QLabel* status_ = nullptr;
   QAction* play_action_ = nullptr;
+  std::vector<QAction*> source_actions_;
 };
 
 }  // namespace wildocc

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "app/studio/main_window.h"
-#include "widgets/views/cloud_view.h"
+#include "widgets/views/scene_view.h"
 
 namespace wildocc {
 
@@ -24,7 +24,7 @@ bool is_uniform(const QImage& image) {
 bool write_screenshot(MainWindow& window, const QString& file) {
   window.show();
   for (int i = 0; i < 5; ++i) QApplication::processEvents();
-  if (is_uniform(window.cloud_view()->grab_frame())) {
+  if (is_uniform(window.scene_view()->grab_frame())) {
     std::fprintf(stderr, "error: the 3D view rendered a uniform image (no working OpenGL context?)\n");
     return false;
   }

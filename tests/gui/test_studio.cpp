@@ -9,7 +9,7 @@
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
 #include "core/synth/synth_sequence.h"
-#include "widgets/views/cloud_view.h"
+#include "widgets/views/scene_view.h"
 
 using namespace wildocc;
 
@@ -46,7 +46,7 @@ class TestStudio : public QObject {
     QCOMPARE(window.current_scan(), 3);
     QTest::keyClick(&window, Qt::Key_Left);
     QCOMPARE(window.current_scan(), 2);
-    QVERIFY(window.cloud_view()->point_count() > 10000);
+    QVERIFY(window.scene_view()->point_count() > 10000);
   }
 
   void reports_a_bad_sequence_without_crashing() {
@@ -62,7 +62,7 @@ class TestStudio : public QObject {
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QVERIFY(!window.open_sequence(sequence_, false));
-    const QImage frame = window.cloud_view()->grab_frame();
+    const QImage frame = window.scene_view()->grab_frame();
     QVERIFY(frame.width() > 100 && frame.height() > 100);
     std::set<QRgb> colours;
     for (int y = 0; y < frame.height(); y += 2)

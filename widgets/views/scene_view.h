@@ -1,0 +1,64 @@
+#pragma once
+// The 3D view (VTK in a QVTKOpenGLNativeWidget), in the scan's ego frame
+// (+x ahead): the scan's points coloured by class, intensity or height, and
+// an occupancy grid as the exposed faces of its voxels on one polydata
+// (the fastest of the techniques MEASURED.md timed under software GL).
+// Picking walks a ray through the grid in core, not VTK's selectors.
+#include <QWidget>
+#include <memory>
+#include <optional>
+
+#include "core/grid/voxel_geometry.h"
+#include "core/rellis/scan.h"
+
+class QImage;
+
+namespace wildocc {
+
+class Ontology;
+struct GridSpec;
+
+enum class CloudColoring { Class, Intensity, Height };
+
+class SceneView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SceneView(QWidget* parent = nullptr);
+  ~SceneView() override;
+
+  void show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology);
+  void set_coloring(CloudColoring coloring);
+  CloudColoring coloring() const { return coloring_; }
+  // The grid stays owned by the caller and must outlive the view's use of it;
+  // nullptr clears the voxel layer.
+  void show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Ontology& ontology);
+  void set_voxel_filter(const VoxelFilter& filter);
+  const VoxelFilter& voxel_filter() const { return filter_; }
+  void set_points_visible(bool visible);
+  void set_voxels_visible(bool visible);
+  // The camera behind and above the sensor, looking ahead along ego +x.
+  void reset_camera();
+  size_t point_count() const;
+  size_t voxel_face_count() const;
+  // The first shown voxel under a widget position, if any.
+  std::optional<VoxelHit> pick(const QPoint& position) const;
+  // Renders now and returns the frame (screenshots and tests).
+  QImage grab_frame();
+
+ signals:
+  void voxel_picked(VoxelIndex voxel);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  void rebuild_colors();
+  void rebuild_voxels();
+  void render();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  CloudColoring coloring_ = CloudColoring::Class;
+  VoxelFilter filter_;
+};
+
+}  // namespace wildocc
