@@ -21,6 +21,7 @@ wildocc_add_test(test_occupancy_formats core/test_occupancy_formats.cpp)
 wildocc_add_test(test_cloud_io core/test_cloud_io.cpp)
 wildocc_add_test(test_synth core/test_synth.cpp)
 wildocc_add_test(test_pipeline core/test_pipeline.cpp)
+wildocc_add_test(test_voxel_geometry core/test_voxel_geometry.cpp)
 wildocc_add_test(test_cli cli/test_cli.cpp)
 add_dependencies(test_cli wildocc)
 

@@ -2,13 +2,17 @@
 // keyboard, and renders a non-uniform 3D view with the class colours.
 #include <QtTest/QtTest>
 #include <QListWidget>
+#include <QTreeWidget>
 #include <set>
 
 #include "app/studio/main_window.h"
 #include "widgets/views/opengl_setup.h"
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
+#include "core/pipeline/generate.h"
+#include "core/rellis/sequence.h"
 #include "core/synth/synth_sequence.h"
+#include "widgets/views/image_view.h"
 #include "widgets/views/scene_view.h"
 
 using namespace wildocc;
@@ -16,7 +20,7 @@ using namespace wildocc;
 class TestStudio : public QObject {
   Q_OBJECT
   QTemporaryDir tmp_;
-  QString sequence_;
+  QString sequence_, labels_;
 
  private slots:
   void initTestCase() {
@@ -28,6 +32,69 @@ class TestStudio : public QObject {
     SilentProgress quiet;
     synth::synthesize(tmp_.path().toStdString(), config, Ontology::default_ontology(), quiet);
     sequence_ = tmp_.path() + "/00000";
+    GtConfig gt;
+    gt.depth_ground = 7;
+    gt.depth_non_ground = 8;
+    labels_ = tmp_.path() + "/generated";
+    generate_ground_truth(Sequence::open(sequence_.toStdString()), labels_.toStdString(), gt, quiet);
+  }
+
+  void shows_voxel_layers_and_the_legend_hides_classes() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QCOMPARE(window.voxel_source(), VoxelSource::Truth);
+    const size_t truth_faces = window.scene_view()->voxel_face_count();
+    QVERIFY(truth_faces > 1000);
+    QVERIFY(!window.open_labels(labels_, false));
+    QCOMPARE(window.voxel_source(), VoxelSource::Labels);
+    const size_t label_faces = window.scene_view()->voxel_face_count();
+    QVERIFY(label_faces > 1000 && label_faces != truth_faces);
+    QTreeWidgetItem* grass = window.legend()->topLevelItem(0);
+    QCOMPARE(grass->text(0), QString("grass"));
+    QVERIFY(grass->text(1).toInt() > 100);
+    grass->setCheckState(0, Qt::Unchecked);
+    QVERIFY(window.scene_view()->voxel_face_count() < label_faces);
+    grass->setCheckState(0, Qt::Checked);
+    QCOMPARE(window.scene_view()->voxel_face_count(), label_faces);
+    window.set_voxel_source(VoxelSource::None);
+    QCOMPARE(window.scene_view()->voxel_face_count(), size_t(0));
+  }
+
+  void a_click_on_a_voxel_shows_its_properties() {
+    MainWindow window;
+    window.show();
+    QApplication::setActiveWindow(&window);
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QVERIFY(!window.open_labels(labels_, false));
+    window.scene_view()->grab_frame();
+    QWidget* vtk_widget = window.scene_view()->findChild<QWidget*>();
+    QVERIFY(vtk_widget);
+    QPoint target;
+    for (int y = vtk_widget->height() / 2; y < vtk_widget->height() && target.isNull(); y += 10)
+      if (window.scene_view()->pick({vtk_widget->width() / 2, y})) target = {vtk_widget->width() / 2, y};
+    QVERIFY2(!target.isNull(), "no voxel under the lower half of the view");
+    QTest::mouseClick(vtk_widget, Qt::LeftButton, Qt::NoModifier, target);
+    const QString text = window.properties_text();
+    QVERIFY2(text.contains("voxel (") && text.contains("vote confidence"), qPrintable(text));
+  }
+
+  void projects_the_scan_onto_the_camera_image() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    window.image_view()->set_overlay_opacity(0.0);
+    const QImage plain = window.image_view()->composed();
+    window.image_view()->set_overlay_opacity(1.0);
+    const QImage overlaid = window.image_view()->composed();
+    QVERIFY(!plain.isNull());
+    int changed = 0;
+    for (int y = 0; y < plain.height(); ++y)
+      for (int x = 0; x < plain.width(); ++x) changed += plain.pixel(x, y) != overlaid.pixel(x, y);
+    QVERIFY(changed > plain.width() * plain.height() / 50);
   }
 
   void opens_a_sequence_and_steps_through_its_scans() {
