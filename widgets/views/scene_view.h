@@ -44,6 +44,8 @@ class SceneView : public QWidget {
   std::optional<VoxelHit> pick(const QPoint& position) const;
   // Renders now and returns the frame (screenshots and tests).
   QImage grab_frame();
+  // Renders now (benchmarks).
+  void render_frame() { render(); }
 
  signals:
   void voxel_picked(VoxelIndex voxel);

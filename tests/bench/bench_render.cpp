@@ -1,0 +1,85 @@
+// Prints the 3D view's speed under the current OpenGL (Mesa llvmpipe under
+// Xvfb in CI): frame time at 1280×800 for a scan's truth voxels and for a
+// dense random grid, time to switch scans (read scan + grid, rebuild layers),
+// and time to pick the voxel under the cursor.
+//   bench_render SEQUENCE_DIR     (a synthetic sequence with wildocc_truth/)
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QTest>
+#include <cstdio>
+#include <random>
+
+#include "core/formats/occupancy_io.h"
+#include "core/ontology/ontology.h"
+#include "core/rellis/sequence.h"
+#include "core/synth/synth_sequence.h"
+#include "widgets/views/opengl_setup.h"
+#include "widgets/views/scene_view.h"
+
+using namespace wildocc;
+
+// Render only, no read-back: what an interactive frame costs.
+static double frame_ms(SceneView& view, int frames) {
+  view.render_frame();
+  QElapsedTimer timer;
+  timer.start();
+  for (int f = 0; f < frames; ++f) view.render_frame();
+  return static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
+}
+
+int main(int argc, char** argv) {
+  configure_opengl_surface();
+  QApplication app(argc, argv);
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: bench_render SEQUENCE_DIR\n");
+    return 2;
+  }
+  const Sequence seq = Sequence::open(argv[1]);
+  const Ontology& ontology = Ontology::default_ontology();
+  const GridSpec spec;
+  SceneView view;
+  view.resize(1280, 800);
+  view.show();
+  if (!QTest::qWaitForWindowExposed(&view)) return 1;
+
+  const size_t scan_index = seq.size() / 2;
+  OccupancyGrid truth = read_occupancy(synth::truth_path(seq.root(), seq.frame(scan_index)), OccupancyFormat::Occ3D, spec, ontology);
+  view.show_scan(seq.load_scan(scan_index), spec, ontology);
+  view.show_voxels(&truth, spec, ontology);
+  view.set_points_visible(false);
+  std::printf("truth grid: %zu occupied voxels, %zu exposed faces: %.1f ms a frame (%.1f fps) at 1280x800\n",
+              truth.occupied_count(), view.voxel_face_count(), frame_ms(view, 10), 1000 / frame_ms(view, 10));
+  view.set_points_visible(true);
+  std::printf("  with the scan's %zu points: %.1f ms a frame\n", view.point_count(), frame_ms(view, 10));
+
+  OccupancyGrid dense(spec.dims);
+  std::mt19937 rng(7);
+  for (auto& l : dense.labels()) l = rng() % 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
+  view.show_voxels(&dense, spec, ontology);
+  view.set_points_visible(false);
+  std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces: %.1f ms a frame\n", dense.occupied_count(),
+              view.voxel_face_count(), frame_ms(view, 3));
+
+  QElapsedTimer timer;
+  const int switches = 20;
+  timer.start();
+  OccupancyGrid grid;
+  for (int s = 0; s < switches; ++s) {
+    const size_t i = static_cast<size_t>(s) % seq.size();
+    grid = read_occupancy(synth::truth_path(seq.root(), seq.frame(i)), OccupancyFormat::Occ3D, spec, ontology);
+    view.show_scan(seq.load_scan(i), spec, ontology);
+    view.show_voxels(&grid, spec, ontology);
+  }
+  std::printf("switch scans (read scan + truth grid, rebuild layers, render): %.1f ms each\n",
+              static_cast<double>(timer.nsecsElapsed()) / 1e6 / switches);
+
+  view.show_voxels(&truth, spec, ontology);
+  view.grab_frame();
+  int hits = 0, picks = 0;
+  timer.restart();
+  for (int y = 0; y < 800; y += 40)
+    for (int x = 0; x < 1280; x += 40, ++picks) hits += view.pick({x, y}).has_value();
+  std::printf("pick: %.3f ms each (%d picks, %d on a voxel)\n", static_cast<double>(timer.nsecsElapsed()) / 1e6 / picks,
+              picks, hits);
+  return 0;
+}
