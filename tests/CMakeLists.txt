@@ -22,6 +22,7 @@ wildocc_add_test(test_cloud_io core/test_cloud_io.cpp)
 wildocc_add_test(test_synth core/test_synth.cpp)
 wildocc_add_test(test_pipeline core/test_pipeline.cpp)
 wildocc_add_test(test_voxel_geometry core/test_voxel_geometry.cpp)
+wildocc_add_test(test_grid_diff core/test_grid_diff.cpp)
 wildocc_add_test(test_cli cli/test_cli.cpp)
 add_dependencies(test_cli wildocc)
 

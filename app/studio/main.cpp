@@ -19,8 +19,9 @@ int main(int argc, char** argv) {
   QCommandLineOption scan({"s", "scan"}, "scan index to show", "N", "0");
   QCommandLineOption screenshot("screenshot", "render the window to OUT.png and exit", "OUT.png");
   QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
-  QCommandLineOption layer("layer", "voxel layer: truth, labels or none", "LAYER");
-  parser.addOptions({scan, screenshot, labels, layer});
+  QCommandLineOption layer("layer", "voxel layer: truth, labels, difference or none", "LAYER");
+  QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
+  parser.addOptions({scan, screenshot, labels, layer, compare});
   parser.process(app);
 
   wildocc::MainWindow window;
@@ -40,7 +41,9 @@ int main(int argc, char** argv) {
     const QString chosen = parser.value(layer);
     if (chosen == "truth") window.set_voxel_source(wildocc::VoxelSource::Truth);
     if (chosen == "labels") window.set_voxel_source(wildocc::VoxelSource::Labels);
+    if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
+    if (parser.isSet(compare)) window.set_compare(true);
   }
   if (batch) return wildocc::write_screenshot(window, parser.value(screenshot)) ? 0 : 2;
   window.show();

@@ -11,6 +11,7 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QSlider>
+#include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
 #include <QTreeWidget>
@@ -20,6 +21,7 @@
 #include "core/common/error.h"
 #include "core/formats/npz.h"
 #include "core/formats/occupancy_io.h"
+#include "core/metrics/grid_diff.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/projection.h"
@@ -36,8 +38,14 @@ QColor to_qcolor(const Rgb& c) { return QColor(c[0], c[1], c[2]); }
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-  scene_view_ = new SceneView(this);
-  setCentralWidget(scene_view_);
+  auto* views = new QSplitter(this);
+  scene_view_ = new SceneView(views);
+  compare_view_ = new SceneView(views);
+  views->addWidget(scene_view_);
+  views->addWidget(compare_view_);
+  compare_view_->hide();
+  scene_view_->link_camera(*compare_view_);
+  setCentralWidget(views);
   status_ = new QLabel(this);
   statusBar()->addWidget(status_, 1);
   play_timer_ = new QTimer(this);
@@ -89,6 +97,7 @@ void MainWindow::build_actions() {
   const std::tuple<const char*, VoxelSource, Qt::Key> voxel_layers[] = {
       {"Voxels: &truth", VoxelSource::Truth, Qt::Key_T},
       {"Voxels: generated &labels", VoxelSource::Labels, Qt::Key_L},
+      {"Voxels: &difference, labels against truth", VoxelSource::Difference, Qt::Key_D},
       {"Voxels: &none", VoxelSource::None, Qt::Key_N}};
   for (const auto& [label, source, key] : voxel_layers) {
     QAction* a = layers->addAction(tr(label), this, [this, s = source] { set_voxel_source(s); });
@@ -124,6 +133,10 @@ void MainWindow::build_actions() {
     all.push_back(a);
   }
   view->addSeparator();
+  compare_action_ = view->addAction(tr("&Compare with the truth side by side"), this, &MainWindow::set_compare);
+  compare_action_->setCheckable(true);
+  compare_action_->setShortcut(Qt::Key_C);
+  all.push_back(compare_action_);
   QAction* reset = view->addAction(tr("&Reset camera"), scene_view_, &SceneView::reset_camera);
   reset->setShortcut(Qt::Key_R);
   all.push_back(reset);
@@ -273,53 +286,99 @@ std::optional<fs::path> MainWindow::grid_file(VoxelSource source) const {
   return std::nullopt;
 }
 
+std::optional<OccupancyGrid> MainWindow::read_grid(VoxelSource source) {
+  const auto file = grid_file(source);
+  if (!file || !fs::exists(*file)) return std::nullopt;
+  try {
+    return read_occupancy(*file, *guess_format(*file), grid_spec_, sequence_->ontology());
+  } catch (const std::exception& e) {
+    status_->setText(QString::fromStdString(e.what()));
+    return std::nullopt;
+  }
+}
+
 void MainWindow::load_grid() {
   grid_loaded_ = false;
   grid_rows_.clear();
   confidence_.clear();
   nearest_.clear();
-  const auto file = grid_file(source_);
-  if (file && fs::exists(*file)) {
-    try {
-      grid_ = read_occupancy(*file, *guess_format(*file), grid_spec_, sequence_->ontology());
+  const Palette classes = occupancy_palette(sequence_->ontology());
+  if (source_ == VoxelSource::Difference) {
+    auto truth = read_grid(VoxelSource::Truth), labels = read_grid(VoxelSource::Labels);
+    if (truth && labels) {
+      DiffCounts counts;
+      grid_ = diff_grids(*truth, *labels, &counts);
       grid_loaded_ = true;
-      for (size_t v = 0; v < grid_.size(); ++v)
-        if (grid_.labels()[v] != kEmpty) grid_rows_.push_back(static_cast<uint32_t>(v));
-      fs::path side = *file;
-      side.replace_filename(file->stem().string() + "_vote.npz");
-      if (source_ == VoxelSource::Labels && fs::exists(side)) {
+      status_->setText(tr("labels against truth: %1 same, %2 missing, %3 extra, %4 other class")
+                           .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
+                           .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
+    }
+  } else if (auto grid = read_grid(source_)) {
+    grid_ = std::move(*grid);
+    grid_loaded_ = true;
+    for (size_t v = 0; v < grid_.size(); ++v)
+      if (grid_.labels()[v] != kEmpty) grid_rows_.push_back(static_cast<uint32_t>(v));
+    const fs::path file = *grid_file(source_);
+    const fs::path side = file.parent_path() / (file.stem().string() + "_vote.npz");
+    if (source_ == VoxelSource::Labels && fs::exists(side)) {
+      try {
         const auto arrays = read_npz(side);
         const auto& c = arrays.at("confidence");
         const auto& d = arrays.at("nearest_distance");
         confidence_.assign(c.as<float>(), c.as<float>() + c.element_count());
         nearest_.assign(d.as<float>(), d.as<float>() + d.element_count());
+      } catch (const std::exception& e) {
+        status_->setText(QString::fromStdString(e.what()));
       }
-    } catch (const std::exception& e) {
-      status_->setText(QString::fromStdString(e.what()));
     }
   }
-  scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, grid_spec_, sequence_->ontology());
+  const bool difference = source_ == VoxelSource::Difference;
+  // The legend filters classes; the difference layer's labels are kinds.
+  scene_view_->set_voxel_filter(difference ? VoxelFilter{} : legend_filter(), false);
+  scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, grid_spec_, difference ? difference_palette() : classes);
+  if (compare_) {
+    auto truth = read_grid(VoxelSource::Truth);
+    if (truth) compare_grid_ = std::move(*truth);
+    compare_view_->set_voxel_filter(legend_filter(), false);
+    compare_view_->show_voxels(truth ? &compare_grid_ : nullptr, grid_spec_, classes);
+  }
   update_legend();
+}
+
+void MainWindow::set_compare(bool on) {
+  compare_ = on;
+  compare_action_->setChecked(on);
+  compare_view_->setVisible(on);
+  if (on && sequence_ && current_ >= 0) {
+    compare_view_->show_scan(sequence_->load_scan(static_cast<size_t>(current_)), grid_spec_, sequence_->ontology());
+    load_grid();
+  }
 }
 
 void MainWindow::update_legend() {
   std::array<size_t, 256> counts{};
-  if (grid_loaded_)
+  const bool classes = grid_loaded_ && source_ != VoxelSource::Difference;  // a difference holds kinds, not classes
+  if (classes)
     for (uint8_t l : grid_.labels()) ++counts[l];
   const QSignalBlocker block(legend_);
   for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
     QTreeWidgetItem* item = legend_->topLevelItem(r);
-    item->setText(1, QString::number(counts[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())]));
+    item->setText(1, classes ? QString::number(counts[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())]) : "–");
   }
 }
 
-void MainWindow::apply_legend_filter() {
-  VoxelFilter filter = scene_view_->voxel_filter();
+VoxelFilter MainWindow::legend_filter() const {
+  VoxelFilter filter;
   for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
     QTreeWidgetItem* item = legend_->topLevelItem(r);
     filter.visible[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(0) == Qt::Checked;
   }
-  scene_view_->set_voxel_filter(filter);
+  return filter;
+}
+
+void MainWindow::apply_legend_filter() {
+  if (source_ != VoxelSource::Difference) scene_view_->set_voxel_filter(legend_filter());
+  if (compare_) compare_view_->set_voxel_filter(legend_filter());
 }
 
 void MainWindow::update_overlay(const Scan& scan) {
@@ -346,6 +405,7 @@ void MainWindow::show_scan(int index) {
   try {
     const Scan scan = sequence_->load_scan(i);
     scene_view_->show_scan(scan, grid_spec_, sequence_->ontology());
+    if (compare_) compare_view_->show_scan(scan, grid_spec_, sequence_->ontology());
     update_overlay(scan);
     status_->setText(tr("scan %1 of %2 · %3 points of %4 records")
                          .arg(index + 1)

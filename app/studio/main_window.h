@@ -10,6 +10,7 @@
 
 #include "core/grid/grid_spec.h"
 #include "core/grid/occupancy_grid.h"
+#include "core/grid/voxel_geometry.h"
 #include "core/rellis/sequence.h"
 
 class QListWidget;
@@ -24,7 +25,8 @@ namespace wildocc {
 class SceneView;
 class ImageView;
 
-enum class VoxelSource { None, Labels, Truth };
+// Difference: generated labels against the truth (core/metrics/grid_diff.h).
+enum class VoxelSource { None, Labels, Truth, Difference };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -39,6 +41,9 @@ class MainWindow : public QMainWindow {
   void show_scan(int index);
   void set_voxel_source(VoxelSource source);
   void pick_voxel(const VoxelIndex& voxel);
+  // A second 3D view beside the first, showing the truth, with a shared camera.
+  void set_compare(bool on);
+  SceneView* compare_view() const { return compare_view_; }
 
   int current_scan() const { return current_; }
   VoxelSource voxel_source() const { return source_; }
@@ -62,13 +67,18 @@ class MainWindow : public QMainWindow {
   void update_legend();
   void update_overlay(const Scan& scan);
   void apply_legend_filter();
+  VoxelFilter legend_filter() const;
   void show_shortcuts();
   std::optional<std::filesystem::path> grid_file(VoxelSource source) const;
+  std::optional<OccupancyGrid> read_grid(VoxelSource source);
 
   std::optional<Sequence> sequence_;
   std::optional<std::filesystem::path> labels_dir_;
   GridSpec grid_spec_;
-  OccupancyGrid grid_;
+  OccupancyGrid grid_, compare_grid_;
+  bool compare_ = false;
+  SceneView* compare_view_ = nullptr;
+  QAction* compare_action_ = nullptr;
   bool grid_loaded_ = false;
   std::vector<uint32_t> grid_rows_;  // occupied voxels in file order (C order)
   std::vector<float> confidence_, nearest_;

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   const size_t scan_index = seq.size() / 2;
   OccupancyGrid truth = read_occupancy(synth::truth_path(seq.root(), seq.frame(scan_index)), OccupancyFormat::Occ3D, spec, ontology);
   view.show_scan(seq.load_scan(scan_index), spec, ontology);
-  view.show_voxels(&truth, spec, ontology);
+  view.show_voxels(&truth, spec, occupancy_palette(ontology));
   view.set_points_visible(false);
   std::printf("truth grid: %zu occupied voxels, %zu exposed faces: %.1f ms a frame (%.1f fps) at 1280x800\n",
               truth.occupied_count(), view.voxel_face_count(), frame_ms(view, 10), 1000 / frame_ms(view, 10));
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   OccupancyGrid dense(spec.dims);
   std::mt19937 rng(7);
   for (auto& l : dense.labels()) l = rng() % 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
-  view.show_voxels(&dense, spec, ontology);
+  view.show_voxels(&dense, spec, occupancy_palette(ontology));
   view.set_points_visible(false);
   std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces: %.1f ms a frame\n", dense.occupied_count(),
               view.voxel_face_count(), frame_ms(view, 3));
@@ -68,12 +68,12 @@ int main(int argc, char** argv) {
     const size_t i = static_cast<size_t>(s) % seq.size();
     grid = read_occupancy(synth::truth_path(seq.root(), seq.frame(i)), OccupancyFormat::Occ3D, spec, ontology);
     view.show_scan(seq.load_scan(i), spec, ontology);
-    view.show_voxels(&grid, spec, ontology);
+    view.show_voxels(&grid, spec, occupancy_palette(ontology));
   }
   std::printf("switch scans (read scan + truth grid, rebuild layers, render): %.1f ms each\n",
               static_cast<double>(timer.nsecsElapsed()) / 1e6 / switches);
 
-  view.show_voxels(&truth, spec, ontology);
+  view.show_voxels(&truth, spec, occupancy_palette(ontology));
   view.grab_frame();
   int hits = 0, picks = 0;
   timer.restart();

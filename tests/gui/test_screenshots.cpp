@@ -75,7 +75,7 @@ class TestScreenshots : public QObject {
     view.show_scan(scan, spec, Ontology::default_ontology());
     const OccupancyGrid truth = read_occupancy(synth::truth_path(sequence_->root(), 2), OccupancyFormat::Occ3D, spec,
                                                Ontology::default_ontology());
-    view.show_voxels(&truth, spec, Ontology::default_ontology());
+    view.show_voxels(&truth, spec, occupancy_palette(Ontology::default_ontology()));
     view.set_points_visible(points);
     view.set_voxels_visible(voxels);
     return view.grab_frame();

@@ -62,6 +62,25 @@ class TestStudio : public QObject {
     QCOMPARE(window.scene_view()->voxel_face_count(), size_t(0));
   }
 
+  void compares_labels_with_the_truth() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QVERIFY(!window.open_labels(labels_, false));
+    window.set_voxel_source(VoxelSource::Difference);
+    const OccupancyGrid* diff = window.shown_grid();
+    QVERIFY(diff);
+    size_t same = 0, other = 0;
+    for (uint8_t l : diff->labels()) (l == 1 ? same : other) += l != 0;
+    QVERIFY(same > 1000);  // most generated voxels agree with the truth
+    window.set_compare(true);
+    QVERIFY(window.compare_view()->isVisible());
+    QVERIFY(window.compare_view()->voxel_face_count() > 1000);
+    window.set_compare(false);
+    QVERIFY(!window.compare_view()->isVisible());
+  }
+
   void a_click_on_a_voxel_shows_its_properties() {
     MainWindow window;
     window.show();

@@ -19,6 +19,7 @@
 #include <vtkRenderWindowInteractor.h>
 
 #include <QMouseEvent>
+#include <QTimer>
 
 #include <QImage>
 #include <QVBoxLayout>
@@ -44,7 +45,8 @@ struct SceneView::Impl {
   const Ontology* ontology = nullptr;
   const OccupancyGrid* grid = nullptr;
   const GridSpec* spec = nullptr;
-  const Ontology* voxel_ontology = nullptr;
+  Palette palette{};
+  std::vector<SceneView*> linked;
   size_t faces = 0;
   QPoint press;
 };
@@ -126,16 +128,40 @@ void SceneView::rebuild_colors() {
   render();
 }
 
-void SceneView::show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Ontology& ontology) {
+Palette occupancy_palette(const Ontology& ontology) {
+  Palette palette;
+  palette.fill({128, 128, 128});
+  for (const auto& cls : ontology.occupancy_classes()) palette[cls.id] = cls.color;
+  return palette;
+}
+
+Palette difference_palette() {
+  Palette palette;
+  palette.fill({128, 128, 128});
+  palette[1] = {150, 150, 150};  // same
+  palette[2] = {230, 40, 40};    // missing
+  palette[3] = {40, 110, 240};   // extra
+  palette[4] = {245, 205, 30};   // other class
+  return palette;
+}
+
+void SceneView::show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette) {
   impl_->grid = grid;
   impl_->spec = &spec;
-  impl_->voxel_ontology = &ontology;
+  impl_->palette = palette;
   rebuild_voxels();
 }
 
-void SceneView::set_voxel_filter(const VoxelFilter& filter) {
+void SceneView::link_camera(SceneView& other) {
+  other.impl_->renderer->SetActiveCamera(impl_->renderer->GetActiveCamera());
+  impl_->linked.push_back(&other);
+  other.impl_->linked.push_back(this);
+  other.render();
+}
+
+void SceneView::set_voxel_filter(const VoxelFilter& filter, bool rebuild) {
   filter_ = filter;
-  rebuild_voxels();
+  if (rebuild) rebuild_voxels();
 }
 
 void SceneView::rebuild_voxels() {
@@ -155,8 +181,7 @@ void SceneView::rebuild_voxels() {
       const vtkIdType ids[4] = {static_cast<vtkIdType>(4 * f), static_cast<vtkIdType>(4 * f + 1),
                                 static_cast<vtkIdType>(4 * f + 2), static_cast<vtkIdType>(4 * f + 3)};
       quads->InsertNextCell(4, ids);
-      const OccupancyClass* cls = impl_->voxel_ontology->find_occupancy(faces.labels[f]);
-      const Rgb rgb = cls ? cls->color : Rgb{128, 128, 128};
+      const Rgb rgb = impl_->palette[faces.labels[f]];
       const unsigned char tuple[3] = {rgb[0], rgb[1], rgb[2]};
       colors->SetTypedTuple(static_cast<vtkIdType>(f), tuple);
     }
@@ -182,6 +207,13 @@ size_t SceneView::voxel_face_count() const { return impl_->faces; }
 
 void SceneView::render() { impl_->window->Render(); }
 
+void SceneView::render_linked() {
+  for (SceneView* other : impl_->linked) {
+    other->impl_->renderer->ResetCameraClippingRange();
+    other->render();
+  }
+}
+
 std::optional<VoxelHit> SceneView::pick(const QPoint& position) const {
   if (!impl_->grid || !impl_->spec || !impl_->voxel_actor->GetVisibility()) return std::nullopt;
   const double ratio = impl_->widget->devicePixelRatioF();
@@ -202,6 +234,10 @@ std::optional<VoxelHit> SceneView::pick(const QPoint& position) const {
 bool SceneView::eventFilter(QObject* watched, QEvent* event) {
   if (watched == impl_->widget && event->type() == QEvent::MouseButtonPress) {
     impl_->press = static_cast<QMouseEvent*>(event)->pos();
+  } else if (watched == impl_->widget && event->type() == QEvent::MouseMove) {
+    if (static_cast<QMouseEvent*>(event)->buttons() != Qt::NoButton) QTimer::singleShot(0, this, [this] { render_linked(); });
+  } else if (watched == impl_->widget && event->type() == QEvent::Wheel) {
+    QTimer::singleShot(0, this, [this] { render_linked(); });
   } else if (watched == impl_->widget && event->type() == QEvent::MouseButtonRelease) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
     // A click, not the end of a camera drag.

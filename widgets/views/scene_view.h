@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "core/grid/voxel_geometry.h"
+#include "core/ontology/ontology.h"
 #include "core/rellis/scan.h"
 
 class QImage;
@@ -19,6 +20,12 @@ class Ontology;
 struct GridSpec;
 
 enum class CloudColoring { Class, Intensity, Height };
+
+// Colour of each voxel label.
+using Palette = std::array<Rgb, 256>;
+Palette occupancy_palette(const Ontology& ontology);
+// same grey, missing red, extra blue, other class yellow (core/metrics/grid_diff.h)
+Palette difference_palette();
 
 class SceneView : public QWidget {
   Q_OBJECT
@@ -31,11 +38,14 @@ class SceneView : public QWidget {
   CloudColoring coloring() const { return coloring_; }
   // The grid stays owned by the caller and must outlive the view's use of it;
   // nullptr clears the voxel layer.
-  void show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Ontology& ontology);
-  void set_voxel_filter(const VoxelFilter& filter);
+  void show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette);
+  // `rebuild` false: applies with the next show_voxels (saves a redraw).
+  void set_voxel_filter(const VoxelFilter& filter, bool rebuild = true);
   const VoxelFilter& voxel_filter() const { return filter_; }
   void set_points_visible(bool visible);
   void set_voxels_visible(bool visible);
+  // Both views share one camera from now on: moving either moves both.
+  void link_camera(SceneView& other);
   // The camera behind and above the sensor, looking ahead along ego +x.
   void reset_camera();
   size_t point_count() const;
@@ -57,6 +67,7 @@ class SceneView : public QWidget {
   void rebuild_colors();
   void rebuild_voxels();
   void render();
+  void render_linked();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   CloudColoring coloring_ = CloudColoring::Class;
