@@ -8,9 +8,7 @@
 #include <memory>
 #include <optional>
 
-#include "core/grid/voxel_geometry.h"
-#include "core/ontology/ontology.h"
-#include "core/rellis/scan.h"
+#include "widgets/views/scene_layers.h"
 
 class QImage;
 
@@ -18,14 +16,6 @@ namespace wildocc {
 
 class Ontology;
 struct GridSpec;
-
-enum class CloudColoring { Class, Intensity, Height };
-
-// Colour of each voxel label.
-using Palette = std::array<Rgb, 256>;
-Palette occupancy_palette(const Ontology& ontology);
-// same grey, missing red, extra blue, other class yellow (core/metrics/grid_diff.h)
-Palette difference_palette();
 
 class SceneView : public QWidget {
   Q_OBJECT
@@ -35,7 +25,6 @@ class SceneView : public QWidget {
 
   void show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology);
   void set_coloring(CloudColoring coloring);
-  CloudColoring coloring() const { return coloring_; }
   // The grid stays owned by the caller and must outlive the view's use of it;
   // nullptr clears the voxel layer.
   void show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette);
@@ -64,13 +53,11 @@ class SceneView : public QWidget {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
-  void rebuild_colors();
   void rebuild_voxels();
   void render();
   void render_linked();
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  CloudColoring coloring_ = CloudColoring::Class;
   VoxelFilter filter_;
 };
 

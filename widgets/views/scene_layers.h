@@ -1,0 +1,47 @@
+#pragma once
+// The 3D scene's VTK pipeline without Qt: a renderer with the scan's points
+// and a grid's exposed voxel faces. The interactive SceneView and the no-X
+// renderer (wildocc-render) both draw through it.
+#include <array>
+#include <memory>
+
+#include "core/grid/voxel_geometry.h"
+#include "core/ontology/ontology.h"
+#include "core/rellis/scan.h"
+
+class vtkRenderer;
+
+namespace wildocc {
+
+enum class CloudColoring { Class, Intensity, Height };
+
+// Colour of each voxel label.
+using Palette = std::array<Rgb, 256>;
+Palette occupancy_palette(const Ontology& ontology);
+// same grey, missing red, extra blue, other class yellow (core/metrics/grid_diff.h)
+Palette difference_palette();
+
+class SceneLayers {
+ public:
+  SceneLayers();
+  ~SceneLayers();
+  vtkRenderer* renderer() const;
+
+  void set_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology);
+  void set_coloring(CloudColoring coloring);
+  // Nothing is kept of `grid`: its faces are built now.
+  void set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette, const VoxelFilter& filter);
+  void set_points_visible(bool visible);
+  void set_voxels_visible(bool visible);
+  bool voxels_visible() const;
+  void reset_camera();
+  size_t point_count() const;
+  size_t voxel_face_count() const;
+
+ private:
+  void rebuild_colors();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace wildocc
