@@ -1,4 +1,5 @@
 add_subdirectory(cli)
 if(WILDOCC_BUILD_GUI)
   add_subdirectory(studio)
+  add_subdirectory(render)
 endif()

@@ -1,0 +1,3 @@
+find_package(CLI11 REQUIRED)
+add_executable(wildocc-render main.cpp)
+target_link_libraries(wildocc-render PRIVATE wildocc_widgets CLI11::CLI11)

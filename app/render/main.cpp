@@ -1,0 +1,84 @@
+// wildocc-render: a view of a scan rendered with no X server (EGL + Mesa),
+// for headless servers and screenshot tests. Thin: loads data through core,
+// draws through the widgets' scene layers.
+//   wildocc-render SEQ --scan N --layer truth|labels|none [--labels DIR] --out OUT.png
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/common/error.h"
+#include "core/formats/occupancy_io.h"
+#include "core/ontology/ontology.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
+#include "widgets/offscreen/egl_window.h"
+#include "widgets/views/scene_layers.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+namespace {
+struct RenderOptions {
+  fs::path sequence, out = "render.png";
+  std::optional<fs::path> labels;
+  std::string layer = "truth", size = "1280x800";
+  size_t scan = 0;
+  bool no_points = false;
+};
+
+bool is_uniform(const std::vector<uint8_t>& rgb) {
+  for (size_t i = 3; i < rgb.size(); i += 3)
+    if (rgb[i] != rgb[0] || rgb[i + 1] != rgb[1] || rgb[i + 2] != rgb[2]) return false;
+  return true;
+}
+
+int run(const RenderOptions& o) {
+  int width = 0, height = 0;
+  if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)
+    throw wildocc::Error("--size must look like 1280x800");
+  const Sequence seq = Sequence::open(o.sequence);
+  if (o.scan >= seq.size()) throw wildocc::Error("--scan " + std::to_string(o.scan) + ": the sequence has " + std::to_string(seq.size()) + " scans");
+  const fs::path grid_yaml = seq.root() / "wildocc_truth" / "grid.yaml";
+  const GridSpec spec = fs::exists(grid_yaml) ? GridSpec::from_yaml_file(grid_yaml) : GridSpec::paper_default();
+  SceneLayers layers;
+  layers.set_scan(seq.load_scan(o.scan), spec, seq.ontology());
+  layers.set_points_visible(!o.no_points);
+  std::optional<OccupancyGrid> grid;
+  const std::string frame = layout::frame_name(seq.frame(o.scan));
+  if (o.layer == "truth") grid = read_occupancy(seq.root() / "wildocc_truth" / (frame + ".npz"), OccupancyFormat::Occ3D, spec, seq.ontology());
+  if (o.layer == "labels") {
+    if (!o.labels) throw wildocc::Error("--layer labels needs --labels DIR");
+    grid = read_occupancy(*o.labels / (frame + ".npy"), OccupancyFormat::WildOcc, spec, seq.ontology());
+  }
+  layers.set_voxels(grid ? &*grid : nullptr, spec, occupancy_palette(seq.ontology()), VoxelFilter{});
+  EglWindow window(width, height);
+  window.add_renderer(layers.renderer());
+  const auto rgb = window.render_rgb();
+  if (is_uniform(rgb)) throw wildocc::Error("the render is uniform: the OpenGL context does not draw");
+  write_png(o.out.string(), rgb, width, height);
+  std::printf("wrote %s (%dx%d, %zu points, %zu voxel faces) with %s\n", o.out.c_str(), width, height, layers.point_count(),
+              layers.voxel_face_count(), EglWindow::describe_gl().c_str());
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"wildocc-render — render a scan's view with no X server (EGL + Mesa)"};
+  RenderOptions o;
+  app.add_option("SEQ", o.sequence, "sequence folder")->required();
+  app.add_option("--scan", o.scan, "scan index")->capture_default_str();
+  app.add_option("--layer", o.layer, "voxel layer")->check(CLI::IsMember({"truth", "labels", "none"}))->capture_default_str();
+  app.add_option("--labels", o.labels, "folder of generated WildOcc .npy grids")->check(CLI::ExistingDirectory);
+  app.add_option("--out", o.out, "PNG to write")->capture_default_str();
+  app.add_option("--size", o.size, "WIDTHxHEIGHT")->capture_default_str();
+  app.add_flag("--no-points", o.no_points, "hide the scan's points");
+  try {
+    app.parse(argc, argv);
+    return run(o);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}
