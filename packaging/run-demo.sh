@@ -17,11 +17,17 @@ fi
 "$bin/cli/wildocc" generate "$demo/00000" --out "$demo/generated"
 "$bin/cli/wildocc" eval --gt "$demo/00000/wildocc_truth" --pred "$demo/generated" --mask mask_lidar -q
 if [ -n "${DISPLAY:-}" ] && xdpyinfo >/dev/null 2>&1; then
-  exec "$bin/studio/wildocc-studio" "$demo/00000"
+  exec "$bin/studio/wildocc-studio" "$demo/00000" --labels "$demo/generated"
 fi
 mkdir -p "$demo/screenshots"
 for scan in 0 100 199; do
   "$top/packaging/with-display.sh" "$bin/studio/wildocc-studio" "$demo/00000" --scan $scan \
-    --screenshot "$demo/screenshots/scan-$scan.png"
+    --labels "$demo/generated" --screenshot "$demo/screenshots/studio-scan-$scan.png"
 done
+"$top/packaging/with-display.sh" "$bin/studio/wildocc-studio" "$demo/00000" --scan 100 --labels "$demo/generated" \
+  --layer difference --compare --screenshot "$demo/screenshots/studio-compare-scan-100.png"
+# The same view with no X server at all (EGL + Mesa).
+"$bin/render/wildocc-render" "$demo/00000" --scan 100 --layer labels --labels "$demo/generated" \
+  --out "$demo/screenshots/render-labels-scan-100.png"
+"$bin/render/wildocc-render" "$demo/00000" --scan 100 --layer truth --out "$demo/screenshots/render-truth-scan-100.png"
 echo "no display: screenshots are in $demo/screenshots/"
