@@ -13,7 +13,7 @@ struct EvalCliOptions {
   std::filesystem::path truth, prediction;
   std::optional<std::string> truth_format, prediction_format;
   std::string mask;
-  std::optional<std::filesystem::path> grid, ontology, json, csv;
+  std::optional<std::filesystem::path> grid, ontology, json, csv, split;
   bool quiet = false;
 };
 
@@ -22,6 +22,7 @@ void run(const EvalCliOptions& o) {
   if (o.truth_format) options.truth_format = parse_format(*o.truth_format);
   if (o.prediction_format) options.prediction_format = parse_format(*o.prediction_format);
   options.mask = o.mask;
+  if (o.split) options.split = *o.split;
   options.grid = grid_from(o.grid);
   const Ontology& ontology = ontology_from(o.ontology);
   TerminalProgress progress(!o.quiet);
@@ -41,6 +42,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--gt-format", o->truth_format, "truth format (default: from the extension)")->check(formats);
   cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: from the extension)")->check(formats);
   cmd->add_option("--mask", o->mask, "score only voxels of this truth mask (e.g. mask_lidar, mask_camera)");
+  cmd->add_option("--split", o->split, "score only the frames of a split list (e.g. ROOT/pt_test.lst)")->check(CLI::ExistingFile);
   cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's)")->check(CLI::ExistingFile);
   cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
   cmd->add_option("--json", o->json, "also write the metrics and the confusion matrix as JSON");

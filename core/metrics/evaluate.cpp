@@ -8,6 +8,9 @@
 #include "core/common/error.h"
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
+#include "core/rellis/sequence_writer.h"
+#include <fstream>
+#include <set>
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -43,10 +46,32 @@ std::string percent(double v) {
 
 }  // namespace
 
+// Frame stems of a split list.
+static std::set<std::string> split_stems(const fs::path& list) {
+  if (!fs::exists(list)) throw DataError(list, "split list does not exist");
+  std::ifstream in(list);
+  std::set<std::string> stems;
+  std::string scan, label;
+  while (in >> scan >> label) stems.insert(fs::path(scan).stem().string());
+  if (stems.empty()) throw DataError(list, "split list names no scans");
+  return stems;
+}
+
+template <typename Map>
+void keep_only(Map& files, const std::set<std::string>& stems) {
+  for (auto it = files.begin(); it != files.end();) it = stems.count(it->first) ? std::next(it) : files.erase(it);
+}
+
 EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                             const Ontology& ontology, Progress& progress) {
-  const auto truths = grid_files(truth_dir, o.truth_format);
-  const auto preds = grid_files(pred_dir, o.prediction_format);
+  auto truths = grid_files(truth_dir, o.truth_format);
+  auto preds = grid_files(pred_dir, o.prediction_format);
+  if (!o.split.empty()) {
+    const auto stems = split_stems(o.split);
+    keep_only(truths, stems);
+    keep_only(preds, stems);
+    if (preds.empty() && truths.empty()) throw DataError(o.split, "no grid of the split in " + pred_dir.string());
+  }
   for (const auto& [stem, file] : preds)
     if (!truths.count(stem)) throw DataError(file, "no truth grid with stem " + stem + " in " + truth_dir.string());
   for (const auto& [stem, file] : truths)

@@ -16,6 +16,9 @@ class Progress;
 struct EvalOptions {
   std::optional<OccupancyFormat> truth_format, prediction_format;  // empty: from the extension
   std::string mask;   // name of a truth mask (e.g. mask_lidar); empty: none
+  // A split list (pt_test.lst: "SCAN_PATH LABEL_PATH" lines): only its frames
+  // are scored. Empty: every paired file.
+  std::filesystem::path split;
   GridSpec grid;
 };
 

@@ -68,12 +68,7 @@ class TestPipeline : public QObject {
 
  private slots:
   void initTestCase() {
-    synth::SynthConfig config = synth::SynthConfig::preset("plot");
-    config.scans = 6;
-    config.lidar.columns = 1024;
-    config.image_every = 0;
-    synth::synthesize(path("world").string(), config, ontology(), quiet_);
-    seq_ = path("world") / "00000";
+    seq_ = test::synthesize_plot(path("world"), 6);
   }
 
   void triangle_box_overlap_is_exact() {
@@ -269,6 +264,8 @@ class TestPipeline : public QObject {
           r.matrix.miou(ontology().evaluated_ids()));
     QCOMPARE(r.scans, size_t(6));
     QVERIFY(r.matrix.geometry_iou() > 0.8);
+    o.split = seq_.parent_path() / "pt_train.lst";  // 6 scans: 4 train, 1 val, 1 test
+    QCOMPARE(evaluate_folders(seq_ / "wildocc_truth", out, o, ontology(), quiet_).scans, size_t(4));
     QVERIFY(r.matrix.miou(ontology().evaluated_ids()) > 0.6);
   }
 

@@ -16,12 +16,7 @@ class TestRenderNoX : public QObject {
 
  private slots:
   void renders_without_a_display() {
-    synth::SynthConfig config = synth::SynthConfig::preset("plot");
-    config.scans = 2;
-    config.lidar.columns = 1024;
-    config.image_every = 0;
-    SilentProgress quiet;
-    synth::synthesize(tmp_.path().toStdString(), config, Ontology::default_ontology(), quiet);
+    test::synthesize_plot(tmp_.path().toStdString(), 2);
     QProcess p;
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     env.remove("DISPLAY");

@@ -11,6 +11,7 @@
 #include "core/rellis/sequence.h"
 #include "core/synth/synth_sequence.h"
 #include "widgets/views/opengl_setup.h"
+#include "tests/support/test_support.h"
 #include "widgets/views/scene_view.h"
 
 using namespace wildocc;
@@ -83,13 +84,7 @@ class TestScreenshots : public QObject {
 
  private slots:
   void initTestCase() {
-    synth::SynthConfig config = synth::SynthConfig::preset("plot");
-    config.scans = 3;
-    config.lidar.columns = 1024;
-    config.image_every = 0;
-    SilentProgress quiet;
-    synth::synthesize(tmp_.path().toStdString(), config, Ontology::default_ontology(), quiet);
-    sequence_.emplace(Sequence::open(tmp_.path().toStdString() + "/00000"));
+    sequence_.emplace(Sequence::open(test::synthesize_plot(tmp_.path().toStdString(), 3)));
   }
 
   void scan_points_by_class() { compare_with_reference(render(true, false), "scene-points"); }

@@ -12,6 +12,7 @@
 #include "core/pipeline/generate.h"
 #include "core/rellis/sequence.h"
 #include "core/synth/synth_sequence.h"
+#include "tests/support/test_support.h"
 #include "widgets/views/image_view.h"
 #include "widgets/views/scene_view.h"
 
@@ -24,14 +25,8 @@ class TestStudio : public QObject {
 
  private slots:
   void initTestCase() {
-    synth::SynthConfig config = synth::SynthConfig::preset("plot");
-    config.scans = 4;
-    config.lidar.columns = 1024;
-    config.image_width = 240;
-    config.image_height = 150;
+    sequence_ = QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
     SilentProgress quiet;
-    synth::synthesize(tmp_.path().toStdString(), config, Ontology::default_ontology(), quiet);
-    sequence_ = tmp_.path() + "/00000";
     GtConfig gt;
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;

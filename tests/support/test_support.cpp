@@ -4,7 +4,10 @@
 #include <sstream>
 
 #include "core/rellis/poses.h"
+#include "core/common/progress.h"
+#include "core/ontology/ontology.h"
 #include "core/rellis/sequence_writer.h"
+#include "core/synth/synth_sequence.h"
 
 namespace wildocc::test {
 namespace fs = std::filesystem;
@@ -39,6 +42,20 @@ std::string read_bytes(const fs::path& file) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+fs::path synthesize_plot(const fs::path& root, int scans, int image_width, int image_height) {
+  synth::SynthConfig config = synth::SynthConfig::preset("plot");
+  config.scans = scans;
+  config.lidar.columns = 1024;
+  config.image_every = image_width > 0 ? 1 : 0;
+  if (image_width > 0) {
+    config.image_width = image_width;
+    config.image_height = image_height;
+  }
+  SilentProgress quiet;
+  synth::synthesize(root, config, Ontology::default_ontology(), quiet);
+  return root / config.sequence_name;
 }
 
 std::string python_with_numpy() {

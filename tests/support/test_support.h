@@ -16,6 +16,9 @@ namespace wildocc::test {
 void write_small_sequence(const std::filesystem::path& root, int scans, int records = 96);
 void write_bytes(const std::filesystem::path& file, const std::string& bytes);
 std::string read_bytes(const std::filesystem::path& file);
+// A small synthetic sequence (the "plot" preset, 1024 columns) in root/00000;
+// images of the given size, none when width is 0. Returns the sequence folder.
+std::filesystem::path synthesize_plot(const std::filesystem::path& root, int scans, int image_width = 0, int image_height = 0);
 // Path of Debian's python3 with numpy, or empty when absent.
 std::string python_with_numpy();
 
