@@ -116,6 +116,10 @@ void MainWindow::build_actions() {
   overlay->setCheckable(true);
   overlay->setChecked(true);
   overlay->setShortcut(Qt::Key_O);
+  QAction* guides = layers->addAction(tr("&Trajectory and camera frustum"), scene_view_, &SceneView::set_guides_visible);
+  guides->setCheckable(true);
+  guides->setChecked(true);
+  guides->setShortcut(Qt::Key_J);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   auto* coloring = new QActionGroup(this);
@@ -123,7 +127,7 @@ void MainWindow::build_actions() {
       {"Colour by &class", CloudColoring::Class}, {"Colour by &intensity", CloudColoring::Intensity},
       {"Colour by &height", CloudColoring::Height}};
   int n = 1;
-  std::vector<QAction*> all{open, open_labels, quit, next, previous, first, last, play_action_, points, overlay};
+  std::vector<QAction*> all{open, open_labels, quit, next, previous, first, last, play_action_, points, overlay, guides};
   for (const auto& [label, mode] : modes) {
     QAction* a = view->addAction(tr(label), this, [this, mode = mode] { scene_view_->set_coloring(mode); });
     a->setCheckable(true);
@@ -406,6 +410,7 @@ void MainWindow::show_scan(int index) {
     const Scan scan = sequence_->load_scan(i);
     scene_view_->show_scan(scan, grid_spec_, sequence_->ontology());
     if (compare_) compare_view_->show_scan(scan, grid_spec_, sequence_->ontology());
+    scene_view_->set_guides(guides_for(i));
     update_overlay(scan);
     status_->setText(tr("scan %1 of %2 · %3 points of %4 records")
                          .arg(index + 1)
@@ -416,6 +421,19 @@ void MainWindow::show_scan(int index) {
     status_->setText(QString::fromStdString(e.what()));
   }
   load_grid();
+}
+
+std::vector<std::vector<Eigen::Vector3f>> MainWindow::guides_for(size_t scan) const {
+  // Everything in the scan's ego frame: the trajectory through every pose,
+  // and the camera frustum out to 4 m.
+  const Eigen::Isometry3d ego_from_world = (sequence_->poses()[scan] * grid_spec_.sensor_to_ego.inverse()).inverse();
+  std::vector<std::vector<Eigen::Vector3f>> lines(1);
+  for (const auto& pose : sequence_->poses()) lines[0].push_back((ego_from_world * pose.translation()).cast<float>());
+  for (const auto& edge : camera_frustum(sequence_->calibration(), 4.0)) {
+    lines.emplace_back();
+    for (const auto& p : edge) lines.back().push_back((grid_spec_.sensor_to_ego * p).cast<float>());
+  }
+  return lines;
 }
 
 void MainWindow::pick_voxel(const VoxelIndex& v) {

@@ -69,6 +69,7 @@ class MainWindow : public QMainWindow {
   void apply_legend_filter();
   VoxelFilter legend_filter() const;
   void show_shortcuts();
+  std::vector<std::vector<Eigen::Vector3f>> guides_for(size_t scan) const;
   std::optional<std::filesystem::path> grid_file(VoxelSource source) const;
   std::optional<OccupancyGrid> read_grid(VoxelSource source);
 

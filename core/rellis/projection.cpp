@@ -27,3 +27,22 @@ std::vector<ImagePoint> project_scan(const Scan& scan, const Calibration& calibr
 }
 
 }  // namespace wildocc
+
+namespace wildocc {
+
+std::vector<std::vector<Eigen::Vector3d>> camera_frustum(const Calibration& calibration, double depth) {
+  const CameraModel& cam = calibration.camera;
+  const Eigen::Isometry3d& lidar_from_camera = calibration.camera_to_lidar;
+  const Eigen::Vector3d apex = lidar_from_camera.translation();
+  std::vector<Eigen::Vector3d> corners;
+  for (const auto& [u, v] : {std::pair{0.0, 0.0}, {cam.width - 1.0, 0.0}, {cam.width - 1.0, cam.height - 1.0}, {0.0, cam.height - 1.0}}) {
+    const Eigen::Vector3d ray = cam.ray(u, v);
+    corners.push_back(lidar_from_camera * (ray * (depth / ray.z())));
+  }
+  std::vector<std::vector<Eigen::Vector3d>> lines;
+  for (const auto& c : corners) lines.push_back({apex, c});
+  lines.push_back({corners[0], corners[1], corners[2], corners[3], corners[0]});
+  return lines;
+}
+
+}  // namespace wildocc

@@ -21,4 +21,8 @@ struct ImagePoint {
 std::vector<ImagePoint> project_to_image(const std::vector<Eigen::Vector3d>& sensor_points, const Calibration& calibration);
 std::vector<ImagePoint> project_scan(const Scan& scan, const Calibration& calibration);
 
+// The camera's viewing frustum out to `depth` metres, in the os1 frame: the
+// apex then the four image corners, as polylines (edges and far rectangle).
+std::vector<std::vector<Eigen::Vector3d>> camera_frustum(const Calibration& calibration, double depth);
+
 }  // namespace wildocc

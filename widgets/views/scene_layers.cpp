@@ -42,6 +42,9 @@ struct SceneLayers::Impl {
   vtkNew<vtkPolyData> voxels;
   vtkNew<vtkPolyDataMapper> voxel_mapper;
   vtkNew<vtkActor> voxel_actor;
+  vtkNew<vtkPolyData> guides;
+  vtkNew<vtkPolyDataMapper> guide_mapper;
+  vtkNew<vtkActor> guide_actor;
   Scan scan;
   std::vector<Eigen::Vector3f> ego;
   const Ontology* ontology = nullptr;
@@ -62,8 +65,28 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->voxel_mapper->SetScalarModeToUseCellData();
   impl_->voxel_actor->SetMapper(impl_->voxel_mapper);
   impl_->renderer->AddActor(impl_->voxel_actor);
+  impl_->guide_mapper->SetInputData(impl_->guides);
+  impl_->guide_actor->SetMapper(impl_->guide_mapper);
+  impl_->guide_actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
+  impl_->guide_actor->GetProperty()->SetLineWidth(2.0f);
+  impl_->renderer->AddActor(impl_->guide_actor);
   reset_camera();
 }
+
+void SceneLayers::set_guides(const std::vector<std::vector<Eigen::Vector3f>>& polylines) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  for (const auto& line : polylines) {
+    if (line.size() < 2) continue;
+    lines->InsertNextCell(static_cast<vtkIdType>(line.size()));
+    for (const auto& p : line) lines->InsertCellPoint(points->InsertNextPoint(p.x(), p.y(), p.z()));
+  }
+  impl_->guides->SetPoints(points);
+  impl_->guides->SetLines(lines);
+  impl_->guides->Modified();
+}
+
+void SceneLayers::set_guides_visible(bool visible) { impl_->guide_actor->SetVisibility(visible); }
 
 SceneLayers::~SceneLayers() = default;
 

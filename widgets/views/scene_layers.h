@@ -31,6 +31,10 @@ class SceneLayers {
   void set_coloring(CloudColoring coloring);
   // Nothing is kept of `grid`: its faces are built now.
   void set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette, const VoxelFilter& filter);
+  // Polylines in the ego frame (the trajectory, the camera frustum), drawn as
+  // one line layer; each inner vector is one polyline.
+  void set_guides(const std::vector<std::vector<Eigen::Vector3f>>& polylines);
+  void set_guides_visible(bool visible);
   void set_points_visible(bool visible);
   void set_voxels_visible(bool visible);
   bool voxels_visible() const;

@@ -79,6 +79,16 @@ void SceneView::set_points_visible(bool visible) {
   render();
 }
 
+void SceneView::set_guides(const std::vector<std::vector<Eigen::Vector3f>>& polylines) {
+  impl_->layers.set_guides(polylines);
+  render();
+}
+
+void SceneView::set_guides_visible(bool visible) {
+  impl_->layers.set_guides_visible(visible);
+  render();
+}
+
 void SceneView::set_voxels_visible(bool visible) {
   impl_->layers.set_voxels_visible(visible);
   render();

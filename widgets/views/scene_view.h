@@ -32,6 +32,8 @@ class SceneView : public QWidget {
   void set_voxel_filter(const VoxelFilter& filter, bool rebuild = true);
   const VoxelFilter& voxel_filter() const { return filter_; }
   void set_points_visible(bool visible);
+  void set_guides(const std::vector<std::vector<Eigen::Vector3f>>& polylines);
+  void set_guides_visible(bool visible);
   void set_voxels_visible(bool visible);
   // Both views share one camera from now on: moving either moves both.
   void link_camera(SceneView& other);
