@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
   QCommandLineOption layer("layer", "voxel layer: truth, labels, difference or none", "LAYER");
   QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
-  parser.addOptions({scan, screenshot, labels, layer, compare});
+  QCommandLineOption window_layer("window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME");
+  parser.addOptions({scan, screenshot, labels, layer, compare, window_layer});
   parser.process(app);
 
   wildocc::MainWindow window;
@@ -44,6 +45,14 @@ int main(int argc, char** argv) {
     if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
     if (parser.isSet(compare)) window.set_compare(true);
+    const QStringList names{"aggregate", "ground", "non-ground", "scene"};
+    for (const QString& name : parser.values(window_layer)) {
+      if (!names.contains(name)) {
+        std::fprintf(stderr, "error: --window-layer %s: expected aggregate, ground, non-ground or scene\n", qPrintable(name));
+        return 1;
+      }
+      window.set_window_layer(static_cast<int>(names.indexOf(name)), true);
+    }
   }
   if (batch) return wildocc::write_screenshot(window, parser.value(screenshot)) ? 0 : 2;
   window.show();

@@ -22,6 +22,8 @@
 #include "core/formats/npz.h"
 #include "core/formats/occupancy_io.h"
 #include "core/metrics/grid_diff.h"
+#include "core/pipeline/generate.h"
+#include "widgets/views/scene_layers.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/projection.h"
@@ -116,6 +118,19 @@ void MainWindow::build_actions() {
   overlay->setCheckable(true);
   overlay->setChecked(true);
   overlay->setShortcut(Qt::Key_O);
+  layers->addSeparator();
+  const std::tuple<const char*, Qt::Key> world_layers[] = {{"Window: &aggregated cloud", Qt::Key_A},
+                                                           {"Window: &ground mesh (coarse)", Qt::Key_G},
+                                                           {"Window: non-ground mesh (&fine)", Qt::Key_F},
+                                                           {"Window: &whole-scene mesh", Qt::Key_W}};
+  for (size_t l = 0; l < world_actions_.size(); ++l) {
+    const auto& [label, key] = world_layers[l];
+    world_actions_[l] = layers->addAction(tr(label), this, [this] { update_world_layers(); });
+    world_actions_[l]->setCheckable(true);
+    world_actions_[l]->setShortcut(key);
+    world_actions_[l]->setToolTip(tr("needs a labels folder written with wildocc generate --save-intermediate"));
+  }
+  layers->addSeparator();
   QAction* guides = layers->addAction(tr("&Trajectory and camera frustum"), scene_view_, &SceneView::set_guides_visible);
   guides->setCheckable(true);
   guides->setChecked(true);
@@ -149,6 +164,7 @@ void MainWindow::build_actions() {
   shortcuts->setShortcut(QKeySequence::HelpContents);
   all.push_back(shortcuts);
   for (QAction* a : source_actions_) all.push_back(a);
+  for (QAction* a : world_actions_) all.push_back(a);
   for (QAction* a : all) addAction(a);
 }
 
@@ -260,6 +276,7 @@ std::optional<QString> MainWindow::open_labels(const QString& folder, bool inter
     return message;
   }
   labels_dir_ = dir;
+  world_folder_.reset();
   if (fs::exists(dir / "grid.yaml")) grid_spec_ = GridSpec::from_yaml_file(dir / "grid.yaml");
   set_voxel_source(VoxelSource::Labels);
   return std::nullopt;
@@ -411,6 +428,7 @@ void MainWindow::show_scan(int index) {
     scene_view_->show_scan(scan, grid_spec_, sequence_->ontology());
     if (compare_) compare_view_->show_scan(scan, grid_spec_, sequence_->ontology());
     scene_view_->set_guides(guides_for(i));
+    update_world_layers();
     update_overlay(scan);
     status_->setText(tr("scan %1 of %2 · %3 points of %4 records")
                          .arg(index + 1)
@@ -421,6 +439,43 @@ void MainWindow::show_scan(int index) {
     status_->setText(QString::fromStdString(e.what()));
   }
   load_grid();
+}
+
+void MainWindow::set_window_layer(int layer, bool on) {
+  world_actions_.at(static_cast<size_t>(layer))->setChecked(on);
+  update_world_layers();
+}
+
+void MainWindow::update_world_layers() {
+  if (!sequence_ || current_ < 0) return;
+  using W = SceneLayers::WorldLayer;
+  const W kinds[4] = {W::Aggregate, W::GroundMesh, W::NonGroundMesh, W::SceneMesh};
+  const char* files[4] = {"aggregated.ply", "ground_mesh.ply", "non_ground_mesh.ply", "scene_mesh.ply"};
+  bool any = false;
+  for (QAction* a : world_actions_) any |= a->isChecked();
+  SceneLayers& layers = scene_view_->layers();
+  if (any && labels_dir_) {
+    const auto folder = intermediate_folder(*labels_dir_, *sequence_, static_cast<size_t>(current_));
+    if (folder != world_folder_) {
+      layers.clear_world_layers();
+      world_folder_ = folder;
+      if (folder) {
+        try {
+          if (fs::exists(*folder / files[0])) layers.set_world_cloud(read_point_cloud(*folder / files[0]));
+          for (int l = 1; l < 4; ++l)
+            if (fs::exists(*folder / files[l])) layers.set_world_mesh(kinds[l], read_mesh(*folder / files[l]));
+        } catch (const std::exception& e) {
+          status_->setText(QString::fromStdString(e.what()));
+        }
+      } else {
+        status_->setText(tr("no intermediate outputs for this scan's window: run wildocc generate --save-intermediate"));
+      }
+    }
+  }
+  const Eigen::Isometry3d world_from_ego = sequence_->poses()[static_cast<size_t>(current_)] * grid_spec_.sensor_to_ego.inverse();
+  layers.set_ego_from_world(world_from_ego.inverse());
+  for (int l = 0; l < 4; ++l) layers.set_world_visible(kinds[l], world_actions_[static_cast<size_t>(l)]->isChecked());
+  scene_view_->render_frame();
 }
 
 std::vector<std::vector<Eigen::Vector3f>> MainWindow::guides_for(size_t scan) const {

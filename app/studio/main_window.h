@@ -4,6 +4,7 @@
 // the class legend (colour, name, voxel count, show/hide) and the properties
 // of the picked voxel.
 #include <QMainWindow>
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -43,6 +44,8 @@ class MainWindow : public QMainWindow {
   void pick_voxel(const VoxelIndex& voxel);
   // A second 3D view beside the first, showing the truth, with a shared camera.
   void set_compare(bool on);
+  // 0 aggregated cloud, 1 ground mesh, 2 non-ground mesh, 3 whole-scene mesh.
+  void set_window_layer(int layer, bool on);
   SceneView* compare_view() const { return compare_view_; }
 
   int current_scan() const { return current_; }
@@ -97,6 +100,10 @@ class MainWindow : public QMainWindow {
   QLabel* status_ = nullptr;
   QAction* play_action_ = nullptr;
   std::vector<QAction*> source_actions_;
+  // The pipeline's window layers (--save-intermediate), loaded when shown.
+  std::array<QAction*, 4> world_actions_{};
+  std::optional<std::filesystem::path> world_folder_;
+  void update_world_layers();
 };
 
 }  // namespace wildocc

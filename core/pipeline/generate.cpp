@@ -114,6 +114,20 @@ void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq,
 
 fs::path vote_side_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + "_vote.npz"); }
 
+std::optional<fs::path> intermediate_folder(const fs::path& out, const Sequence& seq, size_t scan) {
+  try {
+    const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
+    for (const auto& w : manifest.at("windows")) {
+      const size_t first = w.at("first_scan"), last = w.at("last_scan");
+      if (scan < first || scan >= last || first >= seq.size()) continue;
+      const fs::path folder = out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first)));
+      if (fs::is_directory(folder)) return folder;
+    }
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
 double peak_rss_gb() {
   std::ifstream status("/proc/self/status");
   std::string key;

@@ -9,6 +9,7 @@
 // hash is skipped, and a window with nothing left to do is not reconstructed.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesy
                                      Progress& progress);
 
 std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t frame);
+// The --save-intermediate folder of the window holding scan `scan`, from
+// OUT/manifest.json; empty when there is none.
+std::optional<std::filesystem::path> intermediate_folder(const std::filesystem::path& out, const Sequence& sequence,
+                                                         size_t scan);
 double peak_rss_gb();
 
 }  // namespace wildocc

@@ -30,6 +30,7 @@ class TestStudio : public QObject {
     GtConfig gt;
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
+    gt.save_intermediate = true;
     labels_ = tmp_.path() + "/generated";
     generate_ground_truth(Sequence::open(sequence_.toStdString()), labels_.toStdString(), gt, quiet);
   }
@@ -74,6 +75,22 @@ class TestStudio : public QObject {
     QVERIFY(window.compare_view()->voxel_face_count() > 1000);
     window.set_compare(false);
     QVERIFY(!window.compare_view()->isVisible());
+  }
+
+  void shows_the_pipeline_window_meshes() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QVERIFY(!window.open_labels(labels_, false));
+    window.set_voxel_source(VoxelSource::None);
+    const QImage before = window.scene_view()->grab_frame();
+    window.set_window_layer(1, true);  // the coarse ground mesh
+    const QImage after = window.scene_view()->grab_frame();
+    int changed = 0;
+    for (int y = 0; y < before.height(); y += 2)
+      for (int x = 0; x < before.width(); x += 2) changed += before.pixel(x, y) != after.pixel(x, y);
+    QVERIFY2(changed > before.width() * before.height() / 40, "the ground mesh did not show");
   }
 
   void a_click_on_a_voxel_shows_its_properties() {

@@ -12,6 +12,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkMatrix4x4.h>
 
 #include <algorithm>
 
@@ -45,6 +46,12 @@ struct SceneLayers::Impl {
   vtkNew<vtkPolyData> guides;
   vtkNew<vtkPolyDataMapper> guide_mapper;
   vtkNew<vtkActor> guide_actor;
+  struct World {
+    vtkNew<vtkPolyData> data;
+    vtkNew<vtkPolyDataMapper> mapper;
+    vtkNew<vtkActor> actor;
+  };
+  std::array<World, 4> world;
   Scan scan;
   std::vector<Eigen::Vector3f> ego;
   const Ontology* ontology = nullptr;
@@ -70,7 +77,72 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->guide_actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
   impl_->guide_actor->GetProperty()->SetLineWidth(2.0f);
   impl_->renderer->AddActor(impl_->guide_actor);
+  double mesh_colors[4][3] = {{1, 1, 1}, {0.62, 0.45, 0.28}, {0.35, 0.75, 0.35}, {0.7, 0.7, 0.75}};
+  for (size_t l = 0; l < impl_->world.size(); ++l) {
+    auto& w = impl_->world[l];
+    w.mapper->SetInputData(w.data);
+    w.actor->SetMapper(w.mapper);
+    w.actor->GetProperty()->SetColor(mesh_colors[l]);
+    w.actor->SetVisibility(false);
+    impl_->renderer->AddActor(w.actor);
+  }
+  impl_->world[0].mapper->SetColorModeToDirectScalars();
+  impl_->world[0].actor->GetProperty()->SetPointSize(1.5f);
   reset_camera();
+}
+
+void SceneLayers::set_world_cloud(const PointCloud& cloud) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> vertices;
+  vtkNew<vtkUnsignedCharArray> colors;
+  colors->SetNumberOfComponents(3);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud.positions[i];
+    vertices->InsertNextCell(1);
+    vertices->InsertCellPoint(points->InsertNextPoint(p[0], p[1], p[2]));
+    const Rgb c = cloud.colors.empty() ? Rgb{230, 230, 230} : cloud.colors[i];
+    const unsigned char rgb[3] = {c[0], c[1], c[2]};
+    colors->InsertNextTypedTuple(rgb);
+  }
+  auto& w = impl_->world[0];
+  w.data->SetPoints(points);
+  w.data->SetVerts(vertices);
+  w.data->GetPointData()->SetScalars(colors);
+  w.data->Modified();
+}
+
+void SceneLayers::set_world_mesh(WorldLayer layer, const TriangleMesh& mesh) {
+  vtkNew<vtkPoints> points;
+  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.vertices.size()));
+  for (size_t v = 0; v < mesh.vertices.size(); ++v)
+    points->SetPoint(static_cast<vtkIdType>(v), mesh.vertices[v][0], mesh.vertices[v][1], mesh.vertices[v][2]);
+  vtkNew<vtkCellArray> triangles;
+  for (const auto& f : mesh.faces) {
+    const vtkIdType ids[3] = {f[0], f[1], f[2]};
+    triangles->InsertNextCell(3, ids);
+  }
+  auto& w = impl_->world[static_cast<size_t>(layer)];
+  w.data->SetPoints(points);
+  w.data->SetPolys(triangles);
+  w.data->Modified();
+}
+
+void SceneLayers::clear_world_layers() {
+  for (auto& w : impl_->world) {
+    w.data->Initialize();
+    w.data->Modified();
+  }
+}
+
+void SceneLayers::set_world_visible(WorldLayer layer, bool visible) {
+  impl_->world[static_cast<size_t>(layer)].actor->SetVisibility(visible);
+}
+
+void SceneLayers::set_ego_from_world(const Eigen::Isometry3d& ego_from_world) {
+  vtkNew<vtkMatrix4x4> m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m->SetElement(r, c, ego_from_world.matrix()(r, c));
+  for (auto& w : impl_->world) w.actor->SetUserMatrix(m);
 }
 
 void SceneLayers::set_guides(const std::vector<std::vector<Eigen::Vector3f>>& polylines) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 
+#include "core/formats/cloud_io.h"
 #include "core/grid/voxel_geometry.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/scan.h"
@@ -35,6 +36,14 @@ class SceneLayers {
   // one line layer; each inner vector is one polyline.
   void set_guides(const std::vector<std::vector<Eigen::Vector3f>>& polylines);
   void set_guides_visible(bool visible);
+  // World-frame layers of the ground-truth pipeline's window (the aggregated
+  // cloud, the meshes), placed in the scan's frame by `ego_from_world`.
+  enum class WorldLayer { Aggregate, GroundMesh, NonGroundMesh, SceneMesh };
+  void set_world_cloud(const PointCloud& cloud);
+  void set_world_mesh(WorldLayer layer, const TriangleMesh& mesh);
+  void clear_world_layers();
+  void set_world_visible(WorldLayer layer, bool visible);
+  void set_ego_from_world(const Eigen::Isometry3d& ego_from_world);
   void set_points_visible(bool visible);
   void set_voxels_visible(bool visible);
   bool voxels_visible() const;

@@ -40,6 +40,8 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
 
 SceneView::~SceneView() = default;
 
+SceneLayers& SceneView::layers() { return impl_->layers; }
+
 void SceneView::show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology) {
   impl_->layers.set_scan(scan, grid, ontology);
   render();

@@ -25,6 +25,8 @@ class SceneView : public QWidget {
 
   void show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology);
   void set_coloring(CloudColoring coloring);
+  // The pipeline's world-frame layers, drawn through the view's SceneLayers.
+  SceneLayers& layers();
   // The grid stays owned by the caller and must outlive the view's use of it;
   // nullptr clears the voxel layer.
   void show_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette);
