@@ -10,6 +10,9 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <fcntl.h>
+#include <unistd.h>
+#include <cstdio>
 
 #include "core/common/error.h"
 #include "core/pipeline/point_index.h"
@@ -18,6 +21,32 @@ namespace wildocc {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+// Open3D's PoissonRecon writes diagnostics ("Extract bad average roots: 4")
+// straight to stdout, where they break the CLI's tables. Nothing else of ours
+// writes to stdout while Poisson runs, so its stdout goes to /dev/null then.
+class QuietStdout {
+ public:
+  QuietStdout() {
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStdout() {
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDOUT_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStdout(const QuietStdout&) = delete;
+  QuietStdout& operator=(const QuietStdout&) = delete;
+
+ private:
+  int saved_ = -1;
+};
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string gigabytes(double bytes) {
@@ -95,7 +124,10 @@ SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, co
   result.seconds_normals = seconds_since(t);
 
   t = Clock::now();
-  auto [mesh, densities] = open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(s.depth));
+  auto [mesh, densities] = [&] {
+    const QuietStdout quiet;
+    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(s.depth));
+  }();
   result.seconds_poisson = seconds_since(t);
   result.faces_untrimmed = mesh->triangles_.size();
 
