@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
   QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
   QCommandLineOption layer("layer", "voxel layer: truth, labels, difference or none", "LAYER");
   QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
+  QCommandLineOption compare_labels("compare-labels", "show this labels folder in the second view instead of the truth", "DIR");
   QCommandLineOption window_layer("window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME");
-  parser.addOptions({scan, screenshot, labels, layer, compare, window_layer});
+  parser.addOptions({scan, screenshot, labels, layer, compare, compare_labels, window_layer});
   parser.process(app);
 
   wildocc::MainWindow window;
@@ -45,6 +46,11 @@ int main(int argc, char** argv) {
     if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
     if (parser.isSet(compare)) window.set_compare(true);
+    if (parser.isSet(compare_labels))
+      if (auto error = window.open_compare_labels(parser.value(compare_labels), !batch)) {
+        std::fprintf(stderr, "error: %s\n", qPrintable(*error));
+        if (batch) return 1;
+      }
     const QStringList names{"aggregate", "ground", "non-ground", "scene"};
     for (const QString& name : parser.values(window_layer)) {
       if (!names.contains(name)) {

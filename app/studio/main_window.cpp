@@ -71,6 +71,10 @@ void MainWindow::build_actions() {
   open->setShortcut(QKeySequence::Open);
   QAction* open_labels = file->addAction(tr("Open &labels folder…"), this, &MainWindow::choose_labels);
   open_labels->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
+  file->addAction(tr("Open labels folder to &compare…"), this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a second folder of WildOcc .npy grids"));
+    if (!folder.isEmpty()) open_compare_labels(folder);
+  });
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -152,7 +156,7 @@ void MainWindow::build_actions() {
     all.push_back(a);
   }
   view->addSeparator();
-  compare_action_ = view->addAction(tr("&Compare with the truth side by side"), this, &MainWindow::set_compare);
+  compare_action_ = view->addAction(tr("&Compare side by side (truth, or a second labels folder)"), this, &MainWindow::set_compare);
   compare_action_->setCheckable(true);
   compare_action_->setShortcut(Qt::Key_C);
   all.push_back(compare_action_);
@@ -230,9 +234,27 @@ void MainWindow::build_docks() {
     item->setIcon(0, QIcon(swatch));
   }
   connect(legend_, &QTreeWidget::itemChanged, this, [this] { apply_legend_filter(); });
+  auto* legend_panel = new QWidget(this);
+  auto* legend_layout = new QVBoxLayout(legend_panel);
+  legend_layout->setContentsMargins(0, 0, 0, 0);
+  legend_layout->addWidget(legend_, 1);
+  auto* slice_label = new QLabel(tr("z-slice: all layers"), legend_panel);
+  z_slider_ = new QSlider(Qt::Horizontal, legend_panel);
+  z_slider_->setFocusPolicy(Qt::NoFocus);
+  z_slider_->setRange(0, grid_spec_.dims[2] - 1);
+  z_slider_->setValue(grid_spec_.dims[2] - 1);
+  z_slider_->setToolTip(tr("Hide voxels above this layer"));
+  connect(z_slider_, &QSlider::valueChanged, this, [this, slice_label](int k) {
+    const bool all = k >= z_slider_->maximum();
+    slice_label->setText(all ? tr("z-slice: all layers") : tr("z-slice: layers 0–%1 (z < %2 m)").arg(k).arg(grid_spec_.min.z() + (k + 1) * grid_spec_.voxel_size, 0, 'f', 1));
+    z_slice_ = all ? -1 : k;
+    apply_legend_filter();
+  });
+  legend_layout->addWidget(slice_label);
+  legend_layout->addWidget(z_slider_);
   auto* legend_dock = new QDockWidget(tr("Classes"), this);
   legend_dock->setObjectName("legend");
-  legend_dock->setWidget(legend_);
+  legend_dock->setWidget(legend_panel);
   addDockWidget(Qt::RightDockWidgetArea, legend_dock);
 
   properties_ = new QLabel(tr("Click a voxel to see its properties."), this);
@@ -257,6 +279,8 @@ std::optional<QString> MainWindow::open_sequence(const QString& folder, bool int
   }
   const fs::path grid_file = sequence_->root() / kTruthDir / "grid.yaml";
   grid_spec_ = fs::exists(grid_file) ? GridSpec::from_yaml_file(grid_file) : GridSpec::paper_default();
+  z_slider_->setRange(0, grid_spec_.dims[2] - 1);
+  set_z_slice(-1);
   QSettings().setValue("last_sequence", folder);
   current_ = -1;
   scan_list_->clear();
@@ -280,6 +304,27 @@ std::optional<QString> MainWindow::open_labels(const QString& folder, bool inter
   if (fs::exists(dir / "grid.yaml")) grid_spec_ = GridSpec::from_yaml_file(dir / "grid.yaml");
   set_voxel_source(VoxelSource::Labels);
   return std::nullopt;
+}
+
+std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {
+  const fs::path dir = folder.toStdString();
+  if (!fs::is_directory(dir)) {
+    const QString message = tr("%1: folder does not exist").arg(folder);
+    if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
+    return message;
+  }
+  compare_dir_ = dir;
+  set_compare(true);
+  return std::nullopt;
+}
+
+void MainWindow::set_z_slice(int k) {
+  z_slice_ = k;
+  if (z_slider_) {
+    const QSignalBlocker block(z_slider_);
+    z_slider_->setValue(k < 0 ? z_slider_->maximum() : k);
+  }
+  apply_legend_filter();
 }
 
 void MainWindow::choose_sequence() {
@@ -355,13 +400,25 @@ void MainWindow::load_grid() {
   }
   const bool difference = source_ == VoxelSource::Difference;
   // The legend filters classes; the difference layer's labels are kinds.
-  scene_view_->set_voxel_filter(difference ? VoxelFilter{} : legend_filter(), false);
+  VoxelFilter filter = legend_filter();
+  if (difference) {
+    const int k_max = filter.k_max;
+    filter = VoxelFilter{};
+    filter.k_max = k_max;
+  }
+  scene_view_->set_voxel_filter(filter, false);
   scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, grid_spec_, difference ? difference_palette() : classes);
   if (compare_) {
-    auto truth = read_grid(VoxelSource::Truth);
-    if (truth) compare_grid_ = std::move(*truth);
+    std::optional<OccupancyGrid> other;
+    if (compare_dir_) {
+      const fs::path file = *compare_dir_ / (layout::frame_name(sequence_->frame(static_cast<size_t>(current_))) + ".npy");
+      if (fs::exists(file)) other = read_occupancy(file, OccupancyFormat::WildOcc, grid_spec_, sequence_->ontology());
+    } else {
+      other = read_grid(VoxelSource::Truth);
+    }
+    if (other) compare_grid_ = std::move(*other);
     compare_view_->set_voxel_filter(legend_filter(), false);
-    compare_view_->show_voxels(truth ? &compare_grid_ : nullptr, grid_spec_, classes);
+    compare_view_->show_voxels(other ? &compare_grid_ : nullptr, grid_spec_, classes);
   }
   update_legend();
 }
@@ -390,6 +447,7 @@ void MainWindow::update_legend() {
 
 VoxelFilter MainWindow::legend_filter() const {
   VoxelFilter filter;
+  if (z_slice_ >= 0) filter.k_max = z_slice_;
   for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
     QTreeWidgetItem* item = legend_->topLevelItem(r);
     filter.visible[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(0) == Qt::Checked;
@@ -398,7 +456,13 @@ VoxelFilter MainWindow::legend_filter() const {
 }
 
 void MainWindow::apply_legend_filter() {
-  if (source_ != VoxelSource::Difference) scene_view_->set_voxel_filter(legend_filter());
+  if (source_ != VoxelSource::Difference) {
+    scene_view_->set_voxel_filter(legend_filter());
+  } else {
+    VoxelFilter kinds;
+    kinds.k_max = legend_filter().k_max;
+    scene_view_->set_voxel_filter(kinds);
+  }
   if (compare_) compare_view_->set_voxel_filter(legend_filter());
 }
 

@@ -39,6 +39,11 @@ class MainWindow : public QMainWindow {
   // they show the error (when interactive) and return it; empty on success.
   std::optional<QString> open_sequence(const QString& folder, bool interactive = true);
   std::optional<QString> open_labels(const QString& folder, bool interactive = true);
+  // The compare view shows this folder's grids instead of the truth (e.g. a
+  // --mode single run beside the c2f one).
+  std::optional<QString> open_compare_labels(const QString& folder, bool interactive = true);
+  // Hides voxels above layer k (z-slice); k < 0 shows all.
+  void set_z_slice(int k);
   void show_scan(int index);
   void set_voxel_source(VoxelSource source);
   void pick_voxel(const VoxelIndex& voxel);
@@ -77,7 +82,9 @@ class MainWindow : public QMainWindow {
   std::optional<OccupancyGrid> read_grid(VoxelSource source);
 
   std::optional<Sequence> sequence_;
-  std::optional<std::filesystem::path> labels_dir_;
+  std::optional<std::filesystem::path> labels_dir_, compare_dir_;
+  int z_slice_ = -1;
+  QSlider* z_slider_ = nullptr;
   GridSpec grid_spec_;
   OccupancyGrid grid_, compare_grid_;
   bool compare_ = false;

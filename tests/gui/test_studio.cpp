@@ -75,6 +75,23 @@ class TestStudio : public QObject {
     QVERIFY(window.compare_view()->voxel_face_count() > 1000);
     window.set_compare(false);
     QVERIFY(!window.compare_view()->isVisible());
+    // A second labels folder instead of the truth, e.g. another --mode.
+    QVERIFY(!window.open_compare_labels(labels_, false));
+    window.set_voxel_source(VoxelSource::Labels);
+    QCOMPARE(window.compare_view()->voxel_face_count(), window.scene_view()->voxel_face_count());
+  }
+
+  void the_z_slice_hides_upper_layers() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    const size_t all = window.scene_view()->voxel_face_count();
+    window.set_z_slice(12);  // z < 0.6 m: ground and the lowest part of objects
+    const size_t sliced = window.scene_view()->voxel_face_count();
+    QVERIFY(sliced > 0 && sliced < all);
+    window.set_z_slice(-1);
+    QCOMPARE(window.scene_view()->voxel_face_count(), all);
   }
 
   void shows_the_pipeline_window_meshes() {
