@@ -292,13 +292,16 @@ std::optional<QString> MainWindow::open_sequence(const QString& folder, bool int
   return std::nullopt;
 }
 
+std::optional<QString> MainWindow::missing_labels_folder(const QString& folder, bool interactive) {
+  if (fs::is_directory(folder.toStdString())) return std::nullopt;
+  const QString message = tr("%1: folder does not exist").arg(folder);
+  if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
+  return message;
+}
+
 std::optional<QString> MainWindow::open_labels(const QString& folder, bool interactive) {
+  if (auto error = missing_labels_folder(folder, interactive)) return error;
   const fs::path dir = folder.toStdString();
-  if (!fs::is_directory(dir)) {
-    const QString message = tr("%1: folder does not exist").arg(folder);
-    if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
-    return message;
-  }
   labels_dir_ = dir;
   world_folder_.reset();
   if (fs::exists(dir / "grid.yaml")) grid_spec_ = GridSpec::from_yaml_file(dir / "grid.yaml");
@@ -307,13 +310,8 @@ std::optional<QString> MainWindow::open_labels(const QString& folder, bool inter
 }
 
 std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {
-  const fs::path dir = folder.toStdString();
-  if (!fs::is_directory(dir)) {
-    const QString message = tr("%1: folder does not exist").arg(folder);
-    if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
-    return message;
-  }
-  compare_dir_ = dir;
+  if (auto error = missing_labels_folder(folder, interactive)) return error;
+  compare_dir_ = fs::path(folder.toStdString());
   set_compare(true);
   return std::nullopt;
 }

@@ -77,6 +77,8 @@ class MainWindow : public QMainWindow {
   void apply_legend_filter();
   VoxelFilter legend_filter() const;
   void show_shortcuts();
+  // The error for a labels folder that does not exist (shown when interactive).
+  std::optional<QString> missing_labels_folder(const QString& folder, bool interactive);
   std::vector<std::vector<Eigen::Vector3f>> guides_for(size_t scan) const;
   std::optional<std::filesystem::path> grid_file(VoxelSource source) const;
   std::optional<OccupancyGrid> read_grid(VoxelSource source);
