@@ -1,6 +1,7 @@
 // wildocc-studio: the GUI. `wildocc-studio [SEQ] [--scan N] [--screenshot OUT.png]`
 #include <QApplication>
 #include <QCommandLineParser>
+#include <array>
 #include <cstdio>
 
 #include "app/studio/main_window.h"
@@ -23,7 +24,9 @@ int main(int argc, char** argv) {
   QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
   QCommandLineOption compare_labels("compare-labels", "show this labels folder in the second view instead of the truth", "DIR");
   QCommandLineOption window_layer("window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME");
-  parser.addOptions({scan, screenshot, labels, layer, compare, compare_labels, window_layer});
+  QCommandLineOption clip("clip", "hide voxels outside the index box I0,J0,K0,I1,J1,K1 (inclusive)", "BOX");
+  QCommandLineOption coloring("coloring", "colour points by class, intensity, height or scan (source scan)", "MODE");
+  parser.addOptions({scan, screenshot, labels, layer, compare, compare_labels, window_layer, clip, coloring});
   parser.process(app);
 
   wildocc::MainWindow window;
@@ -59,8 +62,28 @@ int main(int argc, char** argv) {
       }
       window.set_window_layer(static_cast<int>(names.indexOf(name)), true);
     }
+    if (parser.isSet(clip)) {
+      const QStringList parts = parser.value(clip).split(',');
+      std::array<int, 6> v{};
+      bool ok = parts.size() == 6;
+      for (int n = 0; ok && n < 6; ++n) v[static_cast<size_t>(n)] = parts[n].toInt(&ok);
+      if (!ok) {
+        std::fprintf(stderr, "error: --clip %s: expected six integers I0,J0,K0,I1,J1,K1\n", qPrintable(parser.value(clip)));
+        return 1;
+      }
+      window.set_clip_box(std::pair{wildocc::VoxelIndex{v[0], v[1], v[2]}, wildocc::VoxelIndex{v[3], v[4], v[5]}});
+    }
+    const QStringList modes{"class", "intensity", "height", "scan"};
+    if (parser.isSet(coloring)) {
+      if (!modes.contains(parser.value(coloring))) {
+        std::fprintf(stderr, "error: --coloring %s: expected class, intensity, height or scan\n", qPrintable(parser.value(coloring)));
+        return 1;
+      }
+      window.set_coloring(static_cast<wildocc::CloudColoring>(modes.indexOf(parser.value(coloring))));
+    }
   }
   if (batch) return wildocc::write_screenshot(window, parser.value(screenshot)) ? 0 : 2;
+  window.restore_settings();
   window.show();
   return app.exec();
 }

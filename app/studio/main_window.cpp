@@ -1,6 +1,12 @@
 #include "app/studio/main_window.h"
 
 #include <QAction>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QCryptographicHash>
+#include <QFormLayout>
+#include <QSpinBox>
+#include <QStandardPaths>
 #include <QActionGroup>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -15,6 +21,7 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QTreeWidget>
+#include <QHBoxLayout>
 #include <QVBoxLayout>
 #include <algorithm>
 
@@ -29,6 +36,9 @@
 #include "core/rellis/projection.h"
 #include "widgets/views/image_view.h"
 #include "widgets/views/scene_view.h"
+#include "widgets/jobs/background_job.h"
+#include "core/common/progress.h"
+#include "core/rellis/sequence.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -57,6 +67,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     else toggle_play();
   });
   connect(scene_view_, &SceneView::voxel_picked, this, &MainWindow::pick_voxel);
+  job_ = new BackgroundJob(this);
   build_docks();
   build_actions();
   update_title();
@@ -75,6 +86,8 @@ void MainWindow::build_actions() {
     const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a second folder of WildOcc .npy grids"));
     if (!folder.isEmpty()) open_compare_labels(folder);
   });
+  recent_menu_ = file->addMenu(tr("&Recent sequences"));
+  update_recent_menu();
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -144,11 +157,13 @@ void MainWindow::build_actions() {
   auto* coloring = new QActionGroup(this);
   const std::pair<const char*, CloudColoring> modes[] = {
       {"Colour by &class", CloudColoring::Class}, {"Colour by &intensity", CloudColoring::Intensity},
-      {"Colour by &height", CloudColoring::Height}};
+      {"Colour by &height", CloudColoring::Height}, {"Colour by &source scan (aggregated cloud)", CloudColoring::SourceScan}};
   int n = 1;
   std::vector<QAction*> all{open, open_labels, quit, next, previous, first, last, play_action_, points, overlay, guides};
   for (const auto& [label, mode] : modes) {
-    QAction* a = view->addAction(tr(label), this, [this, mode = mode] { scene_view_->set_coloring(mode); });
+    QAction* a = view->addAction(tr(label), this, [this, mode = mode] { set_coloring(mode); });
+    a->setData(static_cast<int>(mode));
+    coloring_actions_.push_back(a);
     a->setCheckable(true);
     a->setChecked(mode == CloudColoring::Class);
     a->setShortcut(QKeySequence(Qt::ALT | static_cast<Qt::Key>(Qt::Key_0 + n++)));
@@ -163,6 +178,15 @@ void MainWindow::build_actions() {
   QAction* reset = view->addAction(tr("&Reset camera"), scene_view_, &SceneView::reset_camera);
   reset->setShortcut(Qt::Key_R);
   all.push_back(reset);
+  QAction* clip = view->addAction(tr("Clip to &box (see the Clipping box panel)"), this, [this] { clip_check_->toggle(); });
+  clip->setShortcut(Qt::Key_B);
+  all.push_back(clip);
+
+  QMenu* pipeline = menuBar()->addMenu(tr("&Pipeline"));
+  QAction* generate = pipeline->addAction(tr("&Generate ground truth for this scan's window"), this, [this] { generate_current_window(); });
+  generate->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
+  generate->setToolTip(tr("Runs wildocc generate for the window holding this scan, in the background; results are cached"));
+  all.push_back(generate);
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   QAction* shortcuts = help->addAction(tr("&Shortcuts"), this, &MainWindow::show_shortcuts);
   shortcuts->setShortcut(QKeySequence::HelpContents);
@@ -265,7 +289,68 @@ void MainWindow::build_docks() {
   properties_dock->setObjectName("properties");
   properties_dock->setWidget(properties_);
   addDockWidget(Qt::LeftDockWidgetArea, properties_dock);
+  build_clip_dock();
   resizeDocks({sequence_dock, camera_dock}, {200, 420}, Qt::Horizontal);
+}
+
+void MainWindow::build_clip_dock() {
+  auto* panel = new QWidget(this);
+  auto* form = new QFormLayout(panel);
+  clip_check_ = new QCheckBox(tr("Hide voxels outside the box"), panel);
+  clip_check_->setFocusPolicy(Qt::NoFocus);
+  form->addRow(clip_check_);
+  const char* axes[3] = {"i (x)", "j (y)", "k (z)"};
+  for (int a = 0; a < 3; ++a) {
+    auto* row = new QWidget(panel);
+    auto* h = new QHBoxLayout(row);
+    h->setContentsMargins(0, 0, 0, 0);
+    for (int end = 0; end < 2; ++end) {
+      QSpinBox* spin = clip_spins_[static_cast<size_t>(2 * a + end)] = new QSpinBox(row);
+      spin->setRange(0, grid_spec_.dims[static_cast<size_t>(a)] - 1);
+      spin->setValue(end == 0 ? 0 : grid_spec_.dims[static_cast<size_t>(a)] - 1);
+      h->addWidget(spin);
+      connect(spin, qOverload<int>(&QSpinBox::valueChanged), this, [this] {
+        if (clip_check_->isChecked()) clip_check_->toggled(true);
+      });
+    }
+    form->addRow(tr(axes[a]), row);
+  }
+  connect(clip_check_, &QCheckBox::toggled, this, [this](bool on) {
+    if (!on) {
+      clip_box_.reset();
+    } else {
+      VoxelIndex lo, hi;
+      for (size_t a = 0; a < 3; ++a) {
+        lo[a] = std::min(clip_spins_[2 * a]->value(), clip_spins_[2 * a + 1]->value());
+        hi[a] = std::max(clip_spins_[2 * a]->value(), clip_spins_[2 * a + 1]->value());
+      }
+      clip_box_ = std::pair{lo, hi};
+    }
+    apply_legend_filter();
+    if (sequence_ && current_ >= 0) scene_view_->set_guides(guides_for(static_cast<size_t>(current_)));
+  });
+  auto* dock = new QDockWidget(tr("Clipping box"), this);
+  dock->setObjectName("clip");
+  dock->setWidget(panel);
+  addDockWidget(Qt::LeftDockWidgetArea, dock);
+}
+
+void MainWindow::set_coloring(CloudColoring coloring) {
+  for (QAction* a : coloring_actions_) a->setChecked(a->data().toInt() == static_cast<int>(coloring));
+  scene_view_->set_coloring(coloring);
+  compare_view_->set_coloring(coloring);
+}
+
+void MainWindow::set_clip_box(std::optional<std::pair<VoxelIndex, VoxelIndex>> box) {
+  if (box) {
+    for (size_t a = 0; a < 3; ++a) {
+      const QSignalBlocker b0(clip_spins_[2 * a]), b1(clip_spins_[2 * a + 1]);
+      clip_spins_[2 * a]->setValue(box->first[a]);
+      clip_spins_[2 * a + 1]->setValue(box->second[a]);
+    }
+  }
+  if (clip_check_->isChecked() == box.has_value()) clip_check_->toggled(box.has_value());
+  else clip_check_->setChecked(box.has_value());
 }
 
 std::optional<QString> MainWindow::open_sequence(const QString& folder, bool interactive) {
@@ -281,7 +366,19 @@ std::optional<QString> MainWindow::open_sequence(const QString& folder, bool int
   grid_spec_ = fs::exists(grid_file) ? GridSpec::from_yaml_file(grid_file) : GridSpec::paper_default();
   z_slider_->setRange(0, grid_spec_.dims[2] - 1);
   set_z_slice(-1);
-  QSettings().setValue("last_sequence", folder);
+  for (size_t a = 0; a < 3; ++a)
+    for (size_t end = 0; end < 2; ++end) clip_spins_[2 * a + end]->setRange(0, grid_spec_.dims[a] - 1);
+  QSettings settings;
+  settings.setValue("last_sequence", folder);
+  QStringList recent = recent_sequences();
+  recent.removeAll(folder);
+  recent.prepend(folder);
+  settings.setValue("recent_sequences", QVariant(recent.mid(0, 8)));
+  update_recent_menu();
+  labels_dir_.reset();
+  compare_dir_.reset();
+  world_folder_.reset();
+  compare_world_folder_.reset();
   current_ = -1;
   scan_list_->clear();
   for (size_t i = 0; i < sequence_->size(); ++i)
@@ -312,6 +409,7 @@ std::optional<QString> MainWindow::open_labels(const QString& folder, bool inter
 std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {
   if (auto error = missing_labels_folder(folder, interactive)) return error;
   compare_dir_ = fs::path(folder.toStdString());
+  compare_world_folder_.reset();
   set_compare(true);
   return std::nullopt;
 }
@@ -399,11 +497,7 @@ void MainWindow::load_grid() {
   const bool difference = source_ == VoxelSource::Difference;
   // The legend filters classes; the difference layer's labels are kinds.
   VoxelFilter filter = legend_filter();
-  if (difference) {
-    const int k_max = filter.k_max;
-    filter = VoxelFilter{};
-    filter.k_max = k_max;
-  }
+  if (difference) filter.visible = VoxelFilter{}.visible;
   scene_view_->set_voxel_filter(filter, false);
   scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, grid_spec_, difference ? difference_palette() : classes);
   if (compare_) {
@@ -414,6 +508,7 @@ void MainWindow::load_grid() {
     } else {
       other = read_grid(VoxelSource::Truth);
     }
+    if (source_ == VoxelSource::None) other.reset();  // both views follow the voxel layer's on/off
     if (other) compare_grid_ = std::move(*other);
     compare_view_->set_voxel_filter(legend_filter(), false);
     compare_view_->show_voxels(other ? &compare_grid_ : nullptr, grid_spec_, classes);
@@ -426,7 +521,9 @@ void MainWindow::set_compare(bool on) {
   compare_action_->setChecked(on);
   compare_view_->setVisible(on);
   if (on && sequence_ && current_ >= 0) {
-    compare_view_->show_scan(sequence_->load_scan(static_cast<size_t>(current_)), grid_spec_, sequence_->ontology());
+    compare_view_->show_scan(sequence_->load_scan(static_cast<size_t>(current_)), grid_spec_, sequence_->ontology(), static_cast<uint32_t>(current_));
+    compare_view_->set_guides(guides_for(static_cast<size_t>(current_)));
+    update_world_layers();
     load_grid();
   }
 }
@@ -446,6 +543,10 @@ void MainWindow::update_legend() {
 VoxelFilter MainWindow::legend_filter() const {
   VoxelFilter filter;
   if (z_slice_ >= 0) filter.k_max = z_slice_;
+  if (clip_box_) {
+    filter.box_min = clip_box_->first;
+    filter.box_max = clip_box_->second;
+  }
   for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
     QTreeWidgetItem* item = legend_->topLevelItem(r);
     filter.visible[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(0) == Qt::Checked;
@@ -457,8 +558,8 @@ void MainWindow::apply_legend_filter() {
   if (source_ != VoxelSource::Difference) {
     scene_view_->set_voxel_filter(legend_filter());
   } else {
-    VoxelFilter kinds;
-    kinds.k_max = legend_filter().k_max;
+    VoxelFilter kinds = legend_filter();
+    kinds.visible = VoxelFilter{}.visible;
     scene_view_->set_voxel_filter(kinds);
   }
   if (compare_) compare_view_->set_voxel_filter(legend_filter());
@@ -487,9 +588,12 @@ void MainWindow::show_scan(int index) {
   image_view_->show_image(image ? QString::fromStdString(image->string()) : QString());
   try {
     const Scan scan = sequence_->load_scan(i);
-    scene_view_->show_scan(scan, grid_spec_, sequence_->ontology());
-    if (compare_) compare_view_->show_scan(scan, grid_spec_, sequence_->ontology());
+    scene_view_->show_scan(scan, grid_spec_, sequence_->ontology(), static_cast<uint32_t>(i));
     scene_view_->set_guides(guides_for(i));
+    if (compare_) {
+      compare_view_->show_scan(scan, grid_spec_, sequence_->ontology(), static_cast<uint32_t>(i));
+      compare_view_->set_guides(guides_for(i));
+    }
     update_world_layers();
     update_overlay(scan);
     status_->setText(tr("scan %1 of %2 · %3 points of %4 records")
@@ -510,17 +614,24 @@ void MainWindow::set_window_layer(int layer, bool on) {
 
 void MainWindow::update_world_layers() {
   if (!sequence_ || current_ < 0) return;
+  update_world_layers_of(*scene_view_, labels_dir_, world_folder_);
+  if (compare_ && compare_dir_) update_world_layers_of(*compare_view_, compare_dir_, compare_world_folder_);
+}
+
+// `loaded`: the intermediate folder whose files the view holds now.
+void MainWindow::update_world_layers_of(SceneView& view, const std::optional<fs::path>& labels,
+                                        std::optional<fs::path>& loaded) {
   using W = SceneLayers::WorldLayer;
   const W kinds[4] = {W::Aggregate, W::GroundMesh, W::NonGroundMesh, W::SceneMesh};
   const char* files[4] = {"aggregated.ply", "ground_mesh.ply", "non_ground_mesh.ply", "scene_mesh.ply"};
   bool any = false;
   for (QAction* a : world_actions_) any |= a->isChecked();
-  SceneLayers& layers = scene_view_->layers();
-  if (any && labels_dir_) {
-    const auto folder = intermediate_folder(*labels_dir_, *sequence_, static_cast<size_t>(current_));
-    if (folder != world_folder_) {
+  SceneLayers& layers = view.layers();
+  if (any && labels) {
+    const auto folder = intermediate_folder(*labels, *sequence_, static_cast<size_t>(current_));
+    if (folder != loaded) {
       layers.clear_world_layers();
-      world_folder_ = folder;
+      loaded = folder;
       if (folder) {
         try {
           if (fs::exists(*folder / files[0])) layers.set_world_cloud(read_point_cloud(*folder / files[0]));
@@ -530,14 +641,14 @@ void MainWindow::update_world_layers() {
           status_->setText(QString::fromStdString(e.what()));
         }
       } else {
-        status_->setText(tr("no intermediate outputs for this scan's window: run wildocc generate --save-intermediate"));
+        status_->setText(tr("no intermediate outputs for this scan's window: Pipeline › Generate (Ctrl+G), or wildocc generate --save-intermediate"));
       }
     }
   }
   const Eigen::Isometry3d world_from_ego = sequence_->poses()[static_cast<size_t>(current_)] * grid_spec_.sensor_to_ego.inverse();
   layers.set_ego_from_world(world_from_ego.inverse());
   for (int l = 0; l < 4; ++l) layers.set_world_visible(kinds[l], world_actions_[static_cast<size_t>(l)]->isChecked());
-  scene_view_->render_frame();
+  view.render_frame();
 }
 
 std::vector<std::vector<Eigen::Vector3f>> MainWindow::guides_for(size_t scan) const {
@@ -549,6 +660,20 @@ std::vector<std::vector<Eigen::Vector3f>> MainWindow::guides_for(size_t scan) co
   for (const auto& edge : camera_frustum(sequence_->calibration(), 4.0)) {
     lines.emplace_back();
     for (const auto& p : edge) lines.back().push_back((grid_spec_.sensor_to_ego * p).cast<float>());
+  }
+  const auto add_box = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    const auto corner = [&](int c) {
+      return Eigen::Vector3f((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+    };
+    for (int c = 0; c < 8; ++c)
+      for (int bit : {1, 2, 4})
+        if (!(c & bit)) lines.push_back({corner(c), corner(c | bit)});
+  };
+  add_box(grid_spec_.min, grid_spec_.max());
+  if (clip_box_) {
+    const auto& [lo, hi] = *clip_box_;
+    const double s = grid_spec_.voxel_size;
+    add_box(grid_spec_.min + s * Eigen::Vector3d(lo[0], lo[1], lo[2]), grid_spec_.min + s * Eigen::Vector3d(hi[0] + 1, hi[1] + 1, hi[2] + 1));
   }
   return lines;
 }
@@ -586,6 +711,79 @@ void MainWindow::toggle_play() {
 void MainWindow::update_title() {
   setWindowTitle(sequence_ ? tr("%1 — WildOcc Studio").arg(QString::fromStdString(sequence_->root().string()))
                            : tr("WildOcc Studio"));
+}
+
+QStringList MainWindow::recent_sequences() const { return QSettings().value("recent_sequences").toStringList(); }
+
+void MainWindow::update_recent_menu() {
+  recent_menu_->clear();
+  const QStringList recent = recent_sequences();
+  for (int r = 0; r < recent.size(); ++r) {
+    QAction* a = recent_menu_->addAction(QString("&%1 %2").arg(r + 1).arg(recent[r]), this, [this, folder = recent[r]] { open_sequence(folder); });
+    a->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | static_cast<Qt::Key>(Qt::Key_1 + r)));
+  }
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::restore_settings() {
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (job_->running()) {
+    job_->cancel();
+    job_->wait();
+  }
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  QMainWindow::closeEvent(event);
+}
+
+QString MainWindow::cache_folder() const {
+  if (!sequence_) return {};
+  // One folder per sequence path, in the user's cache.
+  const QString root = QString::fromStdString(fs::absolute(sequence_->root()).lexically_normal().string());
+  const QString key = QCryptographicHash::hash(root.toUtf8(), QCryptographicHash::Sha1).toHex().left(12);
+  return QStandardPaths::writableLocation(QStandardPaths::CacheLocation) + "/generated/" +
+         QString::fromStdString(sequence_->root().filename().string()) + "-" + key;
+}
+
+void MainWindow::generate_current_window(const QString& out) {
+  if (!sequence_ || current_ < 0 || job_->running()) return;
+  const QString folder = out.isEmpty() ? cache_folder() : out;
+  GtConfig config;
+  const QString config_file = QSettings().value("pipeline/config").toString();
+  try {
+    if (!config_file.isEmpty()) config = GtConfig::from_yaml_file(config_file.toStdString());
+  } catch (const std::exception& e) {
+    status_->setText(QString::fromStdString(e.what()));
+    return;
+  }
+  config.grid = grid_spec_;
+  config.save_intermediate = true;  // the window layers come from these
+  const fs::path root = sequence_->root();
+  const size_t scan = static_cast<size_t>(current_);
+  // The job opens its own Sequence: the window may open another meanwhile.
+  job_->start(tr("Generating ground truth"), [root, scan, config, target = folder.toStdString()](Progress& progress) {
+    const Sequence seq = Sequence::open(root);
+    generate_ground_truth(seq, target, config, progress, scan);
+  });
+  auto connection = std::make_shared<QMetaObject::Connection>();
+  *connection = connect(job_, &BackgroundJob::finished, this, [this, folder, connection](bool ok, bool cancelled, const QString& error) {
+    disconnect(*connection);
+    if (ok) {
+      open_labels(folder, false);
+      world_folder_.reset();
+      update_world_layers();
+      status_->setText(tr("ground truth of this window in %1").arg(folder));
+    } else {
+      status_->setText(cancelled ? tr("generation cancelled; finished scans are kept and reused") : error);
+      if (!cancelled && isVisible()) QMessageBox::critical(this, tr("Generation failed"), error);
+    }
+  });
 }
 
 }  // namespace wildocc

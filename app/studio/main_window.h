@@ -13,6 +13,7 @@
 #include "core/grid/occupancy_grid.h"
 #include "core/grid/voxel_geometry.h"
 #include "core/rellis/sequence.h"
+#include "widgets/views/scene_layers.h"
 
 class QListWidget;
 class QSlider;
@@ -20,11 +21,15 @@ class QTimer;
 class QLabel;
 class QAction;
 class QTreeWidget;
+class QMenu;
+class QCheckBox;
+class QSpinBox;
 
 namespace wildocc {
 
 class SceneView;
 class ImageView;
+class BackgroundJob;
 
 // Difference: generated labels against the truth (core/metrics/grid_diff.h).
 enum class VoxelSource { None, Labels, Truth, Difference };
@@ -52,6 +57,19 @@ class MainWindow : public QMainWindow {
   // 0 aggregated cloud, 1 ground mesh, 2 non-ground mesh, 3 whole-scene mesh.
   void set_window_layer(int layer, bool on);
   SceneView* compare_view() const { return compare_view_; }
+  // Voxels outside [lo, hi] (indices, inclusive) are hidden; nullopt clears.
+  void set_coloring(CloudColoring coloring);
+  void set_clip_box(std::optional<std::pair<VoxelIndex, VoxelIndex>> box);
+  // Runs the ground-truth pipeline for the current scan's window on a worker
+  // thread (progress dialog, Cancel) into `out` (default: the studio's cache
+  // for this sequence, reused while the config is unchanged), then shows it.
+  void generate_current_window(const QString& out = {});
+  BackgroundJob& job() { return *job_; }
+  QString cache_folder() const;
+  // Recent sequences (QSettings), newest first.
+  QStringList recent_sequences() const;
+  // Window geometry and dock layout from the last interactive run.
+  void restore_settings();
 
   int current_scan() const { return current_; }
   VoxelSource voxel_source() const { return source_; }
@@ -77,6 +95,11 @@ class MainWindow : public QMainWindow {
   void apply_legend_filter();
   VoxelFilter legend_filter() const;
   void show_shortcuts();
+  void closeEvent(QCloseEvent* event) override;
+  void build_clip_dock();
+  void update_recent_menu();
+  void update_world_layers_of(SceneView& view, const std::optional<std::filesystem::path>& labels,
+                              std::optional<std::filesystem::path>& loaded);
   // The error for a labels folder that does not exist (shown when interactive).
   std::optional<QString> missing_labels_folder(const QString& folder, bool interactive);
   std::vector<std::vector<Eigen::Vector3f>> guides_for(size_t scan) const;
@@ -108,10 +131,15 @@ class MainWindow : public QMainWindow {
   QTimer* play_timer_ = nullptr;
   QLabel* status_ = nullptr;
   QAction* play_action_ = nullptr;
-  std::vector<QAction*> source_actions_;
+  std::vector<QAction*> source_actions_, coloring_actions_;
   // The pipeline's window layers (--save-intermediate), loaded when shown.
   std::array<QAction*, 4> world_actions_{};
-  std::optional<std::filesystem::path> world_folder_;
+  std::optional<std::filesystem::path> world_folder_, compare_world_folder_;
+  std::optional<std::pair<VoxelIndex, VoxelIndex>> clip_box_;
+  QCheckBox* clip_check_ = nullptr;
+  std::array<QSpinBox*, 6> clip_spins_{};
+  QMenu* recent_menu_ = nullptr;
+  BackgroundJob* job_ = nullptr;
   void update_world_layers();
 };
 

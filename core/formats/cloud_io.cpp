@@ -66,17 +66,20 @@ void check_attribute(size_t attribute_size, size_t n, const char* name) {
 }
 
 pcl::PCLPointCloud2 to_pcl(const std::vector<std::array<float, 3>>& xyz, const std::vector<float>& intensity,
-                           const std::vector<uint16_t>& labels, const std::vector<Rgb>& colors) {
+                           const std::vector<uint16_t>& labels, const std::vector<Rgb>& colors,
+                           const std::vector<uint32_t>& scans = {}) {
   const size_t n = xyz.size();
   check_attribute(intensity.size(), n, "intensity");
   check_attribute(labels.size(), n, "label");
   check_attribute(colors.size(), n, "rgb");
+  check_attribute(scans.size(), n, "scan");
   pcl::PCLPointCloud2 cloud;
   using F = pcl::PCLPointField;
   for (const char* axis : {"x", "y", "z"}) add_field(cloud, axis, F::FLOAT32, 4);
   if (!intensity.empty()) add_field(cloud, "intensity", F::FLOAT32, 4);
   if (!colors.empty()) add_field(cloud, "rgb", F::FLOAT32, 4);
   if (!labels.empty()) add_field(cloud, "label", F::UINT32, 4);
+  if (!scans.empty()) add_field(cloud, "scan", F::UINT32, 4);
   cloud.width = static_cast<uint32_t>(n);
   cloud.height = 1;
   cloud.is_dense = true;
@@ -88,6 +91,7 @@ pcl::PCLPointCloud2 to_pcl(const std::vector<std::array<float, 3>>& xyz, const s
     if (!intensity.empty()) put(cloud, p, cloud.fields[f++].offset, intensity[p]);
     if (!colors.empty()) put(cloud, p, cloud.fields[f++].offset, pack_rgb(colors[p]));
     if (!labels.empty()) put(cloud, p, cloud.fields[f++].offset, static_cast<uint32_t>(labels[p]));
+    if (!scans.empty()) put(cloud, p, cloud.fields[f++].offset, scans[p]);
   }
   return cloud;
 }
@@ -120,6 +124,10 @@ PointCloud from_pcl(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
       if (l > 0xFFFF) throw DataError(file, "point " + std::to_string(p) + ": label " + std::to_string(l) + " exceeds 65535");
       out.labels[p] = static_cast<uint16_t>(l);
     }
+  }
+  if (const auto* f = find_field(cloud, "scan"); f && f->datatype == pcl::PCLPointField::UINT32) {
+    out.source_scan.resize(n);
+    for (size_t p = 0; p < n; ++p) out.source_scan[p] = get<uint32_t>(cloud, p, *f);
   }
   for (size_t p = 0; p < n; ++p)
     for (float c : out.positions[p])
@@ -185,7 +193,7 @@ PointCloud read_point_cloud(const fs::path& file) {
 
 void write_point_cloud(const fs::path& file, const PointCloud& c) {
   require_extension(file);
-  const pcl::PCLPointCloud2 cloud = to_pcl(c.positions, c.intensity, c.labels, c.colors);
+  const pcl::PCLPointCloud2 cloud = to_pcl(c.positions, c.intensity, c.labels, c.colors, c.source_scan);
   write_file_atomically(file, [&](const fs::path& tmp) {
     int rc = is_pcd(file) ? pcl::PCDWriter().writeBinary(tmp.string(), cloud)
                           : pcl::PLYWriter().writeBinary(tmp.string(), cloud, Eigen::Vector4f::Zero(),

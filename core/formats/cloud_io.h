@@ -17,6 +17,7 @@ struct PointCloud {
   std::vector<float> intensity;
   std::vector<uint16_t> labels;
   std::vector<Rgb> colors;
+  std::vector<uint32_t> source_scan;  // "scan" property: which scan each point came from
   size_t size() const { return positions.size(); }
 };
 

@@ -25,7 +25,7 @@ constexpr FaceDef kFaces[6] = {
 VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter) {
   VoxelFaces out;
   const auto& d = spec.dims;
-  auto shown = [&](int i, int j, int k) { return grid.contains(i, j, k) && filter.shows(grid.at(i, j, k), k); };
+  auto shown = [&](int i, int j, int k) { return grid.contains(i, j, k) && filter.shows(grid.at(i, j, k), i, j, k); };
   for (int i = 0; i < d[0]; ++i)
     for (int j = 0; j < d[1]; ++j)
       for (int k = 0; k < d[2]; ++k) {
@@ -78,7 +78,7 @@ std::optional<VoxelHit> first_voxel_on_ray(const OccupancyGrid& grid, const Grid
   }
   double t = t0;
   while (grid.contains(v[0], v[1], v[2])) {
-    if (filter.shows(grid.at(v[0], v[1], v[2]), v[2])) return VoxelHit{{v[0], v[1], v[2]}, t};
+    if (filter.shows(grid.at(v[0], v[1], v[2]), v[0], v[1], v[2])) return VoxelHit{{v[0], v[1], v[2]}, t};
     int axis = 0;
     if (t_max[1] < t_max[axis]) axis = 1;
     if (t_max[2] < t_max[axis]) axis = 2;

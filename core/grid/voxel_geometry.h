@@ -14,15 +14,23 @@
 
 namespace wildocc {
 
-// Which labels are drawn; 0 (empty) and 255 (ignore) are never drawn.
+// Which voxels are drawn: by label (0 empty and 255 ignore never are), a
+// z-slice, and a clipping box of voxel indices (inclusive on both ends).
 struct VoxelFilter {
   std::array<bool, 256> visible{};
   int k_max = 1 << 30;  // z-slice: voxels with k > k_max are hidden
+  VoxelIndex box_min{0, 0, 0};
+  VoxelIndex box_max{1 << 30, 1 << 30, 1 << 30};
   VoxelFilter() {
     visible.fill(true);
     visible[0] = visible[255] = false;
   }
-  bool shows(uint8_t label, int k) const { return visible[label] && k <= k_max; }
+  bool in_box(int i, int j, int k) const {
+    return i >= box_min[0] && j >= box_min[1] && k >= box_min[2] && i <= box_max[0] && j <= box_max[1] &&
+           k <= box_max[2] && k <= k_max;
+  }
+  bool shows(uint8_t label, int i, int j, int k) const { return visible[label] && in_box(i, j, k); }
+  bool clips() const { return box_min != VoxelIndex{0, 0, 0} || box_max[0] < (1 << 30) || box_max[1] < (1 << 30) || box_max[2] < (1 << 30); }
 };
 
 struct VoxelFaces {

@@ -36,6 +36,7 @@ struct Candidate {
   uint32_t order; // arrival order: the first point of a cell is kept
   Eigen::Vector3f point;
   uint16_t label;
+  float intensity;
   uint32_t scan;
   bool ground;
 };
@@ -82,7 +83,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
       if ((w.array() < lo_f.array()).any() || (w.array() > hi_f.array()).any()) continue;
       const bool ground = std::find(ground_ids.begin(), ground_ids.end(), label) != ground_ids.end();
       const double thin = ground ? config.thin_ground : config.thin_non_ground;
-      out.push_back({cell_key(w, thin, ground), 0, w, label, static_cast<uint32_t>(i), ground});
+      out.push_back({cell_key(w, thin, ground), 0, w, label, q.intensity, static_cast<uint32_t>(i), ground});
     }
     std::lock_guard lock(progress_mutex);
     progress.advance(++done);
@@ -114,6 +115,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
   for (const auto& c : all) {
     cloud.points.push_back(c.point);
     cloud.labels.push_back(c.label);
+    cloud.intensity.push_back(c.intensity);
     cloud.scan.push_back(c.scan);
     cloud.ground.push_back(c.ground);
   }

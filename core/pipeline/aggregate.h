@@ -16,6 +16,7 @@ class Progress;
 struct AggregatedCloud {
   std::vector<Eigen::Vector3f> points;  // world frame
   std::vector<uint16_t> labels;         // raw ids
+  std::vector<float> intensity;         // as read from the scan
   std::vector<uint32_t> scan;           // index of the scan each point was seen from
   std::vector<uint8_t> ground;          // 1: ground class
   std::vector<Eigen::Vector3f> sensor_origin_of_scan;  // indexed by scan − first_scan

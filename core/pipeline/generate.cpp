@@ -89,6 +89,8 @@ void save_aggregate(const AggregatedCloud& cloud, const Ontology& ontology, cons
   for (size_t i = 0; i < cloud.size(); ++i) {
     pc.positions.push_back({cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()});
     pc.labels.push_back(cloud.labels[i]);
+    if (!cloud.intensity.empty()) pc.intensity.push_back(cloud.intensity[i]);
+    pc.source_scan.push_back(cloud.scan[i]);
     const RawClass* cls = ontology.find_raw(cloud.labels[i]);
     pc.colors.push_back(cls ? cls->color : Rgb{0, 0, 0});
   }
@@ -116,13 +118,14 @@ fs::path vote_side_path(const fs::path& out, uint32_t frame) { return out / (lay
 
 std::optional<fs::path> intermediate_folder(const fs::path& out, const Sequence& seq, size_t scan) {
   try {
+    // Not the manifest's window list: a resumed run that skipped a window
+    // does not list it.
     const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
-    for (const auto& w : manifest.at("windows")) {
-      const size_t first = w.at("first_scan"), last = w.at("last_scan");
-      if (scan < first || scan >= last || first >= seq.size()) continue;
-      const fs::path folder = out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first)));
-      if (fs::is_directory(folder)) return folder;
-    }
+    const size_t window = manifest.at("config").at("window");
+    if (window == 0 || scan >= seq.size()) return std::nullopt;
+    const size_t first = scan / window * window;
+    const fs::path folder = out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first)));
+    if (fs::is_directory(folder)) return folder;
   } catch (const std::exception&) {
   }
   return std::nullopt;
@@ -142,7 +145,8 @@ double peak_rss_gb() {
   return 0;
 }
 
-GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress) {
+GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress,
+                                     std::optional<size_t> only_window_of) {
   if (seq.size() == 0) throw DataError(seq.root(), "the sequence has no scans");
   if (!seq.has_labels()) throw DataError(seq.root(), "the sequence has no labels to vote with");
   if (c.window <= 0) throw Error("window must be positive");
@@ -154,6 +158,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   GenerateReport report;
   for (size_t first = 0; first < seq.size(); first += static_cast<size_t>(c.window)) {
     const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
+    if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
     std::vector<size_t> todo;
     for (size_t i = first; i < last; ++i)
       if (!(resume && fs::exists(label_path(out, seq.frame(i))) && fs::exists(vote_side_path(out, seq.frame(i))))) todo.push_back(i);

@@ -37,12 +37,14 @@ struct GenerateReport {
   double vote_seconds = 0;
 };
 
+// `only_window_of`: process just the window holding that scan (the studio's
+// "generate this window"); the other windows are left as they are.
 GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesystem::path& out, const GtConfig& config,
-                                     Progress& progress);
+                                     Progress& progress, std::optional<size_t> only_window_of = std::nullopt);
 
 std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t frame);
-// The --save-intermediate folder of the window holding scan `scan`, from
-// OUT/manifest.json; empty when there is none.
+// The --save-intermediate folder of the window holding scan `scan` (window
+// size from OUT/manifest.json's config); empty when there is none.
 std::optional<std::filesystem::path> intermediate_folder(const std::filesystem::path& out, const Sequence& sequence,
                                                          size_t scan);
 double peak_rss_gb();

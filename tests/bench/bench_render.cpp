@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
   view.set_points_visible(false);
   std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces: %.1f ms a frame\n", dense.occupied_count(),
               view.voxel_face_count(), frame_ms(view, 3));
+  view.set_interacting(true);
+  std::printf("  while the camera moves (its coarse stand-in, %zu faces): %.1f ms a frame\n", view.layers().light_face_count(),
+              frame_ms(view, 10));
+  view.set_interacting(false);
 
   QElapsedTimer timer;
   const int switches = 20;

@@ -19,6 +19,7 @@ class TestCloudIo : public QObject {
       c.intensity.push_back(0.001f * i);
       c.labels.push_back(static_cast<uint16_t>(i % 5 == 0 ? 19 : 3));
       c.colors.push_back({static_cast<uint8_t>(i), 100, static_cast<uint8_t>(200 - i)});
+      c.source_scan.push_back(static_cast<uint32_t>(1000 + i / 7));
     }
     return c;
   }
@@ -33,6 +34,7 @@ class TestCloudIo : public QObject {
       QCOMPARE(r.intensity, c.intensity);
       QCOMPARE(r.labels, c.labels);
       QCOMPARE(r.colors, c.colors);
+      QCOMPARE(r.source_scan, c.source_scan);
     }
     QVERIFY(test::read_bytes(path("c.ply")).starts_with("ply\nformat binary_little_endian"));
   }

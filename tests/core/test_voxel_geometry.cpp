@@ -2,6 +2,7 @@
 // and pick logic, testable without a GPU.
 #include <QtTest/QtTest>
 
+#include "core/grid/grid_lod.h"
 #include "core/grid/voxel_geometry.h"
 #include "core/rellis/projection.h"
 #include "tests/support/test_support.h"
@@ -32,6 +33,42 @@ class TestVoxelGeometry : public QObject {
     QCOMPARE(exposed_faces(occ, g, slice).face_count(), size_t(0));
     occ.set(5, 5, 5, 255);  // ignore is never drawn
     QCOMPARE(exposed_faces(occ, g, {}).face_count(), size_t(10));
+  }
+
+  void the_clipping_box_hides_voxels_outside_it() {
+    const GridSpec g = grid();
+    OccupancyGrid occ(g.dims);
+    occ.set(2, 2, 2, 1);
+    occ.set(7, 7, 7, 1);
+    VoxelFilter box;
+    box.box_min = {0, 0, 0};
+    box.box_max = {4, 4, 4};
+    QVERIFY(box.clips());
+    QVERIFY(!VoxelFilter{}.clips());
+    QCOMPARE(exposed_faces(occ, g, box).face_count(), size_t(6));
+    const auto outside = first_voxel_on_ray(occ, g, box, g.center(7, 7, 7) - Eigen::Vector3d(3, 0, 0), {1, 0, 0});
+    QVERIFY(!outside);  // the clipped voxel cannot be picked
+    const auto inside = first_voxel_on_ray(occ, g, box, g.center(2, 2, 2) - Eigen::Vector3d(3, 0, 0), {1, 0, 0});
+    QVERIFY(inside);
+    QCOMPARE(inside->voxel, (VoxelIndex{2, 2, 2}));
+  }
+
+  void a_coarse_grid_keeps_each_blocks_most_frequent_shown_label() {
+    const GridSpec g = grid();
+    OccupancyGrid occ(g.dims);
+    occ.set(0, 0, 0, 3);
+    occ.set(1, 0, 0, 3);
+    occ.set(1, 1, 0, 2);  // block (0,0,0): two 3s beat one 2
+    occ.set(9, 9, 9, 5);  // block (4,4,4)
+    const CoarseGrid coarse = coarsen(occ, g, {}, 2);
+    QCOMPARE(coarse.spec.dims, (VoxelIndex{5, 5, 5}));
+    QCOMPARE(coarse.spec.voxel_size, 0.4);
+    QCOMPARE(coarse.grid.at(0, 0, 0), uint8_t(3));
+    QCOMPARE(coarse.grid.at(4, 4, 4), uint8_t(5));
+    QCOMPARE(coarse.grid.occupied_count(), size_t(2));
+    VoxelFilter no_bush;
+    no_bush.visible[3] = false;
+    QCOMPARE(coarsen(occ, g, no_bush, 2).grid.at(0, 0, 0), uint8_t(2));  // hidden classes do not vote
   }
 
   void faces_lie_on_voxel_boundaries() {

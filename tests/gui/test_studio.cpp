@@ -3,6 +3,8 @@
 #include <QtTest/QtTest>
 #include <QListWidget>
 #include <QTreeWidget>
+#include <QSettings>
+#include <QStandardPaths>
 #include <set>
 
 #include "app/studio/main_window.h"
@@ -13,6 +15,7 @@
 #include "core/rellis/sequence.h"
 #include "core/synth/synth_sequence.h"
 #include "tests/support/test_support.h"
+#include "widgets/jobs/background_job.h"
 #include "widgets/views/image_view.h"
 #include "widgets/views/scene_view.h"
 
@@ -25,6 +28,8 @@ class TestStudio : public QObject {
 
  private slots:
   void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);  // settings and cache away from the user's
+    QSettings().clear();
     sequence_ = QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
     SilentProgress quiet;
     GtConfig gt;
@@ -92,6 +97,65 @@ class TestStudio : public QObject {
     QVERIFY(sliced > 0 && sliced < all);
     window.set_z_slice(-1);
     QCOMPARE(window.scene_view()->voxel_face_count(), all);
+  }
+
+  void the_clipping_box_hides_voxels_outside_it() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    const size_t all = window.scene_view()->voxel_face_count();
+    window.set_clip_box(std::pair{VoxelIndex{0, 0, 0}, VoxelIndex{49, 99, 39}});  // the nearer half ahead
+    const size_t clipped = window.scene_view()->voxel_face_count();
+    QVERIFY(clipped > 0 && clipped < all);
+    QVERIFY(!window.scene_view()->pick({-1, -1}));
+    window.set_clip_box(std::nullopt);
+    QCOMPARE(window.scene_view()->voxel_face_count(), all);
+  }
+
+  void generates_the_window_in_the_background_and_can_cancel() {
+    const QString config = tmp_.path() + "/fast.yaml";
+    QFile file(config);
+    QVERIFY(file.open(QIODevice::WriteOnly));
+    file.write("depth_ground: 7\ndepth_non_ground: 8\n");
+    file.close();
+    QSettings().setValue("pipeline/config", config);
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    const QString out = tmp_.path() + "/studio-generated";
+    window.generate_current_window(out);
+    QVERIFY(window.job().running());
+    window.job().cancel();
+    window.job().wait();
+    QVERIFY(!window.job().running());
+    QCOMPARE(window.voxel_source(), VoxelSource::Truth);  // nothing shown from a cancelled run
+
+    window.generate_current_window(out);
+    QVERIFY(window.job().running());
+    QApplication::processEvents();  // the GUI thread is free while the job runs
+    QVERIFY(window.job().running());
+    window.job().wait();
+    QCOMPARE(window.voxel_source(), VoxelSource::Labels);
+    QVERIFY(window.shown_grid() && window.shown_grid()->occupied_count() > 1000);
+    QVERIFY(QFile::exists(out + "/intermediate/window_000000/aggregated.ply"));
+    for (int scan = 0; scan < 4; ++scan) QVERIFY(QFile::exists(out + QString("/%1.npy").arg(scan, 6, 10, QChar('0'))));
+    // The cache is reused: a second run finds every scan done.
+    const QDateTime written = QFileInfo(out + "/000000.npy").lastModified();
+    window.generate_current_window(out);
+    window.job().wait();
+    QCOMPARE(QFileInfo(out + "/000000.npy").lastModified(), written);
+    QSettings().remove("pipeline/config");
+  }
+
+  void remembers_recent_sequences() {
+    MainWindow window;
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QCOMPARE(window.recent_sequences().front(), sequence_);
+    QVERIFY(window.open_sequence(tmp_.path() + "/missing", false));
+    QCOMPARE(window.recent_sequences().front(), sequence_);  // a failed open is not remembered
+    QVERIFY(window.cache_folder().contains("generated"));
   }
 
   void shows_the_pipeline_window_meshes() {

@@ -14,7 +14,12 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkMatrix4x4.h>
 
+#include <QColor>
+#include <cmath>
+
 #include <algorithm>
+
+#include "core/grid/grid_lod.h"
 
 namespace wildocc {
 
@@ -43,6 +48,11 @@ struct SceneLayers::Impl {
   vtkNew<vtkPolyData> voxels;
   vtkNew<vtkPolyDataMapper> voxel_mapper;
   vtkNew<vtkActor> voxel_actor;
+  vtkNew<vtkPolyData> coarse_voxels;  // the lighter stand-in while the camera moves
+  vtkNew<vtkPolyDataMapper> coarse_mapper;
+  vtkNew<vtkActor> coarse_actor;
+  size_t coarse_faces = 0;
+  bool interacting = false, voxels_on = true;
   vtkNew<vtkPolyData> guides;
   vtkNew<vtkPolyDataMapper> guide_mapper;
   vtkNew<vtkActor> guide_actor;
@@ -53,6 +63,8 @@ struct SceneLayers::Impl {
   };
   std::array<World, 4> world;
   Scan scan;
+  uint32_t scan_index = 0;
+  PointCloud world_cloud;
   std::vector<Eigen::Vector3f> ego;
   const Ontology* ontology = nullptr;
   CloudColoring coloring = CloudColoring::Class;
@@ -72,6 +84,12 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->voxel_mapper->SetScalarModeToUseCellData();
   impl_->voxel_actor->SetMapper(impl_->voxel_mapper);
   impl_->renderer->AddActor(impl_->voxel_actor);
+  impl_->coarse_mapper->SetInputData(impl_->coarse_voxels);
+  impl_->coarse_mapper->SetColorModeToDirectScalars();
+  impl_->coarse_mapper->SetScalarModeToUseCellData();
+  impl_->coarse_actor->SetMapper(impl_->coarse_mapper);
+  impl_->coarse_actor->SetVisibility(false);
+  impl_->renderer->AddActor(impl_->coarse_actor);
   impl_->guide_mapper->SetInputData(impl_->guides);
   impl_->guide_actor->SetMapper(impl_->guide_mapper);
   impl_->guide_actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
@@ -93,20 +111,67 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
 
 void SceneLayers::set_world_cloud(const PointCloud& cloud) {
   vtkNew<vtkPoints> points;
+  points->SetNumberOfPoints(static_cast<vtkIdType>(cloud.size()));
   vtkNew<vtkCellArray> vertices;
-  vtkNew<vtkUnsignedCharArray> colors;
-  colors->SetNumberOfComponents(3);
   for (size_t i = 0; i < cloud.size(); ++i) {
     const auto& p = cloud.positions[i];
+    points->SetPoint(static_cast<vtkIdType>(i), p[0], p[1], p[2]);
     vertices->InsertNextCell(1);
-    vertices->InsertCellPoint(points->InsertNextPoint(p[0], p[1], p[2]));
-    const Rgb c = cloud.colors.empty() ? Rgb{230, 230, 230} : cloud.colors[i];
-    const unsigned char rgb[3] = {c[0], c[1], c[2]};
-    colors->InsertNextTypedTuple(rgb);
+    vertices->InsertCellPoint(static_cast<vtkIdType>(i));
   }
+  impl_->world_cloud = cloud;
   auto& w = impl_->world[0];
   w.data->SetPoints(points);
   w.data->SetVerts(vertices);
+  rebuild_world_colors();
+}
+
+namespace {
+// Blue (low) → green → red (high).
+void ramp(float t, unsigned char rgb[3]) {
+  t = std::clamp(t, 0.0f, 1.0f);
+  rgb[0] = static_cast<unsigned char>(255 * t);
+  rgb[1] = static_cast<unsigned char>(255 * (1 - std::abs(2 * t - 1)));
+  rgb[2] = static_cast<unsigned char>(255 * (1 - t));
+}
+
+// Neighbouring scans get clearly different hues (golden-angle steps).
+void scan_color(uint32_t scan, unsigned char rgb[3]) {
+  const QColor c = QColor::fromHsvF(std::fmod(scan * 0.381966, 1.0), 0.75, 0.95);
+  rgb[0] = static_cast<unsigned char>(c.red());
+  rgb[1] = static_cast<unsigned char>(c.green());
+  rgb[2] = static_cast<unsigned char>(c.blue());
+}
+}  // namespace
+
+void SceneLayers::rebuild_world_colors() {
+  const PointCloud& cloud = impl_->world_cloud;
+  vtkNew<vtkUnsignedCharArray> colors;
+  colors->SetNumberOfComponents(3);
+  colors->SetNumberOfTuples(static_cast<vtkIdType>(cloud.size()));
+  float max_intensity = 1e-6f, z_lo = 1e30f, z_hi = -1e30f;
+  for (float v : cloud.intensity) max_intensity = std::max(max_intensity, v);
+  for (const auto& p : cloud.positions) {
+    z_lo = std::min(z_lo, p[2]);
+    z_hi = std::max(z_hi, p[2]);
+  }
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    unsigned char rgb[3] = {230, 230, 230};
+    switch (impl_->coloring) {
+      case CloudColoring::Class:
+        if (!cloud.colors.empty()) std::copy(cloud.colors[i].begin(), cloud.colors[i].end(), rgb);
+        break;
+      case CloudColoring::Intensity:
+        if (!cloud.intensity.empty()) rgb[0] = rgb[1] = rgb[2] = static_cast<unsigned char>(40 + 215 * std::min(1.0f, cloud.intensity[i] / max_intensity));
+        break;
+      case CloudColoring::Height: ramp((cloud.positions[i][2] - z_lo) / std::max(1e-3f, z_hi - z_lo), rgb); break;
+      case CloudColoring::SourceScan:
+        if (!cloud.source_scan.empty()) scan_color(cloud.source_scan[i], rgb);
+        break;
+    }
+    colors->SetTypedTuple(static_cast<vtkIdType>(i), rgb);
+  }
+  auto& w = impl_->world[0];
   w.data->GetPointData()->SetScalars(colors);
   w.data->Modified();
 }
@@ -128,6 +193,7 @@ void SceneLayers::set_world_mesh(WorldLayer layer, const TriangleMesh& mesh) {
 }
 
 void SceneLayers::clear_world_layers() {
+  impl_->world_cloud = {};
   for (auto& w : impl_->world) {
     w.data->Initialize();
     w.data->Modified();
@@ -164,8 +230,9 @@ SceneLayers::~SceneLayers() = default;
 
 vtkRenderer* SceneLayers::renderer() const { return impl_->renderer; }
 
-void SceneLayers::set_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology) {
+void SceneLayers::set_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology, uint32_t index) {
   impl_->scan = scan;
+  impl_->scan_index = index;
   impl_->ontology = &ontology;
   impl_->ego.resize(scan.points.size());
   vtkNew<vtkPoints> points;
@@ -186,6 +253,7 @@ void SceneLayers::set_scan(const Scan& scan, const GridSpec& grid, const Ontolog
 void SceneLayers::set_coloring(CloudColoring coloring) {
   impl_->coloring = coloring;
   rebuild_colors();
+  rebuild_world_colors();
 }
 
 void SceneLayers::rebuild_colors() {
@@ -203,10 +271,9 @@ void SceneLayers::rebuild_colors() {
       const auto v = static_cast<unsigned char>(40 + 215 * std::min(1.0f, scan.points[i].intensity / max_intensity));
       rgb[0] = rgb[1] = rgb[2] = v;
     } else if (impl_->coloring == CloudColoring::Height) {
-      const float t = std::clamp((impl_->ego[i].z() + 2.0f) / 8.0f, 0.0f, 1.0f);
-      rgb[0] = static_cast<unsigned char>(255 * t);
-      rgb[1] = static_cast<unsigned char>(255 * (1 - std::abs(2 * t - 1)));
-      rgb[2] = static_cast<unsigned char>(255 * (1 - t));
+      ramp((impl_->ego[i].z() + 2.0f) / 8.0f, rgb);
+    } else if (impl_->coloring == CloudColoring::SourceScan) {
+      scan_color(impl_->scan_index, rgb);
     }
     colors->SetTypedTuple(static_cast<vtkIdType>(i), rgb);
   }
@@ -214,21 +281,23 @@ void SceneLayers::rebuild_colors() {
   impl_->cloud->Modified();
 }
 
-void SceneLayers::set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette,
-                             const VoxelFilter& filter) {
+namespace {
+// One quad per exposed face, coloured by its voxel's label.
+size_t fill_faces(vtkPolyData* data, const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette,
+                  const VoxelFilter& filter) {
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> quads;
   vtkNew<vtkUnsignedCharArray> colors;
   colors->SetNumberOfComponents(3);
-  impl_->faces = 0;
+  size_t count = 0;
   if (grid) {
     const VoxelFaces faces = exposed_faces(*grid, spec, filter);
-    impl_->faces = faces.face_count();
+    count = faces.face_count();
     points->SetNumberOfPoints(static_cast<vtkIdType>(faces.corners.size()));
     for (size_t c = 0; c < faces.corners.size(); ++c)
       points->SetPoint(static_cast<vtkIdType>(c), faces.corners[c].x(), faces.corners[c].y(), faces.corners[c].z());
-    colors->SetNumberOfTuples(static_cast<vtkIdType>(faces.face_count()));
-    for (size_t f = 0; f < faces.face_count(); ++f) {
+    colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
+    for (size_t f = 0; f < count; ++f) {
       const vtkIdType ids[4] = {static_cast<vtkIdType>(4 * f), static_cast<vtkIdType>(4 * f + 1),
                                 static_cast<vtkIdType>(4 * f + 2), static_cast<vtkIdType>(4 * f + 3)};
       quads->InsertNextCell(4, ids);
@@ -237,17 +306,47 @@ void SceneLayers::set_voxels(const OccupancyGrid* grid, const GridSpec& spec, co
       colors->SetTypedTuple(static_cast<vtkIdType>(f), tuple);
     }
   }
-  impl_->voxels->SetPoints(points);
-  impl_->voxels->SetPolys(quads);
-  impl_->voxels->GetCellData()->SetScalars(colors);
-  impl_->voxels->Modified();
+  data->SetPoints(points);
+  data->SetPolys(quads);
+  data->GetCellData()->SetScalars(colors);
+  data->Modified();
+  return count;
+}
+}  // namespace
+
+void SceneLayers::set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette,
+                             const VoxelFilter& filter) {
+  impl_->faces = fill_faces(impl_->voxels, grid, spec, palette, filter);
+  impl_->coarse_faces = 0;
+  if (grid && impl_->faces > kLightFaces) {
+    const CoarseGrid coarse = coarsen(*grid, spec, filter, 2);
+    impl_->coarse_faces = fill_faces(impl_->coarse_voxels, &coarse.grid, coarse.spec, palette, VoxelFilter{});
+  } else {
+    fill_faces(impl_->coarse_voxels, nullptr, spec, palette, filter);
+  }
+  apply_voxel_visibility();
+}
+
+void SceneLayers::set_interacting(bool interacting) {
+  impl_->interacting = interacting;
+  apply_voxel_visibility();
+}
+
+void SceneLayers::apply_voxel_visibility() {
+  const bool light = impl_->interacting && impl_->coarse_faces > 0;
+  impl_->voxel_actor->SetVisibility(impl_->voxels_on && !light);
+  impl_->coarse_actor->SetVisibility(impl_->voxels_on && light);
 }
 
 void SceneLayers::set_points_visible(bool visible) { impl_->actor->SetVisibility(visible); }
-void SceneLayers::set_voxels_visible(bool visible) { impl_->voxel_actor->SetVisibility(visible); }
-bool SceneLayers::voxels_visible() const { return impl_->voxel_actor->GetVisibility() != 0; }
+void SceneLayers::set_voxels_visible(bool visible) {
+  impl_->voxels_on = visible;
+  apply_voxel_visibility();
+}
+bool SceneLayers::voxels_visible() const { return impl_->voxels_on; }
 size_t SceneLayers::point_count() const { return impl_->scan.points.size(); }
 size_t SceneLayers::voxel_face_count() const { return impl_->faces; }
+size_t SceneLayers::light_face_count() const { return impl_->coarse_faces; }
 
 void SceneLayers::reset_camera() {
   vtkCamera* camera = impl_->renderer->GetActiveCamera();

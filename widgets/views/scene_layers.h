@@ -14,7 +14,8 @@ class vtkRenderer;
 
 namespace wildocc {
 
-enum class CloudColoring { Class, Intensity, Height };
+// SourceScan: the aggregated cloud by the scan each point came from.
+enum class CloudColoring { Class, Intensity, Height, SourceScan };
 
 // Colour of each voxel label.
 using Palette = std::array<Rgb, 256>;
@@ -28,7 +29,8 @@ class SceneLayers {
   ~SceneLayers();
   vtkRenderer* renderer() const;
 
-  void set_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology);
+  // `index`: the scan's place in its sequence (its colour by source scan).
+  void set_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology, uint32_t index = 0);
   void set_coloring(CloudColoring coloring);
   // Nothing is kept of `grid`: its faces are built now.
   void set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette, const VoxelFilter& filter);
@@ -46,6 +48,11 @@ class SceneLayers {
   void set_ego_from_world(const Eigen::Isometry3d& ego_from_world);
   void set_points_visible(bool visible);
   void set_voxels_visible(bool visible);
+  // While the camera moves, a grid of more than kLightFaces exposed faces is
+  // drawn as its factor-2 coarse stand-in (core/grid/grid_lod.h).
+  static constexpr size_t kLightFaces = 100'000;
+  void set_interacting(bool interacting);
+  size_t light_face_count() const;
   bool voxels_visible() const;
   void reset_camera();
   size_t point_count() const;
@@ -53,6 +60,8 @@ class SceneLayers {
 
  private:
   void rebuild_colors();
+  void rebuild_world_colors();
+  void apply_voxel_visibility();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -2,7 +2,10 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkCommand.h>
 #include <vtkImageData.h>
+#include <vtkInteractorObserver.h>
+#include <vtkRenderWindowInteractor.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
 #include <vtkWindowToImageFilter.h>
@@ -36,14 +39,31 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   layout->addWidget(impl_->widget);
   impl_->window->AddRenderer(impl_->layers.renderer());
   impl_->widget->installEventFilter(this);
+  // The style fires these around every camera drag, wheel step and fly.
+  vtkInteractorObserver* style = impl_->window->GetInteractor()->GetInteractorStyle();
+  style->AddObserver(vtkCommand::StartInteractionEvent, this, &SceneView::begin_interaction);
+  style->AddObserver(vtkCommand::EndInteractionEvent, this, &SceneView::end_interaction);
+}
+
+void SceneView::set_interacting(bool interacting) {
+  impl_->layers.set_interacting(interacting);
+  for (SceneView* other : impl_->linked) other->impl_->layers.set_interacting(interacting);
+}
+
+void SceneView::begin_interaction() { set_interacting(true); }
+
+void SceneView::end_interaction() {
+  set_interacting(false);
+  render();
+  render_linked();
 }
 
 SceneView::~SceneView() = default;
 
 SceneLayers& SceneView::layers() { return impl_->layers; }
 
-void SceneView::show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology) {
-  impl_->layers.set_scan(scan, grid, ontology);
+void SceneView::show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology, uint32_t index) {
+  impl_->layers.set_scan(scan, grid, ontology, index);
   render();
 }
 

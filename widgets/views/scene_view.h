@@ -23,7 +23,7 @@ class SceneView : public QWidget {
   explicit SceneView(QWidget* parent = nullptr);
   ~SceneView() override;
 
-  void show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology);
+  void show_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology, uint32_t index = 0);
   void set_coloring(CloudColoring coloring);
   // The pipeline's world-frame layers, drawn through the view's SceneLayers.
   SceneLayers& layers();
@@ -49,6 +49,9 @@ class SceneView : public QWidget {
   QImage grab_frame();
   // Renders now (benchmarks).
   void render_frame() { render(); }
+  // The lighter grid while the camera moves (SceneLayers::set_interacting),
+  // here and in linked views; the interactor switches it around each move.
+  void set_interacting(bool interacting);
 
  signals:
   void voxel_picked(VoxelIndex voxel);
@@ -58,6 +61,8 @@ class SceneView : public QWidget {
 
  private:
   void rebuild_voxels();
+  void begin_interaction();
+  void end_interaction();
   void render();
   void render_linked();
   struct Impl;
