@@ -187,6 +187,11 @@ void MainWindow::build_actions() {
   generate->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
   generate->setToolTip(tr("Runs wildocc generate for the window holding this scan, in the background; results are cached"));
   all.push_back(generate);
+  pipeline->addAction(tr("Choose pipeline &config…"), this, [this] {
+    const QString file = QFileDialog::getOpenFileName(this, tr("Ground-truth config (YAML, as resources/configs/generate.yaml)"),
+                                                      QSettings().value("pipeline/config").toString(), tr("YAML (*.yaml *.yml)"));
+    if (!file.isEmpty()) QSettings().setValue("pipeline/config", file);
+  });
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   QAction* shortcuts = help->addAction(tr("&Shortcuts"), this, &MainWindow::show_shortcuts);
   shortcuts->setShortcut(QKeySequence::HelpContents);
