@@ -23,6 +23,7 @@ wildocc_add_test(test_synth core/test_synth.cpp)
 wildocc_add_test(test_pipeline core/test_pipeline.cpp)
 wildocc_add_test(test_voxel_geometry core/test_voxel_geometry.cpp)
 wildocc_add_test(test_grid_diff core/test_grid_diff.cpp)
+wildocc_add_test(test_editing core/test_editing.cpp)
 wildocc_add_test(test_cli cli/test_cli.cpp)
 add_dependencies(test_cli wildocc)
 

@@ -48,7 +48,9 @@ void run(const GenerateOptions& o) {
                 w.last - 1, w.points, w.raw_points, w.ground_points, w.non_ground_points, w.faces, w.peak_rss_gb);
     for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
   }
-  std::printf("%zu scans written, %zu skipped (already done), %.1f s: %.2f scans/s; vote %.2f M voxels/s\n",
+  if (r.scans_kept_edited > 0)
+    std::printf("%zu hand-edited scans kept as they are (they have a _provenance.npz)\n", r.scans_kept_edited);
+  std::printf("%zu scans written, %zu skipped (already done or hand-edited), %.1f s: %.2f scans/s; vote %.2f M voxels/s\n",
               r.scans_written, r.scans_skipped, r.seconds, r.scans_written / std::max(r.seconds, 1e-9),
               r.voxels_voted / std::max(r.vote_seconds, 1e-9) / 1e6);
 }

@@ -25,7 +25,10 @@ std::map<std::string, fs::path> grid_files(const fs::path& dir, const std::optio
   for (const auto& entry : fs::directory_iterator(dir)) {
     const fs::path& p = entry.path();
     const std::string stem = p.stem().string();
-    if (!entry.is_regular_file() || stem.ends_with("_vote")) continue;
+    // Side files of generate and of the studio's editing (NNNNNN.auto.npy is
+    // the automatic grid a hand-edited NNNNNN.npy replaced).
+    if (!entry.is_regular_file() || stem.ends_with("_vote") || stem.ends_with("_provenance") || stem.ends_with(".auto"))
+      continue;
     const auto guessed = guess_format(p);
     if (!guessed || *guessed == OccupancyFormat::Ply || *guessed == OccupancyFormat::Pcd) continue;
     if (format && *guessed != *format && !(*format == OccupancyFormat::NuScenes && *guessed == OccupancyFormat::WildOcc))

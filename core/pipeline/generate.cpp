@@ -7,6 +7,7 @@
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/progress.h"
+#include "core/editing/edited_labels.h"
 #include "core/formats/cloud_io.h"
 #include "core/formats/npy.h"
 #include "core/formats/npz.h"
@@ -108,7 +109,7 @@ void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq,
   for (const auto& w : r.windows) windows.push_back(to_json(w));
   const nlohmann::json manifest = {{"tool", "wildocc generate"}, {"version", kVersion}, {"sequence", seq.root().string()},
                                    {"config_hash", c.hash()}, {"config", nlohmann::json::parse(c.to_json())},
-                                   {"scans_written", r.scans_written}, {"scans_skipped", r.scans_skipped},
+                                   {"scans_written", r.scans_written}, {"scans_skipped", r.scans_skipped}, {"scans_kept_edited", r.scans_kept_edited},
                                    {"seconds", r.seconds}, {"windows", windows}};
   write_file_atomically(out / "manifest.json", manifest.dump(2));
 }
@@ -160,8 +161,14 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
     if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
     std::vector<size_t> todo;
-    for (size_t i = first; i < last; ++i)
+    for (size_t i = first; i < last; ++i) {
+      // A hand-edited scan (studio) is never overwritten, whatever the config.
+      if (fs::exists(provenance_path(out, seq.frame(i)))) {
+        ++report.scans_kept_edited;
+        continue;
+      }
       if (!(resume && fs::exists(label_path(out, seq.frame(i))) && fs::exists(vote_side_path(out, seq.frame(i))))) todo.push_back(i);
+    }
     report.scans_skipped += (last - first) - todo.size();
     if (todo.empty()) continue;
 

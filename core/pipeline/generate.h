@@ -31,7 +31,8 @@ struct WindowReport {
 
 struct GenerateReport {
   std::vector<WindowReport> windows;
-  size_t scans_written = 0, scans_skipped = 0;
+  size_t scans_written = 0, scans_skipped = 0;  // skipped includes kept_edited
+  size_t scans_kept_edited = 0;                  // hand-edited in the studio: never overwritten
   double seconds = 0;
   size_t voxels_voted = 0;
   double vote_seconds = 0;

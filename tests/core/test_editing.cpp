@@ -1,0 +1,208 @@
+// Label editing in core: voxel deltas and their rules, the selection tools,
+// saving with the automatic grid kept, the crash journal, propagation
+// through the world frame, and the review queue.
+#include <QtTest/QtTest>
+
+#include <set>
+
+#include "core/common/atomic_file.h"
+#include "core/editing/edited_labels.h"
+#include "core/editing/propagation.h"
+#include "core/editing/review_queue.h"
+#include "core/editing/voxel_edit.h"
+#include "core/editing/voxel_selection.h"
+#include "core/formats/occupancy_io.h"
+#include "core/ontology/ontology.h"
+#include "tests/support/test_support.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+namespace {
+GridSpec small() { return GridSpec::from_range({0, -2, -1, 4, 2, 1}, 0.2); }  // 20×20×10
+
+OccupancyGrid two_blobs(const GridSpec& g) {
+  OccupancyGrid grid(g.dims);
+  for (int i = 2; i < 5; ++i)
+    for (int j = 2; j < 5; ++j)
+      for (int k = 0; k < 3; ++k) grid.set(i, j, k, 3);  // bush
+  for (int i = 10; i < 12; ++i) grid.set(i, 10, 0, 2);  // tree, apart
+  grid.set(5, 2, 0, 2);                                  // tree, touching the bush
+  return grid;
+}
+}  // namespace
+
+class TestEditing : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  fs::path dir() const { return fs::path(tmp_.path().toStdString()); }
+
+ private slots:
+  void an_edit_applies_reverts_and_respects_locks() {
+    const GridSpec g = small();
+    OccupancyGrid grid = two_blobs(g);
+    const OccupancyGrid original = grid;
+    const auto all = select_box(g, {0, 0, 0}, {19, 19, 9});
+    EditRules rules;
+    rules.locked[2] = true;  // trees are locked
+    const VoxelEdit paint = make_label_edit(grid, all, 5, rules, true);
+    QCOMPARE(paint.size(), size_t(27));  // the bush only: trees locked, air untouched
+    paint.apply(grid);
+    QCOMPARE(grid.at(3, 3, 1), uint8_t(5));
+    QCOMPARE(grid.at(5, 2, 0), uint8_t(2));
+    QCOMPARE(grid.at(0, 0, 0), uint8_t(0));
+    paint.revert(grid);
+    QVERIFY(grid == original);
+    EditRules only_tree;
+    only_tree.only_from = 2;
+    QCOMPARE(make_label_edit(grid, all, 5, only_tree, true).size(), size_t(3));
+  }
+
+  void a_strokes_dabs_merge_into_one_change_per_voxel() {
+    const GridSpec g = small();
+    OccupancyGrid grid = two_blobs(g);
+    const OccupancyGrid original = grid;
+    VoxelEdit stroke = make_label_edit(grid, select_box(g, {2, 2, 0}, {3, 4, 2}), 4, {}, true);
+    stroke.apply(grid);
+    VoxelEdit dab = make_label_edit(grid, select_box(g, {3, 2, 0}, {4, 4, 2}), 6, {}, true);
+    dab.apply(grid);
+    stroke.merge(dab);
+    QCOMPARE(stroke.size(), size_t(27));
+    std::set<uint32_t> once;
+    for (const auto& c : stroke.changes) QVERIFY(once.insert(c.index).second);
+    OccupancyGrid replay = original;
+    stroke.apply(replay);
+    QVERIFY(replay == grid);
+    stroke.revert(grid);
+    QVERIFY(grid == original);
+  }
+
+  void the_tools_select_what_they_should() {
+    const GridSpec g = small();
+    const OccupancyGrid grid = two_blobs(g);
+    // The bush and the tree voxel touching it are different classes: the fill stops at the tree.
+    QCOMPARE(flood_fill(grid, g, {3, 3, 1}).size(), size_t(27));
+    QCOMPARE(flood_fill(grid, g, {10, 10, 0}).size(), size_t(2));
+    QCOMPARE(select_sphere(g, g.center(10, 10, 5), 1.0).size(), size_t(7));  // the centre and its 6 neighbours
+    QCOMPARE(select_sphere(g, g.center(10, 10, 5), 0.5).size(), size_t(1));
+    QCOMPARE(select_column(grid, g, 3, 3, false).size(), size_t(3));  // k 0..2
+    QCOMPARE(select_column(grid, g, 3, 3, true).size(), size_t(10));
+    QVERIFY(select_column(grid, g, 0, 0, false).empty());
+    QCOMPARE(select_box(g, {18, 18, 8}, {30, 30, 30}).size(), size_t(8));  // clamped
+    // A ray along +x at the bush's height stops in front of it.
+    const auto before = voxel_before_hit(grid, g, {}, g.center(0, 3, 1), {1, 0, 0});
+    QVERIFY(before);
+    QCOMPARE(*before, (VoxelIndex{1, 3, 1}));
+  }
+
+  void a_screen_polygon_selects_voxels_whose_centres_fall_inside() {
+    const GridSpec g = small();
+    const OccupancyGrid grid = two_blobs(g);
+    // Looking straight down, orthographic, 10 px per metre: pixel x grows
+    // with ego x, pixel y with −ego y.
+    ScreenCamera camera;
+    camera.width = camera.height = 100;
+    camera.ego_to_clip << 0.2, 0, 0, -1,  //
+        0, 0.2, 0, 0,                    //
+        0, 0, -0.1, 0,                   //
+        0, 0, 0, 1;
+    camera.eye = {2, 0, 50};
+    const auto at = [&](int i, int j) { return *camera.project(g.center(i, j, 0)); };
+    QVERIFY((at(10, 10) - Eigen::Vector2d(21.0, 49.0)).norm() < 1e-9);
+    // A rectangle around the bush's footprint only.
+    const Eigen::Vector2d a = at(2, 2) - Eigen::Vector2d(1, -1), b = at(4, 4) + Eigen::Vector2d(1, -1);
+    const std::vector<Eigen::Vector2d> rect{{a.x(), a.y()}, {b.x(), a.y()}, {b.x(), b.y()}, {a.x(), b.y()}};
+    const auto all_depth = select_in_polygon(grid, g, {}, camera, rect, false);
+    QCOMPARE(all_depth.size(), size_t(27));
+    // Seen from above only the top layer (k = 2) is front-most.
+    // The eye is far above but not at infinity: the ray to an outer centre may clip a neighbour, so
+    // the top layer's 9 are required and nothing below the top layer is allowed.
+    const auto front = select_in_polygon(grid, g, {}, camera, rect, true);
+    QVERIFY(!front.empty());
+    for (uint32_t v : front) QCOMPARE(g.unravel(v)[2], 2);
+    QCOMPARE(front.size(), size_t(9));
+    QVERIFY(polygon_contains(rect, (a + b) / 2));
+    QVERIFY(!polygon_contains(rect, b + Eigen::Vector2d(5, 5)));
+  }
+
+  void saving_keeps_the_automatic_grid_and_writes_provenance() {
+    const GridSpec g = small();
+    const Ontology& ontology = Ontology::default_ontology();
+    const OccupancyGrid automatic = two_blobs(g);
+    write_occupancy(edited_path(dir(), 7), automatic, OccupancyFormat::WildOcc, g, ontology);
+    OccupancyGrid edited = automatic;
+    std::vector<uint8_t> provenance(edited.size(), kFromVote);
+    for (uint32_t v : flood_fill(edited, g, {10, 10, 0})) {
+      edited.labels()[v] = 0;
+      provenance[v] = kManualEdit;
+    }
+    save_edited_scan(dir(), 7, g, edited, provenance);
+    QVERIFY(read_occupancy(edited_path(dir(), 7), OccupancyFormat::WildOcc, g, ontology) == edited);
+    QVERIFY(read_occupancy(automatic_path(dir(), 7), OccupancyFormat::WildOcc, g, ontology) == automatic);
+    QCOMPARE(read_provenance(dir(), 7, edited.size()), provenance);
+    // A second save keeps the first automatic grid, not the edited one.
+    edited.set(0, 0, 0, 4);
+    save_edited_scan(dir(), 7, g, edited, provenance);
+    QVERIFY(read_occupancy(automatic_path(dir(), 7), OccupancyFormat::WildOcc, g, ontology) == automatic);
+  }
+
+  void a_journal_round_trips_and_a_damaged_one_is_refused() {
+    const GridSpec g = small();
+    const OccupancyGrid saved = two_blobs(g);
+    OccupancyGrid current = saved;
+    std::vector<uint8_t> saved_kind(saved.size(), kFromVote), kind = saved_kind;
+    current.set(3, 3, 1, 7);
+    kind[g.linear_index(3, 3, 1)] = kManualEdit;
+    const fs::path file = journal_path(dir(), 9);
+    write_journal(file, saved, current, saved_kind, kind);
+    const Journal j = read_journal(file, saved.size());
+    QCOMPARE(j.base_hash, grid_hash(saved));
+    QCOMPARE(j.entries.size(), size_t(1));
+    QCOMPARE(j.entries[0].label, uint8_t(7));
+    QCOMPARE(journaled_frames(dir()), std::vector<uint32_t>{9});
+    std::string bytes = read_file(file);
+    write_file_atomically(file, bytes.substr(0, bytes.size() - 3));
+    WILDOCC_EXPECT_DATA_ERROR(read_journal(file, saved.size()), "truncated");
+    bytes[20] ^= 0x5A;
+    write_file_atomically(file, bytes);
+    WILDOCC_EXPECT_DATA_ERROR(read_journal(file, saved.size()), "checksum");
+  }
+
+  void an_edit_carried_through_the_world_lands_on_the_same_place() {
+    const GridSpec g = small();
+    OccupancyGrid source = two_blobs(g);
+    // The target scan was taken 0.6 m (3 voxels) further ahead: the same
+    // world voxels sit 3 indices lower in x.
+    Eigen::Isometry3d source_pose = Eigen::Isometry3d::Identity(), target_pose = Eigen::Isometry3d::Identity();
+    target_pose.translation() = Eigen::Vector3d(0.6, 0, 0);
+    OccupancyGrid target(g.dims);
+    for (size_t v = 0; v < source.size(); ++v) {
+      const VoxelIndex s = g.unravel(v);
+      if (s[0] >= 3 && source.labels()[v]) target.set(s[0] - 3, s[1], s[2], source.labels()[v]);
+    }
+    target.set(0, 15, 0, 3);  // a bush voxel elsewhere: must not change
+    const VoxelEdit erase = make_label_edit(source, flood_fill(source, g, {3, 3, 1}), 0, {}, true);
+    const VoxelEdit carried = carry_edit(erase, g, source_pose, target_pose, target, {});
+    // Bush columns i = 2 fall outside the target grid (i = −1); i = 3, 4 → 0, 1.
+    QCOMPARE(carried.size(), size_t(18));
+    for (const auto& c : carried.changes) {
+      QCOMPARE(c.before, uint8_t(3));
+      QCOMPARE(c.after, uint8_t(0));
+      QVERIFY(g.unravel(c.index)[0] <= 1 && g.unravel(c.index)[1] <= 4);
+    }
+    EditRules locked;
+    locked.locked[3] = true;
+    QVERIFY(carry_edit(erase, g, source_pose, target_pose, target, locked).empty());
+  }
+
+  void the_review_queue_lists_unsure_voxels_first() {
+    const auto queue = low_confidence_voxels({5, 9, 12, 40}, {0.9f, 0.3f, 0.5f, 0.2f}, 0.6f);
+    QCOMPARE(queue.size(), size_t(3));
+    QCOMPARE(queue[0].voxel, uint32_t(40));
+    QCOMPARE(queue[1].voxel, uint32_t(9));
+    QCOMPARE(queue[2].voxel, uint32_t(12));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestEditing)
+#include "test_editing.moc"
