@@ -37,6 +37,13 @@
 #include "widgets/views/image_view.h"
 #include "widgets/views/scene_view.h"
 #include "widgets/jobs/background_job.h"
+#include "app/studio/edit_tools.h"
+#include "app/studio/label_editor.h"
+#include "core/editing/edited_labels.h"
+#include "core/editing/voxel_selection.h"
+#include <QUndoStack>
+#include <QUndoView>
+#include <QPushButton>
 #include "core/common/progress.h"
 #include "core/rellis/sequence.h"
 
@@ -68,6 +75,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(scene_view_, &SceneView::voxel_picked, this, &MainWindow::pick_voxel);
   job_ = new BackgroundJob(this);
+  editor_ = new LabelEditor(this);
+  connect(editor_, &LabelEditor::changed, this, &MainWindow::on_edited);
+  connect(editor_, &LabelEditor::dirty_changed, this, [this](bool dirty) { setWindowModified(dirty); });
+  edit_tools_ = new EditTools(*scene_view_, *editor_, this);
   build_docks();
   build_actions();
   update_title();
@@ -91,6 +102,9 @@ void MainWindow::build_actions() {
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  build_edit_actions(edit);
 
   QMenu* scans = menuBar()->addMenu(tr("&Scans"));
   QAction* next = scans->addAction(tr("&Next scan"), this, [this] { step(+1); });
@@ -117,7 +131,8 @@ void MainWindow::build_actions() {
       {"Voxels: &truth", VoxelSource::Truth, Qt::Key_T},
       {"Voxels: generated &labels", VoxelSource::Labels, Qt::Key_L},
       {"Voxels: &difference, labels against truth", VoxelSource::Difference, Qt::Key_D},
-      {"Voxels: &none", VoxelSource::None, Qt::Key_N}};
+      {"Voxels: &none", VoxelSource::None, Qt::Key_N},
+      {"Voxels: &edits against the automatic grid", VoxelSource::Edits, Qt::Key_Z}};
   for (const auto& [label, source, key] : voxel_layers) {
     QAction* a = layers->addAction(tr(label), this, [this, s = source] { set_voxel_source(s); });
     a->setCheckable(true);
@@ -250,7 +265,7 @@ void MainWindow::build_docks() {
   addDockWidget(Qt::RightDockWidgetArea, camera_dock);
 
   legend_ = new QTreeWidget(this);
-  legend_->setHeaderLabels({tr("class"), tr("voxels")});
+  legend_->setHeaderLabels({tr("class"), tr("voxels"), tr("lock")});
   legend_->setRootIsDecorated(false);
   legend_->setFocusPolicy(Qt::NoFocus);
   for (const auto& cls : Ontology::default_ontology().occupancy_classes()) {
@@ -258,6 +273,8 @@ void MainWindow::build_docks() {
     auto* item = new QTreeWidgetItem(legend_, {QString::fromStdString(cls.name), "0"});
     item->setData(0, Qt::UserRole, cls.id);
     item->setCheckState(0, Qt::Checked);
+    item->setCheckState(2, Qt::Unchecked);
+    item->setToolTip(2, tr("locked classes are never overwritten by an edit"));
     QPixmap swatch(12, 12);
     swatch.fill(to_qcolor(cls.color));
     item->setIcon(0, QIcon(swatch));
@@ -295,6 +312,7 @@ void MainWindow::build_docks() {
   properties_dock->setWidget(properties_);
   addDockWidget(Qt::LeftDockWidgetArea, properties_dock);
   build_clip_dock();
+  build_edit_docks();
   resizeDocks({sequence_dock, camera_dock}, {200, 420}, Qt::Horizontal);
 }
 
@@ -334,6 +352,19 @@ void MainWindow::build_clip_dock() {
     apply_legend_filter();
     if (sequence_ && current_ >= 0) scene_view_->set_guides(guides_for(static_cast<size_t>(current_)));
   });
+  auto* buttons = new QWidget(panel);
+  auto* h = new QHBoxLayout(buttons);
+  h->setContentsMargins(0, 0, 0, 0);
+  auto* relabel = new QPushButton(tr("Relabel box"), buttons);
+  auto* clear = new QPushButton(tr("Clear box"), buttons);
+  relabel->setToolTip(tr("The box's voxels take the Edit panel's class (locks and 'only relabel' apply)"));
+  for (QPushButton* b : {relabel, clear}) {
+    b->setFocusPolicy(Qt::NoFocus);
+    h->addWidget(b);
+  }
+  connect(relabel, &QPushButton::clicked, this, [this] { edit_box(false); });
+  connect(clear, &QPushButton::clicked, this, [this] { edit_box(true); });
+  form->addRow(buttons);
   auto* dock = new QDockWidget(tr("Clipping box"), this);
   dock->setObjectName("clip");
   dock->setWidget(panel);
@@ -359,8 +390,10 @@ void MainWindow::set_clip_box(std::optional<std::pair<VoxelIndex, VoxelIndex>> b
 }
 
 std::optional<QString> MainWindow::open_sequence(const QString& folder, bool interactive) {
+  if (interactive && !settle_unsaved_edits()) return tr("cancelled: unsaved edits");
   try {
     Sequence opened = Sequence::open(folder.toStdString());
+    editor_->close();
     sequence_.emplace(std::move(opened));
   } catch (const std::exception& e) {
     const QString message = QString::fromStdString(e.what());
@@ -403,10 +436,13 @@ std::optional<QString> MainWindow::missing_labels_folder(const QString& folder, 
 
 std::optional<QString> MainWindow::open_labels(const QString& folder, bool interactive) {
   if (auto error = missing_labels_folder(folder, interactive)) return error;
+  if (interactive && !settle_unsaved_edits()) return tr("cancelled: unsaved edits");
   const fs::path dir = folder.toStdString();
   labels_dir_ = dir;
   world_folder_.reset();
   if (fs::exists(dir / "grid.yaml")) grid_spec_ = GridSpec::from_yaml_file(dir / "grid.yaml");
+  if (sequence_) editor_->open(*sequence_, dir, grid_spec_);
+  if (interactive) offer_recovery();
   set_voxel_source(VoxelSource::Labels);
   return std::nullopt;
 }
@@ -454,6 +490,14 @@ std::optional<fs::path> MainWindow::grid_file(VoxelSource source) const {
 }
 
 std::optional<OccupancyGrid> MainWindow::read_grid(VoxelSource source) {
+  if (source == VoxelSource::Labels && editor_->is_open() && current_ >= 0 && editor_->has_file(static_cast<size_t>(current_))) {
+    try {
+      return editor_->grid(static_cast<size_t>(current_));
+    } catch (const std::exception& e) {
+      status_->setText(QString::fromStdString(e.what()));
+      return std::nullopt;
+    }
+  }
   const auto file = grid_file(source);
   if (!file || !fs::exists(*file)) return std::nullopt;
   try {
@@ -480,11 +524,29 @@ void MainWindow::load_grid() {
                            .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
                            .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
     }
+  } else if (source_ == VoxelSource::Edits) {
+    const auto scan = static_cast<size_t>(current_);
+    if (editor_->is_open() && editor_->has_file(scan)) {
+      try {
+        DiffCounts counts;
+        grid_ = diff_grids(editor_->automatic_grid(scan), editor_->grid(scan), &counts);
+        grid_loaded_ = true;
+        status_->setText(tr("edits against the automatic grid: %1 same, %2 removed, %3 added, %4 relabelled")
+                             .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
+                             .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
+      } catch (const std::exception& e) {
+        status_->setText(QString::fromStdString(e.what()));
+      }
+    }
   } else if (auto grid = read_grid(source_)) {
     grid_ = std::move(*grid);
     grid_loaded_ = true;
-    for (size_t v = 0; v < grid_.size(); ++v)
-      if (grid_.labels()[v] != kEmpty) grid_rows_.push_back(static_cast<uint32_t>(v));
+    // The vote side file's rows follow the pipeline's grid, not the edited one.
+    const bool edited = source_ == VoxelSource::Labels && editor_->is_open();
+    const OccupancyGrid rows_of = edited ? editor_->automatic_grid(static_cast<size_t>(current_)) : OccupancyGrid();
+    const OccupancyGrid& rows_grid = edited ? rows_of : grid_;
+    for (size_t v = 0; v < rows_grid.size(); ++v)
+      if (rows_grid.labels()[v] != kEmpty) grid_rows_.push_back(static_cast<uint32_t>(v));
     const fs::path file = *grid_file(source_);
     const fs::path side = file.parent_path() / (file.stem().string() + "_vote.npz");
     if (source_ == VoxelSource::Labels && fs::exists(side)) {
@@ -499,7 +561,8 @@ void MainWindow::load_grid() {
       }
     }
   }
-  const bool difference = source_ == VoxelSource::Difference;
+  const bool difference = source_ == VoxelSource::Difference || source_ == VoxelSource::Edits;
+  rebuild_review_queue();
   // The legend filters classes; the difference layer's labels are kinds.
   VoxelFilter filter = legend_filter();
   if (difference) filter.visible = VoxelFilter{}.visible;
@@ -535,7 +598,8 @@ void MainWindow::set_compare(bool on) {
 
 void MainWindow::update_legend() {
   std::array<size_t, 256> counts{};
-  const bool classes = grid_loaded_ && source_ != VoxelSource::Difference;  // a difference holds kinds, not classes
+  // a difference holds kinds, not classes
+  const bool classes = grid_loaded_ && source_ != VoxelSource::Difference && source_ != VoxelSource::Edits;
   if (classes)
     for (uint8_t l : grid_.labels()) ++counts[l];
   const QSignalBlocker block(legend_);
@@ -560,7 +624,7 @@ VoxelFilter MainWindow::legend_filter() const {
 }
 
 void MainWindow::apply_legend_filter() {
-  if (source_ != VoxelSource::Difference) {
+  if (source_ != VoxelSource::Difference && source_ != VoxelSource::Edits) {
     scene_view_->set_voxel_filter(legend_filter());
   } else {
     VoxelFilter kinds = legend_filter();
@@ -585,6 +649,7 @@ void MainWindow::update_overlay(const Scan& scan) {
 
 void MainWindow::show_scan(int index) {
   if (!sequence_ || index < 0 || index >= static_cast<int>(sequence_->size())) return;
+  if (editor_->stroking()) editor_->end_stroke(tr("Brush"));
   current_ = index;
   scan_list_->setCurrentRow(index);
   timeline_->setValue(index);
@@ -610,6 +675,9 @@ void MainWindow::show_scan(int index) {
     status_->setText(QString::fromStdString(e.what()));
   }
   load_grid();
+  const bool editable = source_ == VoxelSource::Labels && editor_->is_open() && editor_->has_file(i);
+  edit_tools_->set_context(editable ? std::optional<size_t>(i) : std::nullopt, grid_spec_,
+                           [this] { return scene_view_->voxel_filter(); }, [this] { return lock_rules(); });
 }
 
 void MainWindow::set_window_layer(int layer, bool on) {
@@ -714,8 +782,9 @@ void MainWindow::toggle_play() {
 }
 
 void MainWindow::update_title() {
-  setWindowTitle(sequence_ ? tr("%1 — WildOcc Studio").arg(QString::fromStdString(sequence_->root().string()))
-                           : tr("WildOcc Studio"));
+  // [*]: Qt shows the dirty marker there while there are unsaved edits.
+  setWindowTitle(sequence_ ? tr("%1[*] — WildOcc Studio").arg(QString::fromStdString(sequence_->root().string()))
+                           : tr("WildOcc Studio[*]"));
 }
 
 QStringList MainWindow::recent_sequences() const { return QSettings().value("recent_sequences").toStringList(); }
@@ -737,6 +806,10 @@ void MainWindow::restore_settings() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!settle_unsaved_edits()) {
+    event->ignore();
+    return;
+  }
   if (job_->running()) {
     job_->cancel();
     job_->wait();
@@ -789,6 +862,246 @@ void MainWindow::generate_current_window(const QString& out) {
       if (!cancelled && isVisible()) QMessageBox::critical(this, tr("Generation failed"), error);
     }
   });
+}
+
+// ---- label editing --------------------------------------------------------
+
+bool MainWindow::edit_box(bool clear) {
+  if (!sequence_ || current_ < 0 || source_ != VoxelSource::Labels || !editor_->is_open() ||
+      !editor_->has_file(static_cast<size_t>(current_))) {
+    status_->setText(tr("box edits work on the generated labels layer (L) of an opened labels folder"));
+    return false;
+  }
+  VoxelIndex lo, hi;
+  for (size_t a = 0; a < 3; ++a) {
+    lo[a] = clip_spins_[2 * a]->value();
+    hi[a] = clip_spins_[2 * a + 1]->value();
+  }
+  const auto scan = static_cast<size_t>(current_);
+  const uint8_t label = clear ? kEmpty : edit_tools_->label();
+  return editor_->apply({{scan, make_label_edit(editor_->grid(scan), select_box(grid_spec_, lo, hi), label, edit_tools_->rules(), true)}},
+                        clear ? tr("Clear box") : tr("Relabel box"));
+}
+
+void MainWindow::build_edit_actions(QMenu* edit) {
+  QAction* undo = editor_->undo_stack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = editor_->undo_stack()->createRedoAction(this, tr("&Redo"));
+  redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
+  QAction* save = new QAction(tr("&Save labels"), this);
+  save->setShortcut(QKeySequence::Save);
+  connect(save, &QAction::triggered, this, [this] { save_labels(); });
+  edit->addActions({undo, redo, save});
+  edit->addSeparator();
+  QMenu* tools = edit->addMenu(tr("&Tools"));
+  for (QAction* a : edit_tools_->tool_actions()) tools->addAction(a);
+  QMenu* classes = edit->addMenu(tr("&Class"));
+  int n = 0;
+  for (const auto& cls : Ontology::default_ontology().occupancy_classes()) {
+    if (cls.id == kEmpty || cls.id == kIgnore || n >= 9) continue;
+    QAction* a = classes->addAction(QString("%1 %2").arg(n + 1).arg(QString::fromStdString(cls.name)), this,
+                                    [this, id = cls.id] { edit_tools_->set_label(id); });
+    a->setShortcut(QKeySequence(static_cast<Qt::Key>(Qt::Key_1 + n++)));
+    addAction(a);
+  }
+  edit->addSeparator();
+  QAction* propagate = edit->addAction(tr("Apply last edit to the &window…"), this, [this] { apply_last_edit_to_window(true); });
+  propagate->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_W));
+  QAction* next = edit->addAction(tr("Next uncertain voxel"), this, [this] { review_step(+1); });
+  next->setShortcut(Qt::Key_BracketRight);
+  QAction* previous = edit->addAction(tr("Previous uncertain voxel"), this, [this] { review_step(-1); });
+  previous->setShortcut(Qt::Key_BracketLeft);
+  for (QAction* a : {undo, redo, save, propagate, next, previous}) addAction(a);
+  for (QAction* a : edit_tools_->tool_actions()) addAction(a);
+}
+
+void MainWindow::build_edit_docks() {
+  auto* tools_dock = new QDockWidget(tr("Edit"), this);
+  tools_dock->setObjectName("edit");
+  tools_dock->setWidget(edit_tools_);
+  addDockWidget(Qt::LeftDockWidgetArea, tools_dock);
+
+  auto* history = new QUndoView(editor_->undo_stack(), this);
+  history->setEmptyLabel(tr("<opened>"));
+  history->setFocusPolicy(Qt::NoFocus);
+  auto* history_dock = new QDockWidget(tr("Undo history"), this);
+  history_dock->setObjectName("history");
+  history_dock->setWidget(history);
+  addDockWidget(Qt::RightDockWidgetArea, history_dock);
+
+  auto* review = new QWidget(this);
+  auto* layout = new QVBoxLayout(review);
+  auto* threshold_label = new QLabel(review);
+  auto* threshold = new QSlider(Qt::Horizontal, review);
+  threshold->setRange(5, 100);
+  threshold->setValue(static_cast<int>(review_threshold_ * 100));
+  threshold->setFocusPolicy(Qt::NoFocus);
+  threshold_label->setText(tr("vote confidence below %1").arg(review_threshold_, 0, 'f', 2));
+  connect(threshold, &QSlider::valueChanged, this, [this, threshold_label](int v) {
+    threshold_label->setText(tr("vote confidence below %1").arg(v / 100.0, 0, 'f', 2));
+    set_review_threshold(v / 100.0);
+  });
+  review_list_ = new QListWidget(review);
+  review_list_->setFocusPolicy(Qt::NoFocus);
+  connect(review_list_, &QListWidget::currentRowChanged, this, [this](int row) {
+    if (row >= 0 && row != review_position_) review_step(row - review_position_);
+  });
+  review_label_ = new QLabel(review);
+  auto* buttons = new QWidget(review);
+  auto* h = new QHBoxLayout(buttons);
+  h->setContentsMargins(0, 0, 0, 0);
+  auto* previous = new QPushButton(tr("[ previous"), buttons);
+  auto* next = new QPushButton(tr("next ]"), buttons);
+  previous->setFocusPolicy(Qt::NoFocus);
+  next->setFocusPolicy(Qt::NoFocus);
+  connect(previous, &QPushButton::clicked, this, [this] { review_step(-1); });
+  connect(next, &QPushButton::clicked, this, [this] { review_step(+1); });
+  h->addWidget(previous);
+  h->addWidget(next);
+  layout->addWidget(threshold_label);
+  layout->addWidget(threshold);
+  layout->addWidget(review_list_, 1);
+  layout->addWidget(review_label_);
+  layout->addWidget(buttons);
+  auto* review_dock = new QDockWidget(tr("Review queue"), this);
+  review_dock->setObjectName("review");
+  review_dock->setWidget(review);
+  addDockWidget(Qt::RightDockWidgetArea, review_dock);
+  tabifyDockWidget(history_dock, review_dock);
+}
+
+EditRules MainWindow::lock_rules() const {
+  EditRules rules;
+  for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
+    QTreeWidgetItem* item = legend_->topLevelItem(r);
+    rules.locked[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(2) == Qt::Checked;
+  }
+  return rules;
+}
+
+void MainWindow::on_edited(size_t scan) {
+  if (static_cast<int>(scan) != current_) return;
+  if (source_ == VoxelSource::Labels) {
+    grid_ = editor_->grid(scan);  // a copy: the view keeps a pointer to grid_
+    grid_loaded_ = true;
+    scene_view_->show_voxels(&grid_, grid_spec_, occupancy_palette(sequence_->ontology()));
+    update_legend();
+  } else if (source_ == VoxelSource::Edits) {
+    load_grid();
+  }
+}
+
+bool MainWindow::save_labels(QString* error) {
+  try {
+    const size_t scans = editor_->dirty_scans().size();
+    editor_->save();
+    status_->setText(tr("saved %1 edited scans to %2").arg(scans).arg(labels_dir_ ? QString::fromStdString(labels_dir_->string()) : QString()));
+    return true;
+  } catch (const std::exception& e) {
+    const QString message = QString::fromStdString(e.what());
+    if (error) *error = message;
+    if (isVisible()) QMessageBox::critical(this, tr("Cannot save labels"), message + tr("\nYour edits are still here and in the journal."));
+    return false;
+  }
+}
+
+bool MainWindow::settle_unsaved_edits() {
+  if (!editor_->dirty()) return true;
+  const auto answer = QMessageBox::question(this, tr("Unsaved edits"),
+                                            tr("%1 scans have unsaved label edits. Save them?").arg(editor_->dirty_scans().size()),
+                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Save) return save_labels();
+  editor_->discard_recovery();
+  editor_->close();
+  return true;
+}
+
+void MainWindow::offer_recovery() {
+  const auto pending = editor_->pending_recovery();
+  if (pending.empty()) return;
+  const auto answer = QMessageBox::question(
+      this, tr("Restore unsaved edits?"),
+      tr("The studio stopped before saving edits of %1 scans in this folder. Restore them?").arg(pending.size()),
+      QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+  if (answer == QMessageBox::Yes) {
+    QStringList skipped;
+    const size_t voxels = editor_->restore(&skipped);
+    status_->setText(tr("restored %1 edited voxels").arg(voxels));
+    if (!skipped.isEmpty()) QMessageBox::warning(this, tr("Some edits were not restored"), skipped.join("\n"));
+  } else {
+    editor_->discard_recovery();
+  }
+}
+
+size_t MainWindow::apply_last_edit_to_window(bool confirm) {
+  if (!sequence_ || current_ < 0 || !editor_->is_open() || !labels_dir_) return 0;
+  const auto scan = static_cast<size_t>(current_);
+  const auto [first, last] = window_of_scan(*labels_dir_, *sequence_, scan);
+  LabelEditor::Preview preview = editor_->preview_propagation(scan, first, last, edit_tools_->rules());
+  if (preview.edits.empty()) {
+    status_->setText(tr("the last edit of this scan changes nothing in the other scans of its window"));
+    return 0;
+  }
+  if (confirm && QMessageBox::question(this, tr("Apply to window"),
+                                       tr("The last edit changes %1 voxels in %2 other scans of scans %3–%4. Apply?")
+                                           .arg(preview.voxels).arg(preview.edits.size()).arg(first).arg(last - 1)) != QMessageBox::Yes)
+    return 0;
+  const size_t voxels = preview.voxels, scans = preview.edits.size();
+  editor_->apply(std::move(preview.edits), tr("Apply to window: %1 voxels in %2 scans").arg(voxels).arg(scans));
+  status_->setText(tr("applied to the window: %1 voxels in %2 scans (one undo step)").arg(voxels).arg(scans));
+  return voxels;
+}
+
+void MainWindow::rebuild_review_queue() {
+  if (!review_list_) return;
+  review_ = source_ == VoxelSource::Labels ? low_confidence_voxels(grid_rows_, confidence_, static_cast<float>(review_threshold_))
+                                           : std::vector<ReviewItem>{};
+  review_position_ = -1;
+  const QSignalBlocker block(review_list_);
+  review_list_->clear();
+  for (const ReviewItem& item : review_) {
+    const VoxelIndex v = grid_spec_.unravel(item.voxel);
+    review_list_->addItem(tr("(%1, %2, %3)  confidence %4").arg(v[0]).arg(v[1]).arg(v[2]).arg(item.confidence, 0, 'f', 2));
+  }
+  update_review_label();
+}
+
+void MainWindow::set_review_threshold(double threshold) {
+  review_threshold_ = threshold;
+  rebuild_review_queue();
+}
+
+size_t MainWindow::reviewed_count() const {
+  const auto it = reviewed_.find(static_cast<size_t>(std::max(current_, 0)));
+  if (it == reviewed_.end()) return 0;
+  return static_cast<size_t>(std::count_if(review_.begin(), review_.end(), [&](const ReviewItem& r) { return it->second.count(r.voxel) > 0; }));
+}
+
+void MainWindow::update_review_label() {
+  const size_t done = reviewed_count();
+  review_label_->setText(review_.empty() ? tr("no voxels to review (generated labels with a _vote.npz)")
+                                         : tr("reviewed %1 · remaining %2").arg(done).arg(review_.size() - done));
+}
+
+std::optional<VoxelIndex> MainWindow::review_current() const {
+  if (review_position_ < 0 || review_position_ >= static_cast<int>(review_.size())) return std::nullopt;
+  return grid_spec_.unravel(review_[static_cast<size_t>(review_position_)].voxel);
+}
+
+void MainWindow::review_step(int delta) {
+  if (review_.empty()) return;
+  review_position_ = std::clamp(review_position_ + delta, 0, static_cast<int>(review_.size()) - 1);
+  const ReviewItem& item = review_[static_cast<size_t>(review_position_)];
+  reviewed_[static_cast<size_t>(current_)].insert(item.voxel);
+  {
+    const QSignalBlocker block(review_list_);
+    review_list_->setCurrentRow(review_position_);
+  }
+  const VoxelIndex v = grid_spec_.unravel(item.voxel);
+  scene_view_->fly_to(grid_spec_.center(v[0], v[1], v[2]));
+  pick_voxel(v);
+  update_review_label();
 }
 
 }  // namespace wildocc

@@ -7,11 +7,15 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <map>
 #include <optional>
+#include <set>
 
 #include "core/grid/grid_spec.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/grid/voxel_geometry.h"
+#include "core/editing/review_queue.h"
+#include "core/editing/voxel_edit.h"
 #include "core/rellis/sequence.h"
 #include "widgets/views/scene_layers.h"
 
@@ -30,9 +34,12 @@ namespace wildocc {
 class SceneView;
 class ImageView;
 class BackgroundJob;
+class LabelEditor;
+class EditTools;
 
 // Difference: generated labels against the truth (core/metrics/grid_diff.h).
-enum class VoxelSource { None, Labels, Truth, Difference };
+// Edits: the edited labels against the pipeline's automatic grid.
+enum class VoxelSource { None, Labels, Truth, Difference, Edits };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -66,6 +73,23 @@ class MainWindow : public QMainWindow {
   void generate_current_window(const QString& out = {});
   BackgroundJob& job() { return *job_; }
   QString cache_folder() const;
+  LabelEditor& editor() { return *editor_; }
+  EditTools& edit_tools() { return *edit_tools_; }
+  // Saves the edited labels (Ctrl+S); false with the error shown / returned.
+  bool save_labels(QString* error = nullptr);
+  // "Apply to window": carries the current scan's last edit to the other
+  // scans of its window; `confirm` asks first with the preview (voxels, scans).
+  // Returns the number of voxels changed.
+  size_t apply_last_edit_to_window(bool confirm);
+  // The clipping box's voxels take the Edit panel's class, or are cleared.
+  bool edit_box(bool clear);
+  // The review queue of the current scan: voxels under the confidence threshold.
+  void set_review_threshold(double threshold);
+  size_t review_queue_size() const { return review_.size(); }
+  size_t reviewed_count() const;
+  // Moves to the next / previous queued voxel: flies there and shows its properties.
+  void review_step(int delta);
+  std::optional<VoxelIndex> review_current() const;
   // Recent sequences (QSettings), newest first.
   QStringList recent_sequences() const;
   // Window geometry and dock layout from the last interactive run.
@@ -96,6 +120,15 @@ class MainWindow : public QMainWindow {
   VoxelFilter legend_filter() const;
   void show_shortcuts();
   void closeEvent(QCloseEvent* event) override;
+  // Save / Discard / Cancel when there are unsaved edits; true: go on.
+  bool settle_unsaved_edits();
+  void offer_recovery();
+  void on_edited(size_t scan);
+  EditRules lock_rules() const;
+  void build_edit_docks();
+  void build_edit_actions(QMenu* edit);
+  void rebuild_review_queue();
+  void update_review_label();
   void build_clip_dock();
   void update_recent_menu();
   void update_world_layers_of(SceneView& view, const std::optional<std::filesystem::path>& labels,
@@ -140,6 +173,14 @@ class MainWindow : public QMainWindow {
   std::array<QSpinBox*, 6> clip_spins_{};
   QMenu* recent_menu_ = nullptr;
   BackgroundJob* job_ = nullptr;
+  LabelEditor* editor_ = nullptr;
+  EditTools* edit_tools_ = nullptr;
+  std::vector<ReviewItem> review_;
+  std::map<size_t, std::set<uint32_t>> reviewed_;  // per scan, voxels visited in the queue
+  int review_position_ = -1;
+  double review_threshold_ = 0.6;
+  QListWidget* review_list_ = nullptr;
+  QLabel* review_label_ = nullptr;
   void update_world_layers();
 };
 

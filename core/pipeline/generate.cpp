@@ -132,6 +132,17 @@ std::optional<fs::path> intermediate_folder(const fs::path& out, const Sequence&
   return std::nullopt;
 }
 
+std::pair<size_t, size_t> window_of_scan(const fs::path& out, const Sequence& seq, size_t scan) {
+  size_t window = static_cast<size_t>(GtConfig{}.window);
+  try {
+    window = nlohmann::json::parse(read_file(out / "manifest.json")).at("config").at("window");
+  } catch (const std::exception&) {
+  }
+  window = std::max<size_t>(window, 1);
+  const size_t first = scan / window * window;
+  return {first, std::min(seq.size(), first + window)};
+}
+
 double peak_rss_gb() {
   std::ifstream status("/proc/self/status");
   std::string key;

@@ -48,6 +48,9 @@ std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t 
 // size from OUT/manifest.json's config); empty when there is none.
 std::optional<std::filesystem::path> intermediate_folder(const std::filesystem::path& out, const Sequence& sequence,
                                                          size_t scan);
+// The window [first, last) that produced scan `scan` of OUT (window size from
+// OUT/manifest.json's config, else the default 400).
+std::pair<size_t, size_t> window_of_scan(const std::filesystem::path& out, const Sequence& sequence, size_t scan);
 double peak_rss_gb();
 
 }  // namespace wildocc

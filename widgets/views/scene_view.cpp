@@ -11,6 +11,10 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <QImage>
+#include <QPainter>
+#include <QWheelEvent>
+#include <vtkCamera.h>
+#include <vtkMatrix4x4.h>
 #include <QMouseEvent>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -29,6 +33,27 @@ struct SceneView::Impl {
   Palette palette{};
   std::vector<SceneView*> linked;
   QPoint press;
+  bool tool = false, tool_drag = false;
+  class Outline* outline = nullptr;
+};
+
+// Paints the polygon of a lasso or rectangle over the 3D view.
+class Outline : public QWidget {
+ public:
+  explicit Outline(QWidget* parent) : QWidget(parent) {
+    setAttribute(Qt::WA_TransparentForMouseEvents);
+    setAttribute(Qt::WA_NoSystemBackground);
+  }
+  std::vector<QPoint> polygon;
+
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    if (polygon.size() < 2) return;
+    QPainter painter(this);
+    painter.setPen(QPen(QColor(255, 230, 60), 1.5, Qt::DashLine));
+    painter.setBrush(QColor(255, 230, 60, 40));
+    painter.drawPolygon(polygon.data(), static_cast<int>(polygon.size()));
+  }
 };
 
 SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
@@ -39,6 +64,8 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   layout->addWidget(impl_->widget);
   impl_->window->AddRenderer(impl_->layers.renderer());
   impl_->widget->installEventFilter(this);
+  impl_->outline = new Outline(impl_->widget);
+  impl_->outline->hide();
   // The style fires these around every camera drag, wheel step and fly.
   vtkInteractorObserver* style = impl_->window->GetInteractor()->GetInteractorStyle();
   style->AddObserver(vtkCommand::StartInteractionEvent, this, &SceneView::begin_interaction);
@@ -136,23 +163,14 @@ void SceneView::render_linked() {
 
 std::optional<VoxelHit> SceneView::pick(const QPoint& position) const {
   if (!impl_->grid || !impl_->spec || !impl_->layers.voxels_visible()) return std::nullopt;
-  const double ratio = impl_->widget->devicePixelRatioF();
-  const double x = position.x() * ratio, y = (impl_->widget->height() - 1 - position.y()) * ratio;  // VTK's y is up
-  double near_point[4], far_point[4];
-  vtkRenderer* r = impl_->layers.renderer();
-  r->SetDisplayPoint(x, y, 0.0);
-  r->DisplayToWorld();
-  r->GetWorldPoint(near_point);
-  r->SetDisplayPoint(x, y, 1.0);
-  r->DisplayToWorld();
-  r->GetWorldPoint(far_point);
-  const Eigen::Vector3d a(near_point[0] / near_point[3], near_point[1] / near_point[3], near_point[2] / near_point[3]);
-  const Eigen::Vector3d b(far_point[0] / far_point[3], far_point[1] / far_point[3], far_point[2] / far_point[3]);
-  return first_voxel_on_ray(*impl_->grid, *impl_->spec, filter_, a, b - a);
+  const auto [origin, direction] = ray_at(position);
+  return first_voxel_on_ray(*impl_->grid, *impl_->spec, filter_, origin, direction);
 }
 
 bool SceneView::eventFilter(QObject* watched, QEvent* event) {
   if (watched != impl_->widget) return QWidget::eventFilter(watched, event);
+  if (event->type() == QEvent::Resize) impl_->outline->setGeometry(impl_->widget->rect());
+  if (impl_->tool && route_to_tool(event)) return true;
   if (event->type() == QEvent::MouseButtonPress) {
     impl_->press = static_cast<QMouseEvent*>(event)->pos();
   } else if (event->type() == QEvent::MouseMove) {
@@ -166,6 +184,99 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
       if (auto hit = pick(mouse->pos())) emit voxel_picked(hit->voxel);
   }
   return QWidget::eventFilter(watched, event);
+}
+
+bool SceneView::route_to_tool(QEvent* event) {
+  switch (event->type()) {
+    case QEvent::MouseButtonPress: {
+      const auto* m = static_cast<QMouseEvent*>(event);
+      if (m->button() != Qt::LeftButton || (m->modifiers() & Qt::AltModifier)) return false;
+      impl_->tool_drag = true;
+      emit tool_pressed(m->pos(), m->modifiers());
+      return true;
+    }
+    case QEvent::MouseMove: {
+      const auto* m = static_cast<QMouseEvent*>(event);
+      if (!impl_->tool_drag) return false;
+      emit tool_dragged(m->pos(), m->modifiers());
+      return true;
+    }
+    case QEvent::MouseButtonRelease: {
+      const auto* m = static_cast<QMouseEvent*>(event);
+      if (m->button() != Qt::LeftButton || !impl_->tool_drag) return false;
+      impl_->tool_drag = false;
+      emit tool_released(m->pos(), m->modifiers());
+      return true;
+    }
+    case QEvent::Wheel: {
+      const auto* w = static_cast<QWheelEvent*>(event);
+      if (!(w->modifiers() & Qt::ControlModifier)) return false;
+      emit tool_wheel(w->angleDelta().y() > 0 ? 1 : -1);
+      return true;
+    }
+    default: return false;
+  }
+}
+
+void SceneView::set_tool_active(bool active) {
+  impl_->tool = active;
+  impl_->tool_drag = false;
+  impl_->widget->setCursor(active ? Qt::CrossCursor : Qt::ArrowCursor);
+}
+
+bool SceneView::tool_active() const { return impl_->tool; }
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> SceneView::ray_at(const QPoint& position) const {
+  const double ratio = impl_->widget->devicePixelRatioF();
+  const double x = position.x() * ratio, y = (impl_->widget->height() - 1 - position.y()) * ratio;  // VTK's y is up
+  double near_point[4], far_point[4];
+  vtkRenderer* r = impl_->layers.renderer();
+  r->SetDisplayPoint(x, y, 0.0);
+  r->DisplayToWorld();
+  r->GetWorldPoint(near_point);
+  r->SetDisplayPoint(x, y, 1.0);
+  r->DisplayToWorld();
+  r->GetWorldPoint(far_point);
+  const Eigen::Vector3d a(near_point[0] / near_point[3], near_point[1] / near_point[3], near_point[2] / near_point[3]);
+  const Eigen::Vector3d b(far_point[0] / far_point[3], far_point[1] / far_point[3], far_point[2] / far_point[3]);
+  return {a, b - a};
+}
+
+ScreenCamera SceneView::screen_camera() const {
+  ScreenCamera out;
+  out.width = std::max(1, impl_->widget->width());
+  out.height = std::max(1, impl_->widget->height());
+  vtkCamera* camera = impl_->layers.renderer()->GetActiveCamera();
+  vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(static_cast<double>(out.width) / out.height, -1, 1);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out.ego_to_clip(r, c) = m->GetElement(r, c);
+  double eye[3];
+  camera->GetPosition(eye);
+  out.eye = Eigen::Vector3d(eye[0], eye[1], eye[2]);
+  return out;
+}
+
+void SceneView::fly_to(const Eigen::Vector3d& target) {
+  vtkCamera* camera = impl_->layers.renderer()->GetActiveCamera();
+  double position[3], focal[3];
+  camera->GetPosition(position);
+  camera->GetFocalPoint(focal);
+  Eigen::Vector3d direction(focal[0] - position[0], focal[1] - position[1], focal[2] - position[2]);
+  direction.normalize();
+  const Eigen::Vector3d eye = target - 6.0 * direction;
+  camera->SetFocalPoint(target.x(), target.y(), target.z());
+  camera->SetPosition(eye.x(), eye.y(), eye.z());
+  impl_->layers.renderer()->ResetCameraClippingRange();
+  render();
+  render_linked();
+}
+
+void SceneView::set_outline(const std::vector<QPoint>& polygon) {
+  impl_->outline->polygon = polygon;
+  impl_->outline->setGeometry(impl_->widget->rect());
+  impl_->outline->setVisible(!polygon.empty());
+  impl_->outline->raise();
+  impl_->outline->update();
 }
 
 QImage SceneView::grab_frame() {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/editing/voxel_selection.h"
 #include "widgets/views/scene_layers.h"
 
 class QImage;
@@ -53,8 +54,26 @@ class SceneView : public QWidget {
   // here and in linked views; the interactor switches it around each move.
   void set_interacting(bool interacting);
 
+  // Editing: while a tool is active the left button goes to it (tool_*
+  // signals) and Ctrl+wheel to tool_wheel; Alt+left, the middle and right
+  // buttons and the wheel still move the camera.
+  void set_tool_active(bool active);
+  bool tool_active() const;
+  // The ray under a widget position, ego frame: origin and direction.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> ray_at(const QPoint& position) const;
+  // The current camera as core's selection tools take it (widget pixels).
+  ScreenCamera screen_camera() const;
+  // Turns the camera to look at `target` from 6 m, keeping its direction.
+  void fly_to(const Eigen::Vector3d& target);
+  // A polygon drawn over the view (a lasso or rectangle being dragged); empty clears it.
+  void set_outline(const std::vector<QPoint>& polygon);
+
  signals:
   void voxel_picked(VoxelIndex voxel);
+  void tool_pressed(QPoint position, Qt::KeyboardModifiers modifiers);
+  void tool_dragged(QPoint position, Qt::KeyboardModifiers modifiers);
+  void tool_released(QPoint position, Qt::KeyboardModifiers modifiers);
+  void tool_wheel(int steps);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -62,6 +81,7 @@ class SceneView : public QWidget {
  private:
   void rebuild_voxels();
   void begin_interaction();
+  bool route_to_tool(QEvent* event);
   void end_interaction();
   void render();
   void render_linked();

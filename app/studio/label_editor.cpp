@@ -1,0 +1,286 @@
+#include "app/studio/label_editor.h"
+
+#include <QTimer>
+#include <QUndoCommand>
+#include <QUndoStack>
+#include <algorithm>
+
+#include "core/common/error.h"
+#include "core/editing/edited_labels.h"
+#include "core/editing/propagation.h"
+#include "core/formats/occupancy_io.h"
+#include "core/rellis/sequence.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr int kJournalDelayMs = 2000;  // "every few seconds of editing"
+}
+
+struct LabelEditor::ScanState {
+  OccupancyGrid saved, current;
+  std::vector<uint8_t> saved_provenance, provenance;
+  bool dirty() const { return current != saved || provenance != saved_provenance; }
+};
+
+// One undo step: per scan, the voxel deltas and each voxel's provenance
+// before and after.
+class EditCommand : public QUndoCommand {
+ public:
+  struct Part {
+    size_t scan;
+    VoxelEdit edit;
+    std::vector<uint8_t> provenance_before, provenance_after;
+  };
+  EditCommand(LabelEditor& editor, std::vector<Part> parts, const QString& text, bool applied)
+      : editor_(editor), parts_(std::move(parts)), skip_first_redo_(applied) {
+    setText(text);
+  }
+  void redo() override {
+    if (skip_first_redo_) {
+      skip_first_redo_ = false;
+      return;
+    }
+    for (const Part& p : parts_) editor_.apply_edit(p.scan, p.edit, p.provenance_after, true);
+  }
+  void undo() override {
+    for (auto p = parts_.rbegin(); p != parts_.rend(); ++p) editor_.apply_edit(p->scan, p->edit, p->provenance_before, false);
+  }
+  const std::vector<Part>& parts() const { return parts_; }
+
+ private:
+  LabelEditor& editor_;
+  std::vector<Part> parts_;
+  bool skip_first_redo_;
+};
+
+LabelEditor::LabelEditor(QObject* parent) : QObject(parent) {
+  undo_ = new QUndoStack(this);
+  journal_timer_ = new QTimer(this);
+  journal_timer_->setSingleShot(true);
+  journal_timer_->setInterval(kJournalDelayMs);
+  connect(journal_timer_, &QTimer::timeout, this, &LabelEditor::write_journals);
+  connect(undo_, &QUndoStack::cleanChanged, this, [this] { emit dirty_changed(dirty()); });
+}
+
+LabelEditor::~LabelEditor() = default;
+
+void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, const GridSpec& spec) {
+  close();
+  sequence_ = &sequence;
+  dir_ = labels_dir;
+  spec_ = spec;
+}
+
+void LabelEditor::close() {
+  journal_timer_->stop();
+  undo_->clear();
+  scans_.clear();
+  stroke_.reset();
+  dir_.reset();
+  sequence_ = nullptr;
+}
+
+bool LabelEditor::has_file(size_t scan) const {
+  return dir_ && sequence_ && scan < sequence_->size() && fs::exists(edited_path(*dir_, sequence_->frame(scan)));
+}
+
+LabelEditor::ScanState& LabelEditor::state(size_t scan) {
+  if (!dir_ || !sequence_ || scan >= sequence_->size()) throw Error("no labels folder is open for editing");
+  auto& slot = scans_[scan];
+  if (!slot) {
+    auto s = std::make_unique<ScanState>();
+    const uint32_t frame = sequence_->frame(scan);
+    const fs::path file = edited_path(*dir_, frame);
+    s->saved = fs::exists(file) ? read_occupancy(file, OccupancyFormat::WildOcc, spec_, sequence_->ontology())
+                                : OccupancyGrid(spec_.dims);
+    s->saved_provenance = read_provenance(*dir_, frame, s->saved.size());
+    s->current = s->saved;
+    s->provenance = s->saved_provenance;
+    slot = std::move(s);
+  }
+  return *slot;
+}
+
+const OccupancyGrid& LabelEditor::grid(size_t scan) { return state(scan).current; }
+const std::vector<uint8_t>& LabelEditor::provenance(size_t scan) { return state(scan).provenance; }
+
+OccupancyGrid LabelEditor::automatic_grid(size_t scan) {
+  const fs::path original = automatic_path(*dir_, sequence_->frame(scan));
+  if (fs::exists(original)) return read_occupancy(original, OccupancyFormat::WildOcc, spec_, sequence_->ontology());
+  return state(scan).saved;
+}
+
+void LabelEditor::apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance, bool forward) {
+  ScanState& s = state(scan);
+  if (forward) edit.apply(s.current);
+  else edit.revert(s.current);
+  for (size_t n = 0; n < edit.changes.size(); ++n) s.provenance[edit.changes[n].index] = provenance[n];
+  schedule_journal();
+  emit changed(scan);
+}
+
+bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text) {
+  std::vector<EditCommand::Part> parts;
+  for (auto& [scan, edit] : edits) {
+    if (edit.empty()) continue;
+    const ScanState& s = state(scan);
+    EditCommand::Part part{scan, std::move(edit), {}, {}};
+    for (const auto& c : part.edit.changes) part.provenance_before.push_back(s.provenance[c.index]);
+    part.provenance_after.assign(part.edit.size(), kManualEdit);
+    parts.push_back(std::move(part));
+  }
+  if (parts.empty()) return false;
+  undo_->push(new EditCommand(*this, std::move(parts), text, false));
+  emit dirty_changed(dirty());
+  return true;
+}
+
+void LabelEditor::begin_stroke(size_t scan) {
+  state(scan);
+  stroke_ = Stroke{scan, {}};
+  stroke_provenance_ = state(scan).provenance;
+}
+
+void LabelEditor::stroke_dab(const VoxelEdit& dab) {
+  if (!stroke_ || dab.empty()) return;
+  ScanState& s = state(stroke_->scan);
+  dab.apply(s.current);
+  for (const auto& c : dab.changes) s.provenance[c.index] = kManualEdit;
+  stroke_->edit.merge(dab);
+  emit changed(stroke_->scan);
+}
+
+void LabelEditor::end_stroke(const QString& text) {
+  if (!stroke_) return;
+  Stroke stroke = std::move(*stroke_);
+  stroke_.reset();
+  ScanState& s = state(stroke.scan);
+  // merge() dropped voxels the stroke changed and changed back: their provenance returns too.
+  std::vector<uint8_t> kept(s.provenance.size(), 0);
+  for (const auto& c : stroke.edit.changes) kept[c.index] = 1;
+  for (size_t v = 0; v < s.provenance.size(); ++v)
+    if (!kept[v]) s.provenance[v] = stroke_provenance_[v];
+  if (stroke.edit.empty()) return;
+  EditCommand::Part part{stroke.scan, std::move(stroke.edit), {}, {}};
+  for (const auto& c : part.edit.changes) part.provenance_before.push_back(stroke_provenance_[c.index]);
+  part.provenance_after.assign(part.edit.size(), kManualEdit);
+  std::vector<EditCommand::Part> parts;
+  parts.push_back(std::move(part));
+  undo_->push(new EditCommand(*this, std::move(parts), text, true));
+  schedule_journal();
+  emit dirty_changed(dirty());
+}
+
+std::optional<VoxelEdit> LabelEditor::last_edit_of(size_t scan) const {
+  for (int n = undo_->index() - 1; n >= 0; --n) {
+    const auto* command = dynamic_cast<const EditCommand*>(undo_->command(n));
+    if (!command) continue;
+    if (command->parts().size() == 1 && command->parts()[0].scan == scan) return command->parts()[0].edit;
+    return std::nullopt;  // the newest step is not a one-scan edit of this scan
+  }
+  return std::nullopt;
+}
+
+LabelEditor::Preview LabelEditor::preview_propagation(size_t scan, size_t first, size_t last, const EditRules& rules) {
+  Preview preview;
+  const auto edit = last_edit_of(scan);
+  if (!edit || !sequence_) return preview;
+  const auto world_from_ego = [&](size_t i) { return sequence_->poses()[i] * spec_.sensor_to_ego.inverse(); };
+  for (size_t other = first; other < std::min(last, sequence_->size()); ++other) {
+    if (other == scan || !has_file(other)) continue;
+    VoxelEdit carried = carry_edit(*edit, spec_, world_from_ego(scan), world_from_ego(other), grid(other), rules);
+    if (carried.empty()) continue;
+    preview.voxels += carried.size();
+    preview.edits[other] = std::move(carried);
+  }
+  return preview;
+}
+
+bool LabelEditor::dirty() const {
+  return std::any_of(scans_.begin(), scans_.end(), [](const auto& s) { return s.second->dirty(); });
+}
+
+std::vector<size_t> LabelEditor::dirty_scans() const {
+  std::vector<size_t> out;
+  for (const auto& [scan, s] : scans_)
+    if (s->dirty()) out.push_back(scan);
+  return out;
+}
+
+void LabelEditor::save() {
+  if (!dir_) return;
+  for (size_t scan : dirty_scans()) {
+    ScanState& s = *scans_[scan];
+    save_edited_scan(*dir_, sequence_->frame(scan), spec_, s.current, s.provenance);
+    s.saved = s.current;
+    s.saved_provenance = s.provenance;
+  }
+  undo_->setClean();
+  emit dirty_changed(false);
+}
+
+void LabelEditor::schedule_journal() {
+  if (!journal_timer_->isActive()) journal_timer_->start();
+}
+
+void LabelEditor::write_journals() {
+  if (!dir_) return;
+  for (const auto& [scan, s] : scans_) {
+    const fs::path file = journal_path(*dir_, sequence_->frame(scan));
+    if (s->dirty()) {
+      write_journal(file, s->saved, s->current, s->saved_provenance, s->provenance);
+    } else {
+      std::error_code ignored;
+      fs::remove(file, ignored);
+    }
+  }
+}
+
+std::vector<size_t> LabelEditor::pending_recovery() const {
+  std::vector<size_t> out;
+  if (!dir_ || !sequence_) return out;
+  for (uint32_t frame : journaled_frames(*dir_))
+    if (auto scan = sequence_->index_of_frame(frame)) out.push_back(*scan);
+  return out;
+}
+
+size_t LabelEditor::restore(QStringList* skipped) {
+  std::vector<EditCommand::Part> parts;
+  size_t voxels = 0;
+  for (size_t scan : pending_recovery()) {
+    const fs::path file = journal_path(*dir_, sequence_->frame(scan));
+    try {
+      ScanState& s = state(scan);
+      const Journal journal = read_journal(file, s.saved.size());
+      if (journal.base_hash != grid_hash(s.saved)) {
+        if (skipped) *skipped << QString::fromStdString(file.string() + ": the saved grid changed since; not applied");
+        continue;
+      }
+      EditCommand::Part part{scan, {}, {}, {}};
+      for (const auto& e : journal.entries) {
+        part.edit.changes.push_back({e.voxel, s.current.labels()[e.voxel], e.label});
+        part.provenance_before.push_back(s.provenance[e.voxel]);
+        part.provenance_after.push_back(e.provenance);
+      }
+      voxels += part.edit.size();
+      parts.push_back(std::move(part));
+    } catch (const std::exception& e) {
+      if (skipped) *skipped << QString::fromStdString(e.what());
+    }
+  }
+  if (!parts.empty()) undo_->push(new EditCommand(*this, std::move(parts), tr("Restore unsaved edits"), false));
+  emit dirty_changed(dirty());
+  return voxels;
+}
+
+void LabelEditor::discard_recovery() {
+  if (!dir_ || !sequence_) return;
+  for (size_t scan : pending_recovery()) {
+    std::error_code ignored;
+    fs::remove(journal_path(*dir_, sequence_->frame(scan)), ignored);
+  }
+}
+
+}  // namespace wildocc

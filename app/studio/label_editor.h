@@ -1,0 +1,104 @@
+#pragma once
+// The studio's label editing state: the edited grids of the scans touched so
+// far (each beside the grid last saved), one QUndoStack over all of them, the
+// crash journal written a few seconds after each change, saving, restoring
+// after a crash, and carrying an edit to the rest of the window. The voxel
+// work itself is core's (core/editing); this class keeps it undoable and safe.
+#include <QObject>
+#include <QStringList>
+#include <QString>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "core/editing/voxel_edit.h"
+#include "core/grid/grid_spec.h"
+#include "core/grid/occupancy_grid.h"
+
+class QUndoStack;
+class QTimer;
+
+namespace wildocc {
+
+class Sequence;
+
+class LabelEditor : public QObject {
+  Q_OBJECT
+ public:
+  explicit LabelEditor(QObject* parent = nullptr);
+  ~LabelEditor() override;
+
+  // Edits of a labels folder of `sequence`; forgets the previous folder's
+  // state (the caller asks to save first).
+  void open(const Sequence& sequence, const std::filesystem::path& labels_dir, const GridSpec& spec);
+  void close();
+  bool is_open() const { return dir_.has_value(); }
+  const std::optional<std::filesystem::path>& folder() const { return dir_; }
+
+  // The grid of a scan as edited so far (loaded from disk on first use).
+  // Throws DataError when the scan's file cannot be read.
+  const OccupancyGrid& grid(size_t scan);
+  const std::vector<uint8_t>& provenance(size_t scan);
+  // The pipeline's grid (NNNNNN.auto.npy once saved, else the file as opened).
+  OccupancyGrid automatic_grid(size_t scan);
+  bool has_file(size_t scan) const;
+
+  // One undo step changing one or more scans (empty edits are dropped).
+  // Returns false when nothing changes.
+  bool apply(std::map<size_t, VoxelEdit> edits, const QString& text);
+  // A brush stroke: dabs change the grid at once and become one undo step at end_stroke.
+  void begin_stroke(size_t scan);
+  void stroke_dab(const VoxelEdit& dab);
+  void end_stroke(const QString& text);
+  bool stroking() const { return stroke_.has_value(); }
+
+  // The newest undo step that changed only `scan`, for "apply to window".
+  std::optional<VoxelEdit> last_edit_of(size_t scan) const;
+  struct Preview {
+    std::map<size_t, VoxelEdit> edits;
+    size_t voxels = 0;
+  };
+  // The last edit of `scan` carried to every other scan of [first, last).
+  Preview preview_propagation(size_t scan, size_t first, size_t last, const EditRules& rules);
+
+  QUndoStack* undo_stack() const { return undo_; }
+  bool dirty() const;
+  std::vector<size_t> dirty_scans() const;
+  // Writes every dirty scan (atomic; the automatic grid kept on first save).
+  void save();
+  // Writes the journals now (the timer does it a few seconds after a change).
+  void write_journals();
+
+  // Scans with a journal left by a studio that did not save (a crash).
+  std::vector<size_t> pending_recovery() const;
+  // Applies the journals as one undoable step; returns how many voxels changed.
+  // A journal whose saved grid changed since is skipped and reported in `skipped`.
+  size_t restore(QStringList* skipped = nullptr);
+  void discard_recovery();
+
+ signals:
+  void changed(size_t scan);
+  void dirty_changed(bool dirty);
+
+ private:
+  struct ScanState;
+  ScanState& state(size_t scan);
+  void schedule_journal();
+  friend class EditCommand;
+  void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after, bool forward);
+
+  const Sequence* sequence_ = nullptr;
+  std::optional<std::filesystem::path> dir_;
+  GridSpec spec_;
+  std::map<size_t, std::unique_ptr<ScanState>> scans_;
+  QUndoStack* undo_ = nullptr;
+  QTimer* journal_timer_ = nullptr;
+  struct Stroke {
+    size_t scan;
+    VoxelEdit edit;
+  };
+  std::optional<Stroke> stroke_;
+  std::vector<uint8_t> stroke_provenance_;  // the scan's provenance when the stroke began
+};
+
+}  // namespace wildocc
