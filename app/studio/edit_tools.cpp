@@ -148,7 +148,7 @@ void EditTools::drag(const QPoint& position, Qt::KeyboardModifiers) {
     const QPoint a = polygon_.front();
     view_.set_outline({a, {position.x(), a.y()}, position, {a.x(), position.y()}});
   } else if (tool_ == EditTool::Lasso && !polygon_.empty()) {
-    if ((position - polygon_.back()).manhattanLength() >= 3) polygon_.push_back(position);
+    if (position != polygon_.back()) polygon_.push_back(position);
     view_.set_outline(polygon_);
   }
 }

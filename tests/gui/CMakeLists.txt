@@ -18,3 +18,14 @@ target_link_libraries(test_render_nox PRIVATE wildocc_test_support Qt5::Gui)
 target_compile_definitions(test_render_nox PRIVATE WILDOCC_RENDER="$<TARGET_FILE:wildocc-render>")
 add_dependencies(test_render_nox wildocc-render)
 add_test(NAME test_render_nox COMMAND test_render_nox)
+
+# Label editing: real widgets driven by mouse and keys, and a studio child
+# process killed mid-edit and mid-save.
+add_executable(studio_edit_child studio_edit_child.cpp)
+target_link_libraries(studio_edit_child PRIVATE wildocc_studio_ui)
+add_executable(test_label_editing test_label_editing.cpp)
+target_link_libraries(test_label_editing PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+target_compile_definitions(test_label_editing PRIVATE WILDOCC_EDIT_CHILD="$<TARGET_FILE:studio_edit_child>")
+add_dependencies(test_label_editing studio_edit_child)
+add_test(NAME test_label_editing COMMAND test_label_editing)
+set_tests_properties(test_label_editing PROPERTIES LABELS gui)

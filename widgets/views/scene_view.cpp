@@ -11,6 +11,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <QImage>
+#include <QPointF>
 #include <QPainter>
 #include <QWheelEvent>
 #include <vtkCamera.h>
@@ -228,7 +229,8 @@ bool SceneView::tool_active() const { return impl_->tool; }
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> SceneView::ray_at(const QPoint& position) const {
   const double ratio = impl_->widget->devicePixelRatioF();
-  const double x = position.x() * ratio, y = (impl_->widget->height() - 1 - position.y()) * ratio;  // VTK's y is up
+  // The pixel's centre; VTK's display y is up. ScreenCamera::project uses the same mapping.
+  const double x = (position.x() + 0.5) * ratio, y = (impl_->widget->height() - position.y() - 0.5) * ratio;
   double near_point[4], far_point[4];
   vtkRenderer* r = impl_->layers.renderer();
   r->SetDisplayPoint(x, y, 0.0);
@@ -254,6 +256,25 @@ ScreenCamera SceneView::screen_camera() const {
   camera->GetPosition(eye);
   out.eye = Eigen::Vector3d(eye[0], eye[1], eye[2]);
   return out;
+}
+
+std::optional<QPointF> SceneView::widget_position(const Eigen::Vector3d& ego) const {
+  vtkRenderer* r = impl_->layers.renderer();
+  r->SetWorldPoint(ego.x(), ego.y(), ego.z(), 1.0);
+  r->WorldToView();
+  double view[3];
+  r->GetViewPoint(view);
+  double eye[3];
+  r->GetActiveCamera()->GetPosition(eye);
+  double direction[3];
+  r->GetActiveCamera()->GetDirectionOfProjection(direction);
+  if ((ego.x() - eye[0]) * direction[0] + (ego.y() - eye[1]) * direction[1] + (ego.z() - eye[2]) * direction[2] <= 0)
+    return std::nullopt;
+  r->ViewToDisplay();
+  double display[3];
+  r->GetDisplayPoint(display);
+  const double ratio = impl_->widget->devicePixelRatioF();
+  return QPointF(display[0] / ratio, impl_->widget->height() - display[1] / ratio);
 }
 
 void SceneView::fly_to(const Eigen::Vector3d& target) {

@@ -12,6 +12,7 @@
 #include "widgets/views/scene_layers.h"
 
 class QImage;
+class QPointF;
 
 namespace wildocc {
 
@@ -63,6 +64,9 @@ class SceneView : public QWidget {
   std::pair<Eigen::Vector3d, Eigen::Vector3d> ray_at(const QPoint& position) const;
   // The current camera as core's selection tools take it (widget pixels).
   ScreenCamera screen_camera() const;
+  // Where an ego point appears in the widget, by VTK's own transform
+  // (tests check core's selection against it); nullopt when behind the eye.
+  std::optional<QPointF> widget_position(const Eigen::Vector3d& ego) const;
   // Turns the camera to look at `target` from 6 m, keeping its direction.
   void fly_to(const Eigen::Vector3d& target);
   // A polygon drawn over the view (a lasso or rectangle being dragged); empty clears it.
