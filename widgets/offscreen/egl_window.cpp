@@ -69,6 +69,7 @@ EglWindow::EglWindow(int width, int height) : impl_(std::make_unique<Impl>()), w
   });
   d.window->AddObserver(vtkCommand::WindowIsCurrentEvent, d.is_current);
   d.window->SetSize(width, height);
+  d.window->SetMultiSamples(0);  // as the studio: MSAA doubles llvmpipe's frame time
   d.window->SetOwnContext(false);
   d.window->SetReadyForRendering(true);
   d.window->SetIsCurrent(true);
