@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   QCommandLineOption scan({"s", "scan"}, "scan index to show", "N", "0");
   QCommandLineOption screenshot("screenshot", "render the window to OUT.png and exit", "OUT.png");
   QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
-  QCommandLineOption layer("layer", "voxel layer: truth, labels, difference or none", "LAYER");
+  QCommandLineOption layer("layer", "voxel layer: truth, labels, difference, edits (against the automatic grid) or none", "LAYER");
   QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
   QCommandLineOption compare_labels("compare-labels", "show this labels folder in the second view instead of the truth", "DIR");
   QCommandLineOption window_layer("window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME");
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     if (chosen == "labels") window.set_voxel_source(wildocc::VoxelSource::Labels);
     if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
+    if (chosen == "edits") window.set_voxel_source(wildocc::VoxelSource::Edits);
     if (parser.isSet(compare)) window.set_compare(true);
     if (parser.isSet(compare_labels))
       if (auto error = window.open_compare_labels(parser.value(compare_labels), !batch)) {
