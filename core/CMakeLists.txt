@@ -17,6 +17,8 @@ find_package(Open3D REQUIRED GLOBAL)
 find_package(nanoflann REQUIRED GLOBAL)
 
 file(GLOB_RECURSE WILDOCC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# OFFOcc is its own pair of targets (LibTorch), below.
+list(FILTER WILDOCC_CORE_SOURCES EXCLUDE REGEX "/offocc/")
 add_library(wildocc_core STATIC ${WILDOCC_CORE_SOURCES})
 set_target_properties(wildocc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(wildocc_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -26,3 +28,6 @@ target_link_libraries(wildocc_core
   PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP ${OpenCV_LIBS} ${PCL_LIBRARIES}
           Open3D::Open3D nanoflann::nanoflann)
 target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+add_subdirectory(offocc)
+set(WILDOCC_HAVE_TORCH ${WILDOCC_HAVE_TORCH} PARENT_SCOPE)

@@ -16,6 +16,7 @@ void add_convert(CLI::App& app);
 void add_generate(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_offocc(CLI::App& app);  // train, infer, baseline
 
 // --grid FILE (YAML) or the paper default; shared by subcommands.
 GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file);

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   wildocc::cli::add_generate(app);
   wildocc::cli::add_eval(app);
   wildocc::cli::add_bench(app);
+  wildocc::cli::add_offocc(app);
   wildocc::install_interrupt_handler();
   try {
     app.parse(argc, argv);

@@ -1,0 +1,134 @@
+// wildocc train / infer / baseline: OFFOcc (paper §IV) on LibTorch.
+#include <cstdio>
+
+#include "app/cli/commands.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+
+#ifdef WILDOCC_HAVE_TORCH
+#include "core/offocc/baselines.h"
+#include "core/offocc/offocc_engine.h"
+#include "core/offocc/torchscript_model.h"
+#endif
+
+namespace wildocc::cli {
+
+#ifdef WILDOCC_HAVE_TORCH
+namespace {
+std::vector<DataSource> sources(const std::vector<std::string>& texts) {
+  std::vector<DataSource> out;
+  for (const auto& t : texts) out.push_back(DataSource::parse(t));
+  return out;
+}
+
+struct TrainCli {
+  std::vector<std::string> train, val;
+  std::string modality = "lidar", config = "tiny", out;
+  std::optional<std::string> teacher, camera;
+  std::optional<int> epochs, batch;
+  bool no_distill = false, no_temporal = false, resume = false, quiet = false;
+  int threads = 0;
+  size_t max_train = 0, max_val = 0;
+};
+
+void run_train(const TrainCli& o) {
+  TrainOptions t;
+  t.config = OffoccConfig::named(o.config);
+  if (o.epochs) t.config.epochs = *o.epochs;
+  if (o.batch) t.config.batch = *o.batch;
+  if (o.no_temporal) t.config.temporal = false;
+  t.modality = parse_modality(o.modality);
+  t.train = sources(o.train);
+  t.val = sources(o.val);
+  t.out = o.out;
+  if (o.teacher) t.teacher = std::filesystem::path(*o.teacher);
+  if (o.camera) t.camera = std::filesystem::path(*o.camera);
+  t.distill = !o.no_distill;
+  t.resume = o.resume;
+  t.threads = o.threads;
+  t.max_train_scans = o.max_train;
+  t.max_val_scans = o.max_val;
+  TerminalProgress progress(!o.quiet);
+  const TrainReport r = train_offocc(t, progress);
+  std::printf("epoch  loss     ce       lovasz   depth    distill  val IoU  val mIoU  seconds\n");
+  for (const auto& e : r.epochs)
+    std::printf("%5d  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f  %6.2f   %6.2f   %7.1f\n", e.epoch, e.loss, e.ce, e.lovasz, e.depth,
+                e.distill, 100 * e.val_iou, 100 * e.val_miou, e.seconds);
+  std::printf("checkpoint: %s (log.csv, curves.png)\n", r.checkpoint.c_str());
+}
+}  // namespace
+#endif
+
+void add_offocc(CLI::App& app) {
+#ifdef WILDOCC_HAVE_TORCH
+  auto t = std::make_shared<TrainCli>();
+  auto* train = app.add_subcommand("train", "Train OFFOcc (LiDAR, camera with distillation, or fusion) on generated ground truth");
+  train->add_option("--train", t->train, "training data: SEQ:LABELS[@split] (repeatable)")->required();
+  train->add_option("--val", t->val, "validation data: SEQ:LABELS[@split] (repeatable)");
+  train->add_option("--modality", t->modality, "lidar, camera or fusion")->check(CLI::IsMember({"lidar", "camera", "fusion"}));
+  train->add_option("--config", t->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
+  train->add_option("--out", t->out, "checkpoint folder")->required();
+  train->add_option("--teacher", t->teacher, "LiDAR checkpoint: frozen teacher (camera) or LiDAR weights (fusion)");
+  train->add_option("--camera", t->camera, "camera checkpoint: camera weights (fusion)");
+  train->add_option("--epochs", t->epochs, "override the config's epochs");
+  train->add_option("--batch", t->batch, "override the config's batch size");
+  train->add_flag("--no-distill", t->no_distill, "camera: no distillation (ablation)");
+  train->add_flag("--no-temporal", t->no_temporal, "no spatio-temporal alignment (ablation)");
+  train->add_flag("--resume", t->resume, "continue from the checkpoint in --out");
+  train->add_option("--threads", t->threads, "torch threads (0: all cores)");
+  train->add_option("--max-train-scans", t->max_train, "scans per epoch (0: all)");
+  train->add_option("--max-val-scans", t->max_val, "validation scans (0: all)");
+  train->add_flag("--quiet", t->quiet, "no progress bar");
+  train->callback([t] { run_train(*t); });
+
+  struct InferCli {
+    std::string checkpoint, sequence, out;
+    int threads = 0;
+    bool torchscript = false, quiet = false;
+  };
+  auto i = std::make_shared<InferCli>();
+  auto* infer = app.add_subcommand("infer", "Predict occupancy with a checkpoint (or a TorchScript model) into the ground-truth format");
+  infer->add_option("CKPT", i->checkpoint, "checkpoint folder, or MODEL.pt with --torchscript")->required();
+  infer->add_option("SEQ", i->sequence, "sequence folder, SEQ[@split]")->required();
+  infer->add_option("--out", i->out, "folder for NNNNNN.npy predictions")->required();
+  infer->add_flag("--torchscript", i->torchscript, "CKPT is a TorchScript model (docs/offocc.md: the contract)");
+  infer->add_option("--threads", i->threads, "torch threads (0: all cores)");
+  infer->add_flag("--quiet", i->quiet, "no progress bar");
+  infer->callback([i] {
+    TerminalProgress progress(!i->quiet);
+    const DataSource source = DataSource::parse(i->sequence);
+    const InferReport r = i->torchscript ? infer_torchscript(i->checkpoint, source, i->out, progress, i->threads)
+                                         : infer_offocc(i->checkpoint, source, i->out, progress, i->threads);
+    std::printf("%zu scans predicted into %s: %.1f ms per scan (forward), peak RSS %.2f GB\n", r.scans, i->out.c_str(), r.mean_ms,
+                r.peak_rss_gb);
+  });
+
+  struct BaselineCli {
+    std::string kind, sequence, out;
+    std::vector<std::string> train;
+  };
+  auto b = std::make_shared<BaselineCli>();
+  auto* baseline = app.add_subcommand("baseline", "Write a trivial baseline's predictions: empty, or the per-height most frequent class");
+  baseline->add_option("KIND", b->kind, "empty or height")->required()->check(CLI::IsMember({"empty", "height"}));
+  baseline->add_option("SEQ", b->sequence, "sequence to predict, SEQ[@split]")->required();
+  baseline->add_option("--train", b->train, "training labels for 'height': SEQ:LABELS (repeatable)");
+  baseline->add_option("--out", b->out, "folder for NNNNNN.npy predictions")->required();
+  baseline->callback([b] {
+    const GridSpec grid = GridSpec::paper_default();
+    std::vector<uint8_t> layers;
+    if (b->kind == "height") {
+      if (b->train.empty()) throw Error("baseline height needs --train SEQ:LABELS");
+      layers = per_height_majority(sources(b->train), grid);
+    }
+    const size_t n = write_baseline(DataSource::parse(b->sequence), layers, grid, b->out);
+    std::printf("%zu scans of the %s baseline written to %s\n", n, b->kind.c_str(), b->out.c_str());
+  });
+#else
+  for (const char* name : {"train", "infer", "baseline"})
+    app.add_subcommand(name, "OFFOcc (this build has no LibTorch: install libtorch-dev and rebuild)")->callback([] {
+      throw Error("this wildocc was built without LibTorch: install libtorch-dev and rebuild");
+    });
+#endif
+}
+
+}  // namespace wildocc::cli

@@ -1,0 +1,21 @@
+# OFFOcc (paper §IV) on LibTorch, when libtorch-dev is installed.
+#   wildocc_offocc_model: the network and its losses; LibTorch + the standard
+#     library only (model/CMakeLists.txt also builds it on its own, against the
+#     LibTorch of a PyTorch install).
+#   wildocc_offocc: data, training, inference, checkpoints (needs wildocc_core).
+find_package(Torch QUIET GLOBAL)
+if(NOT Torch_FOUND)
+  message(STATUS "LibTorch not found: OFFOcc (train, infer) is left out; install libtorch-dev")
+  return()
+endif()
+add_subdirectory(model)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json REQUIRED)
+find_package(TBB REQUIRED)
+add_library(wildocc_offocc STATIC offocc_config.cpp offocc_config.h dataset.cpp dataset.h offocc_engine.cpp offocc_engine.h
+  torchscript_model.cpp torchscript_model.h baselines.cpp baselines.h)
+target_link_libraries(wildocc_offocc PUBLIC wildocc_core PRIVATE wildocc_offocc_model torch TBB::tbb ${OpenCV_LIBS}
+  nlohmann_json::nlohmann_json)
+target_include_directories(wildocc_offocc SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(wildocc_offocc PUBLIC WILDOCC_HAVE_TORCH=1)
+set(WILDOCC_HAVE_TORCH ON PARENT_SCOPE)

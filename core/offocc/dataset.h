@@ -1,0 +1,75 @@
+#pragma once
+// OFFOcc's samples from sequences and their generated ground truth, as plain
+// arrays (no torch here): the current frame's 10 LiDAR sweeps voxelized, its
+// image, the LSS frustum → voxel map, the densified LiDAR depth target, the k
+// previous frames with the warp into the current frame, and the labels.
+// Shapes and frames: docs/offocc.md.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/grid/grid_spec.h"
+#include "core/offocc/offocc_config.h"
+
+namespace wildocc {
+
+class Sequence;
+
+struct FrameArrays {
+  std::vector<float> lidar;                              // 4·X·Y·Z
+  std::vector<float> image;                              // 3·H·W
+  std::shared_ptr<const std::vector<int64_t>> frustum;   // D·Hf·Wf, shared by a sequence's frames
+  std::vector<float> depth;                              // Hf·Wf, metres, 0 unknown
+};
+
+struct OffoccSample {
+  FrameArrays current;
+  std::vector<FrameArrays> previous;          // nearest first
+  std::vector<std::vector<int64_t>> warp;     // per previous frame, V entries
+  std::vector<uint8_t> labels;                // X·Y·Z, 255 ignore; empty without ground truth
+  size_t sequence = 0, scan = 0;
+};
+
+// A sequence and, for training and evaluation, its labels folder.
+struct DataSource {
+  std::filesystem::path sequence;
+  std::optional<std::filesystem::path> labels;
+  std::string split;  // "", "train", "val" or "test": scans of pt_<split>.lst (SPEC §4) only
+  static DataSource parse(const std::string& text);  // SEQ[:LABELS][@split]
+};
+
+class OffoccDataset {
+ public:
+  OffoccDataset(const std::vector<DataSource>& sources, const OffoccConfig& config, const GridSpec& grid);
+  ~OffoccDataset();
+  size_t size() const { return items_.size(); }
+  // Reads and builds sample `i` (thread-safe: const).
+  OffoccSample get(size_t i, bool with_previous) const;
+  const Sequence& sequence_of(size_t i) const;
+  size_t scan_of(size_t i) const { return items_[i].second; }
+  // Voxel counts per class over (at most `scans`) samples' labels.
+  std::vector<double> class_frequency(size_t scans) const;
+
+ private:
+  FrameArrays frame(size_t source, size_t scan) const;
+  std::vector<int64_t> warp(size_t source, size_t current, size_t previous) const;
+  OffoccConfig config_;
+  GridSpec grid_, volume_;
+  std::vector<std::unique_ptr<Sequence>> sequences_;
+  std::vector<DataSource> sources_;
+  std::vector<std::shared_ptr<const std::vector<int64_t>>> frustums_;
+  std::vector<std::pair<size_t, size_t>> items_;  // (source, scan)
+};
+
+// The LSS frustum for a sequence's camera: for each depth bin and feature
+// pixel, the volume voxel (index into `volume`, C order) or −1.
+std::vector<int64_t> frustum_voxels(const Sequence& sequence, const OffoccConfig& config, const GridSpec& volume);
+
+// Morphological depth completion (Ku et al. 2018) of a sparse depth map
+// (0 = unknown), in place; rows × cols.
+void complete_depth(std::vector<float>& depth, int rows, int cols, double max_depth);
+
+}  // namespace wildocc

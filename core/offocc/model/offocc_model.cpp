@@ -1,0 +1,219 @@
+#include "core/offocc/model/offocc_model.h"
+
+#include <stdexcept>
+
+namespace wildocc {
+namespace nn = torch::nn;
+
+namespace {
+ConvBnRelu2d conv_bn_relu(int in, int out, int kernel, int stride) { return ConvBnRelu2d(in, out, kernel, stride); }
+
+// ResNet's residual blocks: basic (two 3×3) or bottleneck (1×1, 3×3, 1×1 ×4).
+class BlockImpl : public nn::Module {
+ public:
+  BlockImpl(int in, int planes, int stride, bool bottleneck) {
+    const int out = bottleneck ? planes * 4 : planes;
+    if (bottleneck) {
+      body = nn::Sequential(conv_bn_relu(in, planes, 1, 1), conv_bn_relu(planes, planes, 3, stride),
+                            nn::Conv2d(nn::Conv2dOptions(planes, out, 1).bias(false)), nn::BatchNorm2d(out));
+    } else {
+      body = nn::Sequential(conv_bn_relu(in, planes, 3, stride),
+                            nn::Conv2d(nn::Conv2dOptions(planes, out, 3).padding(1).bias(false)), nn::BatchNorm2d(out));
+    }
+    register_module("body", body);
+    if (stride != 1 || in != out) {
+      shortcut = nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, 1).stride(stride).bias(false)), nn::BatchNorm2d(out));
+      register_module("shortcut", shortcut);
+    }
+  }
+  torch::Tensor forward(torch::Tensor x) {
+    auto y = body->forward(x);
+    return torch::relu(y + (shortcut.is_empty() ? x : shortcut->forward(x)));
+  }
+
+ private:
+  nn::Sequential body{nullptr}, shortcut{nullptr};
+};
+TORCH_MODULE(Block);
+
+// Scatter-adds [B, N, C] features into [B, C, V] by index (−1: dropped).
+torch::Tensor splat(const torch::Tensor& features, const torch::Tensor& index, int64_t voxels) {
+  const int64_t batch = features.size(0), channels = features.size(2);
+  const auto offsets = torch::arange(batch, index.options()).unsqueeze(1) * voxels;
+  const auto valid = index >= 0;
+  const auto flat_index = (index + offsets).masked_select(valid);
+  const auto flat_features = features.masked_select(valid.unsqueeze(2)).view({-1, channels});
+  auto volume = torch::zeros({batch * voxels, channels}, features.options());
+  volume.index_add_(0, flat_index, flat_features);
+  return volume.view({batch, voxels, channels}).permute({0, 2, 1});
+}
+}  // namespace
+
+ConvBnRelu2dImpl::ConvBnRelu2dImpl(int in, int out, int kernel, int stride) {
+  conv = register_module("conv", nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2).bias(false)));
+  bn = register_module("bn", nn::BatchNorm2d(out));
+}
+torch::Tensor ConvBnRelu2dImpl::forward(torch::Tensor x) { return torch::relu(bn->forward(conv->forward(x))); }
+
+ConvBlock3dImpl::ConvBlock3dImpl(int in, int out, int stride) {
+  conv = register_module("conv", nn::Conv3d(nn::Conv3dOptions(in, out, 3).stride(stride).padding(1).bias(false)));
+  bn = register_module("bn", nn::BatchNorm3d(out));
+}
+torch::Tensor ConvBlock3dImpl::forward(torch::Tensor x) { return torch::relu(bn->forward(conv->forward(x))); }
+
+ConvBlock3d conv3d_block(int in, int out, int stride) {
+  return ConvBlock3d(in, out, stride); }
+
+ResNetImpl::ResNetImpl(int depth, int width) {
+  std::vector<int> blocks;
+  bool bottleneck = false;
+  if (depth == 18) blocks = {2, 2, 2, 2};
+  else if (depth == 50) blocks = {3, 4, 6, 3}, bottleneck = true;
+  else if (depth == 101) blocks = {3, 4, 23, 3}, bottleneck = true;
+  else throw std::invalid_argument("ResNet depth must be 18, 50 or 101");
+  stem = nn::Sequential(ConvBnRelu2d(3, width, 7, 2), nn::MaxPool2d(nn::MaxPool2dOptions(3).stride(2).padding(1)));
+  register_module("stem", stem);
+  int in = width;
+  nn::Sequential* layers[4] = {&layer1, &layer2, &layer3, &layer4};
+  for (int l = 0; l < 4; ++l) {
+    const int planes = width << l;
+    nn::Sequential layer;
+    for (int b = 0; b < blocks[static_cast<size_t>(l)]; ++b) {
+      layer->push_back(Block(in, planes, b == 0 && l > 0 ? 2 : 1, bottleneck));
+      in = bottleneck ? planes * 4 : planes;
+    }
+    *layers[l] = register_module("layer" + std::to_string(l + 1), layer);
+    if (l >= 1) out_channels.push_back(in);
+  }
+}
+
+std::vector<torch::Tensor> ResNetImpl::forward(torch::Tensor x) {
+  x = layer1->forward(stem->forward(x));
+  auto c3 = layer2->forward(x);
+  auto c4 = layer3->forward(c3);
+  auto c5 = layer4->forward(c4);
+  return {c3, c4, c5};
+}
+
+CameraBranchImpl::CameraBranchImpl(const OffoccConfig& config) : config_(config) {
+  backbone = register_module("backbone", ResNet(config.resnet_depth, config.resnet_width));
+  lateral = register_module("lateral", nn::ModuleList());
+  for (int c : backbone->out_channels) lateral->push_back(nn::Conv2d(nn::Conv2dOptions(c, config.fpn_channels, 1)));
+  smooth = register_module("smooth", nn::Conv2d(nn::Conv2dOptions(config.fpn_channels, config.fpn_channels, 3).padding(1)));
+  depth_net = register_module(
+      "depth_net", nn::Conv2d(nn::Conv2dOptions(config.fpn_channels, config.depth_bins() + config.context_channels, 1)));
+  encoder = register_module("encoder", conv3d_block(config.context_channels, config.voxel_channels));
+}
+
+std::pair<torch::Tensor, torch::Tensor> CameraBranchImpl::forward(const FrameTensors& frame) {
+  const auto levels = backbone->forward(frame.image);
+  // FPN top-down to stride 8.
+  torch::Tensor p = lateral[2]->as<nn::Conv2d>()->forward(levels[2]);
+  for (int l = 1; l >= 0; --l) {
+    const auto lat = lateral[static_cast<size_t>(l)]->as<nn::Conv2d>()->forward(levels[static_cast<size_t>(l)]);
+    p = lat + torch::nn::functional::interpolate(
+                  p, torch::nn::functional::InterpolateFuncOptions().size(std::vector<int64_t>{lat.size(2), lat.size(3)}).mode(torch::kNearest));
+  }
+  p = smooth->forward(torch::relu(p));
+  // Lift: depth distribution × context, splatted into the voxel volume.
+  const auto out = depth_net->forward(p);
+  const int64_t bins = config_.depth_bins();
+  const auto depth_logits = out.slice(1, 0, bins);
+  const auto context = out.slice(1, bins);
+  const auto lifted = depth_logits.softmax(1).unsqueeze(1) * context.unsqueeze(2);  // [B, C, D, Hf, Wf]
+  const int64_t b = lifted.size(0), c = lifted.size(1);
+  const auto points = lifted.view({b, c, -1}).permute({0, 2, 1});                  // [B, D·Hf·Wf, C]
+  const auto dims = config_.volume();
+  const auto volume = splat(points, frame.frustum, config_.volume_voxels()).reshape({b, c, dims[0], dims[1], dims[2]});
+  return {encoder->forward(volume), depth_logits};
+}
+
+LidarBranchImpl::LidarBranchImpl(const OffoccConfig& config) {
+  // Dense 3D convs: the 100×100×40 grid is 400 k voxels, small enough that a
+  // dense encoder beats the bookkeeping of sparse convs on a CPU (and Debian
+  // has no sparse-conv library). Stride 2 to the feature volume.
+  const int c = config.voxel_channels;
+  encoder = register_module("encoder", nn::Sequential(conv3d_block(4, c / 2), conv3d_block(c / 2, c, config.volume_stride),
+                                                      conv3d_block(c, c)));
+}
+
+torch::Tensor LidarBranchImpl::forward(const FrameTensors& frame) { return encoder->forward(frame.lidar); }
+
+TemporalAlignImpl::TemporalAlignImpl(int channels, int frames) {
+  encoder = register_module("encoder", conv3d_block(channels * (frames + 1), channels));
+}
+
+torch::Tensor TemporalAlignImpl::forward(torch::Tensor current, const std::vector<torch::Tensor>& previous,
+                                         const std::vector<torch::Tensor>& warp) {
+  std::vector<torch::Tensor> parts{current};
+  const auto shape = current.sizes();
+  for (size_t f = 0; f < previous.size(); ++f) {
+    const auto flat = previous[f].flatten(2);                                   // [B, C, V]
+    const auto index = warp[f].clamp_min(0).unsqueeze(1).expand({-1, flat.size(1), -1});
+    const auto moved = flat.gather(2, index) * (warp[f] >= 0).unsqueeze(1).to(flat.dtype());
+    parts.push_back(moved.view(shape));
+  }
+  return encoder->forward(torch::cat(parts, 1));
+}
+
+OffoccModelImpl::OffoccModelImpl(const OffoccConfig& config, Modality modality) : config_(config), modality_(modality) {
+  const int c = config.voxel_channels, k = config.temporal ? config.temporal_frames : 0;
+  if (modality != Modality::Camera) {
+    lidar_branch = register_module("lidar_branch", LidarBranch(config));
+    if (k > 0) lidar_align = register_module("lidar_align", TemporalAlign(c, k));
+  }
+  if (modality != Modality::Lidar) {
+    camera_branch = register_module("camera_branch", CameraBranch(config));
+    if (k > 0) camera_align = register_module("camera_align", TemporalAlign(c, k));
+  }
+  if (modality == Modality::Fusion) gate = register_module("gate", nn::Conv3d(nn::Conv3dOptions(2 * c, c, 3).padding(1)));
+  head = register_module("head", nn::Sequential(nn::Upsample(nn::UpsampleOptions()
+                                                                 .scale_factor(std::vector<double>(3, config.volume_stride))
+                                                                 .mode(torch::kTrilinear)
+                                                                 .align_corners(false)),
+                                                conv3d_block(c, c), nn::Conv3d(nn::Conv3dOptions(c, config.num_classes, 1))));
+}
+
+torch::Tensor OffoccModelImpl::lidar_volume(const ModelInput& input) {
+  auto current = lidar_branch->forward(input.current);
+  if (lidar_align.is_empty()) return current;
+  std::vector<torch::Tensor> previous;
+  {
+    // Previous frames only feed the alignment: no gradient through them
+    // (as BEVDet4D), a quarter of the backward cost.
+    torch::NoGradGuard no_grad;
+    for (const auto& frame : input.previous) previous.push_back(lidar_branch->forward(frame));
+  }
+  return lidar_align->forward(current, previous, input.warp);
+}
+
+torch::Tensor OffoccModelImpl::camera_volume(const ModelInput& input, torch::Tensor& depth_logits) {
+  auto [current, depth] = camera_branch->forward(input.current);
+  depth_logits = depth;
+  if (camera_align.is_empty()) return current;
+  std::vector<torch::Tensor> previous;
+  {
+    torch::NoGradGuard no_grad;
+    for (const auto& frame : input.previous) previous.push_back(camera_branch->forward(frame).first);
+  }
+  return camera_align->forward(current, previous, input.warp);
+}
+
+ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
+  ModelOutput out;
+  if (modality_ != Modality::Camera) out.lidar_volume = lidar_volume(input);
+  if (modality_ != Modality::Lidar) out.camera_volume = camera_volume(input, out.depth_logits);
+  torch::Tensor fused;
+  if (modality_ == Modality::Lidar) {
+    fused = out.lidar_volume;
+  } else if (modality_ == Modality::Camera) {
+    fused = out.camera_volume;
+  } else {
+    const auto w = torch::sigmoid(gate->forward(torch::cat({out.lidar_volume, out.camera_volume}, 1)));
+    fused = w * out.lidar_volume + (1 - w) * out.camera_volume;
+  }
+  out.logits = head->forward(fused);
+  return out;
+}
+
+}  // namespace wildocc

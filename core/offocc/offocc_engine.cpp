@@ -1,0 +1,391 @@
+// Torch first: Qt's keywords (none here) and torch's do not mix (MEASURED.md).
+#include <torch/torch.h>
+
+#include "core/offocc/offocc_engine.h"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <sstream>
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/formats/occupancy_io.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/metrics/confusion.h"
+#include "core/offocc/model/losses.h"
+#include "core/offocc/model/offocc_model.h"
+#include "core/pipeline/generate.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string modality_name(int modality) {
+  static const char* names[] = {"lidar", "camera", "fusion"};
+  if (modality < 0 || modality > 2) throw Error("modality must be lidar, camera or fusion");
+  return names[modality];
+}
+
+int parse_modality(const std::string& name) {
+  for (int m = 0; m < 3; ++m)
+    if (modality_name(m) == name) return m;
+  throw Error("unknown modality '" + name + "': expected lidar, camera or fusion");
+}
+
+namespace {
+
+torch::Device pick_device() { return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU); }
+
+GridSpec grid_of(const std::vector<DataSource>& sources) {
+  for (const auto& s : sources)
+    if (s.labels && fs::exists(*s.labels / "grid.yaml")) return GridSpec::from_yaml_file(*s.labels / "grid.yaml");
+  return GridSpec::paper_default();
+}
+
+template <typename T>
+torch::Tensor tensor_of(const std::vector<T>& values, std::vector<int64_t> shape, torch::Dtype dtype) {
+  return torch::from_blob(const_cast<T*>(values.data()), shape, dtype).clone();
+}
+
+FrameTensors frame_tensors(const std::vector<const FrameArrays*>& frames, const OffoccConfig& c, torch::Device device) {
+  std::vector<torch::Tensor> lidar, image, frustum;
+  const auto g = c.grid;
+  for (const FrameArrays* f : frames) {
+    lidar.push_back(tensor_of(f->lidar, {4, g[0], g[1], g[2]}, torch::kFloat));
+    image.push_back(tensor_of(f->image, {3, c.image_height, c.image_width}, torch::kFloat));
+    frustum.push_back(tensor_of(*f->frustum, {static_cast<int64_t>(f->frustum->size())}, torch::kLong));
+  }
+  return {torch::stack(lidar).to(device), torch::stack(image).to(device), torch::stack(frustum).to(device)};
+}
+
+struct Batch {
+  ModelInput input;
+  torch::Tensor labels, depth;
+};
+
+Batch collate(const std::vector<OffoccSample>& samples, const OffoccConfig& c, torch::Device device) {
+  Batch b;
+  std::vector<const FrameArrays*> current;
+  std::vector<torch::Tensor> labels, depth;
+  for (const auto& s : samples) {
+    current.push_back(&s.current);
+    depth.push_back(tensor_of(s.current.depth, {c.feature_height(), c.feature_width()}, torch::kFloat));
+    if (!s.labels.empty()) labels.push_back(tensor_of(s.labels, {c.grid[0], c.grid[1], c.grid[2]}, torch::kByte).to(torch::kLong));
+  }
+  b.input.current = frame_tensors(current, c, device);
+  b.depth = torch::stack(depth).to(device);
+  if (!labels.empty()) b.labels = torch::stack(labels).to(device);
+  for (size_t f = 0; f < samples.front().previous.size(); ++f) {
+    std::vector<const FrameArrays*> prev;
+    std::vector<torch::Tensor> warp;
+    for (const auto& s : samples) {
+      prev.push_back(&s.previous[f]);
+      warp.push_back(tensor_of(s.warp[f], {static_cast<int64_t>(s.warp[f].size())}, torch::kLong));
+    }
+    b.input.previous.push_back(frame_tensors(prev, c, device));
+    b.input.warp.push_back(torch::stack(warp).to(device));
+  }
+  return b;
+}
+
+std::vector<OffoccSample> load(const OffoccDataset& data, const std::vector<size_t>& items, bool previous) {
+  std::vector<OffoccSample> out(items.size());
+  tbb::parallel_for(size_t(0), items.size(), [&](size_t n) { out[n] = data.get(items[n], previous); });
+  return out;
+}
+
+// Parameters and buffers of `from` copied into `to` where name and shape agree.
+size_t copy_matching(torch::nn::Module& from, torch::nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  size_t copied = 0;
+  const auto src_params = from.named_parameters(), src_buffers = from.named_buffers();
+  for (auto& p : to.named_parameters())
+    if (const auto* s = src_params.find(p.key()); s && s->sizes() == p.value().sizes()) p.value().copy_(*s), ++copied;
+  for (auto& p : to.named_buffers())
+    if (const auto* s = src_buffers.find(p.key()); s && s->sizes() == p.value().sizes()) p.value().copy_(*s), ++copied;
+  return copied;
+}
+
+struct Loaded {
+  OffoccConfig config;
+  int modality = 0;
+  int epoch = 0;
+  double best_miou = 0;
+  OffoccModel model{nullptr};
+};
+
+Loaded load_checkpoint(const fs::path& dir, torch::Device device) {
+  const fs::path meta = dir / "checkpoint.json";
+  if (!fs::exists(meta)) throw DataError(dir, "not an OFFOcc checkpoint (no checkpoint.json)");
+  Loaded l;
+  try {
+    const auto j = nlohmann::json::parse(read_file(meta));
+    l.config = OffoccConfig::from_json(j.at("config").dump());
+    l.modality = parse_modality(j.at("modality"));
+    l.epoch = j.value("epoch", 0);
+    l.best_miou = j.value("best_val_miou", 0.0);
+  } catch (const std::exception& e) {
+    throw DataError(meta, e.what());
+  }
+  l.model = OffoccModel(l.config, static_cast<Modality>(l.modality));
+  torch::load(l.model, (dir / "model.pt").string());
+  l.model->to(device);
+  return l;
+}
+
+template <typename T>
+void save_atomically(const T& object, const fs::path& file) {
+  const fs::path tmp = file.string() + ".tmp";
+  torch::save(object, tmp.string());
+  fs::rename(tmp, file);
+}
+
+const std::vector<uint8_t> kClasses{1, 2, 3, 4, 5, 6, 7, 8};
+
+void accumulate(ConfusionMatrix& cm, const torch::Tensor& labels, const torch::Tensor& prediction) {
+  const auto t = labels.to(torch::kCPU).to(torch::kByte).contiguous();
+  const auto p = prediction.to(torch::kCPU).to(torch::kByte).contiguous();
+  // cm[truth][prediction] by one bincount over truth·256 + prediction.
+  const auto counts = (t.to(torch::kLong) * 256 + p.to(torch::kLong)).flatten().bincount({}, 256 * 256);
+  const auto* c = counts.data_ptr<int64_t>();
+  for (int a = 0; a < 256; ++a)
+    for (int b = 0; b < 256; ++b)
+      if (c[a * 256 + b] && a != kIgnoreLabel) cm.add(static_cast<uint8_t>(a), static_cast<uint8_t>(b), static_cast<uint64_t>(c[a * 256 + b]));
+}
+
+std::pair<double, double> validate(OffoccModel& model, const OffoccDataset& data, const OffoccConfig& c, size_t max_scans,
+                                   torch::Device device, Progress& progress) {
+  torch::NoGradGuard no_grad;
+  model->eval();
+  ConfusionMatrix cm;
+  const size_t n = max_scans ? std::min(max_scans, data.size()) : data.size();
+  const size_t step = std::max<size_t>(1, data.size() / std::max<size_t>(1, n));
+  for (size_t i = 0; i < data.size(); i += step) {
+    progress.check_cancelled();
+    const auto samples = load(data, {i}, c.temporal);
+    const Batch b = collate(samples, c, device);
+    accumulate(cm, b.labels, model->forward(b.input).logits.argmax(1));
+  }
+  model->train();
+  return {cm.geometry_iou(), cm.miou(kClasses)};
+}
+
+void write_log(const fs::path& out, const std::vector<EpochLog>& epochs) {
+  std::string csv = "epoch,loss,ce,lovasz,depth,distill,val_iou,val_miou,seconds\n";
+  for (const auto& e : epochs)
+    csv += std::to_string(e.epoch) + "," + std::to_string(e.loss) + "," + std::to_string(e.ce) + "," + std::to_string(e.lovasz) +
+           "," + std::to_string(e.depth) + "," + std::to_string(e.distill) + "," + std::to_string(e.val_iou) + "," +
+           std::to_string(e.val_miou) + "," + std::to_string(e.seconds) + "\n";
+  write_file_atomically(out / "log.csv", csv);
+  // The curves: training loss (left axis, red) and val IoU / mIoU (0–100, blue / green).
+  const int w = 640, h = 360, m = 40;
+  cv::Mat plot(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::rectangle(plot, {m, m / 2}, {w - m / 2, h - m}, cv::Scalar(0, 0, 0));
+  double max_loss = 1e-9;
+  for (const auto& e : epochs) max_loss = std::max(max_loss, e.loss);
+  const auto x_of = [&](size_t n) { return m + static_cast<int>((w - 1.5 * m) * (n + 1) / std::max<size_t>(1, epochs.size())); };
+  const auto y_of = [&](double v) { return h - m - static_cast<int>((h - 1.5 * m) * v); };
+  for (size_t n = 1; n < epochs.size(); ++n) {
+    cv::line(plot, {x_of(n - 1), y_of(epochs[n - 1].loss / max_loss)}, {x_of(n), y_of(epochs[n].loss / max_loss)}, {40, 40, 220}, 2);
+    cv::line(plot, {x_of(n - 1), y_of(epochs[n - 1].val_iou)}, {x_of(n), y_of(epochs[n].val_iou)}, {220, 90, 40}, 2);
+    cv::line(plot, {x_of(n - 1), y_of(epochs[n - 1].val_miou)}, {x_of(n), y_of(epochs[n].val_miou)}, {40, 160, 40}, 2);
+  }
+  cv::putText(plot, "loss (red, max " + std::to_string(max_loss).substr(0, 5) + "), val IoU (blue), val mIoU (green), by epoch",
+              {m, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0});
+  std::vector<uchar> png;
+  cv::imencode(".png", plot, png);
+  write_file_atomically(out / "curves.png", std::string(png.begin(), png.end()));
+}
+
+std::vector<EpochLog> read_log(const fs::path& file) {
+  std::vector<EpochLog> epochs;
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+    if (v.size() != 9) continue;
+    epochs.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
+  }
+  return epochs;
+}
+
+}  // namespace
+
+TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
+  const OffoccConfig& c = o.config;
+  torch::manual_seed(o.seed);
+  if (o.threads > 0) torch::set_num_threads(o.threads);
+  const torch::Device device = pick_device();
+  const GridSpec grid = grid_of(o.train);
+  const OffoccDataset train_set(o.train, c, grid);
+  std::optional<OffoccDataset> val_set;
+  if (!o.val.empty()) val_set.emplace(o.val, c, grid);
+  fs::create_directories(o.out);
+
+  // Class weights 1 / ln(1.02 + frequency): empty air dominates the voxels.
+  const auto freq = train_set.class_frequency(50);
+  double total = 0;
+  for (double f : freq) total += f;
+  std::vector<float> weights;
+  for (double f : freq) weights.push_back(static_cast<float>(1.0 / std::log(1.02 + f / std::max(total, 1.0))));
+  const auto class_weights = torch::tensor(weights).to(device);
+
+  const auto modality = static_cast<Modality>(o.modality);
+  OffoccModel model(c, modality);
+  model->to(device);
+  std::optional<Loaded> teacher;
+  if (o.teacher) {
+    teacher = load_checkpoint(*o.teacher, device);
+    if (teacher->modality != 0) throw Error("--teacher must be a LiDAR checkpoint");
+    if (modality == Modality::Fusion) copy_matching(*teacher->model, *model);
+    teacher->model->eval();
+    for (auto& p : teacher->model->parameters()) p.set_requires_grad(false);
+  }
+  if (o.camera && modality == Modality::Fusion) copy_matching(*load_checkpoint(*o.camera, device).model, *model);
+  const bool distill = modality == Modality::Camera && o.distill && teacher;
+  if (modality == Modality::Camera && o.distill && !teacher) throw Error("camera training with distillation needs --teacher LIDAR_CKPT");
+
+  torch::optim::AdamW optimizer(model->parameters(), torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
+  TrainReport report;
+  int first_epoch = 0;
+  double best = -1;
+  if (o.resume && fs::exists(o.out / "checkpoint.json")) {
+    Loaded previous = load_checkpoint(o.out, device);
+    copy_matching(*previous.model, *model);
+    if (fs::exists(o.out / "optimizer.pt")) torch::load(optimizer, (o.out / "optimizer.pt").string());
+    first_epoch = previous.epoch;
+    best = previous.best_miou;
+    report.epochs = read_log(o.out / "log.csv");  // the curves keep the earlier epochs
+  }
+  std::mt19937 rng(o.seed);
+  for (int epoch = first_epoch; epoch < c.epochs; ++epoch) {
+    const auto start = Clock::now();
+    std::vector<size_t> order(train_set.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    if (o.max_train_scans && order.size() > o.max_train_scans) order.resize(o.max_train_scans);
+    const size_t batches = (order.size() + c.batch - 1) / c.batch;
+    EpochLog log;
+    log.epoch = epoch + 1;
+    model->train();
+    progress.begin("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(c.epochs), batches);
+    for (size_t n = 0; n < batches; ++n) {
+      progress.check_cancelled();
+      const std::vector<size_t> items(order.begin() + n * c.batch, order.begin() + std::min(order.size(), (n + 1) * c.batch));
+      const Batch b = collate(load(train_set, items, c.temporal), c, device);
+      const ModelOutput out = model->forward(b.input);
+      const auto ce = torch::nn::functional::cross_entropy(
+          out.logits, b.labels, torch::nn::functional::CrossEntropyFuncOptions().weight(class_weights).ignore_index(kIgnoreLabel));
+      const auto lovasz = lovasz_softmax(out.logits, b.labels);
+      auto loss = ce + c.lovasz_weight * lovasz;
+      if (out.depth_logits.defined()) {
+        const auto depth = depth_kl_loss(out.depth_logits, b.depth, c.depth_min, c.depth_step);
+        loss = loss + c.depth_weight * depth;
+        log.depth += depth.item<double>();
+      }
+      if (distill) {
+        torch::Tensor target;
+        {
+          torch::NoGradGuard no_grad;
+          target = teacher->model->forward(b.input).lidar_volume;
+        }
+        const auto d = distillation_loss(out.camera_volume, target, occupied_mask(b.labels, c.volume_stride));
+        loss = loss + c.lambda_distill * d;
+        log.distill += d.item<double>();
+      }
+      optimizer.zero_grad();
+      loss.backward();
+      optimizer.step();
+      log.loss += loss.item<double>();
+      log.ce += ce.item<double>();
+      log.lovasz += lovasz.item<double>();
+      progress.advance(n + 1);
+    }
+    progress.end();
+    for (double* v : {&log.loss, &log.ce, &log.lovasz, &log.depth, &log.distill}) *v /= std::max<size_t>(1, batches);
+    if (val_set) std::tie(log.val_iou, log.val_miou) = validate(model, *val_set, c, o.max_val_scans, device, progress);
+    log.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    report.epochs.push_back(log);
+    best = std::max(best, log.val_miou);
+    save_atomically(model, o.out / "model.pt");
+    save_atomically(optimizer, o.out / "optimizer.pt");
+    const nlohmann::json meta = {{"config", nlohmann::json::parse(c.to_json())}, {"modality", modality_name(o.modality)},
+                                 {"epoch", epoch + 1}, {"best_val_miou", best}, {"last_val_iou", log.val_iou},
+                                 {"last_val_miou", log.val_miou}, {"distill", distill},
+                                 {"teacher", o.teacher ? o.teacher->string() : ""}};
+    write_file_atomically(o.out / "checkpoint.json", meta.dump(2));
+    write_log(o.out, report.epochs);
+  }
+  report.checkpoint = o.out;
+  return report;
+}
+
+InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, const fs::path& out, Progress& progress,
+                         int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+  const torch::Device device = pick_device();
+  Loaded l = load_checkpoint(checkpoint, device);
+  l.model->eval();
+  torch::NoGradGuard no_grad;
+  DataSource unlabelled = source;
+  unlabelled.labels.reset();
+  const GridSpec grid = source.labels && fs::exists(*source.labels / "grid.yaml") ? GridSpec::from_yaml_file(*source.labels / "grid.yaml")
+                                                                                   : GridSpec::paper_default();
+  const OffoccDataset data({unlabelled}, l.config, grid);
+  fs::create_directories(out);
+  write_file_atomically(out / "grid.yaml", grid.to_yaml());
+  InferReport r;
+  double ms = 0;
+  progress.begin("infer", data.size());
+  for (size_t i = 0; i < data.size(); ++i) {
+    progress.check_cancelled();
+    const Batch b = collate(load(data, {i}, l.config.temporal), l.config, device);
+    const auto start = Clock::now();
+    const auto prediction = l.model->forward(b.input).logits.argmax(1).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+    ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    OccupancyGrid g(grid.dims);
+    std::copy(prediction.data_ptr<uint8_t>(), prediction.data_ptr<uint8_t>() + g.size(), g.labels().begin());
+    const Sequence& seq = data.sequence_of(i);
+    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid,
+                    seq.ontology());
+    ++r.scans;
+    progress.advance(i + 1);
+  }
+  progress.end();
+  r.mean_ms = r.scans ? ms / r.scans : 0;
+  r.peak_rss_gb = peak_rss_gb();
+  return r;
+}
+
+OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence, size_t scan, int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+  const torch::Device device = pick_device();
+  Loaded l = load_checkpoint(checkpoint, device);
+  l.model->eval();
+  torch::NoGradGuard no_grad;
+  const GridSpec grid = GridSpec::paper_default();
+  const OffoccDataset data({DataSource{sequence, std::nullopt, ""}}, l.config, grid);
+  size_t item = data.size();
+  for (size_t i = 0; i < data.size(); ++i)
+    if (data.scan_of(i) == scan) item = i;
+  if (item == data.size()) throw Error("scan " + std::to_string(scan) + " has no image to predict from");
+  const Batch b = collate(load(data, {item}, l.config.temporal), l.config, device);
+  const auto prediction = l.model->forward(b.input).logits.argmax(1).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+  OccupancyGrid g(grid.dims);
+  std::copy(prediction.data_ptr<uint8_t>(), prediction.data_ptr<uint8_t>() + g.size(), g.labels().begin());
+  return g;
+}
+
+}  // namespace wildocc

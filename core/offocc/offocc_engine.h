@@ -1,0 +1,66 @@
+#pragma once
+// Training, inference and checkpoints of OFFOcc (paper §IV) — the API the CLI
+// and the studio call. No torch in this header.
+//   CKPT/model.pt            the module's parameters and buffers (torch::save)
+//   CKPT/optimizer.pt        AdamW's state, for --resume
+//   CKPT/checkpoint.json     config, modality, epoch, best val mIoU
+//   OUT/log.csv, OUT/curves.png   per-epoch losses and val IoU / mIoU
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/offocc/dataset.h"
+#include "core/offocc/offocc_config.h"
+
+namespace wildocc {
+
+class Progress;
+class OccupancyGrid;
+
+std::string modality_name(int modality);  // 0 lidar, 1 camera, 2 fusion
+int parse_modality(const std::string& name);
+
+struct TrainOptions {
+  OffoccConfig config;
+  int modality = 0;
+  std::vector<DataSource> train, val;
+  std::filesystem::path out;
+  std::optional<std::filesystem::path> teacher;  // a LiDAR checkpoint: distillation target (camera), LiDAR weights (fusion)
+  std::optional<std::filesystem::path> camera;   // a camera checkpoint: camera weights (fusion)
+  bool distill = true;                           // camera: use the teacher's volume (λ · cosine)
+  bool resume = false;
+  int threads = 0;                               // 0: all cores
+  size_t max_train_scans = 0, max_val_scans = 0;  // 0: all
+  unsigned seed = 1;
+};
+
+struct EpochLog {
+  int epoch = 0;
+  double loss = 0, ce = 0, lovasz = 0, depth = 0, distill = 0;
+  double val_iou = 0, val_miou = 0;
+  double seconds = 0;
+};
+
+struct TrainReport {
+  std::vector<EpochLog> epochs;
+  std::filesystem::path checkpoint;
+};
+
+TrainReport train_offocc(const TrainOptions& options, Progress& progress);
+
+struct InferReport {
+  size_t scans = 0;
+  double mean_ms = 0, peak_rss_gb = 0;
+};
+
+// Predicts every scan of `source` (its split if given) into OUT/NNNNNN.npy
+// (WildOcc rows, the ground truth's format).
+InferReport infer_offocc(const std::filesystem::path& checkpoint, const DataSource& source, const std::filesystem::path& out,
+                         Progress& progress, int threads = 0);
+
+// One scan's prediction, for the studio.
+OccupancyGrid predict_scan(const std::filesystem::path& checkpoint, const std::filesystem::path& sequence, size_t scan,
+                           int threads = 0);
+
+}  // namespace wildocc

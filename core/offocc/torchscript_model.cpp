@@ -1,0 +1,83 @@
+#include <ATen/Parallel.h>
+#include <torch/script.h>
+
+#include "core/offocc/torchscript_model.h"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/formats/occupancy_io.h"
+#include "core/pipeline/generate.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+InferReport infer_torchscript(const fs::path& model_file, const DataSource& source, const fs::path& out, Progress& progress,
+                              int threads) {
+  if (threads > 0) at::set_num_threads(threads);
+  OffoccConfig config;
+  config.temporal = false;
+  const fs::path meta = fs::path(model_file).replace_extension(".json");
+  if (fs::exists(meta)) {
+    try {
+      const auto j = nlohmann::json::parse(read_file(meta));
+      config.image_height = j.value("image_height", config.image_height);
+      config.image_width = j.value("image_width", config.image_width);
+      config.sweeps = j.value("sweeps", config.sweeps);
+    } catch (const std::exception& e) {
+      throw DataError(meta, e.what());
+    }
+  }
+  torch::jit::script::Module module;
+  try {
+    module = torch::jit::load(model_file.string());
+  } catch (const std::exception& e) {
+    throw DataError(model_file, std::string("not a TorchScript model: ") + e.what());
+  }
+  module.eval();
+  torch::NoGradGuard no_grad;
+  const GridSpec grid = GridSpec::paper_default();
+  DataSource unlabelled = source;
+  unlabelled.labels.reset();
+  const OffoccDataset data({unlabelled}, config, grid);
+  fs::create_directories(out);
+  write_file_atomically(out / "grid.yaml", grid.to_yaml());
+  InferReport r;
+  double ms = 0;
+  const auto g = config.grid;
+  progress.begin("infer (TorchScript)", data.size());
+  for (size_t i = 0; i < data.size(); ++i) {
+    progress.check_cancelled();
+    const OffoccSample s = data.get(i, false);
+    const auto lidar = torch::from_blob(const_cast<float*>(s.current.lidar.data()), {1, 4, g[0], g[1], g[2]}).clone();
+    const auto image =
+        torch::from_blob(const_cast<float*>(s.current.image.data()), {1, 3, config.image_height, config.image_width}).clone();
+    const auto start = std::chrono::steady_clock::now();
+    const torch::Tensor logits = module.forward({lidar, image}).toTensor();
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (logits.dim() != 5 || logits.size(0) != 1 || logits.size(1) < 2 || logits.size(2) != g[0] || logits.size(3) != g[1] ||
+        logits.size(4) != g[2])
+      throw DataError(model_file, "the model returned a tensor of shape " + std::string(logits.sizes().vec().empty() ? "[]" : "") +
+                                      c10::str(logits.sizes()) + ", expected [1, K, " + std::to_string(g[0]) + ", " +
+                                      std::to_string(g[1]) + ", " + std::to_string(g[2]) + "]");
+    const auto labels = logits.argmax(1).squeeze(0).to(torch::kByte).contiguous();
+    OccupancyGrid grid_out(grid.dims);
+    std::copy(labels.data_ptr<uint8_t>(), labels.data_ptr<uint8_t>() + grid_out.size(), grid_out.labels().begin());
+    const Sequence& seq = data.sequence_of(i);
+    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), grid_out, OccupancyFormat::WildOcc, grid,
+                    seq.ontology());
+    ++r.scans;
+    progress.advance(i + 1);
+  }
+  progress.end();
+  r.mean_ms = r.scans ? ms / r.scans : 0;
+  r.peak_rss_gb = peak_rss_gb();
+  return r;
+}
+
+}  // namespace wildocc

@@ -1,0 +1,194 @@
+// OFFOcc: the samples (frustum, depth completion, warp, sweeps), the network's
+// shapes for each modality, the losses, that training lowers the loss, and a
+// TorchScript model exported by Debian's python3-torch run through the engine.
+#include <torch/torch.h>
+
+#include <QtTest/QtTest>
+#include <fstream>
+
+#include "core/common/progress.h"
+#include "core/formats/occupancy_io.h"
+#include "core/offocc/dataset.h"
+#include "core/offocc/model/losses.h"
+#include "core/offocc/model/offocc_model.h"
+#include "core/offocc/offocc_engine.h"
+#include "core/offocc/torchscript_model.h"
+#include "core/ontology/ontology.h"
+#include "core/pipeline/generate.h"
+#include "core/rellis/sequence.h"
+#include "tests/support/test_support.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+class TestOffocc : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  fs::path sequence_, labels_;
+
+  OffoccConfig small_config() const {
+    OffoccConfig c = OffoccConfig::tiny();
+    c.batch = 2;
+    c.temporal_spacing = 1;  // a 6-scan sequence still has distinct previous frames
+    return c;
+  }
+
+ private slots:
+  void initTestCase() {
+    torch::set_num_threads(2);
+    sequence_ = test::synthesize_plot(tmp_.path().toStdString(), 6, 240, 150);
+    labels_ = fs::path(tmp_.path().toStdString()) / "generated";
+    SilentProgress quiet;
+    GtConfig gt;
+    gt.depth_ground = 7;
+    gt.depth_non_ground = 8;
+    generate_ground_truth(Sequence::open(sequence_), labels_, gt, quiet);
+  }
+
+  void a_sample_has_the_documented_shapes_and_content() {
+    const OffoccConfig c = small_config();
+    const OffoccDataset data({DataSource{sequence_, labels_, ""}}, c, GridSpec::paper_default());
+    QCOMPARE(data.size(), size_t(6));
+    const OffoccSample s = data.get(5, true);
+    QCOMPARE(s.current.lidar.size(), size_t(4 * 100 * 100 * 40));
+    QCOMPARE(s.current.image.size(), size_t(3 * c.image_height * c.image_width));
+    QCOMPARE(s.current.frustum->size(), size_t(c.depth_bins() * c.feature_height() * c.feature_width()));
+    QCOMPARE(s.previous.size(), size_t(3));
+    QCOMPARE(s.warp[0].size(), size_t(c.volume_voxels()));
+    QCOMPARE(s.labels.size(), size_t(100 * 100 * 40));
+    // Six sweeps (all there are) give more occupied voxels than the first scan alone.
+    const auto occupied = [](const FrameArrays& f) { return std::count(f.lidar.begin(), f.lidar.begin() + 400000, 1.0f); };
+    QVERIFY(occupied(s.current) > occupied(data.get(0, false).current));
+    // The camera looks ahead (+x): every frustum voxel is in front of the ego origin.
+    const GridSpec volume = GridSpec::from_range({0, -10, -2, 20, 10, 6}, 0.4);
+    size_t inside = 0;
+    for (int64_t v : *s.current.frustum)
+      if (v >= 0) {
+        ++inside;
+        QVERIFY(volume.unravel(static_cast<size_t>(v))[0] >= 0);
+      }
+    QVERIFY(inside > s.current.frustum->size() / 10);
+    // The depth target is dense after completion and within the bins.
+    size_t known = 0;
+    for (float d : s.current.depth) known += d > 0;
+    QVERIFY(known > s.current.depth.size() / 2);
+    // The scan 1 back moves the world by the robot's motion: the warp is not the identity, and mostly valid.
+    size_t valid = 0, same = 0;
+    for (size_t v = 0; v < s.warp[0].size(); ++v) {
+      valid += s.warp[0][v] >= 0;
+      same += s.warp[0][v] == static_cast<int64_t>(v);
+    }
+    QVERIFY(valid > s.warp[0].size() * 8 / 10);
+    QVERIFY(same < valid);
+  }
+
+  void depth_completion_fills_holes_and_keeps_the_nearer_surface() {
+    std::vector<float> depth(10 * 10, 0.0f);
+    depth[5 * 10 + 4] = 10.0f;
+    depth[5 * 10 + 6] = 20.0f;
+    complete_depth(depth, 10, 10, 58.0);
+    QCOMPARE(depth[5 * 10 + 5], 10.0f);  // between the two, the nearer wins
+    size_t filled = 0;
+    for (float d : depth) filled += d > 0;
+    QVERIFY(filled > 30);
+  }
+
+  void every_modality_gives_logits_over_the_grid() {
+    OffoccConfig c = small_config();
+    for (Modality m : {Modality::Lidar, Modality::Camera, Modality::Fusion}) {
+      OffoccModel model(c, m);
+      model->eval();
+      torch::NoGradGuard no_grad;
+      const auto dims = c.volume();
+      FrameTensors f{torch::zeros({1, 4, 100, 100, 40}), torch::zeros({1, 3, c.image_height, c.image_width}),
+                     torch::randint(-1, c.volume_voxels(), {1, c.depth_bins() * c.feature_height() * c.feature_width()}, torch::kLong)};
+      ModelInput input{f, {f, f, f}, std::vector<torch::Tensor>(3, torch::arange(c.volume_voxels()).unsqueeze(0))};
+      const ModelOutput out = model->forward(input);
+      QCOMPARE(out.logits.sizes().vec(), (std::vector<int64_t>{1, 9, 100, 100, 40}));
+      QCOMPARE(out.depth_logits.defined(), m != Modality::Lidar);
+      const auto& volume = m == Modality::Camera ? out.camera_volume : out.lidar_volume;
+      QCOMPARE(volume.sizes().vec(), (std::vector<int64_t>{1, c.voxel_channels, dims[0], dims[1], dims[2]}));
+    }
+  }
+
+  void the_losses_reward_the_right_answer() {
+    const auto labels = torch::randint(0, 3, {1, 4, 4, 4}, torch::kLong);
+    const auto right = torch::one_hot(labels, 3).permute({0, 4, 1, 2, 3}).to(torch::kFloat) * 20;
+    const auto wrong = torch::one_hot((labels + 1) % 3, 3).permute({0, 4, 1, 2, 3}).to(torch::kFloat) * 20;
+    QVERIFY(lovasz_softmax(right, labels).item<double>() < 1e-3);
+    QVERIFY(lovasz_softmax(wrong, labels).item<double>() > 0.9);
+    // Depth: logits peaked on the target's bin beat logits peaked elsewhere.
+    auto near = torch::full({1, 28, 1, 1}, -10.0), far = near.clone();
+    near.index_put_({0, 4, 0, 0}, 10.0);  // bin 4: 10–12 m
+    far.index_put_({0, 20, 0, 0}, 10.0);
+    const auto target = torch::full({1, 1, 1}, 11.0);
+    QVERIFY(depth_kl_loss(near, target, 2.0, 2.0).item<double>() < depth_kl_loss(far, target, 2.0, 2.0).item<double>());
+    const auto v = torch::randn({1, 8, 3, 3, 3});
+    const auto mask = torch::ones({1, 3, 3, 3}, torch::kBool);
+    QVERIFY(distillation_loss(v, v, mask).item<double>() < 1e-5);
+    QVERIFY(distillation_loss(v, -v, mask).item<double>() > 1.99);
+    QCOMPARE(occupied_mask(torch::zeros({1, 4, 4, 4}, torch::kLong), 2).sum().item<int64_t>(), int64_t(0));
+  }
+
+  void training_lowers_the_loss_and_writes_a_checkpoint() {
+    TrainOptions o;
+    o.config = small_config();
+    o.config.epochs = 4;
+    o.config.temporal = false;
+    o.config.lr = 3e-3;
+    o.modality = 0;
+    o.train = {DataSource{sequence_, labels_, ""}};
+    o.val = o.train;
+    o.out = fs::path(tmp_.path().toStdString()) / "ckpt";
+    o.threads = 2;
+    SilentProgress quiet;
+    const TrainReport r = train_offocc(o, quiet);
+    QCOMPARE(r.epochs.size(), size_t(4));
+    QVERIFY2(r.epochs.back().loss < 0.8 * r.epochs.front().loss,
+             qPrintable(QString("%1 → %2").arg(r.epochs.front().loss).arg(r.epochs.back().loss)));
+    for (const char* file : {"model.pt", "optimizer.pt", "checkpoint.json", "log.csv", "curves.png"}) QVERIFY(fs::exists(o.out / file));
+    // The checkpoint predicts in the ground truth's format.
+    const fs::path out = fs::path(tmp_.path().toStdString()) / "pred";
+    QCOMPARE(infer_offocc(o.out, DataSource{sequence_, std::nullopt, ""}, out, quiet, 2).scans, size_t(6));
+    QVERIFY(fs::exists(out / "000005.npy"));
+    // Resume continues from the saved epoch.
+    o.config.epochs = 5;
+    o.resume = true;
+    QCOMPARE(train_offocc(o, quiet).epochs.size(), size_t(5));
+  }
+
+  void runs_a_torchscript_model_exported_by_python() {
+    const std::string python = test::python_with_numpy();
+    if (python.empty() || std::system((python + " -c 'import torch' 2>/dev/null").c_str()) != 0)
+      QSKIP("Debian's python3-torch is not installed: the TorchScript contract test needs it to export a model");
+    const fs::path dir = fs::path(tmp_.path().toStdString()) / "ts";
+    fs::create_directories(dir);
+    // A model that says "occupied, grass" wherever the LiDAR saw a point: the contract's channel 0.
+    const std::string script =
+        "import torch\n"
+        "class M(torch.nn.Module):\n"
+        "    def forward(self, lidar, image):\n"
+        "        occ = lidar[:, 0:1]\n"
+        "        return torch.cat([1 - occ, occ, torch.zeros_like(occ)], 1) + 0 * image.mean()\n"
+        "torch.jit.script(M()).save('" + (dir / "model.pt").string() + "')\n"
+        "open('" + (dir / "model.json").string() + "', 'w').write('{\"image_height\": 64, \"image_width\": 96, \"sweeps\": 1}')\n";
+    const fs::path py = dir / "export.py";
+    std::ofstream(py) << script;
+    QCOMPARE(std::system((python + " " + py.string()).c_str()), 0);
+    SilentProgress quiet;
+    const fs::path out = dir / "pred";
+    QCOMPARE(infer_torchscript(dir / "model.pt", DataSource{sequence_, std::nullopt, ""}, out, quiet, 2).scans, size_t(6));
+    OffoccConfig one_sweep;
+    one_sweep.sweeps = 1;
+    one_sweep.image_height = 64;
+    one_sweep.image_width = 96;
+    const OffoccDataset data({DataSource{sequence_, std::nullopt, ""}}, one_sweep, GridSpec::paper_default());
+    const OffoccSample s = data.get(2, false);
+    const OccupancyGrid predicted = read_occupancy(out / "000002.npy", OccupancyFormat::WildOcc, GridSpec::paper_default(),
+                                                   Ontology::default_ontology());
+    for (size_t v = 0; v < predicted.size(); ++v) QCOMPARE(predicted.labels()[v], uint8_t(s.current.lidar[v] > 0 ? 1 : 0));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestOffocc)
+#include "test_offocc.moc"
