@@ -5,6 +5,9 @@
 #include <cstdio>
 
 #include "app/studio/main_window.h"
+#include "core/formats/occupancy_io.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
 #include "widgets/views/opengl_setup.h"
 #include "app/studio/screenshot.h"
 
@@ -20,13 +23,14 @@ int main(int argc, char** argv) {
   QCommandLineOption scan({"s", "scan"}, "scan index to show", "N", "0");
   QCommandLineOption screenshot("screenshot", "render the window to OUT.png and exit", "OUT.png");
   QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
-  QCommandLineOption layer("layer", "voxel layer: truth, labels, difference, edits (against the automatic grid) or none", "LAYER");
+  QCommandLineOption layer("layer", "voxel layer: truth, labels, difference, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER");
   QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
   QCommandLineOption compare_labels("compare-labels", "show this labels folder in the second view instead of the truth", "DIR");
   QCommandLineOption window_layer("window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME");
   QCommandLineOption clip("clip", "hide voxels outside the index box I0,J0,K0,I1,J1,K1 (inclusive)", "BOX");
   QCommandLineOption coloring("coloring", "colour points by class, intensity, height or scan (source scan)", "MODE");
-  parser.addOptions({scan, screenshot, labels, layer, compare, compare_labels, window_layer, clip, coloring});
+  QCommandLineOption predictions("predictions", "a folder of OFFOcc predictions (wildocc infer --out) to overlay", "DIR");
+  parser.addOptions({scan, screenshot, labels, layer, compare, compare_labels, window_layer, clip, coloring, predictions});
   parser.process(app);
 
   wildocc::MainWindow window;
@@ -49,6 +53,22 @@ int main(int argc, char** argv) {
     if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
     if (chosen == "edits") window.set_voxel_source(wildocc::VoxelSource::Edits);
+    if (parser.isSet(predictions)) {
+      // `wildocc infer` output: the shown scan's prediction, against the ground truth.
+      const auto* seq = window.sequence();
+      const size_t shown = static_cast<size_t>(window.current_scan());
+      const auto file = std::filesystem::path(parser.value(predictions).toStdString()) /
+                        (wildocc::layout::frame_name(seq->frame(shown)) + ".npy");
+      try {
+        window.set_prediction(shown, wildocc::read_occupancy(file, wildocc::OccupancyFormat::WildOcc,
+                                                             wildocc::GridSpec::paper_default(), seq->ontology()));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        if (batch) return 1;
+      }
+    }
+    if (chosen == "prediction") window.set_voxel_source(wildocc::VoxelSource::Prediction);
+    if (chosen == "prediction-diff") window.set_voxel_source(wildocc::VoxelSource::PredictionDiff);
     if (parser.isSet(compare)) window.set_compare(true);
     if (parser.isSet(compare_labels))
       if (auto error = window.open_compare_labels(parser.value(compare_labels), !batch)) {

@@ -42,6 +42,12 @@
 #include "core/editing/edited_labels.h"
 #include "core/editing/voxel_selection.h"
 #include <QUndoStack>
+#include <QTableWidget>
+#include <cmath>
+#include "core/metrics/confusion.h"
+#ifdef WILDOCC_HAVE_TORCH
+#include "core/offocc/offocc_engine.h"
+#endif
 #include <QUndoView>
 #include <QPushButton>
 #include "core/common/progress.h"
@@ -132,7 +138,9 @@ void MainWindow::build_actions() {
       {"Voxels: generated &labels", VoxelSource::Labels, Qt::Key_L},
       {"Voxels: &difference, labels against truth", VoxelSource::Difference, Qt::Key_D},
       {"Voxels: &none", VoxelSource::None, Qt::Key_N},
-      {"Voxels: &edits against the automatic grid", VoxelSource::Edits, Qt::Key_Z}};
+      {"Voxels: &edits against the automatic grid", VoxelSource::Edits, Qt::Key_Z},
+      {"Voxels: OFFOcc &prediction", VoxelSource::Prediction, Qt::Key_Q},
+      {"Voxels: prediction against ground truth (TP grey, FN red, FP blue, wrong class yellow)", VoxelSource::PredictionDiff, Qt::Key_H}};
   for (const auto& [label, source, key] : voxel_layers) {
     QAction* a = layers->addAction(tr(label), this, [this, s = source] { set_voxel_source(s); });
     a->setCheckable(true);
@@ -202,6 +210,14 @@ void MainWindow::build_actions() {
   generate->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
   generate->setToolTip(tr("Runs wildocc generate for the window holding this scan, in the background; results are cached"));
   all.push_back(generate);
+  QAction* offocc = pipeline->addAction(tr("Run &OFFOcc on this scan"), this, [this] { run_offocc(); });
+  offocc->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P));
+  all.push_back(offocc);
+  pipeline->addAction(tr("Choose OFFOcc c&heckpoint…"), this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("OFFOcc checkpoint folder (wildocc train --out)"),
+                                                             QSettings().value("offocc/checkpoint").toString());
+    if (!folder.isEmpty()) set_offocc_checkpoint(folder);
+  });
   pipeline->addAction(tr("Choose pipeline &config…"), this, [this] {
     const QString file = QFileDialog::getOpenFileName(this, tr("Ground-truth config (YAML, as resources/configs/generate.yaml)"),
                                                       QSettings().value("pipeline/config").toString(), tr("YAML (*.yaml *.yml)"));
@@ -313,6 +329,7 @@ void MainWindow::build_docks() {
   addDockWidget(Qt::LeftDockWidgetArea, properties_dock);
   build_clip_dock();
   build_edit_docks();
+  build_iou_dock();
   resizeDocks({sequence_dock, camera_dock}, {200, 420}, Qt::Horizontal);
 }
 
@@ -524,6 +541,27 @@ void MainWindow::load_grid() {
                            .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
                            .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
     }
+  } else if (source_ == VoxelSource::Prediction || source_ == VoxelSource::PredictionDiff) {
+    const auto it = predictions_.find(static_cast<size_t>(current_));
+    if (it != predictions_.end()) {
+      if (source_ == VoxelSource::Prediction) {
+        grid_ = it->second;
+        grid_loaded_ = true;
+      } else if (auto reference = reference_grid()) {
+        DiffCounts counts;
+        OccupancyGrid truth = *reference, prediction = it->second;
+        if (highlight_ != 0)  // a table click: only voxels where either side is that class
+          for (size_t v = 0; v < truth.size(); ++v)
+            if (truth.labels()[v] != highlight_ && prediction.labels()[v] != highlight_) truth.labels()[v] = prediction.labels()[v] = kEmpty;
+        grid_ = diff_grids(truth, prediction, &counts);
+        grid_loaded_ = true;
+        status_->setText(tr("prediction against ground truth: %1 true positive, %2 false negative, %3 false positive, %4 wrong class")
+                             .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
+                             .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
+      }
+    } else {
+      status_->setText(tr("no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
+    }
   } else if (source_ == VoxelSource::Edits) {
     const auto scan = static_cast<size_t>(current_);
     if (editor_->is_open() && editor_->has_file(scan)) {
@@ -561,7 +599,8 @@ void MainWindow::load_grid() {
       }
     }
   }
-  const bool difference = source_ == VoxelSource::Difference || source_ == VoxelSource::Edits;
+  const bool difference =
+      source_ == VoxelSource::Difference || source_ == VoxelSource::Edits || source_ == VoxelSource::PredictionDiff;
   rebuild_review_queue();
   // The legend filters classes; the difference layer's labels are kinds.
   VoxelFilter filter = legend_filter();
@@ -599,7 +638,8 @@ void MainWindow::set_compare(bool on) {
 void MainWindow::update_legend() {
   std::array<size_t, 256> counts{};
   // a difference holds kinds, not classes
-  const bool classes = grid_loaded_ && source_ != VoxelSource::Difference && source_ != VoxelSource::Edits;
+  const bool classes = grid_loaded_ && source_ != VoxelSource::Difference && source_ != VoxelSource::Edits &&
+                       source_ != VoxelSource::PredictionDiff;
   if (classes)
     for (uint8_t l : grid_.labels()) ++counts[l];
   const QSignalBlocker block(legend_);
@@ -624,7 +664,7 @@ VoxelFilter MainWindow::legend_filter() const {
 }
 
 void MainWindow::apply_legend_filter() {
-  if (source_ != VoxelSource::Difference && source_ != VoxelSource::Edits) {
+  if (source_ != VoxelSource::Difference && source_ != VoxelSource::Edits && source_ != VoxelSource::PredictionDiff) {
     scene_view_->set_voxel_filter(legend_filter());
   } else {
     VoxelFilter kinds = legend_filter();
@@ -675,6 +715,7 @@ void MainWindow::show_scan(int index) {
     status_->setText(QString::fromStdString(e.what()));
   }
   load_grid();
+  update_iou_table();
   const bool editable = source_ == VoxelSource::Labels && editor_->is_open() && editor_->has_file(i);
   edit_tools_->set_context(editable ? std::optional<size_t>(i) : std::nullopt, grid_spec_,
                            [this] { return scene_view_->voxel_filter(); }, [this] { return lock_rules(); });
@@ -986,6 +1027,27 @@ void MainWindow::on_edited(size_t scan) {
     grid_loaded_ = true;
     scene_view_->show_voxels(&grid_, grid_spec_, occupancy_palette(sequence_->ontology()));
     update_legend();
+  } else if (source_ == VoxelSource::Prediction || source_ == VoxelSource::PredictionDiff) {
+    const auto it = predictions_.find(static_cast<size_t>(current_));
+    if (it != predictions_.end()) {
+      if (source_ == VoxelSource::Prediction) {
+        grid_ = it->second;
+        grid_loaded_ = true;
+      } else if (auto reference = reference_grid()) {
+        DiffCounts counts;
+        OccupancyGrid truth = *reference, prediction = it->second;
+        if (highlight_ != 0)  // a table click: only voxels where either side is that class
+          for (size_t v = 0; v < truth.size(); ++v)
+            if (truth.labels()[v] != highlight_ && prediction.labels()[v] != highlight_) truth.labels()[v] = prediction.labels()[v] = kEmpty;
+        grid_ = diff_grids(truth, prediction, &counts);
+        grid_loaded_ = true;
+        status_->setText(tr("prediction against ground truth: %1 true positive, %2 false negative, %3 false positive, %4 wrong class")
+                             .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
+                             .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
+      }
+    } else {
+      status_->setText(tr("no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
+    }
   } else if (source_ == VoxelSource::Edits) {
     load_grid();
   }
@@ -1102,6 +1164,113 @@ void MainWindow::review_step(int delta) {
   scene_view_->fly_to(grid_spec_.center(v[0], v[1], v[2]));
   pick_voxel(v);
   update_review_label();
+}
+
+// ---- OFFOcc ---------------------------------------------------------------
+
+void MainWindow::build_iou_dock() {
+  iou_table_ = new QTableWidget(this);
+  iou_table_->setColumnCount(2);
+  iou_table_->setHorizontalHeaderLabels({tr("IoU this scan"), tr("IoU all run")});
+  QStringList rows{tr("geometry")};
+  for (const auto& cls : Ontology::default_ontology().occupancy_classes())
+    if (cls.id != kEmpty && cls.id != kIgnore) rows << QString::fromStdString(cls.name);
+  iou_table_->setRowCount(static_cast<int>(rows.size()));
+  iou_table_->setVerticalHeaderLabels(rows);
+  iou_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  iou_table_->setFocusPolicy(Qt::NoFocus);
+  iou_table_->setToolTip(tr("Click a class to show only its voxels in the prediction-against-truth layer"));
+  connect(iou_table_, &QTableWidget::cellClicked, this, [this](int row, int) {
+    highlight_class(static_cast<uint8_t>(row == 0 || highlight_ == row ? 0 : row));  // rows follow class ids 1–8
+  });
+  auto* dock = new QDockWidget(tr("OFFOcc IoU"), this);
+  dock->setObjectName("offocc");
+  dock->setWidget(iou_table_);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+  for (QDockWidget* other : findChildren<QDockWidget*>())
+    if (other->objectName() == "review") tabifyDockWidget(other, dock);
+  update_iou_table();
+}
+
+std::optional<OccupancyGrid> MainWindow::reference_grid() {
+  if (editor_->is_open() && current_ >= 0 && editor_->has_file(static_cast<size_t>(current_)))
+    return editor_->grid(static_cast<size_t>(current_));
+  return read_grid(VoxelSource::Truth);
+}
+
+void MainWindow::set_offocc_checkpoint(const QString& folder) { QSettings().setValue("offocc/checkpoint", folder); }
+
+void MainWindow::set_prediction(size_t scan, OccupancyGrid prediction) {
+  const int shown = current_;
+  current_ = static_cast<int>(scan);
+  if (auto reference = reference_grid()) {
+    auto cm = std::make_unique<ConfusionMatrix>();
+    cm->add(*reference, prediction);
+    confusions_[scan] = std::move(cm);
+  }
+  current_ = shown;
+  predictions_[scan] = std::move(prediction);
+  update_iou_table();
+  if (static_cast<int>(scan) == current_) set_voxel_source(VoxelSource::PredictionDiff);
+}
+
+bool MainWindow::run_offocc() {
+#ifdef WILDOCC_HAVE_TORCH
+  const QString checkpoint = QSettings().value("offocc/checkpoint").toString();
+  if (!sequence_ || current_ < 0 || checkpoint.isEmpty() || job_->running()) {
+    status_->setText(checkpoint.isEmpty() ? tr("choose an OFFOcc checkpoint first: Pipeline › Choose OFFOcc checkpoint")
+                                          : tr("open a sequence first"));
+    return false;
+  }
+  const auto scan = static_cast<size_t>(current_);
+  auto result = std::make_shared<OccupancyGrid>();
+  job_->start(tr("Running OFFOcc"), [result, ckpt = checkpoint.toStdString(), root = sequence_->root(), scan](Progress& progress) {
+    progress.begin("OFFOcc forward", 1);
+    *result = predict_scan(ckpt, root, scan);
+    progress.end();
+  });
+  auto connection = std::make_shared<QMetaObject::Connection>();
+  *connection = connect(job_, &BackgroundJob::finished, this, [this, result, scan, connection](bool ok, bool cancelled, const QString& error) {
+    disconnect(*connection);
+    if (ok) set_prediction(scan, std::move(*result));
+    else status_->setText(cancelled ? tr("OFFOcc run cancelled") : error);
+    if (!ok && !cancelled && isVisible()) QMessageBox::critical(this, tr("OFFOcc failed"), error);
+  });
+  return true;
+#else
+  status_->setText(tr("this studio was built without LibTorch: install libtorch-dev and rebuild"));
+  return false;
+#endif
+}
+
+double MainWindow::prediction_iou(uint8_t cls, bool all_scans) const {
+  ConfusionMatrix sum;
+  for (const auto& [scan, cm] : confusions_) {
+    if (!all_scans && static_cast<int>(scan) != current_) continue;
+    for (int t = 0; t < 256; ++t)
+      for (int p = 0; p < 256; ++p)
+        if (const uint64_t n = cm->at(static_cast<uint8_t>(t), static_cast<uint8_t>(p))) sum.add(static_cast<uint8_t>(t), static_cast<uint8_t>(p), n);
+  }
+  if (sum.total() == 0) return std::nan("");
+  return 100 * (cls == 0 ? sum.geometry_iou() : sum.class_iou(cls));
+}
+
+void MainWindow::update_iou_table() {
+  if (!iou_table_) return;
+  for (int row = 0; row < iou_table_->rowCount(); ++row)
+    for (int column = 0; column < 2; ++column) {
+      const double iou = prediction_iou(static_cast<uint8_t>(row), column == 1);
+      auto* item = new QTableWidgetItem(std::isnan(iou) ? QString("–") : QString::number(iou, 'f', 1));
+      if (row == highlight_ && row != 0) item->setBackground(QColor(255, 230, 120));
+      iou_table_->setItem(row, column, item);
+    }
+}
+
+void MainWindow::highlight_class(uint8_t cls) {
+  highlight_ = cls;
+  update_iou_table();
+  if (source_ == VoxelSource::PredictionDiff) load_grid();
+  else set_voxel_source(VoxelSource::PredictionDiff);
 }
 
 }  // namespace wildocc

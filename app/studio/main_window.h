@@ -25,6 +25,7 @@ class QTimer;
 class QLabel;
 class QAction;
 class QTreeWidget;
+class QTableWidget;
 class QMenu;
 class QCheckBox;
 class QSpinBox;
@@ -34,12 +35,16 @@ namespace wildocc {
 class SceneView;
 class ImageView;
 class BackgroundJob;
+class ConfusionMatrix;
 class LabelEditor;
 class EditTools;
 
 // Difference: generated labels against the truth (core/metrics/grid_diff.h).
 // Edits: the edited labels against the pipeline's automatic grid.
-enum class VoxelSource { None, Labels, Truth, Difference, Edits };
+// Prediction: OFFOcc's grid of the scan; PredictionDiff: it against the ground
+// truth (the labels folder, else the synthetic truth): true positive, false
+// negative, false positive, wrong class.
+enum class VoxelSource { None, Labels, Truth, Difference, Edits, Prediction, PredictionDiff };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -90,6 +95,18 @@ class MainWindow : public QMainWindow {
   // Moves to the next / previous queued voxel: flies there and shows its properties.
   void review_step(int delta);
   std::optional<VoxelIndex> review_current() const;
+  // OFFOcc: the checkpoint (setting offocc/checkpoint), a run on the current
+  // scan in the background, its overlay and the per-class IoU table.
+  void set_offocc_checkpoint(const QString& folder);
+  bool run_offocc();
+  // A prediction made elsewhere (tests, or a folder of `wildocc infer` output).
+  void set_prediction(size_t scan, OccupancyGrid prediction);
+  bool has_prediction(size_t scan) const { return predictions_.count(scan) > 0; }
+  // IoU (%) of a class for the current scan / over all scans run; NaN when undefined. Class 0: geometry.
+  double prediction_iou(uint8_t cls, bool all_scans) const;
+  // Shows only the voxels where truth or prediction is this class (a click in the table); 0 clears.
+  void highlight_class(uint8_t cls);
+  QTableWidget* iou_table() const { return iou_table_; }
   // Recent sequences (QSettings), newest first.
   QStringList recent_sequences() const;
   // Window geometry and dock layout from the last interactive run.
@@ -129,6 +146,9 @@ class MainWindow : public QMainWindow {
   void build_edit_actions(QMenu* edit);
   void rebuild_review_queue();
   void update_review_label();
+  void build_iou_dock();
+  void update_iou_table();
+  std::optional<OccupancyGrid> reference_grid();
   void build_clip_dock();
   void update_recent_menu();
   void update_world_layers_of(SceneView& view, const std::optional<std::filesystem::path>& labels,
@@ -181,6 +201,10 @@ class MainWindow : public QMainWindow {
   double review_threshold_ = 0.6;
   QListWidget* review_list_ = nullptr;
   QLabel* review_label_ = nullptr;
+  std::map<size_t, OccupancyGrid> predictions_;
+  std::map<size_t, std::unique_ptr<ConfusionMatrix>> confusions_;
+  uint8_t highlight_ = 0;
+  QTableWidget* iou_table_ = nullptr;
   void update_world_layers();
 };
 

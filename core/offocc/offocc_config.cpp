@@ -5,7 +5,12 @@
 
 namespace wildocc {
 
-OffoccConfig OffoccConfig::tiny() { return OffoccConfig{}; }
+OffoccConfig OffoccConfig::tiny() {
+  OffoccConfig c;
+  c.lr = 1e-3;  // few steps on a CPU: a larger step than the paper's 3e-4 (paper config)
+  c.epochs = 6;
+  return c;
+}
 
 OffoccConfig OffoccConfig::paper() {
   OffoccConfig c;

@@ -5,12 +5,15 @@
 
 #include <tbb/parallel_for.h>
 
+#include <malloc.h>
+
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <thread>
 #include <sstream>
 
 #include "core/common/atomic_file.h"
@@ -42,6 +45,19 @@ int parse_modality(const std::string& name) {
 }
 
 namespace {
+
+// Torch's CPU tensors here are 1–30 MB; glibc serves those by mmap, and on
+// this kind of VM every fresh page faults at ~10 µs: a training step spent
+// 40 % of its time in the kernel. Keeping them on the reused heap removes it.
+// LibTorch's default is the physical cores (1 on a 2-vCPU VM): use them all.
+void use_threads(int threads) {
+  torch::set_num_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+}
+
+void keep_large_allocations_on_the_heap() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
 
 torch::Device pick_device() { return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU); }
 
@@ -225,8 +241,9 @@ std::vector<EpochLog> read_log(const fs::path& file) {
 
 TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const OffoccConfig& c = o.config;
+  keep_large_allocations_on_the_heap();
   torch::manual_seed(o.seed);
-  if (o.threads > 0) torch::set_num_threads(o.threads);
+  use_threads(o.threads);
   const torch::Device device = pick_device();
   const GridSpec grid = grid_of(o.train);
   const OffoccDataset train_set(o.train, c, grid);
@@ -334,7 +351,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
 
 InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, const fs::path& out, Progress& progress,
                          int threads) {
-  if (threads > 0) torch::set_num_threads(threads);
+  use_threads(threads);
   const torch::Device device = pick_device();
   Loaded l = load_checkpoint(checkpoint, device);
   l.model->eval();
@@ -370,7 +387,7 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
 }
 
 OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence, size_t scan, int threads) {
-  if (threads > 0) torch::set_num_threads(threads);
+  use_threads(threads);
   const torch::Device device = pick_device();
   Loaded l = load_checkpoint(checkpoint, device);
   l.model->eval();

@@ -4,6 +4,7 @@
 #include "core/offocc/torchscript_model.h"
 
 #include <chrono>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "core/common/atomic_file.h"
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 
 InferReport infer_torchscript(const fs::path& model_file, const DataSource& source, const fs::path& out, Progress& progress,
                               int threads) {
-  if (threads > 0) at::set_num_threads(threads);
+  at::set_num_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   OffoccConfig config;
   config.temporal = false;
   const fs::path meta = fs::path(model_file).replace_extension(".json");

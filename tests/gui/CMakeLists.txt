@@ -29,3 +29,10 @@ target_compile_definitions(test_label_editing PRIVATE WILDOCC_EDIT_CHILD="$<TARG
 add_dependencies(test_label_editing studio_edit_child)
 add_test(NAME test_label_editing COMMAND test_label_editing)
 set_tests_properties(test_label_editing PROPERTIES LABELS gui)
+
+# OFFOcc's overlay in the studio (the Run OFFOcc part needs LibTorch).
+add_executable(test_offocc_overlay test_offocc_overlay.cpp)
+target_link_libraries(test_offocc_overlay PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+target_compile_definitions(test_offocc_overlay PRIVATE WILDOCC_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/references")
+add_test(NAME test_offocc_overlay COMMAND test_offocc_overlay)
+set_tests_properties(test_offocc_overlay PROPERTIES LABELS gui)

@@ -13,58 +13,14 @@
 #include "widgets/views/opengl_setup.h"
 #include "tests/support/test_support.h"
 #include "widgets/views/scene_view.h"
+#include "tests/gui/screenshot_compare.h"
 
 using namespace wildocc;
-
-namespace {
-constexpr int kTolerance = 24;
-constexpr double kBadPixelBudget = 0.01;
-
-bool is_uniform(const QImage& image) {
-  for (int y = 0; y < image.height(); y += 3)
-    for (int x = 0; x < image.width(); x += 3)
-      if (image.pixel(x, y) != image.pixel(0, 0)) return false;
-  return true;
-}
-
-double bad_pixel_fraction(const QImage& a, const QImage& b) {
-  size_t bad = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) {
-      const QRgb p = a.pixel(x, y), q = b.pixel(x, y);
-      if (std::abs(qRed(p) - qRed(q)) > kTolerance || std::abs(qGreen(p) - qGreen(q)) > kTolerance ||
-          std::abs(qBlue(p) - qBlue(q)) > kTolerance)
-        ++bad;
-    }
-  return double(bad) / (double(a.width()) * a.height());
-}
-}  // namespace
 
 class TestScreenshots : public QObject {
   Q_OBJECT
   QTemporaryDir tmp_;
   std::optional<Sequence> sequence_;
-
-  void compare_with_reference(const QImage& actual, const QString& name) {
-    QVERIFY2(!is_uniform(actual), "the render is uniform: no working OpenGL context?");
-    const QString reference = QStringLiteral(WILDOCC_REFERENCE_DIR "/") + name + ".png";
-    if (qEnvironmentVariableIsSet("WILDOCC_UPDATE_REFERENCES")) {
-      QVERIFY(actual.save(reference));
-      QSKIP("reference rewritten");
-    }
-    const QImage expected = QImage(reference).convertToFormat(QImage::Format_RGB888);
-    const QString saved = QCoreApplication::applicationDirPath() + "/" + name + "-actual.png";
-    if (expected.isNull() || expected.size() != actual.size()) {
-      actual.save(saved);
-      QFAIL(qPrintable("missing or differently sized reference " + reference + "; actual saved to " + saved));
-    }
-    const double bad = bad_pixel_fraction(actual, expected);
-    qInfo("%s: %.3f %% of pixels differ by more than %d", qPrintable(name), 100 * bad, kTolerance);
-    if (bad > kBadPixelBudget) {
-      actual.save(saved);
-      QFAIL(qPrintable(QString("%1 %% bad pixels (budget %2 %%); actual saved to %3").arg(100 * bad).arg(100 * kBadPixelBudget).arg(saved)));
-    }
-  }
 
   QImage render(bool points, bool voxels) {
     SceneView view;
@@ -87,8 +43,8 @@ class TestScreenshots : public QObject {
     sequence_.emplace(Sequence::open(test::synthesize_plot(tmp_.path().toStdString(), 3)));
   }
 
-  void scan_points_by_class() { compare_with_reference(render(true, false), "scene-points"); }
-  void truth_voxels_by_class() { compare_with_reference(render(false, true), "scene-truth-voxels"); }
+  void scan_points_by_class() { test::compare_with_reference(render(true, false), "scene-points"); }
+  void truth_voxels_by_class() { test::compare_with_reference(render(false, true), "scene-truth-voxels"); }
 };
 
 int main(int argc, char** argv) {

@@ -167,11 +167,11 @@ OffoccModelImpl::OffoccModelImpl(const OffoccConfig& config, Modality modality) 
     if (k > 0) camera_align = register_module("camera_align", TemporalAlign(c, k));
   }
   if (modality == Modality::Fusion) gate = register_module("gate", nn::Conv3d(nn::Conv3dOptions(2 * c, c, 3).padding(1)));
-  head = register_module("head", nn::Sequential(nn::Upsample(nn::UpsampleOptions()
-                                                                 .scale_factor(std::vector<double>(3, config.volume_stride))
-                                                                 .mode(torch::kTrilinear)
-                                                                 .align_corners(false)),
-                                                conv3d_block(c, c), nn::Conv3d(nn::Conv3dOptions(c, config.num_classes, 1))));
+  // The head predicts each volume voxel's s³ sub-voxels at once (a 3D pixel
+  // shuffle): a full-resolution 3×3×3 conv after upsampling cost 4× the rest
+  // of the LiDAR model on a CPU.
+  const int s = config.volume_stride;
+  head = register_module("head", nn::Sequential(conv3d_block(c, c), nn::Conv3d(nn::Conv3dOptions(c, config.num_classes * s * s * s, 1))));
 }
 
 torch::Tensor OffoccModelImpl::lidar_volume(const ModelInput& input) {
@@ -212,7 +212,10 @@ ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
     const auto w = torch::sigmoid(gate->forward(torch::cat({out.lidar_volume, out.camera_volume}, 1)));
     fused = w * out.lidar_volume + (1 - w) * out.camera_volume;
   }
-  out.logits = head->forward(fused);
+  const auto sub = head->forward(fused);  // [B, K·s³, X/s, Y/s, Z/s]
+  const int64_t b = sub.size(0), k = config_.num_classes, st = config_.volume_stride;
+  const int64_t x = sub.size(2), y = sub.size(3), z = sub.size(4);
+  out.logits = sub.view({b, k, st, st, st, x, y, z}).permute({0, 1, 5, 2, 6, 3, 7, 4}).reshape({b, k, x * st, y * st, z * st});
   return out;
 }
 
