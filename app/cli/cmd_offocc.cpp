@@ -9,6 +9,8 @@
 #include "core/offocc/baselines.h"
 #include "core/offocc/offocc_engine.h"
 #include "core/offocc/torchscript_model.h"
+#include "core/metrics/evaluate.h"
+#include "core/ontology/ontology.h"
 #endif
 
 namespace wildocc::cli {
@@ -123,8 +125,56 @@ void add_offocc(CLI::App& app) {
     const size_t n = write_baseline(DataSource::parse(b->sequence), layers, grid, b->out);
     std::printf("%zu scans of the %s baseline written to %s\n", n, b->kind.c_str(), b->out.c_str());
   });
+
+  // The paper's ablation rows on one command: temporal alignment on/off
+  // (LiDAR) and distillation on/off (camera, from the first LiDAR model).
+  auto a = std::make_shared<TrainCli>();
+  auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal on/off, distillation on/off), score them on the eval data, print the table");
+  ablate->add_option("--train", a->train, "training data: SEQ:LABELS[@split] (repeatable)")->required();
+  ablate->add_option("--val", a->val, "evaluation data: SEQ:LABELS (one)")->required()->expected(1);
+  ablate->add_option("--config", a->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
+  ablate->add_option("--out", a->out, "folder for the checkpoints and predictions")->required();
+  ablate->add_option("--epochs", a->epochs, "override the config's epochs");
+  ablate->add_option("--max-train-scans", a->max_train, "scans per epoch (0: all)");
+  ablate->add_option("--max-val-scans", a->max_val, "validation scans during training (0: all)");
+  ablate->add_option("--threads", a->threads, "torch threads (0: all cores)");
+  ablate->add_flag("--quiet", a->quiet, "no progress bar");
+  ablate->callback([a] {
+    const std::filesystem::path out = a->out;
+    struct Row {
+      const char* name;
+      const char* modality;
+      bool temporal, distill;
+    };
+    const Row rows[] = {{"L, temporal", "lidar", true, false}, {"L, no temporal", "lidar", false, false},
+                        {"C, temporal + distillation", "camera", true, true}, {"C, temporal, no distillation", "camera", true, false}};
+    const DataSource val = DataSource::parse(a->val.front());
+    TerminalProgress progress(!a->quiet);
+    std::vector<std::string> lines;
+    for (const Row& r : rows) {
+      TrainCli t = *a;
+      t.modality = r.modality;
+      t.no_temporal = !r.temporal;
+      t.no_distill = !r.distill;
+      t.out = (out / std::string(r.name).substr(0, 1)).string() + (r.temporal ? "_t" : "_nt") + (r.distill ? "_d" : "");
+      if (r.distill) t.teacher = (out / "L_t").string();
+      t.quiet = true;
+      run_train(t);
+      const std::filesystem::path pred = t.out + "_pred";
+      infer_offocc(t.out, val, pred, progress, a->threads);
+      EvalOptions options;
+      options.grid = GridSpec::paper_default();
+      const EvalResult e = evaluate_folders(*val.labels, pred, options, Ontology::default_ontology(), progress);
+      char line[160];
+      std::snprintf(line, sizeof line, "%-32s %8.2f %8.2f", r.name, 100 * e.matrix.geometry_iou(),
+                    100 * e.matrix.miou(Ontology::default_ontology().evaluated_ids()));
+      lines.push_back(line);
+    }
+    std::printf("\n%-32s %8s %8s\n", "ablation (tiny)", "IoU", "mIoU");
+    for (const auto& l : lines) std::printf("%s\n", l.c_str());
+  });
 #else
-  for (const char* name : {"train", "infer", "baseline"})
+  for (const char* name : {"train", "infer", "baseline", "ablate"})
     app.add_subcommand(name, "OFFOcc (this build has no LibTorch: install libtorch-dev and rebuild)")->callback([] {
       throw Error("this wildocc was built without LibTorch: install libtorch-dev and rebuild");
     });

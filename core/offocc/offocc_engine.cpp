@@ -22,6 +22,7 @@
 #include "core/formats/occupancy_io.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/metrics/confusion.h"
+#include "core/ontology/ontology.h"
 #include "core/offocc/model/losses.h"
 #include "core/offocc/model/offocc_model.h"
 #include "core/pipeline/generate.h"
@@ -165,7 +166,6 @@ void save_atomically(const T& object, const fs::path& file) {
   fs::rename(tmp, file);
 }
 
-const std::vector<uint8_t> kClasses{1, 2, 3, 4, 5, 6, 7, 8};
 
 void accumulate(ConfusionMatrix& cm, const torch::Tensor& labels, const torch::Tensor& prediction) {
   const auto t = labels.to(torch::kCPU).to(torch::kByte).contiguous();
@@ -192,7 +192,7 @@ std::pair<double, double> validate(OffoccModel& model, const OffoccDataset& data
     accumulate(cm, b.labels, model->forward(b.input).logits.argmax(1));
   }
   model->train();
-  return {cm.geometry_iou(), cm.miou(kClasses)};
+  return {cm.geometry_iou(), cm.miou(Ontology::default_ontology().evaluated_ids())};  // as wildocc eval
 }
 
 void write_log(const fs::path& out, const std::vector<EpochLog>& epochs) {
