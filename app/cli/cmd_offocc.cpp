@@ -26,7 +26,8 @@ std::vector<DataSource> sources(const std::vector<std::string>& texts) {
 struct TrainCli {
   std::vector<std::string> train, val;
   std::string modality = "lidar", config = "tiny", out;
-  std::optional<std::string> teacher, camera;
+  std::optional<std::string> teacher, camera, init;
+  std::optional<int> resnet;
   std::optional<int> epochs, batch;
   bool no_distill = false, no_temporal = false, resume = false, quiet = false;
   int threads = 0;
@@ -39,6 +40,8 @@ void run_train(const TrainCli& o) {
   if (o.epochs) t.config.epochs = *o.epochs;
   if (o.batch) t.config.batch = *o.batch;
   if (o.no_temporal) t.config.temporal = false;
+  if (o.resnet) t.config.resnet_depth = *o.resnet;
+  if (o.init) t.init = std::filesystem::path(*o.init);
   t.modality = parse_modality(o.modality);
   t.train = sources(o.train);
   t.val = sources(o.val);
@@ -72,6 +75,8 @@ void add_offocc(CLI::App& app) {
   train->add_option("--out", t->out, "checkpoint folder")->required();
   train->add_option("--teacher", t->teacher, "LiDAR checkpoint: frozen teacher (camera) or LiDAR weights (fusion)");
   train->add_option("--camera", t->camera, "camera checkpoint: camera weights (fusion)");
+  train->add_option("--init", t->init, "a checkpoint whose matching parameters initialise the model (your own weights)");
+  train->add_option("--resnet", t->resnet, "camera backbone depth: 18, 50 or 101")->check(CLI::IsMember({18, 50, 101}));
   train->add_option("--epochs", t->epochs, "override the config's epochs");
   train->add_option("--batch", t->batch, "override the config's batch size");
   train->add_flag("--no-distill", t->no_distill, "camera: no distillation (ablation)");

@@ -8,6 +8,7 @@
 #include <malloc.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -271,6 +272,8 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     for (auto& p : teacher->model->parameters()) p.set_requires_grad(false);
   }
   if (o.camera && modality == Modality::Fusion) copy_matching(*load_checkpoint(*o.camera, device).model, *model);
+  if (o.init && copy_matching(*load_checkpoint(*o.init, device).model, *model) == 0)
+    throw DataError(*o.init, "no parameter of this checkpoint matches the model (name and shape)");
   const bool distill = modality == Modality::Camera && o.distill && teacher;
   if (modality == Modality::Camera && o.distill && !teacher) throw Error("camera training with distillation needs --teacher LIDAR_CKPT");
 
@@ -297,7 +300,14 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     EpochLog log;
     log.epoch = epoch + 1;
     model->train();
-    progress.begin("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(c.epochs), batches);
+    std::string label = "epoch " + std::to_string(epoch + 1) + "/" + std::to_string(c.epochs);
+    if (!report.epochs.empty()) {
+      char last[96];
+      std::snprintf(last, sizeof last, " (last: loss %.3f, val IoU %.1f, mIoU %.1f)", report.epochs.back().loss,
+                    100 * report.epochs.back().val_iou, 100 * report.epochs.back().val_miou);
+      label += last;
+    }
+    progress.begin(label, batches);
     for (size_t n = 0; n < batches; ++n) {
       progress.check_cancelled();
       const std::vector<size_t> items(order.begin() + n * c.batch, order.begin() + std::min(order.size(), (n + 1) * c.batch));

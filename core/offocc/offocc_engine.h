@@ -28,6 +28,7 @@ struct TrainOptions {
   std::filesystem::path out;
   std::optional<std::filesystem::path> teacher;  // a LiDAR checkpoint: distillation target (camera), LiDAR weights (fusion)
   std::optional<std::filesystem::path> camera;   // a camera checkpoint: camera weights (fusion)
+  std::optional<std::filesystem::path> init;     // any checkpoint: its parameters initialise the matching ones (user weights)
   bool distill = true;                           // camera: use the teacher's volume (λ · cosine)
   bool resume = false;
   int threads = 0;                               // 0: all cores
