@@ -52,6 +52,7 @@ struct BackgroundJob::Impl {
   QProgressDialog* dialog = nullptr;
   QTimer timer;
   bool ok = false, cancelled = false;
+  bool polling = false;
   QString error;
 };
 
@@ -111,14 +112,19 @@ bool BackgroundJob::start(const QString& title, Work work) {
 }
 
 void BackgroundJob::poll() {
-  if (!impl_->thread) return;
+  // QProgressDialog::setValue runs the event loop when the dialog is modal,
+  // and that loop fires this timer again: without the guard the inner call
+  // finished the job and deleted the dialog under the outer one (a crash
+  // seen in CI).
+  if (!impl_->thread || impl_->polling) return;
+  impl_->polling = true;
   if (impl_->dialog) {
     const size_t total = impl_->progress.total();
     impl_->dialog->setMaximum(static_cast<int>(std::min<size_t>(total, 1 << 30)));
     impl_->dialog->setValue(static_cast<int>(std::min(impl_->progress.done(), total)));
-    if (!impl_->progress.cancelled()) impl_->dialog->setLabelText(stage());
-    else impl_->dialog->setLabelText(tr("Cancelling…"));
+    impl_->dialog->setLabelText(impl_->progress.cancelled() ? tr("Cancelling…") : stage());
   }
+  impl_->polling = false;
   if (!impl_->thread->isFinished()) return;
   impl_->timer.stop();
   impl_->thread->wait();
