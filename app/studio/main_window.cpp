@@ -1027,28 +1027,7 @@ void MainWindow::on_edited(size_t scan) {
     grid_loaded_ = true;
     scene_view_->show_voxels(&grid_, grid_spec_, occupancy_palette(sequence_->ontology()));
     update_legend();
-  } else if (source_ == VoxelSource::Prediction || source_ == VoxelSource::PredictionDiff) {
-    const auto it = predictions_.find(static_cast<size_t>(current_));
-    if (it != predictions_.end()) {
-      if (source_ == VoxelSource::Prediction) {
-        grid_ = it->second;
-        grid_loaded_ = true;
-      } else if (auto reference = reference_grid()) {
-        DiffCounts counts;
-        OccupancyGrid truth = *reference, prediction = it->second;
-        if (highlight_ != 0)  // a table click: only voxels where either side is that class
-          for (size_t v = 0; v < truth.size(); ++v)
-            if (truth.labels()[v] != highlight_ && prediction.labels()[v] != highlight_) truth.labels()[v] = prediction.labels()[v] = kEmpty;
-        grid_ = diff_grids(truth, prediction, &counts);
-        grid_loaded_ = true;
-        status_->setText(tr("prediction against ground truth: %1 true positive, %2 false negative, %3 false positive, %4 wrong class")
-                             .arg(counts.count[kDiffSame]).arg(counts.count[kDiffMissing])
-                             .arg(counts.count[kDiffExtra]).arg(counts.count[kDiffOtherClass]));
-      }
-    } else {
-      status_->setText(tr("no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
-    }
-  } else if (source_ == VoxelSource::Edits) {
+  } else if (source_ == VoxelSource::Edits || source_ == VoxelSource::PredictionDiff) {  // the diff's reference changed
     load_grid();
   }
 }
