@@ -382,11 +382,7 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
     const auto start = Clock::now();
     const auto prediction = l.model->forward(b.input).logits.argmax(1).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
     ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-    OccupancyGrid g(grid.dims);
-    std::copy(prediction.data_ptr<uint8_t>(), prediction.data_ptr<uint8_t>() + g.size(), g.labels().begin());
-    const Sequence& seq = data.sequence_of(i);
-    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid,
-                    seq.ontology());
+    write_prediction(out, data, i, grid, prediction.data_ptr<uint8_t>());
     ++r.scans;
     progress.advance(i + 1);
   }
@@ -394,6 +390,14 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
   r.mean_ms = r.scans ? ms / r.scans : 0;
   r.peak_rss_gb = peak_rss_gb();
   return r;
+}
+
+void write_prediction(const fs::path& out, const OffoccDataset& data, size_t item, const GridSpec& grid, const uint8_t* labels) {
+  OccupancyGrid g(grid.dims);
+  std::copy(labels, labels + g.size(), g.labels().begin());
+  const Sequence& seq = data.sequence_of(item);
+  write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(item))) + ".npy"), g, OccupancyFormat::WildOcc, grid,
+                  seq.ontology());
 }
 
 OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence, size_t scan, int threads) {

@@ -60,6 +60,11 @@ struct InferReport {
 InferReport infer_offocc(const std::filesystem::path& checkpoint, const DataSource& source, const std::filesystem::path& out,
                          Progress& progress, int threads = 0);
 
+// Writes item `item`'s predicted labels (grid.voxel_count() bytes, C order) as
+// OUT/NNNNNN.npy, the ground truth's format; shared by both inference paths.
+void write_prediction(const std::filesystem::path& out, const OffoccDataset& data, size_t item, const GridSpec& grid,
+                      const uint8_t* labels);
+
 // One scan's prediction, for the studio.
 OccupancyGrid predict_scan(const std::filesystem::path& checkpoint, const std::filesystem::path& sequence, size_t scan,
                            int threads = 0);

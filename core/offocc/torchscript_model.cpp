@@ -67,11 +67,7 @@ InferReport infer_torchscript(const fs::path& model_file, const DataSource& sour
                                       c10::str(logits.sizes()) + ", expected [1, K, " + std::to_string(g[0]) + ", " +
                                       std::to_string(g[1]) + ", " + std::to_string(g[2]) + "]");
     const auto labels = logits.argmax(1).squeeze(0).to(torch::kByte).contiguous();
-    OccupancyGrid grid_out(grid.dims);
-    std::copy(labels.data_ptr<uint8_t>(), labels.data_ptr<uint8_t>() + grid_out.size(), grid_out.labels().begin());
-    const Sequence& seq = data.sequence_of(i);
-    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), grid_out, OccupancyFormat::WildOcc, grid,
-                    seq.ontology());
+    write_prediction(out, data, i, grid, labels.data_ptr<uint8_t>());
     ++r.scans;
     progress.advance(i + 1);
   }
