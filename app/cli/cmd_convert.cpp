@@ -13,7 +13,8 @@ namespace {
 struct ConvertOptions {
   std::filesystem::path input, output;
   std::optional<std::string> from, to;
-  std::optional<std::filesystem::path> grid, ontology;
+  std::optional<std::string> grid;
+  std::optional<std::filesystem::path> ontology;
   int occ3d_free = 17;
   bool quiet = false;
 };
@@ -32,13 +33,13 @@ void run(const ConvertOptions& o) {
 
 void add_convert(CLI::App& app) {
   auto o = std::make_shared<ConvertOptions>();
-  auto* cmd = app.add_subcommand("convert", "Convert occupancy grids between WildOcc, nuScenes-Occupancy, SemanticKITTI, Occ3D, PLY and PCD");
+  auto* cmd = app.add_subcommand("convert", "Convert occupancy grids between WildOcc, the published WildOcc labels (wildocc-v1), nuScenes-Occupancy, SemanticKITTI, Occ3D, PLY and PCD");
   cmd->add_option("IN", o->input, "grid file, or a folder of them")->required();
   cmd->add_option("OUT", o->output, "grid file, or a folder when IN is one")->required();
-  const auto formats = CLI::IsMember({"wildocc", "surroundocc", "nuscenes", "openoccupancy", "semantickitti", "occ3d", "ply", "pcd"});
-  cmd->add_option("--from", o->from, "input format (default: from the extension; .npy is wildocc)")->check(formats);
+  const auto formats = CLI::IsMember(format_names());
+  cmd->add_option("--from", o->from, "input format (default: the folder's grid.yaml, else the extension; .npy is wildocc)")->check(formats);
   cmd->add_option("--to", o->to, "output format (default: from the extension)")->check(formats);
-  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's 100x100x40 at 0.2 m)")->check(CLI::ExistingFile);
+  cmd->add_option("--grid", o->grid, kGridHelp);
   cmd->add_option("--ontology", o->ontology, "ontology YAML (default: built-in RELLIS-3D)")->check(CLI::ExistingFile);
   cmd->add_option("--occ3d-free", o->occ3d_free, "label Occ3D files use for free voxels")->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");

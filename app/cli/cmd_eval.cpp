@@ -13,7 +13,8 @@ struct EvalCliOptions {
   std::filesystem::path truth, prediction;
   std::optional<std::string> truth_format, prediction_format;
   std::string mask;
-  std::optional<std::filesystem::path> grid, ontology, json, csv, split;
+  std::optional<std::string> grid;
+  std::optional<std::filesystem::path> ontology, json, csv, split;
   bool quiet = false;
 };
 
@@ -26,24 +27,24 @@ void run(const EvalCliOptions& o) {
   options.grid = grid_from(o.grid);
   const Ontology& ontology = ontology_from(o.ontology);
   TerminalProgress progress(!o.quiet);
-  const EvalResult result = evaluate_folders(o.truth, o.prediction, options, ontology, progress);
-  std::fputs(format_eval_table(result, ontology).c_str(), stdout);
-  if (o.json) write_file_atomically(*o.json, eval_json(result, ontology));
-  if (o.csv) write_file_atomically(*o.csv, eval_csv(result, ontology));
+  const DatasetEvalResult result = evaluate_dataset(o.truth, o.prediction, options, ontology, progress);
+  std::fputs(format_dataset_eval_table(result, ontology).c_str(), stdout);
+  if (o.json) write_file_atomically(*o.json, dataset_eval_json(result, ontology));
+  if (o.csv) write_file_atomically(*o.csv, eval_csv(result.overall, ontology));
 }
 }  // namespace
 
 void add_eval(CLI::App& app) {
   auto o = std::make_shared<EvalCliOptions>();
   auto* cmd = app.add_subcommand("eval", "Score predicted occupancy against ground truth: geometry IoU, per-class IoU, mIoU");
-  cmd->add_option("--gt", o->truth, "folder of truth grids")->required();
-  cmd->add_option("--pred", o->prediction, "folder of predicted grids, paired with the truth by file stem")->required();
-  const auto formats = CLI::IsMember({"wildocc", "surroundocc", "nuscenes", "openoccupancy", "semantickitti", "occ3d"});
-  cmd->add_option("--gt-format", o->truth_format, "truth format (default: from the extension)")->check(formats);
-  cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: from the extension)")->check(formats);
+  cmd->add_option("--gt", o->truth, "folder of truth grids, or a dataset's (one per sequence: <seq>/ or <seq>/wildocc_truth/)")->required();
+  cmd->add_option("--pred", o->prediction, "folder of predicted grids (or one per sequence), paired with the truth by sequence and file stem")->required();
+  const auto formats = CLI::IsMember(format_names());
+  cmd->add_option("--gt-format", o->truth_format, "truth format (default: the folder's grid.yaml, else the extension)")->check(formats);
+  cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: the folder's grid.yaml, else the extension)")->check(formats);
   cmd->add_option("--mask", o->mask, "score only voxels of this truth mask (e.g. mask_lidar, mask_camera)");
   cmd->add_option("--split", o->split, "score only the frames of a split list (e.g. ROOT/pt_test.lst)")->check(CLI::ExistingFile);
-  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's)")->check(CLI::ExistingFile);
+  cmd->add_option("--grid", o->grid, kGridHelp);
   cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
   cmd->add_option("--json", o->json, "also write the metrics and the confusion matrix as JSON");
   cmd->add_option("--csv", o->csv, "also write the metrics as CSV");

@@ -5,14 +5,19 @@
 #include "core/grid/grid_spec.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
+#include "core/pipeline/generate_dataset.h"
+#include "core/rellis/dataset.h"
 #include "core/rellis/sequence.h"
 
 namespace wildocc::cli {
 
 namespace {
 struct GenerateOptions {
-  std::filesystem::path sequence, out;
-  std::optional<std::filesystem::path> config, grid, ontology;
+  std::string input;
+  std::filesystem::path out;
+  std::vector<std::filesystem::path> calib_roots;
+  std::optional<std::filesystem::path> config, ontology;
+  std::optional<std::string> grid;
   std::optional<std::string> mode, vote, trim, voxelize;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
@@ -38,29 +43,67 @@ GtConfig make_config(const GenerateOptions& o) {
   return c;
 }
 
-void run(const GenerateOptions& o) {
-  const GtConfig config = make_config(o);
-  const Sequence seq = Sequence::open(o.sequence, ontology_from(o.ontology));
-  TerminalProgress progress(!o.quiet);
-  const GenerateReport r = generate_ground_truth(seq, o.out, config, progress);
+void print_windows(const GenerateReport& r) {
   for (const auto& w : r.windows) {
     std::printf("window %zu-%zu: %zu points (%zu raw), %zu ground / %zu non-ground, %zu faces, peak %.2f GB\n", w.first,
                 w.last - 1, w.points, w.raw_points, w.ground_points, w.non_ground_points, w.faces, w.peak_rss_gb);
     for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
   }
+}
+
+void print_totals(const GenerateReport& r) {
   if (r.scans_kept_edited > 0)
     std::printf("%zu hand-edited scans kept as they are (they have a _provenance.npz)\n", r.scans_kept_edited);
   std::printf("%zu scans written, %zu skipped (already done or hand-edited), %.1f s: %.2f scans/s; vote %.2f M voxels/s\n",
               r.scans_written, r.scans_skipped, r.seconds, r.scans_written / std::max(r.seconds, 1e-9),
               r.voxels_voted / std::max(r.vote_seconds, 1e-9) / 1e6);
 }
+
+void print_dataset(const DatasetGenerateReport& r) {
+  std::printf("\n%-10s %8s %8s %8s %8s %10s %8s\n", "sequence", "selected", "written", "skipped", "windows", "seconds",
+              "scans/s");
+  size_t selected = 0, written = 0, skipped = 0;
+  for (const auto& s : r.sequences) {
+    const auto& g = s.report;
+    std::printf("%-10s %8zu %8zu %8zu %8zu %10.1f %8.2f\n", s.name.c_str(), s.scans_selected, g.scans_written,
+                g.scans_skipped, g.windows.size(), g.seconds, g.scans_written / std::max(g.seconds, 1e-9));
+    selected += s.scans_selected;
+    written += g.scans_written;
+    skipped += g.scans_skipped;
+  }
+  std::printf("%-10s %8zu %8zu %8zu %8s %10.1f %8.2f\n", "total", selected, written, skipped, "", r.seconds,
+              written / std::max(r.seconds, 1e-9));
+}
+
+void run(const GenerateOptions& o) {
+  const GtConfig config = make_config(o);
+  const DatasetSelection d = select_dataset(o.input, {o.calib_roots});
+  const Ontology& ontology = ontology_from(o.ontology);
+  TerminalProgress progress(!o.quiet);
+  if (d.whole_root) {
+    const DatasetGenerateReport r = generate_dataset(d, o.out, config, ontology, progress);
+    for (const auto& s : r.sequences) {
+      std::printf("%s:\n", s.name.c_str());
+      print_windows(s.report);
+    }
+    print_dataset(r);
+    return;
+  }
+  const Sequence seq = d.open(0, ontology);
+  d.scans_of(0, seq);  // a split naming a frame the sequence lacks is an error before any work
+  const GenerateReport r = generate_ground_truth(seq, o.out, config, progress, std::nullopt, d.sequences[0].frames);
+  print_windows(r);
+  print_totals(r);
+}
 }  // namespace
 
 void add_generate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
   auto* cmd = app.add_subcommand("generate", "Generate occupancy ground truth for every scan of a sequence (WildOcc pipeline)");
-  cmd->add_option("SEQ", o->sequence, "sequence folder")->required();
-  cmd->add_option("--out", o->out, "output folder (one NNNNNN.npy per scan)")->required();
+  cmd->add_option("INPUT", o->input, "sequence folder or dataset root, either [@split] (e.g. Rellis-3D@pt_test.lst)")->required();
+  cmd->add_option("--out", o->out, "output folder (one NNNNNN.npy per scan; OUT/<seq>/ for a dataset root)")->required();
+  cmd->add_option("--calib-root", o->calib_roots, "also look for calibration in DIR/<seq>/ (repeatable)")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--config", o->config, "pipeline YAML (resources/configs/generate.yaml)")->check(CLI::ExistingFile);
   cmd->add_option("--mode", o->mode, "c2f: coarse ground + fine non-ground Poisson; single: one whole-scene Poisson")
       ->check(CLI::IsMember({"c2f", "single"}));
@@ -77,7 +120,7 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--voxelize", o->voxelize, "faces: exact rasterization; vertices: SurroundOcc's binning")
       ->check(CLI::IsMember({"faces", "vertices"}));
   cmd->add_option("--memory-cap-gb", o->memory_cap_gb, "refuse a Poisson run estimated above this (default 70 % of free memory)");
-  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's)")->check(CLI::ExistingFile);
+  cmd->add_option("--grid", o->grid, kGridHelp);
   cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
   cmd->add_flag("--save-intermediate", o->save_intermediate, "write the aggregated cloud and the meshes as PLY");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");

@@ -19,8 +19,14 @@ namespace wildocc::cli {
 namespace {
 std::vector<DataSource> sources(const std::vector<std::string>& texts) {
   std::vector<DataSource> out;
-  for (const auto& t : texts) out.push_back(DataSource::parse(t));
+  for (const auto& t : texts)
+    for (DataSource& s : DataSource::parse_all(t)) out.push_back(std::move(s));
   return out;
+}
+
+// OUT for one sequence, OUT/<seq>/ for each sequence of a dataset root.
+std::filesystem::path output_for(const DataSource& source, const std::filesystem::path& out) {
+  return source.from_root ? out / source.name : out;
 }
 
 struct TrainCli {
@@ -68,8 +74,8 @@ void add_offocc(CLI::App& app) {
 #ifdef WILDOCC_HAVE_TORCH
   auto t = std::make_shared<TrainCli>();
   auto* train = app.add_subcommand("train", "Train OFFOcc (LiDAR, camera with distillation, or fusion) on generated ground truth");
-  train->add_option("--train", t->train, "training data: SEQ:LABELS[@split] (repeatable)")->required();
-  train->add_option("--val", t->val, "validation data: SEQ:LABELS[@split] (repeatable)");
+  train->add_option("--train", t->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
+  train->add_option("--val", t->val, "validation data: SEQ|ROOT[@split]:LABELS (repeatable)");
   train->add_option("--modality", t->modality, "lidar, camera or fusion")->check(CLI::IsMember({"lidar", "camera", "fusion"}));
   train->add_option("--config", t->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
   train->add_option("--out", t->out, "checkpoint folder")->required();
@@ -96,18 +102,20 @@ void add_offocc(CLI::App& app) {
   auto i = std::make_shared<InferCli>();
   auto* infer = app.add_subcommand("infer", "Predict occupancy with a checkpoint (or a TorchScript model) into the ground-truth format");
   infer->add_option("CKPT", i->checkpoint, "checkpoint folder, or MODEL.pt with --torchscript")->required();
-  infer->add_option("SEQ", i->sequence, "sequence folder, SEQ[@split]")->required();
+  infer->add_option("SEQ", i->sequence, "sequence folder or dataset root, either [@split] (a root writes OUT/<seq>/)")->required();
   infer->add_option("--out", i->out, "folder for NNNNNN.npy predictions")->required();
   infer->add_flag("--torchscript", i->torchscript, "CKPT is a TorchScript model (docs/offocc.md: the contract)");
   infer->add_option("--threads", i->threads, "torch threads (0: all cores)");
   infer->add_flag("--quiet", i->quiet, "no progress bar");
   infer->callback([i] {
     TerminalProgress progress(!i->quiet);
-    const DataSource source = DataSource::parse(i->sequence);
-    const InferReport r = i->torchscript ? infer_torchscript(i->checkpoint, source, i->out, progress, i->threads)
-                                         : infer_offocc(i->checkpoint, source, i->out, progress, i->threads);
-    std::printf("%zu scans predicted into %s: %.1f ms per scan (forward), peak RSS %.2f GB\n", r.scans, i->out.c_str(), r.mean_ms,
-                r.peak_rss_gb);
+    for (const DataSource& source : DataSource::parse_all(i->sequence)) {
+      const std::filesystem::path out = output_for(source, i->out);
+      const InferReport r = i->torchscript ? infer_torchscript(i->checkpoint, source, out, progress, i->threads)
+                                           : infer_offocc(i->checkpoint, source, out, progress, i->threads);
+      std::printf("%zu scans predicted into %s: %.1f ms per scan (forward), peak RSS %.2f GB\n", r.scans, out.c_str(),
+                  r.mean_ms, r.peak_rss_gb);
+    }
   });
 
   struct BaselineCli {
@@ -117,7 +125,7 @@ void add_offocc(CLI::App& app) {
   auto b = std::make_shared<BaselineCli>();
   auto* baseline = app.add_subcommand("baseline", "Write a trivial baseline's predictions: empty, or the per-height most frequent class");
   baseline->add_option("KIND", b->kind, "empty or height")->required()->check(CLI::IsMember({"empty", "height"}));
-  baseline->add_option("SEQ", b->sequence, "sequence to predict, SEQ[@split]")->required();
+  baseline->add_option("SEQ", b->sequence, "sequence or dataset root to predict, either [@split]")->required();
   baseline->add_option("--train", b->train, "training labels for 'height': SEQ:LABELS (repeatable)");
   baseline->add_option("--out", b->out, "folder for NNNNNN.npy predictions")->required();
   baseline->callback([b] {
@@ -127,15 +135,18 @@ void add_offocc(CLI::App& app) {
       if (b->train.empty()) throw Error("baseline height needs --train SEQ:LABELS");
       layers = per_height_majority(sources(b->train), grid);
     }
-    const size_t n = write_baseline(DataSource::parse(b->sequence), layers, grid, b->out);
-    std::printf("%zu scans of the %s baseline written to %s\n", n, b->kind.c_str(), b->out.c_str());
+    for (const DataSource& source : DataSource::parse_all(b->sequence)) {
+      const std::filesystem::path out = output_for(source, b->out);
+      const size_t n = write_baseline(source, layers, grid, out);
+      std::printf("%zu scans of the %s baseline written to %s\n", n, b->kind.c_str(), out.c_str());
+    }
   });
 
   // The paper's ablation rows on one command: temporal alignment on/off
   // (LiDAR) and distillation on/off (camera, from the first LiDAR model).
   auto a = std::make_shared<TrainCli>();
   auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal on/off, distillation on/off), score them on the eval data, print the table");
-  ablate->add_option("--train", a->train, "training data: SEQ:LABELS[@split] (repeatable)")->required();
+  ablate->add_option("--train", a->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
   ablate->add_option("--val", a->val, "evaluation data: SEQ:LABELS (one)")->required()->expected(1);
   ablate->add_option("--config", a->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
   ablate->add_option("--out", a->out, "folder for the checkpoints and predictions")->required();

@@ -22,7 +22,10 @@ struct SynthOptions {
   bool no_truth = false;
   bool quiet = false;
   int window = 400;
-  std::optional<std::filesystem::path> grid, ontology;
+  std::optional<std::string> grid;
+  std::string layout = "sequence";
+  int sequences = 5;
+  std::optional<std::filesystem::path> ontology;
   synth::LidarConfig lidar;
 };
 
@@ -41,6 +44,18 @@ void run(const SynthOptions& o) {
   config.write_truth = !o.no_truth;
   config.grid = grid_from(o.grid);
   TerminalProgress progress(!o.quiet);
+  if (o.layout == "release") {
+    const auto reports = synth::synthesize_release(o.out, config, o.sequences, ontology_from(o.ontology), progress);
+    double seconds = 0;
+    for (const auto& r : reports) {
+      std::printf("wrote %s: %d scans, %zu returns, %zu images (extrinsics in %s)\n", r.sequence.c_str(), r.scans,
+                  r.returns, r.images, (o.out / synth::kReleaseCalibrationRoot / r.sequence.filename()).c_str());
+      seconds += r.seconds;
+    }
+    std::printf("dataset root %s, split lists %s/pt_{train,val,test}.lst; took %.1f s\n",
+                (o.out / synth::kReleaseRoot).c_str(), (o.out / synth::kReleaseRoot).c_str(), seconds);
+    return;
+  }
   const auto report = synth::synthesize(o.out, config, ontology_from(o.ontology), progress);
   std::printf("wrote %s: %d scans, %zu returns (%.0f per scan), %zu images, %zu objects, %.0f m of trail\n",
               report.sequence.c_str(), report.scans, report.returns, static_cast<double>(report.returns) / report.scans,
@@ -69,7 +84,13 @@ void add_synth(CLI::App& app) {
   cmd->add_option("--random-noise", o->lidar.random_noise, "chance a point takes a random class")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--window", o->window, "scans per observed-mask window")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--no-truth", o->no_truth, "skip the truth grids");
-  cmd->add_option("--grid", o->grid, "grid YAML (default: the paper's 100x100x40 at 0.2 m)")->check(CLI::ExistingFile);
+  cmd->add_option("--layout", o->layout,
+                  "sequence: OUT/SEQUENCE as our writer lays it out; release: OUT/Rellis-3D/0000N and OUT/Rellis_3D/0000N "
+                  "exactly as the release's zips unpack")
+      ->check(CLI::IsMember({"sequence", "release"}))->capture_default_str();
+  cmd->add_option("--sequences", o->sequences, "sequences of a release layout (seeds SEED, SEED+1, ...)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--grid", o->grid, kGridHelp);
   cmd->add_option("--ontology", o->ontology, "ontology YAML (default: built-in RELLIS-3D)")->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
   cmd->callback([o] { run(*o); });

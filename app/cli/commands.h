@@ -18,8 +18,9 @@ void add_eval(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_offocc(CLI::App& app);  // train, infer, baseline
 
-// --grid FILE (YAML) or the paper default; shared by subcommands.
-GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file);
+// --grid paper|wildocc-v1|wildocc-v2|FILE (YAML), default paper; shared by subcommands.
+GridSpec grid_from(const std::optional<std::string>& grid);
+inline constexpr const char* kGridHelp = "grid: paper (default), wildocc-v1, wildocc-v2 or a grid YAML file";
 // --ontology FILE or the built-in one. The returned reference lives for the run.
 const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontology_file);
 }  // namespace cli

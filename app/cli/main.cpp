@@ -9,8 +9,8 @@
 
 namespace wildocc::cli {
 
-GridSpec grid_from(const std::optional<std::filesystem::path>& grid_file) {
-  return grid_file ? GridSpec::from_yaml_file(*grid_file) : GridSpec::paper_default();
+GridSpec grid_from(const std::optional<std::string>& grid) {
+  return grid ? GridSpec::from_name_or_file(*grid) : GridSpec::paper_default();
 }
 
 const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontology_file) {

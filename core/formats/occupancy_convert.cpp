@@ -5,6 +5,7 @@
 
 #include "core/common/error.h"
 #include "core/common/progress.h"
+#include "core/formats/labels_folder.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -12,6 +13,7 @@ namespace fs = std::filesystem;
 std::string format_extension(OccupancyFormat format) {
   switch (format) {
     case OccupancyFormat::WildOcc:
+    case OccupancyFormat::WildOccV1:
     case OccupancyFormat::NuScenes: return ".npy";
     case OccupancyFormat::Occ3D: return ".npz";
     case OccupancyFormat::SemanticKitti: return ".label";
@@ -37,11 +39,48 @@ std::vector<fs::path> inputs_in(const fs::path& dir, OccupancyFormat format) {
     const fs::path& p = entry.path();
     if (format == OccupancyFormat::SemanticKitti) {
       if (p.extension() == ".label" || p.extension() == ".bin") files.insert(fs::path(p).replace_extension());
-    } else if (p.extension() == format_extension(format)) {
+    } else if (p.extension() == format_extension(format) && !p.stem().string().ends_with("_vote") &&
+               !p.stem().string().ends_with("_provenance") && !p.stem().string().ends_with(".auto")) {
       files.insert(p);
     }
   }
   return {files.begin(), files.end()};
+}
+
+size_t convert_folder(const fs::path& in, const fs::path& out, const OccupancyConversion& c, const Ontology& ontology,
+                      Progress& progress) {
+  if (!c.to) throw DataError(in, "converting a folder needs --to");
+  const auto from = folder_format(in, c.from);
+  const auto files = from ? inputs_in(in, *from) : std::vector<fs::path>{};
+  if (files.empty()) {
+    // A dataset's output (one folder per sequence, e.g. generate ROOT --out): convert each.
+    size_t total = 0;
+    std::vector<fs::path> subfolders;
+    for (const auto& entry : fs::directory_iterator(in))
+      if (entry.is_directory()) subfolders.push_back(entry.path());
+    std::sort(subfolders.begin(), subfolders.end());
+    for (const fs::path& sub : subfolders) {
+      const auto sub_from = folder_format(sub, c.from);
+      if (sub_from && !inputs_in(sub, *sub_from).empty())
+        total += convert_folder(sub, out / sub.filename(), c, ontology, progress);
+    }
+    if (total == 0)
+      throw DataError(in, from ? "no " + format_name(*from) + " files in the folder or its sub-folders"
+                               : "no grid.yaml records the format here or in sub-folders: pass --from");
+    return total;
+  }
+  fs::create_directories(out);
+  progress.begin("convert " + in.filename().string(), files.size());
+  for (size_t n = 0; n < files.size(); ++n) {
+    progress.check_cancelled();
+    const fs::path target = out / (files[n].stem().string() + format_extension(*c.to));
+    write_occupancy(target, read_occupancy(files[n], *from, c.grid, ontology, c.options), *c.to, c.grid, ontology,
+                    c.options);
+    progress.advance(n + 1);
+  }
+  progress.end();
+  if (*c.to != OccupancyFormat::Ply && *c.to != OccupancyFormat::Pcd) record_labels_folder(out, *c.to, c.grid);
+  return files.size();
 }
 
 }  // namespace
@@ -53,20 +92,7 @@ size_t convert_occupancy(const fs::path& in, const fs::path& out, const Occupanc
     write_occupancy(out, read_occupancy(in, from, c.grid, ontology, c.options), to, c.grid, ontology, c.options);
     return 1;
   }
-  if (!c.from || !c.to) throw DataError(in, "converting a folder needs --from and --to");
-  const auto files = inputs_in(in, *c.from);
-  if (files.empty()) throw DataError(in, "no " + format_name(*c.from) + " files in the folder");
-  fs::create_directories(out);
-  progress.begin("convert", files.size());
-  for (size_t n = 0; n < files.size(); ++n) {
-    progress.check_cancelled();
-    const fs::path target = out / (files[n].stem().string() + format_extension(*c.to));
-    write_occupancy(target, read_occupancy(files[n], *c.from, c.grid, ontology, c.options), *c.to, c.grid, ontology,
-                    c.options);
-    progress.advance(n + 1);
-  }
-  progress.end();
-  return files.size();
+  return convert_folder(in, out, c, ontology, progress);
 }
 
 }  // namespace wildocc

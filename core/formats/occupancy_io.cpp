@@ -5,6 +5,7 @@
 #include "core/formats/cloud_io.h"
 #include "core/formats/npy.h"
 #include "core/formats/npz.h"
+#include "core/grid/grid_remap.h"
 #include "core/ontology/ontology.h"
 
 namespace wildocc {
@@ -13,9 +14,15 @@ namespace fs = std::filesystem;
 namespace {
 
 void check_label(const Ontology& ontology, long label, const fs::path& file, const std::string& where) {
-  if (label < 0 || label > 255 || !ontology.is_known_occupancy(static_cast<uint8_t>(label)))
+  if (label < 0 || label > 255 || !ontology.is_known_occupancy(static_cast<uint8_t>(label))) {
+    // The published WildOcc files carry raw RELLIS-3D ids: say so.
+    const bool raw = label >= 0 && label <= 0xFFFF && ontology.is_known_raw(static_cast<uint16_t>(label));
     throw DataError(file, where + ": class id " + std::to_string(label) + " is not an occupancy class of " +
-                              ontology.name());
+                              ontology.name() +
+                              (raw ? " (it is a raw RELLIS-3D id: a published WildOcc label file reads as format "
+                                     "wildocc-v1, e.g. --gt-format wildocc-v1 or --labels-format wildocc-v1)"
+                                   : ""));
+  }
 }
 
 // ---- WildOcc / nuScenes-Occupancy sparse rows ------------------------------
@@ -51,6 +58,73 @@ void write_sparse_rows(const fs::path& file, const OccupancyGrid& grid, bool z_f
         const uint8_t label = grid.at(i, j, k);
         if (label == kEmpty) continue;
         rows.insert(rows.end(), {z_first ? k : i, j, z_first ? i : k, label});
+      }
+  write_npy(file, make_npy("<i8", {rows.size() / 4, 4}, rows));
+}
+
+// ---- The published WildOcc labels (wildocc-v1) -----------------------------
+
+OccupancyGrid read_wildocc_v1(const fs::path& file, const GridSpec& spec, const Ontology& ontology) {
+  const GridSpec v1 = GridSpec::preset("wildocc-v1");
+  const NpyArray a = read_npy(file);
+  if (a.dtype != "<i8") throw DataError(file, "dtype is " + a.dtype + ", expected int64 (<i8)");
+  if (a.shape.size() != 2 || a.shape[1] != 4)
+    throw DataError(file, "shape is " + shape_string(a.shape) + ", expected (n, 4) rows of [i, j, k, raw id]");
+  if (a.fortran_order) throw DataError(file, "Fortran-ordered arrays are not supported");
+  OccupancyGrid grid(v1.dims);
+  const int64_t* rows = a.as<int64_t>();
+  for (size_t r = 0; r < a.shape[0]; ++r) {
+    const int64_t* row = rows + 4 * r;
+    if (!grid.contains(row[0], row[1], row[2]))
+      throw DataError(file, "row " + std::to_string(r) + ": voxel (" + std::to_string(row[0]) + ", " +
+                                std::to_string(row[1]) + ", " + std::to_string(row[2]) +
+                                ") is outside the wildocc-v1 grid (100×100×40)");
+    if (row[3] < 0 || row[3] > 0xFFFF || !ontology.is_known_raw(static_cast<uint16_t>(row[3])))
+      throw DataError(file, "row " + std::to_string(r) + ": " + std::to_string(row[3]) + " is not a raw id of " +
+                                ontology.name());
+    grid.set(static_cast<int>(row[0]), static_cast<int>(row[1]), static_cast<int>(row[2]),
+             ontology.to_occupancy(static_cast<uint16_t>(row[3])));
+  }
+  RemapResult moved;
+  try {
+    moved = remap_grid(grid, v1, spec);
+  } catch (const Error& e) {
+    throw DataError(file, std::string("wildocc-v1 into the requested grid: ") + e.what());
+  }
+  if (moved.occupied_outside > 0)
+    throw DataError(file, std::to_string(moved.occupied_outside) + " occupied voxels fall outside the grid " +
+                              spec.describe() + " (use --grid wildocc-v1 or paper)");
+  return std::move(moved.grid);
+}
+
+// Occupancy id → the raw id written for it: the lowest raw id mapping to it
+// (grass 3, tree 4, bush 19, puddle 31, mud 33, barrier 27, rubble 34,
+// other 1 dirt, ignore 0 void), so reading back gives the same class.
+std::array<int, 256> raw_ids_for_occupancy(const Ontology& ontology) {
+  std::array<int, 256> raw;
+  raw.fill(-1);
+  for (const RawClass& c : ontology.raw_classes())
+    if (raw[c.occupancy] < 0 || c.id < raw[c.occupancy]) raw[c.occupancy] = c.id;
+  return raw;
+}
+
+void write_wildocc_v1(const fs::path& file, const OccupancyGrid& grid, const GridSpec& spec, const Ontology& ontology) {
+  const GridSpec v1 = GridSpec::preset("wildocc-v1");
+  const RemapResult moved = remap_grid(grid, spec, v1);
+  if (moved.occupied_outside > 0)
+    throw DataError(file, std::to_string(moved.occupied_outside) +
+                              " occupied voxels lie outside the wildocc-v1 grid: it cannot hold this grid");
+  const auto raw = raw_ids_for_occupancy(ontology);
+  std::vector<int64_t> rows;
+  const OccupancyGrid& g = moved.grid;
+  for (int i = 0; i < v1.dims[0]; ++i)
+    for (int j = 0; j < v1.dims[1]; ++j)
+      for (int k = 0; k < v1.dims[2]; ++k) {
+        const uint8_t label = g.at(i, j, k);
+        if (label == kEmpty) continue;
+        if (raw[label] < 0)
+          throw DataError(file, "occupancy class " + std::to_string(label) + " has no raw id in " + ontology.name());
+        rows.insert(rows.end(), {i, j, k, raw[label]});
       }
   write_npy(file, make_npy("<i8", {rows.size() / 4, 4}, rows));
 }
@@ -186,17 +260,22 @@ std::string format_name(OccupancyFormat f) {
     case OccupancyFormat::Occ3D: return "occ3d";
     case OccupancyFormat::Ply: return "ply";
     case OccupancyFormat::Pcd: return "pcd";
+    case OccupancyFormat::WildOccV1: return "wildocc-v1";
   }
   return "?";
 }
 
+std::vector<std::string> format_names() {
+  return {"wildocc", "surroundocc", "wildocc-v1", "nuscenes", "openoccupancy", "semantickitti", "occ3d", "ply", "pcd"};
+}
+
 OccupancyFormat parse_format(const std::string& name) {
   for (auto f : {OccupancyFormat::WildOcc, OccupancyFormat::NuScenes, OccupancyFormat::SemanticKitti,
-                 OccupancyFormat::Occ3D, OccupancyFormat::Ply, OccupancyFormat::Pcd})
+                 OccupancyFormat::Occ3D, OccupancyFormat::Ply, OccupancyFormat::Pcd, OccupancyFormat::WildOccV1})
     if (format_name(f) == name) return f;
   if (name == "surroundocc") return OccupancyFormat::WildOcc;
   if (name == "openoccupancy") return OccupancyFormat::NuScenes;
-  throw Error("unknown occupancy format '" + name + "' (wildocc, nuscenes, semantickitti, occ3d, ply, pcd)");
+  throw Error("unknown occupancy format '" + name + "' (wildocc, wildocc-v1, nuscenes, semantickitti, occ3d, ply, pcd)");
 }
 
 std::optional<OccupancyFormat> guess_format(const fs::path& file) {
@@ -214,6 +293,7 @@ OccupancyGrid read_occupancy(const fs::path& file, OccupancyFormat format, const
   if (format != OccupancyFormat::SemanticKitti && !fs::exists(file)) throw DataError(file, "file does not exist");
   switch (format) {
     case OccupancyFormat::WildOcc: return read_sparse_rows(file, false, spec, ontology);
+    case OccupancyFormat::WildOccV1: return read_wildocc_v1(file, spec, ontology);
     case OccupancyFormat::NuScenes: return read_sparse_rows(file, true, spec, ontology);
     case OccupancyFormat::SemanticKitti: return read_semantic_kitti(file, spec, ontology);
     case OccupancyFormat::Occ3D: return read_occ3d(file, spec, ontology, options.occ3d_free_label);
@@ -228,6 +308,7 @@ void write_occupancy(const fs::path& file, const OccupancyGrid& grid, OccupancyF
   if (grid.dims() != spec.dims) throw Error("write_occupancy: grid dimensions differ from the grid spec");
   switch (format) {
     case OccupancyFormat::WildOcc: return write_sparse_rows(file, grid, false);
+    case OccupancyFormat::WildOccV1: return write_wildocc_v1(file, grid, spec, ontology);
     case OccupancyFormat::NuScenes: return write_sparse_rows(file, grid, true);
     case OccupancyFormat::SemanticKitti: return write_semantic_kitti(file, grid);
     case OccupancyFormat::Occ3D: return write_occ3d(file, grid, options.occ3d_free_label);

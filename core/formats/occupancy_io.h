@@ -4,10 +4,14 @@
 //   nuscenes       the same with rows [k, j, i, label] (OpenOccupancy, z first)
 //   semantickitti  NNNNNN.bin/.invalid/.occluded bit-packed MSB first + .label uint16
 //   occ3d          labels.npz with uint8 semantics, mask_lidar, mask_camera
+//   wildocc-v1     the published WildOcc labels: int64 (n,4) rows [i, j, k, raw
+//                  RELLIS-3D id] on GridSpec::preset("wildocc-v1") (raw os1
+//                  frame); read into, and written from, any aligned grid
 //   ply / pcd      voxel centres as a coloured, labelled point cloud (export only)
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/grid/grid_spec.h"
 #include "core/grid/occupancy_grid.h"
@@ -16,11 +20,13 @@ namespace wildocc {
 
 class Ontology;
 
-enum class OccupancyFormat { WildOcc, NuScenes, SemanticKitti, Occ3D, Ply, Pcd };
+enum class OccupancyFormat { WildOcc, NuScenes, SemanticKitti, Occ3D, Ply, Pcd, WildOccV1 };
 
 std::string format_name(OccupancyFormat format);
 // Throws Error for an unknown name.
 OccupancyFormat parse_format(const std::string& name);
+// The names parse_format takes, for option checks and help texts.
+std::vector<std::string> format_names();
 // From the file name: .npz → occ3d, .bin/.label → semantickitti, .npy → wildocc,
 // .ply, .pcd. Empty when the extension says nothing.
 std::optional<OccupancyFormat> guess_format(const std::filesystem::path& file);

@@ -32,6 +32,28 @@ GridSpec GridSpec::from_range(const std::array<double, 6>& range, double voxel_s
   return spec;
 }
 
+bool GridSpec::is_preset(const std::string& name) {
+  return name == "paper" || name == "wildocc-v1" || name == "wildocc-v2";
+}
+
+GridSpec GridSpec::preset(const std::string& name) {
+  if (name == "paper") return paper_default();
+  if (name == "wildocc-v1") {
+    GridSpec spec = from_range({-20, -10, -2, 0, 10, 6}, 0.2);
+    spec.sensor_to_ego = Eigen::Isometry3d::Identity();
+    return spec;
+  }
+  if (name == "wildocc-v2") return from_range({0, -16, -2, 32, 16, 6}, 0.2);
+  throw Error("unknown grid '" + name + "' (paper, wildocc-v1, wildocc-v2, or a grid YAML file)");
+}
+
+GridSpec GridSpec::from_name_or_file(const std::string& name_or_file) {
+  if (is_preset(name_or_file)) return preset(name_or_file);
+  if (!std::filesystem::exists(name_or_file))
+    throw Error("--grid " + name_or_file + ": neither a preset (paper, wildocc-v1, wildocc-v2) nor an existing YAML file");
+  return from_yaml_file(name_or_file);
+}
+
 VoxelIndex GridSpec::unravel(size_t linear) const {
   const int k = static_cast<int>(linear % static_cast<size_t>(dims[2]));
   linear /= static_cast<size_t>(dims[2]);

@@ -22,6 +22,16 @@ struct GridSpec {
 
   static Eigen::Isometry3d default_sensor_to_ego();
   static GridSpec paper_default() { return GridSpec{}; }
+  // Named grids: "paper" (the default above), "wildocc-v1" (the published
+  // labels' grid: the same voxels indexed in the raw os1 frame, [-20,-10,-2,
+  // 0,10,6]), "wildocc-v2" (the WildOcc repository's current config.yaml,
+  // [0,-16,-2,32,16,6] at 0.2 m, 160x160x40; its frame is undocumented and
+  // taken to be ego, as x ≥ 0 only makes sense ahead of the camera).
+  // Throws Error for another name.
+  static GridSpec preset(const std::string& name);
+  static bool is_preset(const std::string& name);
+  // A preset name or a grid YAML file.
+  static GridSpec from_name_or_file(const std::string& name_or_file);
   // Range [xmin ymin zmin xmax ymax zmax]; throws Error unless each extent is
   // a whole number of voxels.
   static GridSpec from_range(const std::array<double, 6>& range, double voxel_size);

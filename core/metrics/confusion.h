@@ -20,6 +20,9 @@ class ConfusionMatrix {
   void add(uint8_t truth, uint8_t prediction, uint64_t count = 1) { cm_[index(truth, prediction)] += count; }
   uint64_t at(uint8_t truth, uint8_t prediction) const { return cm_[index(truth, prediction)]; }
   uint64_t total() const;
+  void merge(const ConfusionMatrix& other) {
+    for (size_t n = 0; n < cm_.size(); ++n) cm_[n] += other.cm_[n];
+  }
 
   double geometry_iou() const;
   double class_iou(uint8_t cls) const;  // NaN when the class is absent from truth and prediction

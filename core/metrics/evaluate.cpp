@@ -7,8 +7,12 @@
 
 #include "core/common/error.h"
 #include "core/common/progress.h"
+#include "core/formats/labels_folder.h"
+#include "core/formats/occupancy_convert.h"
+#include "core/rellis/dataset.h"
+#include "core/synth/synth_sequence.h"
 #include "core/ontology/ontology.h"
-#include "core/rellis/sequence_writer.h"
+#include "core/rellis/layout.h"
 #include <fstream>
 #include <set>
 
@@ -31,7 +35,9 @@ std::map<std::string, fs::path> grid_files(const fs::path& dir, const std::optio
       continue;
     const auto guessed = guess_format(p);
     if (!guessed || *guessed == OccupancyFormat::Ply || *guessed == OccupancyFormat::Pcd) continue;
-    if (format && *guessed != *format && !(*format == OccupancyFormat::NuScenes && *guessed == OccupancyFormat::WildOcc))
+    // wildocc, nuscenes and wildocc-v1 share .npy; the format decides how to read it.
+    if (format && format_extension(*guessed) != format_extension(*format) &&
+        !(*format == OccupancyFormat::SemanticKitti && *guessed == OccupancyFormat::SemanticKitti))
       continue;
     if (*guessed == OccupancyFormat::SemanticKitti && p.extension() != ".label" && files.count(stem)) continue;
     files[stem] = p;
@@ -49,30 +55,40 @@ std::string percent(double v) {
 
 }  // namespace
 
-// Frame stems of a split list.
-static std::set<std::string> split_stems(const fs::path& list) {
-  if (!fs::exists(list)) throw DataError(list, "split list does not exist");
-  std::ifstream in(list);
-  std::set<std::string> stems;
-  std::string scan, label;
-  while (in >> scan >> label) stems.insert(fs::path(scan).stem().string());
-  if (stems.empty()) throw DataError(list, "split list names no scans");
-  return stems;
-}
-
 template <typename Map>
 void keep_only(Map& files, const std::set<std::string>& stems) {
   for (auto it = files.begin(); it != files.end();) it = stems.count(it->first) ? std::next(it) : files.erase(it);
 }
 
-EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
-                            const Ontology& ontology, Progress& progress) {
-  auto truths = grid_files(truth_dir, o.truth_format);
-  auto preds = grid_files(pred_dir, o.prediction_format);
-  if (!o.split.empty()) {
-    const auto stems = split_stems(o.split);
-    keep_only(truths, stems);
-    keep_only(preds, stems);
+namespace {
+
+// Frame stems ("000123") of the split's frames of one sequence.
+std::set<std::string> stems_of(const std::set<uint32_t>& frames) {
+  std::set<std::string> stems;
+  for (uint32_t f : frames) stems.insert(layout::frame_name(f));
+  return stems;
+}
+
+// The split frames for a plain folder: the split's only sequence, or the one
+// named like the folder (SEQ/ or SEQ/wildocc_truth/).
+std::set<std::string> split_stems_for_folder(const fs::path& list, const SplitFrames& split, const fs::path& dir) {
+  if (split.size() == 1) return stems_of(split.begin()->second);
+  const fs::path absolute = fs::absolute(dir).lexically_normal();
+  for (const fs::path& candidate : {absolute.filename(), absolute.parent_path().filename()})
+    if (auto it = split.find(candidate.string()); it != split.end()) return stems_of(it->second);
+  throw DataError(list, "names several sequences; which one " + dir.string() +
+                            " holds is not clear (evaluate the dataset folders instead)");
+}
+
+EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
+                         const std::optional<std::set<std::string>>& stems, const Ontology& ontology, Progress& progress) {
+  const auto truth_format = folder_format(truth_dir, o.truth_format);
+  const auto pred_format = folder_format(pred_dir, o.prediction_format);
+  auto truths = grid_files(truth_dir, truth_format);
+  auto preds = grid_files(pred_dir, pred_format);
+  if (stems) {
+    keep_only(truths, *stems);
+    keep_only(preds, *stems);
     if (preds.empty() && truths.empty()) throw DataError(o.split, "no grid of the split in " + pred_dir.string());
   }
   for (const auto& [stem, file] : preds)
@@ -80,12 +96,12 @@ EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir,
   for (const auto& [stem, file] : truths)
     if (!preds.count(stem)) throw DataError(file, "no prediction with stem " + stem + " in " + pred_dir.string());
   EvalResult result;
-  progress.begin("eval", preds.size());
+  progress.begin("eval " + pred_dir.filename().string(), preds.size());
   for (const auto& [stem, pred_file] : preds) {
     progress.check_cancelled();
     const fs::path& truth_file = truths.at(stem);
-    const OccupancyGrid truth = read_occupancy(truth_file, o.truth_format.value_or(*guess_format(truth_file)), o.grid, ontology);
-    const OccupancyGrid pred = read_occupancy(pred_file, o.prediction_format.value_or(*guess_format(pred_file)), o.grid, ontology);
+    const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), o.grid, ontology);
+    const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), o.grid, ontology);
     const std::vector<uint8_t>* mask = nullptr;
     if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
     const uint64_t before = result.matrix.total();
@@ -94,6 +110,77 @@ EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir,
     progress.advance(++result.scans);
   }
   progress.end();
+  return result;
+}
+
+bool holds_grids(const fs::path& dir) {
+  if (!fs::is_directory(dir)) return false;
+  try {
+    grid_files(dir, folder_format(dir, std::nullopt));
+    return true;
+  } catch (const DataError&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+std::map<std::string, fs::path> sequence_grid_folders(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw DataError(dir, "folder does not exist");
+  if (holds_grids(dir)) return {{"", dir}};
+  std::map<std::string, fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (!entry.is_directory()) continue;
+    const std::string name = entry.path().filename().string();
+    if (holds_grids(entry.path())) folders[name] = entry.path();
+    else if (holds_grids(entry.path() / synth::kTruthDir)) folders[name] = entry.path() / synth::kTruthDir;
+  }
+  if (folders.empty())
+    throw DataError(dir, std::string("no occupancy grid files in the folder, nor in sequence sub-folders (<seq>/ or <seq>/") +
+                             synth::kTruthDir + "/)");
+  return folders;
+}
+
+EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
+                            const Ontology& ontology, Progress& progress) {
+  std::optional<std::set<std::string>> stems;
+  if (!o.split.empty()) stems = split_stems_for_folder(o.split, read_split_list(o.split), pred_dir);
+  return evaluate_pair(truth_dir, pred_dir, o, stems, ontology, progress);
+}
+
+DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
+                                   const Ontology& ontology, Progress& progress) {
+  const auto truths = sequence_grid_folders(truth_dir);
+  const auto preds = sequence_grid_folders(pred_dir);
+  DatasetEvalResult result;
+  const bool plain_truth = truths.count(""), plain_pred = preds.count("");
+  if (plain_truth && plain_pred) {
+    result.overall = evaluate_folders(truths.at(""), preds.at(""), o, ontology, progress);
+    result.sequences.emplace_back("", result.overall);
+    return result;
+  }
+  if (plain_truth != plain_pred)
+    throw DataError(plain_truth ? pred_dir : truth_dir,
+                    "holds one folder per sequence while " + (plain_truth ? truth_dir : pred_dir).string() +
+                        " holds grids itself: name the matching sequence folder");
+  std::optional<SplitFrames> split;
+  if (!o.split.empty()) split = read_split_list(o.split);
+  for (const auto& [name, folder] : preds) {
+    if (split && !split->count(name)) continue;
+    if (!truths.count(name)) throw DataError(folder, "no truth for sequence " + name + " in " + truth_dir.string());
+  }
+  for (const auto& [name, folder] : truths) {
+    if (split && !split->count(name)) continue;
+    if (!preds.count(name)) throw DataError(folder, "no prediction for sequence " + name + " in " + pred_dir.string());
+    std::optional<std::set<std::string>> stems;
+    if (split) stems = stems_of(split->at(name));
+    EvalResult r = evaluate_pair(folder, preds.at(name), o, stems, ontology, progress);
+    result.overall.matrix.merge(r.matrix);
+    result.overall.scans += r.scans;
+    result.overall.voxels += r.voxels;
+    result.sequences.emplace_back(name, std::move(r));
+  }
+  if (result.sequences.empty()) throw DataError(o.split, "names no sequence of " + pred_dir.string());
   return result;
 }
 
@@ -144,6 +231,35 @@ std::string eval_csv(const EvalResult& r, const Ontology& ontology) {
   for (const auto& cls : ontology.occupancy_classes())
     if (cls.id != kEmpty && cls.id != kIgnore) out << "iou_" << cls.name << "," << r.matrix.class_iou(cls.id) << "\n";
   return out.str();
+}
+
+}  // namespace wildocc
+
+namespace wildocc {
+
+std::string format_dataset_eval_table(const DatasetEvalResult& r, const Ontology& ontology) {
+  if (!r.per_sequence()) return format_eval_table(r.overall, ontology);
+  std::ostringstream out;
+  out << "sequence   scans        voxels  geometry IoU    mIoU\n";
+  for (const auto& [name, s] : r.sequences) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%-9s %6zu %13llu  %s        %s\n", name.c_str(), s.scans,
+                  static_cast<unsigned long long>(s.voxels), percent(s.matrix.geometry_iou()).c_str(),
+                  percent(s.matrix.miou(ontology.evaluated_ids())).c_str());
+    out << line;
+  }
+  out << "\noverall: " << format_eval_table(r.overall, ontology);
+  return out.str();
+}
+
+std::string dataset_eval_json(const DatasetEvalResult& r, const Ontology& ontology) {
+  nlohmann::json json = nlohmann::json::parse(eval_json(r.overall, ontology));
+  if (r.per_sequence()) {
+    nlohmann::json sequences = nlohmann::json::object();
+    for (const auto& [name, s] : r.sequences) sequences[name] = nlohmann::json::parse(eval_json(s, ontology));
+    json["sequences"] = sequences;
+  }
+  return json.dump(2);
 }
 
 }  // namespace wildocc

@@ -2,7 +2,10 @@
 // `wildocc eval`: scores a folder of predicted grids against a folder of truth
 // grids, paired by file stem (the frame number), in any format the project reads.
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "core/formats/occupancy_io.h"
@@ -33,7 +36,27 @@ struct EvalResult {
 EvalResult evaluate_folders(const std::filesystem::path& truth, const std::filesystem::path& prediction,
                             const EvalOptions& options, const Ontology& ontology, Progress& progress);
 
+// Dataset-wide: `truth` and `prediction` may each be one folder of grids or a
+// dataset's folders, one per sequence: OUT/<seq>/ of `generate ROOT`, or a
+// root whose <seq>/wildocc_truth/ holds the truth. Sequences are paired by
+// name and frames by stem; the split list (if any) selects per sequence.
+// Each folder is read in the format its grid.yaml records unless the option
+// names one.
+struct DatasetEvalResult {
+  std::vector<std::pair<std::string, EvalResult>> sequences;  // name → result; one entry "" for plain folders
+  EvalResult overall;
+  bool per_sequence() const { return sequences.size() != 1 || !sequences.front().first.empty(); }
+};
+DatasetEvalResult evaluate_dataset(const std::filesystem::path& truth, const std::filesystem::path& prediction,
+                                   const EvalOptions& options, const Ontology& ontology, Progress& progress);
+// The grid folders of a path: {"": dir} when it holds grids itself, else one
+// per sequence sub-folder (<seq>/ or <seq>/wildocc_truth/). Throws DataError
+// when there are none.
+std::map<std::string, std::filesystem::path> sequence_grid_folders(const std::filesystem::path& dir);
+
 std::string format_eval_table(const EvalResult& result, const Ontology& ontology);
+std::string format_dataset_eval_table(const DatasetEvalResult& result, const Ontology& ontology);
+std::string dataset_eval_json(const DatasetEvalResult& result, const Ontology& ontology);
 std::string eval_json(const EvalResult& result, const Ontology& ontology);
 std::string eval_csv(const EvalResult& result, const Ontology& ontology);
 

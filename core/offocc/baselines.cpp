@@ -6,6 +6,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
@@ -45,7 +46,7 @@ size_t write_baseline(const DataSource& source, const std::vector<uint8_t>& laye
   if (!layers.empty())
     for (size_t v = 0; v < g.size(); ++v) g.labels()[v] = layers[static_cast<size_t>(grid.unravel(v)[2])];
   fs::create_directories(out);
-  write_file_atomically(out / "grid.yaml", grid.to_yaml());
+  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   for (size_t i = 0; i < data.size(); ++i) {
     const Sequence& seq = data.sequence_of(i);
     write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid, seq.ontology());

@@ -7,7 +7,9 @@
 #include <set>
 
 #include "core/common/error.h"
+#include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
+#include "core/rellis/dataset.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/projection.h"
@@ -17,36 +19,46 @@
 namespace wildocc {
 namespace fs = std::filesystem;
 
+std::vector<DataSource> DataSource::parse_all(const std::string& text, const SequenceOpenOptions& options) {
+  std::string input = text, labels;
+  if (const auto colon = text.find(':'); colon != std::string::npos) {
+    input = text.substr(0, colon);
+    labels = text.substr(colon + 1);
+    // The older form SEQ:LABELS@split puts the split after the labels.
+    if (const auto at = labels.rfind('@'); at != std::string::npos && input.find('@') == std::string::npos &&
+                                           !fs::exists(labels)) {
+      input += labels.substr(at);
+      labels = labels.substr(0, at);
+    }
+    if (labels.empty()) throw Error("'" + text + "': nothing after ':' (the labels folder)");
+  }
+  const DatasetSelection d = select_dataset(input, options);
+  std::vector<DataSource> sources;
+  for (const SequenceSelection& s : d.sequences) {
+    DataSource source;
+    source.sequence = s.folder;
+    source.frames = s.frames;
+    source.open_options = options;
+    source.name = s.name;
+    source.from_root = d.whole_root;
+    if (!labels.empty()) {
+      fs::path folder = d.whole_root ? fs::path(labels) / s.name : fs::path(labels);
+      if (!fs::is_directory(folder)) throw DataError(folder, "labels folder does not exist (for sequence " + s.name + ")");
+      source.labels = folder;
+      source.labels_format = read_labels_folder(folder).format.value_or(OccupancyFormat::WildOcc);
+    }
+    sources.push_back(std::move(source));
+  }
+  return sources;
+}
+
 DataSource DataSource::parse(const std::string& text) {
-  DataSource s;
-  std::string rest = text;
-  if (const auto at = rest.rfind('@'); at != std::string::npos) {
-    s.split = rest.substr(at + 1);
-    rest = rest.substr(0, at);
-    if (s.split != "train" && s.split != "val" && s.split != "test")
-      throw Error("'" + text + "': the split after @ must be train, val or test");
-  }
-  if (const auto colon = rest.find(':'); colon != std::string::npos) {
-    s.sequence = rest.substr(0, colon);
-    s.labels = fs::path(rest.substr(colon + 1));
-  } else {
-    s.sequence = rest;
-  }
-  return s;
+  auto all = parse_all(text);
+  if (all.size() != 1) throw Error("'" + text + "' selects " + std::to_string(all.size()) + " sequences; name one");
+  return std::move(all.front());
 }
 
 namespace {
-std::set<uint32_t> split_frames(const Sequence& seq, const std::string& split) {
-  // pt_<split>.lst sits in the dataset root, one level above the sequence.
-  const Splits splits = read_splits(seq.root().parent_path());
-  const auto& entries = split == "train" ? splits.train : split == "val" ? splits.val : splits.test;
-  std::set<uint32_t> frames;
-  const std::string name = seq.root().filename().string();
-  for (const auto& entry : entries)
-    if (!entry.scan.empty() && *entry.scan.begin() == name) frames.insert(static_cast<uint32_t>(std::stoul(entry.scan.stem().string())));
-  return frames;
-}
-
 GridSpec coarser(const GridSpec& grid, int stride) {
   GridSpec v = grid;
   v.voxel_size *= stride;
@@ -60,13 +72,12 @@ OffoccDataset::OffoccDataset(const std::vector<DataSource>& sources, const Offoc
   if (std::array<int, 3>{grid.dims[0], grid.dims[1], grid.dims[2]} != config.grid)
     throw Error("the grid " + grid.describe() + " differs from the model's grid");
   for (size_t s = 0; s < sources.size(); ++s) {
-    sequences_.push_back(std::make_unique<Sequence>(Sequence::open(sources[s].sequence)));
+    sequences_.push_back(std::make_unique<Sequence>(Sequence::open(sources[s].sequence, Ontology::default_ontology(),
+                                                                   sources[s].open_options)));
     const Sequence& seq = *sequences_.back();
     frustums_.push_back(std::make_shared<const std::vector<int64_t>>(frustum_voxels(seq, config, volume_)));
-    std::set<uint32_t> wanted;
-    if (!sources[s].split.empty()) wanted = split_frames(seq, sources[s].split);
     for (size_t i = 0; i < seq.size(); ++i) {
-      if (!sources[s].split.empty() && !wanted.count(seq.frame(i))) continue;
+      if (sources[s].frames && !sources[s].frames->count(seq.frame(i))) continue;
       if (!seq.image_path(i)) continue;  // every frame needs its image
       if (sources[s].labels && !fs::exists(*sources[s].labels / (layout::frame_name(seq.frame(i)) + ".npy"))) continue;
       items_.emplace_back(s, i);
@@ -80,6 +91,9 @@ OffoccDataset::~OffoccDataset() = default;
 const Sequence& OffoccDataset::sequence_of(size_t i) const { return *sequences_[items_[i].first]; }
 
 std::vector<int64_t> frustum_voxels(const Sequence& seq, const OffoccConfig& config, const GridSpec& volume) {
+  // Every OFFOcc sample carries the camera image and its depth target.
+  if (!seq.calibration().camera_ready())
+    throw DataError(seq.root(), seq.calibration().camera_missing() + ": OFFOcc needs the camera calibration (wildocc info lists where it was looked for)");
   const CameraModel& camera = seq.calibration().camera;
   const Eigen::Isometry3d ego_from_camera = volume.sensor_to_ego * seq.calibration().camera_to_lidar;
   const int bins = config.depth_bins(), hf = config.feature_height(), wf = config.feature_width();
@@ -211,7 +225,7 @@ OffoccSample OffoccDataset::get(size_t i, bool with_previous) const {
   if (const auto& labels = sources_[source].labels) {
     const Sequence& seq = *sequences_[source];
     const fs::path file = *labels / (layout::frame_name(seq.frame(scan)) + ".npy");
-    s.labels = read_occupancy(file, OccupancyFormat::WildOcc, grid_, seq.ontology()).labels();
+    s.labels = read_occupancy(file, sources_[source].labels_format, grid_, seq.ontology()).labels();
   }
   return s;
 }
@@ -224,7 +238,7 @@ std::vector<double> OffoccDataset::class_frequency(size_t scans) const {
     const auto& labels = sources_[source].labels;
     if (!labels) continue;
     const Sequence& seq = *sequences_[source];
-    const auto grid = read_occupancy(*labels / (layout::frame_name(seq.frame(scan)) + ".npy"), OccupancyFormat::WildOcc,
+    const auto grid = read_occupancy(*labels / (layout::frame_name(seq.frame(scan)) + ".npy"), sources_[source].labels_format,
                                      grid_, seq.ontology());
     for (uint8_t l : grid.labels())
       if (l < counts.size()) counts[l] += 1;

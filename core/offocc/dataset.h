@@ -6,12 +6,15 @@
 // Shapes and frames: docs/offocc.md.
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
+#include "core/rellis/sequence.h"
 #include "core/offocc/offocc_config.h"
 
 namespace wildocc {
@@ -37,8 +40,18 @@ struct OffoccSample {
 struct DataSource {
   std::filesystem::path sequence;
   std::optional<std::filesystem::path> labels;
-  std::string split;  // "", "train", "val" or "test": scans of pt_<split>.lst (SPEC §4) only
-  static DataSource parse(const std::string& text);  // SEQ[:LABELS][@split]
+  std::optional<std::set<uint32_t>> frames;  // a split's frames; empty: every scan
+  OccupancyFormat labels_format = OccupancyFormat::WildOcc;  // as the labels folder's grid.yaml records
+  // INPUT[:LABELS] with INPUT a sequence or a dataset root, either [@split]
+  // (Rellis-3D@pt_train.lst:OUT, SEQ@train:LABELS; the older SEQ:LABELS@train
+  // too). A root gives one source per selected sequence, its labels in
+  // LABELS/<seq>/ (the layout of `generate ROOT --out LABELS`).
+  static std::vector<DataSource> parse_all(const std::string& text, const SequenceOpenOptions& options = {});
+  // The same for one sequence; throws Error when the text selects several.
+  static DataSource parse(const std::string& text);
+  SequenceOpenOptions open_options;
+  std::string name;        // the sequence folder's name
+  bool from_root = false;  // selected from a dataset root: outputs go to OUT/<name>/
 };
 
 class OffoccDataset {

@@ -19,6 +19,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/formats/labels_folder.h"
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
 #include "core/grid/occupancy_grid.h"
@@ -63,9 +64,17 @@ void keep_large_allocations_on_the_heap() {
 
 torch::Device pick_device() { return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU); }
 
+// The model's grid: the labels folder's, except that published wildocc-v1
+// labels are read into the paper's grid (the same voxels, in the ego frame).
+GridSpec grid_of_labels(const fs::path& labels) {
+  const LabelsFolder folder = read_labels_folder(labels);
+  if (folder.format == OccupancyFormat::WildOccV1 || !folder.grid) return GridSpec::paper_default();
+  return *folder.grid;
+}
+
 GridSpec grid_of(const std::vector<DataSource>& sources) {
   for (const auto& s : sources)
-    if (s.labels && fs::exists(*s.labels / "grid.yaml")) return GridSpec::from_yaml_file(*s.labels / "grid.yaml");
+    if (s.labels) return grid_of_labels(*s.labels);
   return GridSpec::paper_default();
 }
 
@@ -368,11 +377,10 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
   torch::NoGradGuard no_grad;
   DataSource unlabelled = source;
   unlabelled.labels.reset();
-  const GridSpec grid = source.labels && fs::exists(*source.labels / "grid.yaml") ? GridSpec::from_yaml_file(*source.labels / "grid.yaml")
-                                                                                   : GridSpec::paper_default();
+  const GridSpec grid = source.labels ? grid_of_labels(*source.labels) : GridSpec::paper_default();
   const OffoccDataset data({unlabelled}, l.config, grid);
   fs::create_directories(out);
-  write_file_atomically(out / "grid.yaml", grid.to_yaml());
+  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   InferReport r;
   double ms = 0;
   progress.begin("infer", data.size());
@@ -407,7 +415,9 @@ OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence,
   l.model->eval();
   torch::NoGradGuard no_grad;
   const GridSpec grid = GridSpec::paper_default();
-  const OffoccDataset data({DataSource{sequence, std::nullopt, ""}}, l.config, grid);
+  DataSource source;
+  source.sequence = sequence;
+  const OffoccDataset data({source}, l.config, grid);
   size_t item = data.size();
   for (size_t i = 0; i < data.size(); ++i)
     if (data.scan_of(i) == scan) item = i;

@@ -9,6 +9,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/formats/labels_folder.h"
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
 #include "core/pipeline/generate.h"
@@ -47,7 +48,7 @@ InferReport infer_torchscript(const fs::path& model_file, const DataSource& sour
   unlabelled.labels.reset();
   const OffoccDataset data({unlabelled}, config, grid);
   fs::create_directories(out);
-  write_file_atomically(out / "grid.yaml", grid.to_yaml());
+  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   InferReport r;
   double ms = 0;
   const auto g = config.grid;

@@ -9,6 +9,7 @@
 #include "core/common/progress.h"
 #include "core/editing/edited_labels.h"
 #include "core/formats/cloud_io.h"
+#include "core/formats/labels_folder.h"
 #include "core/formats/npy.h"
 #include "core/formats/npz.h"
 #include "core/ontology/ontology.h"
@@ -158,13 +159,13 @@ double peak_rss_gb() {
 }
 
 GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress,
-                                     std::optional<size_t> only_window_of) {
+                                     std::optional<size_t> only_window_of, const std::optional<std::set<uint32_t>>& frames) {
   if (seq.size() == 0) throw DataError(seq.root(), "the sequence has no scans");
   if (!seq.has_labels()) throw DataError(seq.root(), "the sequence has no labels to vote with");
   if (c.window <= 0) throw Error("window must be positive");
   const auto start = Clock::now();
   fs::create_directories(out);
-  write_file_atomically(out / "grid.yaml", c.grid.to_yaml());
+  record_labels_folder(out, OccupancyFormat::WildOcc, c.grid);
   const bool resume = previous_hash(out) == c.hash();
   const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
   GenerateReport report;
@@ -172,7 +173,10 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
     if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
     std::vector<size_t> todo;
+    size_t selected = 0;
     for (size_t i = first; i < last; ++i) {
+      if (frames && !frames->count(seq.frame(i))) continue;
+      ++selected;
       // A hand-edited scan (studio) is never overwritten, whatever the config.
       if (fs::exists(provenance_path(out, seq.frame(i)))) {
         ++report.scans_kept_edited;
@@ -180,7 +184,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       }
       if (!(resume && fs::exists(label_path(out, seq.frame(i))) && fs::exists(vote_side_path(out, seq.frame(i))))) todo.push_back(i);
     }
-    report.scans_skipped += (last - first) - todo.size();
+    report.scans_skipped += selected - todo.size();
     if (todo.empty()) continue;
 
     WindowReport w;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,11 @@ struct GenerateReport {
 
 // `only_window_of`: process just the window holding that scan (the studio's
 // "generate this window"); the other windows are left as they are.
+// `frames`: write only these scans (a split's); a window still aggregates all
+// of its scans, so a scan's grid is the same whether or not a split is given.
 GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesystem::path& out, const GtConfig& config,
-                                     Progress& progress, std::optional<size_t> only_window_of = std::nullopt);
+                                     Progress& progress, std::optional<size_t> only_window_of = std::nullopt,
+                                     const std::optional<std::set<uint32_t>>& frames = std::nullopt);
 
 std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t frame);
 // The --save-intermediate folder of the window holding scan `scan` (window

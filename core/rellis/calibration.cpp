@@ -55,6 +55,12 @@ Eigen::Vector3d CameraModel::ray(double u, double v) const {
   return Eigen::Vector3d(x, y, 1.0).normalized();
 }
 
+std::string Calibration::camera_missing() const {
+  if (camera_ready()) return "";
+  if (!has_camera_info && !has_camera_transform) return "no camera intrinsics (camera_info.txt) nor extrinsics (transforms.yaml)";
+  return has_camera_info ? "no camera extrinsics (transforms.yaml)" : "no camera intrinsics (camera_info.txt)";
+}
+
 Eigen::Isometry3d default_camera_to_lidar() {
   // Columns: camera x (right) = +Y_os1, camera y (down) = −Z_os1, camera z (forward) = −X_os1.
   Eigen::Matrix3d r;
@@ -130,6 +136,7 @@ void write_camera_info(const fs::path& camera_info, const fs::path& distortion_f
   info << std::fixed << std::setprecision(6) << camera.fx << ' ' << camera.fy << ' ' << camera.cx << ' ' << camera.cy
        << '\n';
   write_file_atomically(camera_info, info.str());
+  if (distortion_file.empty()) return;
   std::ostringstream dist;
   dist << std::setprecision(9);
   for (size_t i = 0; i < camera.distortion.size(); ++i) dist << (i ? " " : "") << camera.distortion[i];

@@ -38,8 +38,17 @@ struct Calibration {
   bool has_velodyne_transform = false;
   // calib.txt: P0..P3 and Tr, 12 numbers each (identity in the release).
   std::map<std::string, std::array<double, 12>> kitti;
+  // Where each value came from: "camera_info", "camera_distortion",
+  // "camera_to_lidar", "velodyne_to_lidar", "kitti_calib" → file. A value
+  // without an entry is a default (the distortion: the release's hard-coded one).
+  std::map<std::string, std::filesystem::path> sources;
 
   Eigen::Isometry3d lidar_to_camera() const { return camera_to_lidar.inverse(); }
+  // Both intrinsics and extrinsics were read: the camera can be used.
+  bool camera_ready() const { return has_camera_info && has_camera_transform; }
+  // Why the camera cannot be used ("no camera extrinsics (transforms.yaml)");
+  // empty when it can.
+  std::string camera_missing() const;
 };
 
 // The camera mount the synthetic world uses when none is given: looking along
@@ -52,6 +61,7 @@ CameraModel read_camera_info(const std::filesystem::path& camera_info,
 Eigen::Isometry3d read_transform_yaml(const std::filesystem::path& file, const std::string& key);
 std::map<std::string, std::array<double, 12>> read_kitti_calib(const std::filesystem::path& file);
 
+// An empty `distortion_file` writes none (the release has none).
 void write_camera_info(const std::filesystem::path& camera_info, const std::filesystem::path& distortion_file,
                        const CameraModel& camera);
 void write_transform_yaml(const std::filesystem::path& file, const std::string& key,

@@ -38,7 +38,7 @@ Poses read_poses(const std::filesystem::path& file) {
   return poses;
 }
 
-void write_poses(const std::filesystem::path& file, const Poses& poses) {
+void write_poses(const std::filesystem::path& file, const Poses& poses, bool final_newline) {
   std::string out;
   out.reserve(poses.size() * 160);
   char buf[64];
@@ -50,6 +50,7 @@ void write_poses(const std::filesystem::path& file, const Poses& poses) {
       }
     out += '\n';
   }
+  if (!final_newline && !out.empty()) out.pop_back();
   write_file_atomically(file, out);
 }
 

@@ -40,11 +40,12 @@ std::unordered_map<uint32_t, std::string> list_numbered(const fs::path& dir, con
 
 Sequence Sequence::open(const fs::path& root) { return open(root, Ontology::default_ontology()); }
 
-Sequence Sequence::open(const fs::path& root, const Ontology& ontology) {
+Sequence Sequence::open(const fs::path& root, const Ontology& ontology, const SequenceOpenOptions& options) {
   if (!fs::is_directory(root)) throw DataError(root, "sequence folder does not exist");
   Sequence seq;
   seq.root_ = root;
   seq.ontology_ = &ontology;
+  seq.options_ = options;
   seq.list_scans();
   seq.list_labels();
   seq.list_images();
@@ -107,13 +108,84 @@ void Sequence::list_images() {
     if (auto it = by_frame.find(frames_[i]); it != by_frame.end()) image_files_[i] = it->second;
 }
 
+std::vector<fs::path> Sequence::calibration_folders() const {
+  std::vector<fs::path> folders{root_};
+  const fs::path absolute = fs::absolute(root_).lexically_normal();
+  const fs::path dataset = (absolute.has_filename() ? absolute : absolute.parent_path()).parent_path();
+  const std::string name = (absolute.has_filename() ? absolute : absolute.parent_path()).filename().string();
+  // The release's cam2lidar zip unpacks to Rellis_3D/, the others to Rellis-3D/.
+  for (const char* sibling : {"Rellis_3D", "Rellis-3D"})
+    if (dataset.filename() != sibling) folders.push_back(dataset.parent_path() / sibling / name);
+  for (const fs::path& extra : options_.calib_roots) folders.push_back(extra / name);
+  return folders;
+}
+
+// Looks for `file` in every calibration folder; the first one found is used.
+// A malformed first file, or a later one with other values, is a problem
+// naming what it disables; none at all is a problem too (or a note when
+// `disables` is empty: nothing needs the value).
+template <typename T, typename Read, typename Same>
+std::optional<T> Sequence::find_calibration(const char* file, const char* key, const std::string& disables, Read read,
+                                            Same same) {
+  std::optional<T> used;
+  fs::path used_path;
+  bool malformed = false;
+  for (const fs::path& folder : calibration_folders()) {
+    const fs::path candidate = folder / file;
+    if (!fs::exists(candidate)) continue;
+    std::optional<T> value;
+    try {
+      value = read(candidate);
+    } catch (const DataError& e) {
+      problems_.push_back(std::string(e.what()) + (disables.empty() ? "" : ": " + disables + " disabled"));
+      if (used_path.empty()) {
+        used_path = candidate;
+        malformed = true;
+      }
+      continue;
+    }
+    if (used_path.empty()) {
+      used = value;
+      used_path = candidate;
+    } else if (used && !same(*used, *value)) {
+      problems_.push_back(candidate.string() + ": " + key + " differs from " + used_path.string() + " (which is used)");
+    } else if (used) {
+      notes_.push_back(candidate.string() + ": the same " + key + " as " + used_path.string());
+    }
+  }
+  if (malformed) return std::nullopt;
+  if (!used) {
+    std::string searched;
+    for (const fs::path& folder : calibration_folders()) searched += (searched.empty() ? "" : ", ") + folder.string();
+    const std::string message = std::string(file) + " not found (looked in " + searched + ")";
+    if (disables.empty()) notes_.push_back(message);
+    else problems_.push_back(message + ": " + disables + " disabled");
+    return std::nullopt;
+  }
+  calibration_.sources[key] = used_path;
+  return used;
+}
+
 void Sequence::read_calibration() {
-  const fs::path info = root_ / layout::kCameraInfo;
-  if (fs::exists(info)) {
-    const fs::path distortion = root_ / layout::kCameraDistortion;
-    calibration_.camera =
-        read_camera_info(info, fs::exists(distortion) ? std::optional<fs::path>(distortion) : std::nullopt);
+  const std::string camera_users = "camera overlay and OFFOcc's camera and fusion branches";
+  auto same_transform = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.matrix() - b.matrix()).norm() < 1e-9;
+  };
+  auto same_camera = [](const CameraModel& a, const CameraModel& b) {
+    return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.distortion == b.distortion;
+  };
+  const auto camera = find_calibration<CameraModel>(
+      layout::kCameraInfo, "camera_info", camera_users,
+      [](const fs::path& info) {
+        const fs::path distortion = info.parent_path() / layout::kCameraDistortion;
+        return read_camera_info(info, fs::exists(distortion) ? std::optional<fs::path>(distortion) : std::nullopt);
+      },
+      same_camera);
+  if (camera) {
+    calibration_.camera = *camera;
     calibration_.has_camera_info = true;
+    const fs::path distortion = calibration_.sources["camera_info"].parent_path() / layout::kCameraDistortion;
+    if (fs::exists(distortion)) calibration_.sources["camera_distortion"] = distortion;
     // camera_info.txt holds no image size: take it from the first image.
     for (size_t i = 0; i < frames_.size(); ++i)
       if (auto image = image_path(i)) {
@@ -121,15 +193,24 @@ void Sequence::read_calibration() {
         break;
       }
   }
-  if (const fs::path t = root_ / layout::kCameraTransform; fs::exists(t)) {
-    calibration_.camera_to_lidar = read_transform_yaml(t, layout::kCameraTransformKey);
+  if (const auto t = find_calibration<Eigen::Isometry3d>(
+          layout::kCameraTransform, "camera_to_lidar", camera_users,
+          [](const fs::path& f) { return read_transform_yaml(f, layout::kCameraTransformKey); }, same_transform)) {
+    calibration_.camera_to_lidar = *t;
     calibration_.has_camera_transform = true;
   }
-  if (const fs::path t = root_ / layout::kVelodyneTransform; fs::exists(t)) {
-    calibration_.velodyne_to_lidar = read_transform_yaml(t, layout::kVelodyneTransformKey);
+  // Nothing in WildOcc reads the Velodyne scans, nor calib.txt (identity in the release).
+  if (const auto t = find_calibration<Eigen::Isometry3d>(
+          layout::kVelodyneTransform, "velodyne_to_lidar", "",
+          [](const fs::path& f) { return read_transform_yaml(f, layout::kVelodyneTransformKey); }, same_transform)) {
+    calibration_.velodyne_to_lidar = *t;
     calibration_.has_velodyne_transform = true;
   }
-  if (const fs::path calib = root_ / layout::kKittiCalib; fs::exists(calib)) calibration_.kitti = read_kitti_calib(calib);
+  using Kitti = std::map<std::string, std::array<double, 12>>;
+  if (const auto k = find_calibration<Kitti>(
+          layout::kKittiCalib, "kitti_calib", "", [](const fs::path& f) { return read_kitti_calib(f); },
+          [](const Kitti& a, const Kitti& b) { return a == b; }))
+    calibration_.kitti = *k;
 }
 
 std::optional<size_t> Sequence::index_of_frame(uint32_t frame) const {

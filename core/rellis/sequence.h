@@ -16,12 +16,21 @@ namespace wildocc {
 class Ontology;
 class Progress;
 
+// Where calibration files are looked for besides the sequence folder (SEQ):
+// first SEQ itself, then SEQ's name under the sibling roots the release's zips
+// create (…/Rellis_3D/<seq>/ beside …/Rellis-3D/<seq>/), then under each
+// calib root (--calib-root DIR: DIR/<seq>/).
+struct SequenceOpenOptions {
+  std::vector<std::filesystem::path> calib_roots;
+};
+
 class Sequence {
  public:
   // Throws DataError for a missing folder or scans folder, an unreadable or
   // malformed poses.txt, a pose count different from the scan count, or a
   // malformed calibration file. Labels, images and calibration are optional.
-  static Sequence open(const std::filesystem::path& root, const Ontology& ontology);
+  static Sequence open(const std::filesystem::path& root, const Ontology& ontology,
+                       const SequenceOpenOptions& options = {});
   static Sequence open(const std::filesystem::path& root);  // default ontology
 
   const std::filesystem::path& root() const { return root_; }
@@ -46,8 +55,14 @@ class Sequence {
   // The same, reusing `scan`'s buffers.
   void load_scan_into(size_t i, Scan& scan) const;
 
-  // Problems found without reading scans (missing label or image files).
+  // Problems found without reading scans (missing label or image files,
+  // missing, malformed or contradicting calibration, naming what it disables).
   const std::vector<std::string>& problems() const { return problems_; }
+  // Facts worth showing that are not problems (a default in use, a duplicate
+  // calibration file with the same values).
+  const std::vector<std::string>& notes() const { return notes_; }
+  // Folders searched for calibration, in order.
+  std::vector<std::filesystem::path> calibration_folders() const;
 
  private:
   Sequence() = default;
@@ -55,6 +70,8 @@ class Sequence {
   void list_labels();
   void list_images();
   void read_calibration();
+  template <typename T, typename Read, typename Same>
+  std::optional<T> find_calibration(const char* file, const char* key, const std::string& disables, Read read, Same same);
 
   std::filesystem::path root_;
   const Ontology* ontology_ = nullptr;
@@ -66,6 +83,8 @@ class Sequence {
   Poses poses_;
   Calibration calibration_;
   std::vector<std::string> problems_;
+  std::vector<std::string> notes_;
+  SequenceOpenOptions options_;
 };
 
 }  // namespace wildocc

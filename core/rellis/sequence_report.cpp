@@ -11,9 +11,12 @@
 
 namespace wildocc {
 
-SequenceReport inspect_sequence(const Sequence& seq, Progress& progress) {
+SequenceReport inspect_sequence(const Sequence& seq, Progress& progress, const std::vector<size_t>& only) {
+  std::vector<size_t> scans = only;
+  if (scans.empty())
+    for (size_t i = 0; i < seq.size(); ++i) scans.push_back(i);
   SequenceReport report;
-  report.scans = seq.size();
+  report.scans = scans.size();
   report.images = seq.image_count();
   report.labelled = seq.has_labels();
   report.trajectory_length = trajectory_length(seq.poses());
@@ -21,9 +24,10 @@ SequenceReport inspect_sequence(const Sequence& seq, Progress& progress) {
   std::mutex mutex;
   std::atomic<size_t> done{0};
   std::atomic<bool> stop{false};
-  progress.begin("inspect " + seq.name(), seq.size());
-  tbb::parallel_for(size_t{0}, seq.size(), [&](size_t i) {
+  progress.begin("inspect " + seq.name(), scans.size());
+  tbb::parallel_for(size_t{0}, scans.size(), [&](size_t n) {
     if (stop) return;
+    const size_t i = scans[n];
     try {
       const Scan scan = seq.load_scan(i);
       std::map<uint16_t, size_t> histogram;

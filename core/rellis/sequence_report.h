@@ -23,6 +23,7 @@ struct SequenceReport {
 };
 
 // Reads every scan (in parallel); a scan that fails to read is a problem, not an abort.
-SequenceReport inspect_sequence(const Sequence& sequence, Progress& progress);
+// `scans`: only these (e.g. a split's); empty reads every scan.
+SequenceReport inspect_sequence(const Sequence& sequence, Progress& progress, const std::vector<size_t>& scans = {});
 
 }  // namespace wildocc

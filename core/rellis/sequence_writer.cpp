@@ -10,7 +10,8 @@
 namespace wildocc {
 namespace fs = std::filesystem;
 
-SequenceWriter::SequenceWriter(fs::path root) : root_(std::move(root)) {
+SequenceWriter::SequenceWriter(fs::path root, SequenceWriterLayout layout)
+    : root_(std::move(root)), layout_(std::move(layout)) {
   for (const char* dir : {layout::kScansDir, layout::kLabelsDir, layout::kImagesDir}) {
     std::error_code ec;
     fs::create_directories(root_ / dir, ec);
@@ -33,12 +34,16 @@ void SequenceWriter::write_image_jpeg(uint32_t frame, double stamp_seconds, cons
                         std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size()));
 }
 
-void SequenceWriter::write_poses(const Poses& poses) const { wildocc::write_poses(root_ / layout::kPoses, poses); }
+void SequenceWriter::write_poses(const Poses& poses) const {
+  wildocc::write_poses(root_ / layout::kPoses, poses, !layout_.release);
+}
 
 void SequenceWriter::write_calibration(const Calibration& calibration) const {
-  write_camera_info(root_ / layout::kCameraInfo, root_ / layout::kCameraDistortion, calibration.camera);
-  write_transform_yaml(root_ / layout::kCameraTransform, layout::kCameraTransformKey, calibration.camera_to_lidar);
-  write_transform_yaml(root_ / layout::kVelodyneTransform, layout::kVelodyneTransformKey, calibration.velodyne_to_lidar);
+  write_camera_info(root_ / layout::kCameraInfo, layout_.release ? fs::path() : root_ / layout::kCameraDistortion,
+                    calibration.camera);
+  const fs::path extrinsics = layout_.release ? layout_.extrinsics_folder : root_;
+  write_transform_yaml(extrinsics / layout::kCameraTransform, layout::kCameraTransformKey, calibration.camera_to_lidar);
+  write_transform_yaml(extrinsics / layout::kVelodyneTransform, layout::kVelodyneTransformKey, calibration.velodyne_to_lidar);
   write_kitti_calib(root_ / layout::kKittiCalib);
 }
 
@@ -65,16 +70,26 @@ Splits read_splits(const fs::path& dataset_root) {
 }
 
 void write_splits(const fs::path& dataset_root, const std::string& sequence_name, const std::vector<uint32_t>& frames) {
-  const size_t n = frames.size();
-  const size_t train_end = n * 1500 / 2000, val_end = n * 1750 / 2000;
+  write_splits(dataset_root, {{sequence_name, frames}}, true);
+}
+
+void write_splits(const fs::path& dataset_root, const std::vector<std::pair<std::string, std::vector<uint32_t>>>& sequences,
+                  bool final_newline) {
   std::string lists[3];
-  for (size_t i = 0; i < n; ++i) {
-    const std::string name = layout::frame_name(frames[i]);
-    const int s = i < train_end ? 0 : (i < val_end ? 1 : 2);
-    lists[s] += sequence_name + "/" + layout::kScansDir + "/" + name + ".bin " + sequence_name + "/" +
-                layout::kLabelsDir + "/" + name + ".label\n";
+  for (const auto& [sequence_name, frames] : sequences) {
+    const size_t n = frames.size();
+    const size_t train_end = n * 1500 / 2000, val_end = n * 1750 / 2000;
+    for (size_t i = 0; i < n; ++i) {
+      const std::string name = layout::frame_name(frames[i]);
+      const int s = i < train_end ? 0 : (i < val_end ? 1 : 2);
+      lists[s] += sequence_name + "/" + layout::kScansDir + "/" + name + ".bin " + sequence_name + "/" +
+                  layout::kLabelsDir + "/" + name + ".label\n";
+    }
   }
-  for (int s = 0; s < 3; ++s) write_file_atomically(dataset_root / layout::kSplitFiles[s], lists[s]);
+  for (int s = 0; s < 3; ++s) {
+    if (!final_newline && !lists[s].empty()) lists[s].pop_back();
+    write_file_atomically(dataset_root / layout::kSplitFiles[s], lists[s]);
+  }
 }
 
 }  // namespace wildocc

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/rellis/calibration.h"
@@ -11,9 +12,18 @@
 
 namespace wildocc {
 
+// How the files are laid out: ours (everything in the sequence folder), or
+// exactly as the release's zips unpack: poses.txt without its final newline,
+// no camera_distortion.txt, transforms.yaml and vel2os1.yaml in another root
+// (Rellis_3D/<seq>/ of the cam2lidar zip).
+struct SequenceWriterLayout {
+  bool release = false;
+  std::filesystem::path extrinsics_folder;  // release: where transforms.yaml and vel2os1.yaml go
+};
+
 class SequenceWriter {
  public:
-  explicit SequenceWriter(std::filesystem::path root);
+  explicit SequenceWriter(std::filesystem::path root, SequenceWriterLayout layout = {});
   const std::filesystem::path& root() const { return root_; }
 
   // `records` is the organized scan with zero records; `labels` one raw id per record.
@@ -24,6 +34,7 @@ class SequenceWriter {
 
  private:
   std::filesystem::path root_;
+  SequenceWriterLayout layout_;
 };
 
 // Split lists at a dataset root: lines "SEQ/os1_cloud_node_kitti_bin/F.bin SEQ/…label/F.label".
@@ -38,5 +49,9 @@ Splits read_splits(const std::filesystem::path& dataset_root);
 // Splits a sequence's frames by the fractions of SPEC §4 (1500/250/250 of 2000).
 void write_splits(const std::filesystem::path& dataset_root, const std::string& sequence_name,
                   const std::vector<uint32_t>& frames);
+// The same over several sequences, in one set of lists; `final_newline`
+// false writes them as the release's lidar_split zip has them.
+void write_splits(const std::filesystem::path& dataset_root,
+                  const std::vector<std::pair<std::string, std::vector<uint32_t>>>& sequences, bool final_newline);
 
 }  // namespace wildocc

@@ -5,6 +5,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/formats/labels_folder.h"
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
@@ -24,7 +25,7 @@ Calibration make_calibration(const SynthConfig& config) {
   Calibration calibration;
   calibration.camera = CameraModel::rellis().scaled_to(config.image_width, config.image_height);
   calibration.has_camera_info = true;
-  calibration.camera_to_lidar = default_camera_to_lidar();
+  calibration.camera_to_lidar = config.camera_to_lidar;
   calibration.has_camera_transform = true;
   calibration.velodyne_to_lidar = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
   calibration.velodyne_to_lidar.translation() = Eigen::Vector3d(0.0, 0.0, -0.15);
@@ -77,10 +78,10 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
   report.objects = scene.objects().size();
   report.trail_length = scene_config.trail_length;
   report.sequence = root / config.sequence_name;
-  const SequenceWriter writer(report.sequence);
+  const SequenceWriter writer(report.sequence, config.layout);
   writer.write_poses(poses);
   writer.write_calibration(calibration);
-  if (config.write_truth) write_file_atomically(report.sequence / kTruthDir / "grid.yaml", config.grid.to_yaml());
+  if (config.write_truth) record_labels_folder(report.sequence / kTruthDir, OccupancyFormat::Occ3D, config.grid);
 
   const PixelRays rays(calibration.camera);
   const Eigen::Isometry3d lidar_from_camera = calibration.camera_to_lidar;
@@ -120,10 +121,38 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
     }
   }
   progress.end();
-  write_splits(root, config.sequence_name, frames);
+  if (!config.layout.release) write_splits(root, config.sequence_name, frames);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_file_atomically(report.sequence / "synth.yaml", describe(config, report));
   return report;
+}
+
+std::vector<SynthReport> synthesize_release(const fs::path& out, const SynthConfig& config, int sequences,
+                                            const Ontology& ontology, Progress& progress) {
+  if (sequences <= 0) throw Error("synth: --sequences must be positive");
+  const fs::path root = out / kReleaseRoot;
+  std::vector<SynthReport> reports;
+  std::vector<std::pair<std::string, std::vector<uint32_t>>> splits;
+  for (int n = 0; n < sequences; ++n) {
+    SynthConfig c = config;
+    char name[16];
+    std::snprintf(name, sizeof name, "%05d", n);
+    c.sequence_name = name;
+    c.seed = config.seed + static_cast<uint64_t>(n);
+    // Each sequence of the release has its own calibration: turn the mount by
+    // n × 0.6° of yaw and move it 3 cm to the side per sequence.
+    c.camera_to_lidar = Eigen::Isometry3d(Eigen::AngleAxisd(0.6 * n * M_PI / 180.0, Eigen::Vector3d::UnitZ())) *
+                        config.camera_to_lidar;
+    c.camera_to_lidar.translation() += Eigen::Vector3d(0.0, 0.03 * n, 0.0);
+    c.layout.release = true;
+    c.layout.extrinsics_folder = out / kReleaseCalibrationRoot / name;
+    reports.push_back(synthesize(root, c, ontology, progress));
+    std::vector<uint32_t> frames(static_cast<size_t>(c.scans));
+    for (size_t i = 0; i < frames.size(); ++i) frames[i] = static_cast<uint32_t>(i);
+    splits.emplace_back(name, std::move(frames));
+  }
+  write_splits(root, splits, false);
+  return reports;
 }
 
 }  // namespace wildocc::synth

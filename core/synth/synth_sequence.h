@@ -9,8 +9,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/grid/grid_spec.h"
+#include "core/rellis/calibration.h"
+#include "core/rellis/sequence_writer.h"
 #include "core/synth/lidar.h"
 #include "core/synth/scene.h"
 #include "core/synth/trajectory.h"
@@ -37,6 +40,12 @@ struct SynthConfig {
   int window = 400;  // scans whose returns make one observed mask (the GT pipeline's window)
   GridSpec grid;
   bool write_truth = true;
+  // The camera's mount on the LiDAR (transforms.yaml); the release's values differ per sequence.
+  Eigen::Isometry3d camera_to_lidar = default_camera_to_lidar();
+  // Release layout (SequenceWriterLayout): extrinsics in another root, no
+  // distortion file, poses without the final newline. Split lists are then
+  // written by synthesize_release for all sequences at once.
+  SequenceWriterLayout layout;
 
   // Named sizes: "plot" (20 scans, a test plot), "small" (200), "trail" (2000, ~400 m).
   static SynthConfig preset(const std::string& size);
@@ -54,6 +63,16 @@ struct SynthReport {
 
 SynthReport synthesize(const std::filesystem::path& dataset_root, const SynthConfig& config, const Ontology& ontology,
                        Progress& progress);
+
+// A stand-in of the whole release, laid out exactly as its zips unpack side by side:
+//   OUT/Rellis-3D/<seq>/   scans, labels, poses.txt, calib.txt, camera_info.txt, images (+ wildocc_truth/)
+//   OUT/Rellis_3D/<seq>/   transforms.yaml, vel2os1.yaml (the cam2lidar zip's root)
+//   OUT/Rellis-3D/pt_{train,val,test}.lst over all sequences, last lines without newline
+// Sequence n is named 0000n, seeded seed + n, with its own camera mount.
+std::vector<SynthReport> synthesize_release(const std::filesystem::path& out, const SynthConfig& config, int sequences,
+                                            const Ontology& ontology, Progress& progress);
+inline constexpr const char* kReleaseRoot = "Rellis-3D";
+inline constexpr const char* kReleaseCalibrationRoot = "Rellis_3D";
 
 // Truth file of a scan: ROOT/SEQ/wildocc_truth/NNNNNN.npz.
 std::filesystem::path truth_path(const std::filesystem::path& sequence, uint32_t frame);

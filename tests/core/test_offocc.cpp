@@ -47,7 +47,7 @@ class TestOffocc : public QObject {
 
   void a_sample_has_the_documented_shapes_and_content() {
     const OffoccConfig c = small_config();
-    const OffoccDataset data({DataSource{sequence_, labels_, ""}}, c, GridSpec::paper_default());
+    const OffoccDataset data({DataSource{sequence_, labels_, std::nullopt}}, c, GridSpec::paper_default());
     QCOMPARE(data.size(), size_t(6));
     const OffoccSample s = data.get(5, true);
     QCOMPARE(s.current.lidar.size(), size_t(4 * 100 * 100 * 40));
@@ -137,7 +137,7 @@ class TestOffocc : public QObject {
     o.config.temporal = false;
     o.config.lr = 3e-3;
     o.modality = 0;
-    o.train = {DataSource{sequence_, labels_, ""}};
+    o.train = {DataSource{sequence_, labels_, std::nullopt}};
     o.val = o.train;
     o.out = fs::path(tmp_.path().toStdString()) / "ckpt";
     o.threads = 2;
@@ -151,7 +151,7 @@ class TestOffocc : public QObject {
     for (const char* file : {"model.pt", "optimizer.pt", "checkpoint.json", "log.csv", "curves.png"}) QVERIFY(fs::exists(o.out / file));
     // The checkpoint predicts in the ground truth's format.
     const fs::path out = fs::path(tmp_.path().toStdString()) / "pred";
-    QCOMPARE(infer_offocc(o.out, DataSource{sequence_, std::nullopt, ""}, out, quiet, 2).scans, size_t(6));
+    QCOMPARE(infer_offocc(o.out, DataSource{sequence_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
     QVERIFY(fs::exists(out / "000005.npy"));
     // Resume continues from the saved epoch.
     o.config.epochs = 9;
@@ -179,12 +179,12 @@ class TestOffocc : public QObject {
     QCOMPARE(std::system((python + " " + py.string()).c_str()), 0);
     SilentProgress quiet;
     const fs::path out = dir / "pred";
-    QCOMPARE(infer_torchscript(dir / "model.pt", DataSource{sequence_, std::nullopt, ""}, out, quiet, 2).scans, size_t(6));
+    QCOMPARE(infer_torchscript(dir / "model.pt", DataSource{sequence_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
     OffoccConfig one_sweep;
     one_sweep.sweeps = 1;
     one_sweep.image_height = 64;
     one_sweep.image_width = 96;
-    const OffoccDataset data({DataSource{sequence_, std::nullopt, ""}}, one_sweep, GridSpec::paper_default());
+    const OffoccDataset data({DataSource{sequence_, std::nullopt, std::nullopt}}, one_sweep, GridSpec::paper_default());
     const OffoccSample s = data.get(2, false);
     const OccupancyGrid predicted = read_occupancy(out / "000002.npy", OccupancyFormat::WildOcc, GridSpec::paper_default(),
                                                    Ontology::default_ontology());

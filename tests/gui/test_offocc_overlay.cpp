@@ -99,7 +99,7 @@ class TestOffoccOverlay : public QObject {
     o.config.epochs = 1;
     o.config.batch = 2;
     o.config.temporal = false;
-    o.train = {DataSource{sequence_.toStdString(), labels, ""}};
+    o.train = {DataSource{sequence_.toStdString(), labels, std::nullopt}};
     o.out = fs::path(tmp_.path().toStdString()) / "ckpt";
     o.threads = 2;
     train_offocc(o, quiet);

@@ -1,0 +1,39 @@
+#include "core/formats/labels_folder.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/common/atomic_file.h"
+#include "core/common/error.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+LabelsFolder read_labels_folder(const fs::path& dir) {
+  LabelsFolder folder;
+  const fs::path file = dir / kLabelsFolderFile;
+  if (!fs::exists(file)) return folder;
+  folder.grid = GridSpec::from_yaml_file(file);
+  try {
+    const YAML::Node root = YAML::LoadFile(file.string());
+    if (const YAML::Node format = root["format"]) folder.format = parse_format(format.as<std::string>());
+  } catch (const YAML::Exception& e) {
+    throw DataError(file, std::string("invalid YAML: ") + e.what());
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error& e) {
+    throw DataError(file, e.what());
+  }
+  return folder;
+}
+
+void record_labels_folder(const fs::path& dir, OccupancyFormat format, const GridSpec& grid) {
+  const GridSpec recorded = format == OccupancyFormat::WildOccV1 ? GridSpec::preset("wildocc-v1") : grid;
+  write_file_atomically(dir / kLabelsFolderFile, "format: " + format_name(format) + "\n" + recorded.to_yaml());
+}
+
+std::optional<OccupancyFormat> folder_format(const fs::path& dir, const std::optional<OccupancyFormat>& given) {
+  if (given) return given;
+  return read_labels_folder(dir).format;
+}
+
+}  // namespace wildocc
