@@ -7,7 +7,9 @@
 #include <filesystem>
 
 #include "core/common/error.h"
+#include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
+#include "core/rellis/dataset.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
@@ -19,8 +21,11 @@ namespace fs = std::filesystem;
 
 namespace {
 struct RenderOptions {
-  fs::path sequence, out = "render.png";
+  std::string sequence;
+  fs::path out = "render.png";
   std::optional<fs::path> labels;
+  std::optional<std::string> labels_format, sequence_name;
+  std::vector<fs::path> calib_roots;
   std::string layer = "truth", size = "1280x800";
   size_t scan = 0;
   bool no_points = false;
@@ -36,7 +41,13 @@ int run(const RenderOptions& o) {
   int width = 0, height = 0;
   if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0)
     throw wildocc::Error("--size must look like 1280x800");
-  const Sequence seq = Sequence::open(o.sequence);
+  const DatasetSelection dataset = select_dataset(o.sequence, {o.calib_roots});
+  size_t chosen = 0;
+  if (o.sequence_name) {
+    while (chosen < dataset.sequences.size() && dataset.sequences[chosen].name != *o.sequence_name) ++chosen;
+    if (chosen == dataset.sequences.size()) throw wildocc::Error("--sequence " + *o.sequence_name + ": not in " + o.sequence);
+  }
+  const Sequence seq = dataset.open(chosen, Ontology::default_ontology());
   if (o.scan >= seq.size()) throw wildocc::Error("--scan " + std::to_string(o.scan) + ": the sequence has " + std::to_string(seq.size()) + " scans");
   const fs::path grid_yaml = seq.root() / "wildocc_truth" / "grid.yaml";
   const GridSpec spec = fs::exists(grid_yaml) ? GridSpec::from_yaml_file(grid_yaml) : GridSpec::paper_default();
@@ -48,7 +59,12 @@ int run(const RenderOptions& o) {
   if (o.layer == "truth") grid = read_occupancy(seq.root() / "wildocc_truth" / (frame + ".npz"), OccupancyFormat::Occ3D, spec, seq.ontology());
   if (o.layer == "labels") {
     if (!o.labels) throw wildocc::Error("--layer labels needs --labels DIR");
-    grid = read_occupancy(*o.labels / (frame + ".npy"), OccupancyFormat::WildOcc, spec, seq.ontology());
+    // A dataset's labels folder holds one folder per sequence.
+    fs::path dir = *o.labels;
+    if (!fs::exists(dir / kLabelsFolderFile) && fs::is_directory(dir / seq.name())) dir /= seq.name();
+    const OccupancyFormat format = folder_format(dir, o.labels_format ? std::optional(parse_format(*o.labels_format)) : std::nullopt)
+                                       .value_or(OccupancyFormat::WildOcc);
+    grid = read_occupancy(dir / (frame + ".npy"), format, spec, seq.ontology());
   }
   layers.set_voxels(grid ? &*grid : nullptr, spec, occupancy_palette(seq.ontology()), VoxelFilter{});
   EglWindow window(width, height);
@@ -65,10 +81,15 @@ int run(const RenderOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{"wildocc-render — render a scan's view with no X server (EGL + Mesa)"};
   RenderOptions o;
-  app.add_option("SEQ", o.sequence, "sequence folder")->required();
+  app.set_version_flag("--version", std::string("wildocc-render ") + WILDOCC_VERSION);
+  app.add_option("SEQ", o.sequence, "sequence folder, or a dataset root with --sequence")->required();
+  app.add_option("--sequence", o.sequence_name, "sequence of a dataset root (default: its first)");
+  app.add_option("--labels-format", o.labels_format, "format of the labels folder (default: its grid.yaml, else wildocc)")
+      ->check(CLI::IsMember({"wildocc", "wildocc-v1", "nuscenes"}));
+  app.add_option("--calib-root", o.calib_roots, "also look for calibration in DIR/<seq>/")->check(CLI::ExistingDirectory);
   app.add_option("--scan", o.scan, "scan index")->capture_default_str();
   app.add_option("--layer", o.layer, "voxel layer")->check(CLI::IsMember({"truth", "labels", "none"}))->capture_default_str();
-  app.add_option("--labels", o.labels, "folder of generated WildOcc .npy grids")->check(CLI::ExistingDirectory);
+  app.add_option("--labels", o.labels, "folder of .npy grids (generate's, or the published wildocc-v1 labels)")->check(CLI::ExistingDirectory);
   app.add_option("--out", o.out, "PNG to write")->capture_default_str();
   app.add_option("--size", o.size, "WIDTHxHEIGHT")->capture_default_str();
   app.add_flag("--no-points", o.no_points, "hide the scan's points");

@@ -66,7 +66,8 @@ LabelEditor::LabelEditor(QObject* parent) : QObject(parent) {
 
 LabelEditor::~LabelEditor() = default;
 
-void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, const GridSpec& spec) {
+void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, const GridSpec& spec, OccupancyFormat format) {
+  format_ = format;
   close();
   sequence_ = &sequence;
   dir_ = labels_dir;
@@ -93,7 +94,7 @@ LabelEditor::ScanState& LabelEditor::state(size_t scan) {
     auto s = std::make_unique<ScanState>();
     const uint32_t frame = sequence_->frame(scan);
     const fs::path file = edited_path(*dir_, frame);
-    s->saved = fs::exists(file) ? read_occupancy(file, OccupancyFormat::WildOcc, spec_, sequence_->ontology())
+    s->saved = fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_->ontology())
                                 : OccupancyGrid(spec_.dims);
     s->saved_provenance = read_provenance(*dir_, frame, s->saved.size());
     s->current = s->saved;
@@ -108,7 +109,7 @@ const std::vector<uint8_t>& LabelEditor::provenance(size_t scan) { return state(
 
 OccupancyGrid LabelEditor::automatic_grid(size_t scan) {
   const fs::path original = automatic_path(*dir_, sequence_->frame(scan));
-  if (fs::exists(original)) return read_occupancy(original, OccupancyFormat::WildOcc, spec_, sequence_->ontology());
+  if (fs::exists(original)) return read_occupancy(original, format_, spec_, sequence_->ontology());
   return state(scan).saved;
 }
 
@@ -213,7 +214,7 @@ void LabelEditor::save() {
   if (!dir_) return;
   for (size_t scan : dirty_scans()) {
     ScanState& s = *scans_[scan];
-    save_edited_scan(*dir_, sequence_->frame(scan), spec_, s.current, s.provenance);
+    save_edited_scan(*dir_, sequence_->frame(scan), spec_, s.current, s.provenance, format_);
     s.saved = s.current;
     s.saved_provenance = s.provenance;
   }

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "core/editing/voxel_edit.h"
+#include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
 #include "core/grid/occupancy_grid.h"
 
@@ -30,7 +31,9 @@ class LabelEditor : public QObject {
 
   // Edits of a labels folder of `sequence`; forgets the previous folder's
   // state (the caller asks to save first).
-  void open(const Sequence& sequence, const std::filesystem::path& labels_dir, const GridSpec& spec);
+  // `format`: how the folder's files are read and saved (its grid.yaml's, or --labels-format).
+  void open(const Sequence& sequence, const std::filesystem::path& labels_dir, const GridSpec& spec,
+            OccupancyFormat format = OccupancyFormat::WildOcc);
   void close();
   bool is_open() const { return dir_.has_value(); }
   const std::optional<std::filesystem::path>& folder() const { return dir_; }
@@ -90,6 +93,7 @@ class LabelEditor : public QObject {
   const Sequence* sequence_ = nullptr;
   std::optional<std::filesystem::path> dir_;
   GridSpec spec_;
+  OccupancyFormat format_ = OccupancyFormat::WildOcc;
   std::map<size_t, std::unique_ptr<ScanState>> scans_;
   QUndoStack* undo_ = nullptr;
   QTimer* journal_timer_ = nullptr;

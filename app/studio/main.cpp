@@ -3,6 +3,7 @@
 #include <QCommandLineParser>
 #include <array>
 #include <cstdio>
+#include <string_view>
 
 #include "app/studio/main_window.h"
 #include "core/formats/occupancy_io.h"
@@ -11,37 +12,90 @@
 #include "widgets/views/opengl_setup.h"
 #include "app/studio/screenshot.h"
 
+namespace {
+// Every option of the studio, declared once for both the GUI and the
+// display-less --help / --version path.
+struct StudioOptions {
+  QCommandLineOption scan{{"s", "scan"}, "scan index to show", "N", "0"};
+  QCommandLineOption screenshot{"screenshot", "render the window to OUT.png and exit", "OUT.png"};
+  QCommandLineOption labels{"labels", "folder of .npy grids to show (generate's, a dataset's OUT with one folder per sequence, or the published wildocc-v1 labels)", "DIR"};
+  QCommandLineOption labels_format{"labels-format", "read labels folders as wildocc, wildocc-v1 or nuscenes (default: the folder's grid.yaml, else wildocc)", "FORMAT"};
+  QCommandLineOption sequence{"sequence", "sequence of a dataset root to open first (default: the first)", "NAME"};
+  QCommandLineOption calib_root{"calib-root", "also look for calibration in DIR/<seq>/ (repeatable)", "DIR"};
+  QCommandLineOption layer{"layer", "voxel layer: truth, labels, difference, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER"};
+  QCommandLineOption compare{"compare", "show the truth in a second view beside the first, cameras linked"};
+  QCommandLineOption compare_labels{"compare-labels", "show this labels folder in the second view instead of the truth", "DIR"};
+  QCommandLineOption window_layer{"window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME"};
+  QCommandLineOption clip{"clip", "hide voxels outside the index box I0,J0,K0,I1,J1,K1 (inclusive)", "BOX"};
+  QCommandLineOption coloring{"coloring", "colour points by class, intensity, height or scan (source scan)", "MODE"};
+  QCommandLineOption predictions{"predictions", "a folder of OFFOcc predictions (wildocc infer --out) to overlay", "DIR"};
+
+  void declare(QCommandLineParser& parser) const {
+    parser.setApplicationDescription("WildOcc Studio: inspect RELLIS-3D sequences and their occupancy ground truth");
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addPositionalArgument("INPUT", "sequence folder, or a dataset root (a folder of sequences), either [@split]");
+    parser.addOptions({scan, screenshot, labels, labels_format, sequence, calib_root, layer, compare, compare_labels,
+                       window_layer, clip, coloring, predictions});
+  }
+};
+
+void name_application() {
+  QCoreApplication::setOrganizationName("WildOcc");
+  QCoreApplication::setApplicationName("WildOcc Studio");
+  QCoreApplication::setApplicationVersion(WILDOCC_VERSION);
+}
+
+// --help and --version print and exit without a display: Qt's GUI
+// application would abort in the platform plugin first.
+bool asks_for_help_or_version(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "-h" || a == "--help" || a == "-?" || a == "--help-all" || a == "-v" || a == "--version") return true;
+  }
+  return false;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  const StudioOptions options;
+  if (asks_for_help_or_version(argc, argv)) {
+    QCoreApplication app(argc, argv);
+    name_application();
+    QCommandLineParser parser;
+    options.declare(parser);
+    parser.process(app);  // prints and exits
+    return 0;
+  }
   wildocc::configure_opengl_surface();
   QApplication app(argc, argv);
-  QApplication::setOrganizationName("WildOcc");
-  QApplication::setApplicationName("WildOcc Studio");
+  name_application();
   QCommandLineParser parser;
-  parser.setApplicationDescription("WildOcc Studio: inspect RELLIS-3D sequences and their occupancy ground truth");
-  parser.addHelpOption();
-  parser.addPositionalArgument("SEQ", "sequence folder to open");
-  QCommandLineOption scan({"s", "scan"}, "scan index to show", "N", "0");
-  QCommandLineOption screenshot("screenshot", "render the window to OUT.png and exit", "OUT.png");
-  QCommandLineOption labels("labels", "folder of generated WildOcc .npy grids to show", "DIR");
-  QCommandLineOption layer("layer", "voxel layer: truth, labels, difference, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER");
-  QCommandLineOption compare("compare", "show the truth in a second view beside the first, cameras linked");
-  QCommandLineOption compare_labels("compare-labels", "show this labels folder in the second view instead of the truth", "DIR");
-  QCommandLineOption window_layer("window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME");
-  QCommandLineOption clip("clip", "hide voxels outside the index box I0,J0,K0,I1,J1,K1 (inclusive)", "BOX");
-  QCommandLineOption coloring("coloring", "colour points by class, intensity, height or scan (source scan)", "MODE");
-  QCommandLineOption predictions("predictions", "a folder of OFFOcc predictions (wildocc infer --out) to overlay", "DIR");
-  parser.addOptions({scan, screenshot, labels, layer, compare, compare_labels, window_layer, clip, coloring, predictions});
+  options.declare(parser);
   parser.process(app);
+  const auto& [scan, screenshot, labels, labels_format, sequence, calib_root, layer, compare, compare_labels,
+               window_layer, clip, coloring, predictions] = options;
 
   wildocc::MainWindow window;
   const QStringList args = parser.positionalArguments();
   const bool batch = parser.isSet(screenshot);
+  if (parser.isSet(labels_format)) {
+    try {
+      window.set_labels_format(wildocc::parse_format(parser.value(labels_format).toStdString()));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: --labels-format: %s\n", e.what());
+      return 1;
+    }
+  }
+  std::vector<std::filesystem::path> calib_roots;
+  for (const QString& dir : parser.values(calib_root)) calib_roots.emplace_back(dir.toStdString());
+  window.set_calibration_roots(calib_roots);
   if (!args.isEmpty()) {
-    if (auto error = window.open_sequence(args.front(), !batch)) {
+    if (auto error = window.open_sequence(args.front(), !batch, parser.value(sequence))) {
       std::fprintf(stderr, "error: %s\n", qPrintable(*error));
       if (batch) return 1;
     }
-    window.show_scan(parser.value(scan).toInt());
+    if (parser.isSet(scan) || window.dataset_sequences().isEmpty()) window.show_scan(parser.value(scan).toInt());
     if (parser.isSet(labels))
       if (auto error = window.open_labels(parser.value(labels), !batch)) {
         std::fprintf(stderr, "error: %s\n", qPrintable(*error));

@@ -27,6 +27,8 @@
 
 #include "core/common/error.h"
 #include "core/formats/npz.h"
+#include "core/formats/labels_folder.h"
+#include "core/rellis/dataset.h"
 #include "core/formats/occupancy_io.h"
 #include "core/metrics/grid_diff.h"
 #include "core/pipeline/generate.h"
@@ -87,6 +89,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   edit_tools_ = new EditTools(*scene_view_, *editor_, this);
   build_docks();
   build_actions();
+  build_dataset_bar();
   update_title();
   resize(1280, 800);
 }
@@ -406,10 +409,10 @@ void MainWindow::set_clip_box(std::optional<std::pair<VoxelIndex, VoxelIndex>> b
   else clip_check_->setChecked(box.has_value());
 }
 
-std::optional<QString> MainWindow::open_sequence(const QString& folder, bool interactive) {
+std::optional<QString> MainWindow::open_single_sequence(const QString& folder, bool interactive) {
   if (interactive && !settle_unsaved_edits()) return tr("cancelled: unsaved edits");
   try {
-    Sequence opened = Sequence::open(folder.toStdString());
+    Sequence opened = Sequence::open(folder.toStdString(), Ontology::default_ontology(), open_options_);
     editor_->close();
     sequence_.emplace(std::move(opened));
   } catch (const std::exception& e) {
@@ -451,14 +454,25 @@ std::optional<QString> MainWindow::missing_labels_folder(const QString& folder, 
   return message;
 }
 
-std::optional<QString> MainWindow::open_labels(const QString& folder, bool interactive) {
+std::optional<QString> MainWindow::open_labels_folder(const QString& folder, bool interactive) {
   if (auto error = missing_labels_folder(folder, interactive)) return error;
   if (interactive && !settle_unsaved_edits()) return tr("cancelled: unsaved edits");
   const fs::path dir = folder.toStdString();
+  LabelsFolder recorded;
+  try {
+    recorded = read_labels_folder(dir);
+  } catch (const std::exception& e) {
+    const QString message = QString::fromStdString(e.what());
+    if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
+    return message;
+  }
   labels_dir_ = dir;
   world_folder_.reset();
-  if (fs::exists(dir / "grid.yaml")) grid_spec_ = GridSpec::from_yaml_file(dir / "grid.yaml");
-  if (sequence_) editor_->open(*sequence_, dir, grid_spec_);
+  labels_format_ = forced_labels_format_.value_or(recorded.format.value_or(OccupancyFormat::WildOcc));
+  // wildocc-v1 files carry their own grid (raw os1 frame); they are read into
+  // the sequence's grid, the same voxels in the ego frame.
+  if (labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid) grid_spec_ = *recorded.grid;
+  if (sequence_) editor_->open(*sequence_, dir, grid_spec_, labels_format_);
   if (interactive) offer_recovery();
   set_voxel_source(VoxelSource::Labels);
   return std::nullopt;
@@ -466,6 +480,14 @@ std::optional<QString> MainWindow::open_labels(const QString& folder, bool inter
 
 std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {
   if (auto error = missing_labels_folder(folder, interactive)) return error;
+  try {
+    compare_format_ = forced_labels_format_.value_or(
+        read_labels_folder(folder.toStdString()).format.value_or(OccupancyFormat::WildOcc));
+  } catch (const std::exception& e) {
+    const QString message = QString::fromStdString(e.what());
+    if (interactive) QMessageBox::critical(this, tr("Cannot open labels"), message);
+    return message;
+  }
   compare_dir_ = fs::path(folder.toStdString());
   compare_world_folder_.reset();
   set_compare(true);
@@ -518,7 +540,8 @@ std::optional<OccupancyGrid> MainWindow::read_grid(VoxelSource source) {
   const auto file = grid_file(source);
   if (!file || !fs::exists(*file)) return std::nullopt;
   try {
-    return read_occupancy(*file, *guess_format(*file), grid_spec_, sequence_->ontology());
+    const OccupancyFormat format = source == VoxelSource::Labels ? labels_format_ : *guess_format(*file);
+    return read_occupancy(*file, format, grid_spec_, sequence_->ontology());
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
     return std::nullopt;
@@ -611,7 +634,13 @@ void MainWindow::load_grid() {
     std::optional<OccupancyGrid> other;
     if (compare_dir_) {
       const fs::path file = *compare_dir_ / (layout::frame_name(sequence_->frame(static_cast<size_t>(current_))) + ".npy");
-      if (fs::exists(file)) other = read_occupancy(file, OccupancyFormat::WildOcc, grid_spec_, sequence_->ontology());
+      if (fs::exists(file)) {
+        try {
+          other = read_occupancy(file, compare_format_, grid_spec_, sequence_->ontology());
+        } catch (const std::exception& e) {
+          status_->setText(QString::fromStdString(e.what()));
+        }
+      }
     } else {
       other = read_grid(VoxelSource::Truth);
     }
@@ -677,7 +706,10 @@ void MainWindow::apply_legend_filter() {
 void MainWindow::update_overlay(const Scan& scan) {
   std::vector<QPointF> points;
   std::vector<QColor> colors;
-  if (overlay_) {
+  if (overlay_ && !sequence_->calibration().camera_ready()) {
+    status_->setText(tr("Camera overlay off: %1 (wildocc info lists where it was looked for)")
+                         .arg(QString::fromStdString(sequence_->calibration().camera_missing())));
+  } else if (overlay_) {
     for (const ImagePoint& p : project_scan(scan, sequence_->calibration())) {
       points.emplace_back(p.u, p.v);
       const RawClass* cls = scan.labelled ? sequence_->ontology().find_raw(scan.labels[p.source]) : nullptr;

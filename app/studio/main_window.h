@@ -16,6 +16,7 @@
 #include "core/grid/voxel_geometry.h"
 #include "core/editing/review_queue.h"
 #include "core/editing/voxel_edit.h"
+#include "core/formats/occupancy_io.h"
 #include "core/rellis/sequence.h"
 #include "widgets/views/scene_layers.h"
 
@@ -32,6 +33,7 @@ class QSpinBox;
 
 namespace wildocc {
 
+struct DatasetSelection;
 class SceneView;
 class ImageView;
 class BackgroundJob;
@@ -54,7 +56,20 @@ class MainWindow : public QMainWindow {
 
   // Open a sequence / a folder of WildOcc .npy grids for it. On bad input
   // they show the error (when interactive) and return it; empty on success.
-  std::optional<QString> open_sequence(const QString& folder, bool interactive = true);
+  // `folder` may be a dataset root (a folder of sequences, as the release
+  // unpacks) or ROOT@split / SEQ@split: the sequence chooser lists them and
+  // the first (or `sequence_name`) opens.
+  std::optional<QString> open_sequence(const QString& folder, bool interactive = true,
+                                       const QString& sequence_name = {});
+  // The sequences of the opened dataset root (empty for one sequence), and a
+  // switch to one of them (through the unsaved-edits prompt). A labels folder
+  // of a dataset (OUT of `generate ROOT`) follows: OUT/<seq>/.
+  QStringList dataset_sequences() const;
+  std::optional<QString> switch_sequence(int index, bool interactive = true);
+  // Read labels folders in this format whatever their grid.yaml says (--labels-format).
+  void set_labels_format(std::optional<OccupancyFormat> format) { forced_labels_format_ = format; }
+  // Where else calibration is looked for (--calib-root).
+  void set_calibration_roots(std::vector<std::filesystem::path> roots) { open_options_.calib_roots = std::move(roots); }
   std::optional<QString> open_labels(const QString& folder, bool interactive = true);
   // The compare view shows this folder's grids instead of the truth (e.g. a
   // --mode single run beside the c2f one).
@@ -159,8 +174,19 @@ class MainWindow : public QMainWindow {
   std::optional<std::filesystem::path> grid_file(VoxelSource source) const;
   std::optional<OccupancyGrid> read_grid(VoxelSource source);
 
+  std::optional<QString> open_single_sequence(const QString& folder, bool interactive);
+  std::optional<QString> open_labels_folder(const QString& folder, bool interactive);
+  void build_dataset_bar();
+
   std::optional<Sequence> sequence_;
   std::optional<std::filesystem::path> labels_dir_, compare_dir_;
+  std::optional<OccupancyFormat> forced_labels_format_;
+  OccupancyFormat labels_format_ = OccupancyFormat::WildOcc, compare_format_ = OccupancyFormat::WildOcc;
+  SequenceOpenOptions open_options_;
+  std::unique_ptr<DatasetSelection> dataset_;                 // a dataset root is open
+  std::optional<std::filesystem::path> dataset_labels_;       // labels of the whole dataset (OUT/<seq>/)
+  class QComboBox* sequence_chooser_ = nullptr;
+  class QToolBar* dataset_bar_ = nullptr;
   int z_slice_ = -1;
   QSlider* z_slider_ = nullptr;
   GridSpec grid_spec_;

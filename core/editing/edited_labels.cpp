@@ -45,7 +45,7 @@ fs::path journal_path(const fs::path& dir, uint32_t frame) { return dir / ".jour
 uint64_t grid_hash(const OccupancyGrid& grid) { return fnv1a(grid.labels().data(), grid.labels().size()); }
 
 void save_edited_scan(const fs::path& dir, uint32_t frame, const GridSpec& spec, const OccupancyGrid& grid,
-                      const std::vector<uint8_t>& provenance) {
+                      const std::vector<uint8_t>& provenance, OccupancyFormat format) {
   const fs::path file = edited_path(dir, frame), original = automatic_path(dir, frame);
   if (fs::exists(file) && !fs::exists(original)) write_file_atomically(original, read_file(file));
   std::vector<uint32_t> voxels;
@@ -58,7 +58,7 @@ void save_edited_scan(const fs::path& dir, uint32_t frame, const GridSpec& spec,
   // Provenance first: a grid on disk never claims fewer edits than it holds.
   write_npz(provenance_path(dir, frame), {{"voxels", make_npy("<u4", {voxels.size()}, voxels)},
                                           {"provenance", make_npy("|u1", {kinds.size()}, kinds)}});
-  write_occupancy(file, grid, OccupancyFormat::WildOcc, spec, Ontology::default_ontology());
+  write_occupancy(file, grid, format, spec, Ontology::default_ontology());
   std::error_code ignored;
   fs::remove(journal_path(dir, frame), ignored);
 }

@@ -7,6 +7,8 @@
 //   DIR/.journal/NNNNNN.edits    unsaved edits, rewritten atomically every few seconds while editing
 #include <cstdint>
 #include <filesystem>
+
+#include "core/formats/occupancy_io.h"
 #include <optional>
 #include <vector>
 
@@ -27,8 +29,9 @@ uint64_t grid_hash(const OccupancyGrid& grid);
 
 // Keeps NNNNNN.auto.npy on the first save, then writes the grid and its
 // provenance; removes the scan's journal once both are on disk.
+// `format`: the folder's (a published wildocc-v1 folder stays wildocc-v1).
 void save_edited_scan(const std::filesystem::path& dir, uint32_t frame, const GridSpec& spec, const OccupancyGrid& grid,
-                      const std::vector<uint8_t>& provenance);
+                      const std::vector<uint8_t>& provenance, OccupancyFormat format = OccupancyFormat::WildOcc);
 
 // One provenance byte per voxel; all kFromVote when there is no side file.
 std::vector<uint8_t> read_provenance(const std::filesystem::path& dir, uint32_t frame, size_t voxel_count);
