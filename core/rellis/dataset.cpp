@@ -106,7 +106,8 @@ DatasetSelection select_dataset(const std::string& text, const SequenceOpenOptio
     if (split.empty()) throw Error("'" + text + "': nothing after @ (a split: train, val, test or a .lst file)");
   }
   const fs::path input = fs::path(path_text).lexically_normal();
-  if (!fs::is_directory(input)) throw DataError(input, "folder does not exist");
+  if (!fs::is_directory(input))
+    throw DataError(input, "sequence folder does not exist (a sequence folder or a dataset root is expected)");
   if (is_sequence_folder(input)) {
     selection.root = fs::absolute(input).lexically_normal().parent_path();
     selection.sequences.push_back({input, fs::absolute(input).lexically_normal().filename().string(), std::nullopt});

@@ -180,16 +180,27 @@ class TestRellisIo : public QObject {
     QCOMPARE(seq.problems().size(), size_t(1));
   }
 
-  void rejects_malformed_calibration() {
+  // A malformed calibration file is a problem naming what it disables, and
+  // its value is not replaced by a default.
+  void malformed_calibration_is_a_problem_not_a_default() {
+    auto has = [](const Sequence& seq, const std::string& a, const std::string& b) {
+      for (const auto& p : seq.problems())
+        if (p.find(a) != std::string::npos && p.find(b) != std::string::npos) return true;
+      return false;
+    };
     fresh_sequence(1);
     test::write_bytes(seq_ / "camera_info.txt", "2813.6 2808.3 969.2\n");
-    WILDOCC_EXPECT_DATA_ERROR(Sequence::open(seq_), "camera_info.txt: expected 4 numbers (fx fy cx cy), found 3");
+    const Sequence bad_info = Sequence::open(seq_);
+    QVERIFY(!bad_info.calibration().has_camera_info && !bad_info.calibration().camera_ready());
+    QVERIFY(has(bad_info, "camera_info.txt: expected 4 numbers (fx fy cx cy), found 3", "camera overlay"));
     fs::remove(seq_ / "camera_info.txt");
+    QVERIFY(has(Sequence::open(seq_), "camera_info.txt not found", "disabled"));
     test::write_bytes(seq_ / "transforms.yaml", "other_key:\n  q: {w: 1, x: 0, y: 0, z: 0}\n");
-    WILDOCC_EXPECT_DATA_ERROR(Sequence::open(seq_), "missing key 'os1_cloud_node-pylon_camera_node'");
-    fs::remove(seq_ / "transforms.yaml");
+    const Sequence bad_transform = Sequence::open(seq_);
+    QVERIFY(!bad_transform.calibration().has_camera_transform);
+    QVERIFY(has(bad_transform, "missing key 'os1_cloud_node-pylon_camera_node'", "disabled"));
     test::write_bytes(seq_ / "calib.txt", "P0: 1 0 0\n");
-    WILDOCC_EXPECT_DATA_ERROR(Sequence::open(seq_), "calib.txt: line 1: expected 12 numbers, found 3");
+    QVERIFY(has(Sequence::open(seq_), "calib.txt: line 1: expected 12 numbers, found 3", ""));
   }
 };
 

@@ -30,6 +30,11 @@ void write_small_sequence(const fs::path& root, int scans, int records) {
     poses.push_back(pose);
   }
   writer.write_poses(poses);
+  // A complete sequence has its calibration; tests remove what they test the absence of.
+  Calibration calibration;
+  calibration.camera = CameraModel::rellis();
+  calibration.camera_to_lidar = default_camera_to_lidar();
+  writer.write_calibration(calibration);
 }
 
 void write_bytes(const fs::path& file, const std::string& bytes) {
@@ -56,6 +61,17 @@ fs::path synthesize_plot(const fs::path& root, int scans, int image_width, int i
   SilentProgress quiet;
   synth::synthesize(root, config, Ontology::default_ontology(), quiet);
   return root / config.sequence_name;
+}
+
+fs::path synthesize_release(const fs::path& out, int sequences, int scans, int image_width, int image_height) {
+  synth::SynthConfig config = synth::SynthConfig::preset("plot");
+  config.scans = scans;
+  config.lidar.columns = 1024;
+  config.image_width = image_width;
+  config.image_height = image_height;
+  SilentProgress quiet;
+  synth::synthesize_release(out, config, sequences, Ontology::default_ontology(), quiet);
+  return out / synth::kReleaseRoot;
 }
 
 std::string python_with_numpy() {

@@ -12,13 +12,19 @@
 namespace wildocc::test {
 
 // `scans` organized scans of `records` records each (every third a zero
-// record), labels cycling through grass/tree/bush, identity-ish poses.
+// record), labels cycling through grass/tree/bush, identity-ish poses, the
+// RELLIS camera's calibration files.
 void write_small_sequence(const std::filesystem::path& root, int scans, int records = 96);
 void write_bytes(const std::filesystem::path& file, const std::string& bytes);
 std::string read_bytes(const std::filesystem::path& file);
 // A small synthetic sequence (the "plot" preset, 1024 columns) in root/00000;
 // images of the given size, none when width is 0. Returns the sequence folder.
 std::filesystem::path synthesize_plot(const std::filesystem::path& root, int scans, int image_width = 0, int image_height = 0);
+// A stand-in of the release (synth --layout release): `sequences` sequences of
+// `scans` scans at 1024 columns under out/Rellis-3D, extrinsics under
+// out/Rellis_3D. Returns out/Rellis-3D.
+std::filesystem::path synthesize_release(const std::filesystem::path& out, int sequences, int scans,
+                                         int image_width = 96, int image_height = 60);
 // Path of Debian's python3 with numpy, or empty when absent.
 std::string python_with_numpy();
 
