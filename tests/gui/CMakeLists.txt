@@ -36,3 +36,13 @@ target_link_libraries(test_offocc_overlay PRIVATE wildocc_studio_ui wildocc_test
 target_compile_definitions(test_offocc_overlay PRIVATE WILDOCC_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/references")
 add_test(NAME test_offocc_overlay COMMAND test_offocc_overlay)
 set_tests_properties(test_offocc_overlay PROPERTIES LABELS gui)
+
+# A download laid out as the release's zips unpack: help with no display, the
+# sequence chooser of a dataset root, the published labels drawn as ours.
+add_executable(test_release_studio test_release_studio.cpp)
+target_link_libraries(test_release_studio PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+target_compile_definitions(test_release_studio PRIVATE WILDOCC_STUDIO="$<TARGET_FILE:wildocc-studio>"
+                                                       WILDOCC_RENDER="$<TARGET_FILE:wildocc-render>")
+add_dependencies(test_release_studio wildocc-studio wildocc-render)
+add_test(NAME test_release_studio COMMAND test_release_studio)
+set_tests_properties(test_release_studio PROPERTIES LABELS gui)
