@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/common/progress.h"
+#include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
 #include "core/offocc/dataset.h"
 #include "core/offocc/model/losses.h"
@@ -43,6 +44,34 @@ class TestOffocc : public QObject {
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
     generate_ground_truth(Sequence::open(sequence_), labels_, gt, quiet);
+  }
+
+  // --train ROOT@pt_train.lst:OUT: one source per sequence of the split, its
+  // labels in OUT/<seq>/ in the format the folder records; a sequence without
+  // camera calibration is refused, not run on a default camera.
+  void a_dataset_root_and_split_are_training_data() {
+    const fs::path root = test::synthesize_release(fs::path(tmp_.path().toStdString()) / "download", 2, 8, 240, 150);
+    const fs::path out = fs::path(tmp_.path().toStdString()) / "root-labels";
+    for (const char* seq : {"00000", "00001"}) {
+      fs::create_directories(out / seq);
+      record_labels_folder(out / seq, std::string(seq) == "00001" ? OccupancyFormat::WildOccV1 : OccupancyFormat::WildOcc,
+                           GridSpec::paper_default());
+    }
+    const auto sources = DataSource::parse_all(root.string() + "@pt_train.lst:" + out.string());
+    QCOMPARE(sources.size(), size_t(2));
+    QCOMPARE(sources[1].sequence, root / "00001");
+    QCOMPARE(*sources[1].labels, out / "00001");
+    QCOMPARE(sources[1].labels_format, OccupancyFormat::WildOccV1);
+    QCOMPARE(sources[0].labels_format, OccupancyFormat::WildOcc);
+    QCOMPARE(*sources[0].frames, (std::set<uint32_t>{0, 1, 2, 3, 4, 5}));
+    QVERIFY(sources[0].from_root);
+    // The older SEQ:LABELS@split form still selects the same frames.
+    const DataSource old = DataSource::parse((root / "00000").string() + ":" + (out / "00000").string() + "@train");
+    QCOMPARE(*old.frames, *sources[0].frames);
+    QVERIFY_EXCEPTION_THROWN(DataSource::parse(root.string()), Error);  // two sequences where one is wanted
+    fs::remove(root.parent_path() / "Rellis_3D/00001/transforms.yaml");
+    WILDOCC_EXPECT_DATA_ERROR(OffoccDataset({sources[1]}, small_config(), GridSpec::paper_default()),
+                              "no camera extrinsics (transforms.yaml): OFFOcc needs the camera calibration");
   }
 
   void a_sample_has_the_documented_shapes_and_content() {
