@@ -49,7 +49,7 @@ class TestOffocc : public QObject {
   // --train ROOT@pt_train.lst:OUT: one source per sequence of the split, its
   // labels in OUT/<seq>/ in the format the folder records; a sequence without
   // camera calibration is refused, not run on a default camera.
-  void a_dataset_root_and_split_are_training_data() {
+  void a_dataset_root_and_split_give_training_sources() {
     const fs::path root = test::synthesize_release(fs::path(tmp_.path().toStdString()) / "download", 2, 8, 240, 150);
     const fs::path out = fs::path(tmp_.path().toStdString()) / "root-labels";
     for (const char* seq : {"00000", "00001"}) {
