@@ -27,12 +27,18 @@ void check_label(const Ontology& ontology, long label, const fs::path& file, con
 
 // ---- WildOcc / nuScenes-Occupancy sparse rows ------------------------------
 
-OccupancyGrid read_sparse_rows(const fs::path& file, bool z_first, const GridSpec& spec, const Ontology& ontology) {
-  const NpyArray a = read_npy(file);
+// An int64 (n, 4) C-order array of rows, or a DataError naming the file.
+NpyArray read_rows(const fs::path& file, const char* columns) {
+  NpyArray a = read_npy(file);
   if (a.dtype != "<i8") throw DataError(file, "dtype is " + a.dtype + ", expected int64 (<i8)");
   if (a.shape.size() != 2 || a.shape[1] != 4)
-    throw DataError(file, "shape is " + shape_string(a.shape) + ", expected (n, 4) rows of [i, j, k, label]");
+    throw DataError(file, "shape is " + shape_string(a.shape) + ", expected (n, 4) rows of " + columns);
   if (a.fortran_order) throw DataError(file, "Fortran-ordered arrays are not supported");
+  return a;
+}
+
+OccupancyGrid read_sparse_rows(const fs::path& file, bool z_first, const GridSpec& spec, const Ontology& ontology) {
+  const NpyArray a = read_rows(file, "[i, j, k, label]");
   OccupancyGrid grid(spec.dims);
   const int64_t* rows = a.as<int64_t>();
   for (size_t r = 0; r < a.shape[0]; ++r) {
@@ -66,11 +72,7 @@ void write_sparse_rows(const fs::path& file, const OccupancyGrid& grid, bool z_f
 
 OccupancyGrid read_wildocc_v1(const fs::path& file, const GridSpec& spec, const Ontology& ontology) {
   const GridSpec v1 = GridSpec::preset("wildocc-v1");
-  const NpyArray a = read_npy(file);
-  if (a.dtype != "<i8") throw DataError(file, "dtype is " + a.dtype + ", expected int64 (<i8)");
-  if (a.shape.size() != 2 || a.shape[1] != 4)
-    throw DataError(file, "shape is " + shape_string(a.shape) + ", expected (n, 4) rows of [i, j, k, raw id]");
-  if (a.fortran_order) throw DataError(file, "Fortran-ordered arrays are not supported");
+  const NpyArray a = read_rows(file, "[i, j, k, raw id]");
   OccupancyGrid grid(v1.dims);
   const int64_t* rows = a.as<int64_t>();
   for (size_t r = 0; r < a.shape[0]; ++r) {

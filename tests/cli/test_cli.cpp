@@ -13,17 +13,8 @@ class TestCli : public QObject {
   QTemporaryDir tmp_;
   fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
 
-  struct Result {
-    int code;
-    QString output;
-  };
-  Result run(const QStringList& args) {
-    QProcess p;
-    p.setProcessChannelMode(QProcess::MergedChannels);
-    p.start(qEnvironmentVariable("WILDOCC_CLI"), args);
-    if (!p.waitForFinished(-1)) return {-1, "did not finish"};
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAll())};
-  }
+  using Result = test::ProcessResult;
+  static Result run(const QStringList& args) { return test::run_cli(args); }
 
  private slots:
   void initTestCase() { QVERIFY2(!qEnvironmentVariable("WILDOCC_CLI").isEmpty(), "WILDOCC_CLI is not set"); }

@@ -18,17 +18,8 @@ class TestRelease : public QObject {
   QTemporaryDir tmp_;
   fs::path out_, root_, generated_;
 
-  struct Result {
-    int code;
-    QString output;
-  };
-  Result run(const QStringList& args) {
-    QProcess p;
-    p.setProcessChannelMode(QProcess::MergedChannels);
-    p.start(qEnvironmentVariable("WILDOCC_CLI"), args);
-    if (!p.waitForFinished(-1)) return {-1, "did not finish"};
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAll())};
-  }
+  using Result = test::ProcessResult;
+  static Result run(const QStringList& args) { return test::run_cli(args); }
   static QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
   static std::set<std::string> npy_stems(const fs::path& dir) {
     std::set<std::string> stems;

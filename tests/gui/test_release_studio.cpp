@@ -17,30 +17,12 @@ using namespace wildocc;
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int code;
-  QString output;
-};
-
+using Run = test::ProcessResult;
 // A child with no display at all: DISPLAY removed, no platform forced.
 Run run_without_display(const QString& program, const QStringList& args) {
-  QProcess p;
-  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-  for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"}) env.remove(name);
-  p.setProcessEnvironment(env);
-  p.setProcessChannelMode(QProcess::MergedChannels);
-  p.start(program, args);
-  if (!p.waitForFinished(-1)) return {-1, "did not finish"};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAll())};
+  return test::run_process(program, args, {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"});
 }
-
-Run run(const QString& program, const QStringList& args) {
-  QProcess p;
-  p.setProcessChannelMode(QProcess::MergedChannels);
-  p.start(program, args);
-  if (!p.waitForFinished(-1)) return {-1, "did not finish"};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAll())};
-}
+Run run(const QString& program, const QStringList& args) { return test::run_process(program, args); }
 
 QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
 }  // namespace

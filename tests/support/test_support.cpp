@@ -74,6 +74,17 @@ fs::path synthesize_release(const fs::path& out, int sequences, int scans, int i
   return out / synth::kReleaseRoot;
 }
 
+ProcessResult run_process(const QString& program, const QStringList& args, const QStringList& without) {
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  for (const QString& name : without) env.remove(name);
+  p.setProcessEnvironment(env);
+  p.setProcessChannelMode(QProcess::MergedChannels);
+  p.start(program, args);
+  if (!p.waitForFinished(-1)) return {-1, "did not finish"};
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAll())};
+}
+
 std::string python_with_numpy() {
   const std::string python = "/usr/bin/python3";
   if (!fs::exists(python)) return {};

@@ -25,6 +25,17 @@ std::filesystem::path synthesize_plot(const std::filesystem::path& root, int sca
 // out/Rellis_3D. Returns out/Rellis-3D.
 std::filesystem::path synthesize_release(const std::filesystem::path& out, int sequences, int scans,
                                          int image_width = 96, int image_height = 60);
+// A program run to its end as a user runs it: exit code (−2 for a crash) and
+// stdout + stderr. `without` names environment variables to remove (e.g.
+// DISPLAY, to run with no display).
+struct ProcessResult {
+  int code;
+  QString output;
+};
+ProcessResult run_process(const QString& program, const QStringList& args, const QStringList& without = {});
+// The wildocc CLI (WILDOCC_CLI, set by CTest).
+inline ProcessResult run_cli(const QStringList& args) { return run_process(qEnvironmentVariable("WILDOCC_CLI"), args); }
+
 // Path of Debian's python3 with numpy, or empty when absent.
 std::string python_with_numpy();
 
