@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app/cli/commands.h"
+#include "core/formats/occupancy_convert.h"
 #include "core/common/error.h"
 #include "core/common/progress.h"
 
@@ -17,10 +18,15 @@ namespace wildocc::cli {
 
 #ifdef WILDOCC_HAVE_TORCH
 namespace {
-std::vector<DataSource> sources(const std::vector<std::string>& texts) {
+// `labels_format`: read every labels folder so (--labels-format), whatever its grid.yaml says.
+std::vector<DataSource> sources(const std::vector<std::string>& texts,
+                                const std::optional<std::string>& labels_format = std::nullopt) {
   std::vector<DataSource> out;
   for (const auto& t : texts)
-    for (DataSource& s : DataSource::parse_all(t)) out.push_back(std::move(s));
+    for (DataSource& s : DataSource::parse_all(t)) {
+      if (labels_format) s.labels_format = parse_format(*labels_format);
+      out.push_back(std::move(s));
+    }
   return out;
 }
 
@@ -32,7 +38,7 @@ std::filesystem::path output_for(const DataSource& source, const std::filesystem
 struct TrainCli {
   std::vector<std::string> train, val;
   std::string modality = "lidar", config = "tiny", out;
-  std::optional<std::string> teacher, camera, init;
+  std::optional<std::string> teacher, camera, init, labels_format;
   std::optional<int> resnet;
   std::optional<int> epochs, batch;
   bool no_distill = false, no_temporal = false, resume = false, quiet = false;
@@ -49,8 +55,8 @@ void run_train(const TrainCli& o) {
   if (o.resnet) t.config.resnet_depth = *o.resnet;
   if (o.init) t.init = std::filesystem::path(*o.init);
   t.modality = parse_modality(o.modality);
-  t.train = sources(o.train);
-  t.val = sources(o.val);
+  t.train = sources(o.train, o.labels_format);
+  t.val = sources(o.val, o.labels_format);
   t.out = o.out;
   if (o.teacher) t.teacher = std::filesystem::path(*o.teacher);
   if (o.camera) t.camera = std::filesystem::path(*o.camera);
@@ -74,6 +80,8 @@ void add_offocc(CLI::App& app) {
 #ifdef WILDOCC_HAVE_TORCH
   auto t = std::make_shared<TrainCli>();
   auto* train = app.add_subcommand("train", "Train OFFOcc (LiDAR, camera with distillation, or fusion) on generated ground truth");
+  train->add_option("--labels-format", t->labels_format, "read the labels folders as wildocc or wildocc-v1 (default: their grid.yaml)")
+      ->check(CLI::IsMember({"wildocc", "wildocc-v1"}));
   train->add_option("--train", t->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
   train->add_option("--val", t->val, "validation data: SEQ|ROOT[@split]:LABELS (repeatable)");
   train->add_option("--modality", t->modality, "lidar, camera or fusion")->check(CLI::IsMember({"lidar", "camera", "fusion"}));
@@ -95,7 +103,7 @@ void add_offocc(CLI::App& app) {
   train->callback([t] { run_train(*t); });
 
   struct InferCli {
-    std::string checkpoint, sequence, out;
+    std::string checkpoint, sequence, out, format = "wildocc";
     int threads = 0;
     bool torchscript = false, quiet = false;
   };
@@ -104,6 +112,8 @@ void add_offocc(CLI::App& app) {
   infer->add_option("CKPT", i->checkpoint, "checkpoint folder, or MODEL.pt with --torchscript")->required();
   infer->add_option("SEQ", i->sequence, "sequence folder or dataset root, either [@split] (a root writes OUT/<seq>/)")->required();
   infer->add_option("--out", i->out, "folder for NNNNNN.npy predictions")->required();
+  infer->add_option("--format", i->format, "write the predictions as wildocc or wildocc-v1 (the published labels' layout)")
+      ->check(CLI::IsMember({"wildocc", "wildocc-v1"}))->capture_default_str();
   infer->add_flag("--torchscript", i->torchscript, "CKPT is a TorchScript model (docs/offocc.md: the contract)");
   infer->add_option("--threads", i->threads, "torch threads (0: all cores)");
   infer->add_flag("--quiet", i->quiet, "no progress bar");
@@ -113,8 +123,15 @@ void add_offocc(CLI::App& app) {
       const std::filesystem::path out = output_for(source, i->out);
       const InferReport r = i->torchscript ? infer_torchscript(i->checkpoint, source, out, progress, i->threads)
                                            : infer_offocc(i->checkpoint, source, out, progress, i->threads);
-      std::printf("%zu scans predicted into %s: %.1f ms per scan (forward), peak RSS %.2f GB\n", r.scans, out.c_str(),
-                  r.mean_ms, r.peak_rss_gb);
+      if (i->format == "wildocc-v1") {
+        // The engine writes our format; the one converter turns it into the published layout in place.
+        OccupancyConversion to_v1;
+        to_v1.to = OccupancyFormat::WildOccV1;
+        SilentProgress quiet;
+        convert_occupancy(out, out, to_v1, Ontology::default_ontology(), quiet);
+      }
+      std::printf("%zu scans predicted into %s (%s): %.1f ms per scan (forward), peak RSS %.2f GB\n", r.scans,
+                  out.c_str(), i->format.c_str(), r.mean_ms, r.peak_rss_gb);
     }
   });
 
