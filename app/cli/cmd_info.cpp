@@ -62,36 +62,37 @@ void print_report(const Sequence& seq, const SequenceReport& r) {
 struct RootRow {
   std::string name;
   SequenceReport report;
-  std::string calibration;  // "seq", "Rellis_3D", "missing", ...
+  std::string intrinsics = "?", extrinsics = "?";  // "sequence", "Rellis_3D/", "MISSING"
 };
 
-// Which folder the extrinsics came from, in a word for the table.
-std::string calibration_word(const Sequence& seq) {
-  const Calibration& c = seq.calibration();
-  if (!c.camera_ready()) return "MISSING";
-  const auto folder = c.sources.at("camera_to_lidar").parent_path();
+// Which folder a calibration value came from, in a word for the table.
+std::string source_word(const Sequence& seq, const char* key) {
+  const auto it = seq.calibration().sources.find(key);
+  if (it == seq.calibration().sources.end()) return "MISSING";
+  const auto folder = it->second.parent_path();
   return folder == seq.root() ? "sequence" : folder.parent_path().filename().string() + "/";
 }
 
 void print_root(const DatasetSelection& d, const std::vector<RootRow>& rows) {
   std::printf("dataset root %s%s\n\n", d.root.c_str(),
               d.split_file ? (" (split " + d.split_file->string() + ")").c_str() : "");
-  std::printf("%-10s %7s %12s %7s %7s %10s  %-12s %8s\n", "sequence", "scans", "points", "images", "labels", "trajectory",
-              "extrinsics", "problems");
+  std::printf("%-10s %7s %12s %7s %7s %10s  %-12s %-12s %8s\n", "sequence", "scans", "points", "images", "labels",
+              "trajectory", "intrinsics", "extrinsics", "problems");
   SequenceReport total;
   size_t problems = 0;
   for (const auto& row : rows) {
     const auto& r = row.report;
-    std::printf("%-10s %7zu %12zu %7zu %7s %8.1f m  %-12s %8zu\n", row.name.c_str(), r.scans, r.points, r.images,
-                r.labelled ? "yes" : "no", r.trajectory_length, row.calibration.c_str(), r.problems.size());
+    std::printf("%-10s %7zu %12zu %7zu %7s %8.1f m  %-12s %-12s %8zu\n", row.name.c_str(), r.scans, r.points, r.images,
+                r.labelled ? "yes" : "no", r.trajectory_length, row.intrinsics.c_str(), row.extrinsics.c_str(),
+                r.problems.size());
     total.scans += r.scans;
     total.points += r.points;
     total.images += r.images;
     total.trajectory_length += r.trajectory_length;
     problems += r.problems.size();
   }
-  std::printf("%-10s %7zu %12zu %7zu %7s %8.1f m  %-12s %8zu\n", "total", total.scans, total.points, total.images, "",
-              total.trajectory_length, "", problems);
+  std::printf("%-10s %7zu %12zu %7zu %7s %8.1f m  %-12s %-12s %8zu\n", "total", total.scans, total.points, total.images,
+              "", total.trajectory_length, "", "", problems);
   for (const auto& row : rows) {
     if (row.report.problems.empty()) continue;
     std::printf("\n%s:\n", row.name.c_str());
@@ -113,11 +114,12 @@ void run(const InfoOptions& o) {
   std::vector<RootRow> rows;
   size_t problems = 0;
   for (size_t i = 0; i < d.sequences.size(); ++i) {
-    RootRow row{d.sequences[i].name, {}, "?"};
+    RootRow row{d.sequences[i].name, {}};
     try {
       const Sequence seq = d.open(i, ontology);
       row.report = inspect_sequence(seq, progress, d.scans_of(i, seq));
-      row.calibration = calibration_word(seq);
+      row.intrinsics = source_word(seq, "camera_info");
+      row.extrinsics = source_word(seq, "camera_to_lidar");
     } catch (const DataError& e) {
       row.report.problems.push_back(e.what());  // one sequence that cannot be opened does not hide the others
     }
