@@ -105,7 +105,8 @@ DatasetSelection select_dataset(const std::string& text, const SequenceOpenOptio
     split = text.substr(at + 1);
     if (split.empty()) throw Error("'" + text + "': nothing after @ (a split: train, val, test or a .lst file)");
   }
-  const fs::path input = fs::path(path_text).lexically_normal();
+  fs::path input = fs::path(path_text).lexically_normal();
+  if (!input.has_filename() && input.has_parent_path()) input = input.parent_path();  // "Rellis-3D/" names Rellis-3D
   if (!fs::is_directory(input))
     throw DataError(input, "sequence folder does not exist (a sequence folder or a dataset root is expected)");
   if (is_sequence_folder(input)) {

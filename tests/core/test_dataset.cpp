@@ -82,6 +82,7 @@ class TestDataset : public QObject {
     QCOMPARE(*test.sequences[0].frames, (std::set<uint32_t>{7}));
     QCOMPARE(*test.sequences[1].frames, (std::set<uint32_t>{7}));
     QCOMPARE(*select_dataset(root_.string() + "@train").sequences[1].frames, (std::set<uint32_t>{0, 1, 2, 3, 4, 5}));
+    QCOMPARE(select_dataset((root_ / "00001").string() + "/@val").sequences.at(0).name, std::string("00001"));
     const DatasetSelection seq_split = select_dataset((root_ / "00001").string() + "@val");
     QCOMPARE(seq_split.sequences.size(), size_t(1));
     QCOMPARE(*seq_split.sequences[0].frames, (std::set<uint32_t>{6}));
