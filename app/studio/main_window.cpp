@@ -706,10 +706,8 @@ void MainWindow::apply_legend_filter() {
 void MainWindow::update_overlay(const Scan& scan) {
   std::vector<QPointF> points;
   std::vector<QColor> colors;
-  if (overlay_ && !sequence_->calibration().camera_ready()) {
-    status_->setText(tr("Camera overlay off: %1 (wildocc info lists where it was looked for)")
-                         .arg(QString::fromStdString(sequence_->calibration().camera_missing())));
-  } else if (overlay_) {
+  // Without the camera's calibration there is nothing to project with (show_scan says why).
+  if (overlay_ && sequence_->calibration().camera_ready()) {
     for (const ImagePoint& p : project_scan(scan, sequence_->calibration())) {
       points.emplace_back(p.u, p.v);
       const RawClass* cls = scan.labelled ? sequence_->ontology().find_raw(scan.labels[p.source]) : nullptr;
@@ -738,11 +736,16 @@ void MainWindow::show_scan(int index) {
     }
     update_world_layers();
     update_overlay(scan);
-    status_->setText(tr("scan %1 of %2 · %3 points of %4 records")
+    QString camera;
+    if (!sequence_->calibration().camera_ready())
+      camera = tr(" · camera overlay and frustum off: %1 (wildocc info lists where it was looked for)")
+                   .arg(QString::fromStdString(sequence_->calibration().camera_missing()));
+    status_->setText(tr("scan %1 of %2 · %3 points of %4 records%5")
                          .arg(index + 1)
                          .arg(sequence_->size())
                          .arg(scan.points.size())
-                         .arg(scan.record_count));
+                         .arg(scan.record_count)
+                         .arg(camera));
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
   }
@@ -804,6 +807,7 @@ std::vector<std::vector<Eigen::Vector3f>> MainWindow::guides_for(size_t scan) co
   std::vector<std::vector<Eigen::Vector3f>> lines(1);
   for (const auto& pose : sequence_->poses()) lines[0].push_back((ego_from_world * pose.translation()).cast<float>());
   for (const auto& edge : camera_frustum(sequence_->calibration(), 4.0)) {
+    if (!sequence_->calibration().camera_ready()) break;  // no frustum drawn from a default mount
     lines.emplace_back();
     for (const auto& p : edge) lines.back().push_back((grid_spec_.sensor_to_ego * p).cast<float>());
   }
