@@ -226,16 +226,25 @@ void LabelEditor::schedule_journal() {
   if (!journal_timer_->isActive()) journal_timer_->start();
 }
 
+// A timer slot: nothing may escape it (an exception here used to end the
+// studio and every unsaved edit with it).
 void LabelEditor::write_journals() {
   if (!dir_) return;
-  for (const auto& [scan, s] : scans_) {
-    const fs::path file = journal_path(*dir_, sequence_->frame(scan));
-    if (s->dirty()) {
-      write_journal(file, s->saved, s->current, s->saved_provenance, s->provenance);
-    } else {
-      std::error_code ignored;
-      fs::remove(file, ignored);
+  try {
+    for (const auto& [scan, s] : scans_) {
+      const fs::path file = journal_path(*dir_, sequence_->frame(scan));
+      if (s->dirty()) {
+        write_journal(file, s->saved, s->current, s->saved_provenance, s->provenance);
+      } else {
+        std::error_code ignored;
+        fs::remove(file, ignored);
+      }
     }
+    journal_failing_ = false;
+  } catch (const std::exception& e) {
+    if (!journal_failing_) emit journal_failed(QString::fromStdString(e.what()));
+    journal_failing_ = true;
+    schedule_journal();  // keep trying: the disk may come back
   }
 }
 

@@ -82,6 +82,10 @@ class LabelEditor : public QObject {
  signals:
   void changed(size_t scan);
   void dirty_changed(bool dirty);
+  // The crash journal could not be written (read-only or full disk, a shared
+  // mount): emitted once per failing streak. The edits stay in memory and the
+  // journal is tried again; `message` names the file and the reason.
+  void journal_failed(const QString& message);
 
  private:
   struct ScanState;
@@ -97,6 +101,7 @@ class LabelEditor : public QObject {
   std::map<size_t, std::unique_ptr<ScanState>> scans_;
   QUndoStack* undo_ = nullptr;
   QTimer* journal_timer_ = nullptr;
+  bool journal_failing_ = false;
   struct Stroke {
     size_t scan;
     VoxelEdit edit;

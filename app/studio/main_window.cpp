@@ -86,6 +86,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   editor_ = new LabelEditor(this);
   connect(editor_, &LabelEditor::changed, this, &MainWindow::on_edited);
   connect(editor_, &LabelEditor::dirty_changed, this, [this](bool dirty) { setWindowModified(dirty); });
+  connect(editor_, &LabelEditor::journal_failed, this, [this](const QString& message) {
+    status_->setText(tr("Unsaved edits are NOT journaled (%1): they are kept in memory; save with Ctrl+S").arg(message));
+  });
   edit_tools_ = new EditTools(*scene_view_, *editor_, this);
   build_docks();
   build_actions();

@@ -17,7 +17,7 @@ SequenceReport inspect_sequence(const Sequence& seq, Progress& progress, const s
     for (size_t i = 0; i < seq.size(); ++i) scans.push_back(i);
   SequenceReport report;
   report.scans = scans.size();
-  report.images = seq.image_count();
+  for (size_t i : scans) report.images += seq.image_path(i).has_value();
   report.labelled = seq.has_labels();
   report.trajectory_length = trajectory_length(seq.poses());
   report.problems = seq.problems();

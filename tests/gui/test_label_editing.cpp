@@ -110,6 +110,55 @@ class TestLabelEditing : public QObject {
     generate_ground_truth(Sequence::open(sequence_.toStdString()), generated_.toStdString(), gt, quiet);
   }
 
+  // A labels folder whose .journal cannot be created (here: a file is in its
+  // way, which stops root too): one stroke, the journal timer fires, and the
+  // studio keeps running with the edit, warns once, and still saves.
+  void an_unwritable_journal_keeps_the_studio_and_the_edits() {
+    const QString labels = fresh_labels();
+    test::write_bytes(fs::path(labels.toStdString()) / ".journal", "not a folder");
+    MainWindow window;
+    open(window, labels);
+    QSignalSpy failures(&window.editor(), &LabelEditor::journal_failed);
+    QTest::keyClick(&window, Qt::Key_K);
+    window.edit_tools().set_radius(3);
+    const OccupancyGrid original = window.editor().grid(0);
+    const QPoint at = pixel_on(window);
+    QVERIFY(!at.isNull());
+    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    const OccupancyGrid painted = window.editor().grid(0);
+    QVERIFY(!changed_voxels(original, painted).empty());
+    QTRY_COMPARE_WITH_TIMEOUT(failures.count(), 1, 10000);
+    QVERIFY(failures.front().front().toString().contains(".journal"));
+    QTest::qWait(4500);  // two more tries: still one warning, still running
+    QCOMPARE(failures.count(), 1);
+    QVERIFY(window.editor().grid(0) == painted);
+    QVERIFY(window.isWindowModified());
+    QTest::keyClick(&window, Qt::Key_S, Qt::ControlModifier);
+    QVERIFY(!window.isWindowModified());
+    const OccupancyGrid saved = read_occupancy(fs::path(labels.toStdString()) / "000000.npy", OccupancyFormat::WildOcc,
+                                               GridSpec::paper_default(), Ontology::default_ontology());
+    QVERIFY(saved == painted);
+  }
+
+  // A labels folder with a malformed grid.yaml is refused with its name and
+  // the reason; the folder open before stays open, with its edits.
+  void a_malformed_grid_yaml_leaves_the_open_folder_and_its_edits() {
+    const QString labels = fresh_labels(), broken = fresh_labels();
+    test::write_bytes(fs::path(broken.toStdString()) / "grid.yaml", "grid: {range: [0, 1\n");
+    MainWindow window;
+    open(window, labels);
+    QTest::keyClick(&window, Qt::Key_K);
+    const QPoint at = pixel_on(window);
+    QVERIFY(!at.isNull());
+    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    const OccupancyGrid painted = window.editor().grid(0);
+    const auto error = window.open_labels(broken, false);
+    QVERIFY(error);
+    QVERIFY2(error->contains("grid.yaml") && error->contains("invalid"), qPrintable(*error));
+    QVERIFY(window.editor().grid(0) == painted);
+    QVERIFY(window.isWindowModified());
+  }
+
   void brush_undo_redo_save_and_reload_give_the_same_grid() {
     const QString labels = fresh_labels();
     MainWindow window;
