@@ -911,6 +911,9 @@ QString MainWindow::cache_folder() const {
 
 void MainWindow::generate_current_window(const QString& out) {
   if (!sequence_ || current_ < 0 || job_->running()) return;
+  // The result replaces the open labels: unsaved edits are settled first
+  // (save, discard or cancel), never dropped.
+  if (!settle_unsaved_edits()) return;
   const QString folder = out.isEmpty() ? cache_folder() : out;
   GtConfig config;
   const QString config_file = QSettings().value("pipeline/config").toString();
@@ -932,7 +935,11 @@ void MainWindow::generate_current_window(const QString& out) {
   auto connection = std::make_shared<QMetaObject::Connection>();
   *connection = connect(job_, &BackgroundJob::finished, this, [this, folder, connection](bool ok, bool cancelled, const QString& error) {
     disconnect(*connection);
-    if (ok) {
+    if (ok && editor_->dirty()) {
+      // Edited while the job ran: keep the edits, leave the result for later.
+      status_->setText(tr("ground truth of this window is in %1; not opened, to keep your unsaved edits (save, then open it)")
+                           .arg(folder));
+    } else if (ok) {
       open_labels(folder, false);
       world_folder_.reset();
       update_world_layers();

@@ -4,7 +4,10 @@
 // and mid-save.
 #include <QtTest/QtTest>
 
+#include <QMessageBox>
 #include <QPolygonF>
+#include <QPushButton>
+#include <QTimer>
 #include <QProcess>
 #include <QSettings>
 #include <QStandardPaths>
@@ -16,6 +19,7 @@
 #include "app/studio/edit_tools.h"
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
+#include "widgets/jobs/background_job.h"
 #include "core/common/progress.h"
 #include "core/editing/edited_labels.h"
 #include "core/formats/occupancy_io.h"
@@ -157,6 +161,43 @@ class TestLabelEditing : public QObject {
     QVERIFY2(error->contains("grid.yaml") && error->contains("invalid"), qPrintable(*error));
     QVERIFY(window.editor().grid(0) == painted);
     QVERIFY(window.isWindowModified());
+  }
+
+  // Pipeline › Generate replaces the open labels: with unsaved edits it asks
+  // first; Cancel keeps everything as it is, Save writes them before the run.
+  void generate_with_unsaved_edits_asks_first() {
+    const QString labels = fresh_labels();
+    MainWindow window;
+    open(window, labels);
+    QTest::keyClick(&window, Qt::Key_K);
+    const QPoint at = pixel_on(window);
+    QVERIFY(!at.isNull());
+    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    const OccupancyGrid painted = window.editor().grid(0);
+    const QString out = tmp_.path() + "/generated-from-studio";
+    int asked = 0;
+    auto answer = [&](QMessageBox::StandardButton button) {
+      QTimer::singleShot(50, [&asked, button] {
+        auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+        if (!box) return;
+        ++asked;
+        box->button(button)->click();
+      });
+    };
+    answer(QMessageBox::Cancel);
+    window.generate_current_window(out);
+    QCOMPARE(asked, 1);
+    QVERIFY(!window.job().running());
+    QVERIFY(window.isWindowModified() && window.editor().grid(0) == painted);
+    answer(QMessageBox::Save);
+    window.generate_current_window(out);
+    QCOMPARE(asked, 2);
+    QVERIFY(window.job().running());
+    const OccupancyGrid saved = read_occupancy(fs::path(labels.toStdString()) / "000000.npy", OccupancyFormat::WildOcc,
+                                               GridSpec::paper_default(), Ontology::default_ontology());
+    QVERIFY(saved == painted);
+    window.job().wait();
+    QTRY_VERIFY(QFile::exists(out + "/000000.npy"));
   }
 
   void brush_undo_redo_save_and_reload_give_the_same_grid() {
