@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
-#include <sstream>
 
-#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/rellis/layout.h"
+#include "core/rellis/sequence_writer.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -47,19 +46,12 @@ std::optional<std::pair<std::string, uint32_t>> parse_scan_path(const std::strin
 
 SplitFrames read_split_list(const fs::path& file) {
   if (!fs::is_regular_file(file)) throw DataError(file, "split list does not exist");
-  std::istringstream in(read_file(file));
   SplitFrames frames;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {  // the release's last line has no newline: getline still returns it
-    ++number;
-    std::istringstream fields(line);
-    std::string scan, label, extra;
-    if (!(fields >> scan)) continue;
-    const auto parsed = parse_scan_path(scan);
-    if (!parsed || !(fields >> label) || (fields >> extra))
-      throw DataError(file, "line " + std::to_string(number) + ": expected 'SEQ/" + layout::kScansDir +
-                                "/NNNNNN.bin SEQ/" + layout::kLabelsDir + "/NNNNNN.label', got '" + line + "'");
+  for (const SplitEntry& entry : read_split_entries(file)) {
+    const auto parsed = parse_scan_path(entry.scan.string());
+    if (!parsed)
+      throw DataError(file, "line " + std::to_string(entry.line) + ": expected 'SEQ/" + layout::kScansDir +
+                                "/NNNNNN.bin …', got '" + entry.scan.string() + "'");
     frames[parsed->first].insert(parsed->second);
   }
   if (frames.empty()) throw DataError(file, "split list names no scans");

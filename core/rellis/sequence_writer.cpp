@@ -47,24 +47,30 @@ void SequenceWriter::write_calibration(const Calibration& calibration) const {
   write_kitti_calib(root_ / layout::kKittiCalib);
 }
 
+std::vector<SplitEntry> read_split_entries(const fs::path& file) {
+  std::istringstream in(read_file(file));
+  std::vector<SplitEntry> entries;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {  // getline returns a last line without its newline too
+    ++number;
+    std::istringstream fields(line);
+    std::string scan, label, extra;
+    if (!(fields >> scan)) continue;
+    if (!(fields >> label) || (fields >> extra))
+      throw DataError(file, "line " + std::to_string(number) + ": expected 'SEQ/" + layout::kScansDir +
+                                "/NNNNNN.bin SEQ/" + layout::kLabelsDir + "/NNNNNN.label', got '" + line + "'");
+    entries.push_back({scan, label, number});
+  }
+  return entries;
+}
+
 Splits read_splits(const fs::path& dataset_root) {
   Splits splits;
   std::vector<SplitEntry>* targets[3] = {&splits.train, &splits.val, &splits.test};
   for (int s = 0; s < 3; ++s) {
     const fs::path file = dataset_root / layout::kSplitFiles[s];
-    if (!fs::exists(file)) continue;
-    std::istringstream in(read_file(file));
-    std::string line;
-    int line_number = 0;
-    while (std::getline(in, line)) {
-      ++line_number;
-      std::istringstream fields(line);
-      std::string scan, label, extra;
-      if (!(fields >> scan)) continue;
-      if (!(fields >> label) || (fields >> extra))
-        throw DataError(file, "line " + std::to_string(line_number) + ": expected 'SCAN_PATH LABEL_PATH'");
-      targets[s]->push_back({scan, label});
-    }
+    if (fs::exists(file)) *targets[s] = read_split_entries(file);
   }
   return splits;
 }

@@ -41,7 +41,11 @@ class SequenceWriter {
 struct SplitEntry {
   std::filesystem::path scan;
   std::filesystem::path label;
+  int line = 0;  // in its list, from 1
 };
+// The entries of one split list (the release's last line has no newline).
+// Throws DataError naming the file and line for a line that is not two paths.
+std::vector<SplitEntry> read_split_entries(const std::filesystem::path& file);
 struct Splits {
   std::vector<SplitEntry> train, val, test;
 };

@@ -91,6 +91,15 @@ class TestLabelEditing : public QObject {
     window.scene_view()->grab_frame();
   }
 
+  // The paint brush (K) dragged 30 px over the labels; false when no voxel is on screen.
+  bool paint_a_stroke(MainWindow& window) {
+    QTest::keyClick(&window, Qt::Key_K);
+    const QPoint at = pixel_on(window);
+    if (at.isNull()) return false;
+    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    return true;
+  }
+
   // A widget position over a voxel of `label` (any class when 0).
   QPoint pixel_on(MainWindow& window, uint8_t label = 0) {
     QWidget* w = vtk_widget(window);
@@ -123,12 +132,9 @@ class TestLabelEditing : public QObject {
     MainWindow window;
     open(window, labels);
     QSignalSpy failures(&window.editor(), &LabelEditor::journal_failed);
-    QTest::keyClick(&window, Qt::Key_K);
     window.edit_tools().set_radius(3);
     const OccupancyGrid original = window.editor().grid(0);
-    const QPoint at = pixel_on(window);
-    QVERIFY(!at.isNull());
-    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    QVERIFY(paint_a_stroke(window));
     const OccupancyGrid painted = window.editor().grid(0);
     QVERIFY(!changed_voxels(original, painted).empty());
     QTRY_COMPARE_WITH_TIMEOUT(failures.count(), 1, 10000);
@@ -151,10 +157,7 @@ class TestLabelEditing : public QObject {
     test::write_bytes(fs::path(broken.toStdString()) / "grid.yaml", "grid: {range: [0, 1\n");
     MainWindow window;
     open(window, labels);
-    QTest::keyClick(&window, Qt::Key_K);
-    const QPoint at = pixel_on(window);
-    QVERIFY(!at.isNull());
-    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    QVERIFY(paint_a_stroke(window));
     const OccupancyGrid painted = window.editor().grid(0);
     const auto error = window.open_labels(broken, false);
     QVERIFY(error);
@@ -169,10 +172,7 @@ class TestLabelEditing : public QObject {
     const QString labels = fresh_labels();
     MainWindow window;
     open(window, labels);
-    QTest::keyClick(&window, Qt::Key_K);
-    const QPoint at = pixel_on(window);
-    QVERIFY(!at.isNull());
-    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
+    QVERIFY(paint_a_stroke(window));
     const OccupancyGrid painted = window.editor().grid(0);
     const QString out = tmp_.path() + "/generated-from-studio";
     int asked = 0;
