@@ -122,14 +122,14 @@ void LabelEditor::apply_edit(size_t scan, const VoxelEdit& edit, const std::vect
   emit changed(scan);
 }
 
-bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text) {
+bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text, uint8_t provenance) {
   std::vector<EditCommand::Part> parts;
   for (auto& [scan, edit] : edits) {
     if (edit.empty()) continue;
     const ScanState& s = state(scan);
     EditCommand::Part part{scan, std::move(edit), {}, {}};
     for (const auto& c : part.edit.changes) part.provenance_before.push_back(s.provenance[c.index]);
-    part.provenance_after.assign(part.edit.size(), kManualEdit);
+    part.provenance_after.assign(part.edit.size(), provenance);
     parts.push_back(std::move(part));
   }
   if (parts.empty()) return false;
@@ -138,9 +138,10 @@ bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text) 
   return true;
 }
 
-void LabelEditor::begin_stroke(size_t scan) {
+void LabelEditor::begin_stroke(size_t scan, uint8_t provenance) {
   state(scan);
   stroke_ = Stroke{scan, {}};
+  stroke_source_ = provenance;
   stroke_provenance_ = state(scan).provenance;
 }
 
@@ -148,7 +149,7 @@ void LabelEditor::stroke_dab(const VoxelEdit& dab) {
   if (!stroke_ || dab.empty()) return;
   ScanState& s = state(stroke_->scan);
   dab.apply(s.current);
-  for (const auto& c : dab.changes) s.provenance[c.index] = kManualEdit;
+  for (const auto& c : dab.changes) s.provenance[c.index] = stroke_source_;
   stroke_->edit.merge(dab);
   emit changed(stroke_->scan);
 }
@@ -166,7 +167,7 @@ void LabelEditor::end_stroke(const QString& text) {
   if (stroke.edit.empty()) return;
   EditCommand::Part part{stroke.scan, std::move(stroke.edit), {}, {}};
   for (const auto& c : part.edit.changes) part.provenance_before.push_back(stroke_provenance_[c.index]);
-  part.provenance_after.assign(part.edit.size(), kManualEdit);
+  part.provenance_after.assign(part.edit.size(), stroke_source_);
   std::vector<EditCommand::Part> parts;
   parts.push_back(std::move(part));
   undo_->push(new EditCommand(*this, std::move(parts), text, true));

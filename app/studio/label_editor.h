@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 
+#include "core/editing/edited_labels.h"
 #include "core/editing/voxel_edit.h"
 #include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
@@ -46,11 +47,12 @@ class LabelEditor : public QObject {
   OccupancyGrid automatic_grid(size_t scan);
   bool has_file(size_t scan) const;
 
-  // One undo step changing one or more scans (empty edits are dropped).
-  // Returns false when nothing changes.
-  bool apply(std::map<size_t, VoxelEdit> edits, const QString& text);
+  // One undo step changing one or more scans (empty edits are dropped); the
+  // changed voxels take `provenance` (edited_labels.h: kManualEdit, or
+  // kAcceptedPrediction when the label came from OFFOcc). Returns false when nothing changes.
+  bool apply(std::map<size_t, VoxelEdit> edits, const QString& text, uint8_t provenance = kManualEdit);
   // A brush stroke: dabs change the grid at once and become one undo step at end_stroke.
-  void begin_stroke(size_t scan);
+  void begin_stroke(size_t scan, uint8_t provenance = kManualEdit);
   void stroke_dab(const VoxelEdit& dab);
   void end_stroke(const QString& text);
   bool stroking() const { return stroke_.has_value(); }
@@ -108,6 +110,7 @@ class LabelEditor : public QObject {
   };
   std::optional<Stroke> stroke_;
   std::vector<uint8_t> stroke_provenance_;  // the scan's provenance when the stroke began
+  uint8_t stroke_source_ = kManualEdit;              // the provenance the stroke's voxels take
 };
 
 }  // namespace wildocc
