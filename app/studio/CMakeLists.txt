@@ -1,9 +1,13 @@
 find_package(Qt5 REQUIRED COMPONENTS Widgets)
 set(CMAKE_AUTOMOC ON)
-add_library(wildocc_studio_ui STATIC main_window.cpp main_window_dataset.cpp main_window.h screenshot.cpp screenshot.h
-  label_editor.cpp label_editor.h edit_tools.cpp edit_tools.h)
+# The studio's window and its parts (everything here but main.cpp); the
+# folders are its architecture: actions/, session/, layers/, panels/, jobs/.
+file(GLOB_RECURSE WILDOCC_STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+list(REMOVE_ITEM WILDOCC_STUDIO_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(wildocc_studio_ui STATIC ${WILDOCC_STUDIO_SOURCES})
 target_link_libraries(wildocc_studio_ui PUBLIC wildocc_widgets)
 target_include_directories(wildocc_studio_ui PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(wildocc_studio_ui PRIVATE -Wall -Wextra)
 add_executable(wildocc-studio main.cpp)
 target_link_libraries(wildocc-studio PRIVATE wildocc_studio_ui)
 target_compile_definitions(wildocc-studio PRIVATE WILDOCC_VERSION="${PROJECT_VERSION}")

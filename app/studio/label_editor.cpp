@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "core/common/error.h"
+#include "core/editing/edit_history.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/propagation.h"
 #include "core/formats/occupancy_io.h"
@@ -221,6 +222,72 @@ void LabelEditor::save() {
   }
   undo_->setClean();
   emit dirty_changed(false);
+  write_history();
+}
+
+// The applied steps (the redo tail is not kept: the saved grids are where
+// the applied ones lead). A failure is not a failed save: the grids are on disk.
+void LabelEditor::write_history() {
+  EditHistory history;
+  for (int n = 0; n < undo_->index(); ++n) {
+    const auto* command = dynamic_cast<const EditCommand*>(undo_->command(n));
+    if (!command) continue;
+    EditStep step{command->text().toStdString(), {}};
+    for (const auto& p : command->parts()) {
+      const uint32_t frame = sequence_->frame(p.scan);
+      step.parts.push_back({frame, p.edit, p.provenance_before, p.provenance_after});
+      history.saved_hash[frame] = grid_hash(state(p.scan).saved);
+    }
+    history.steps.push_back(std::move(step));
+  }
+  try {
+    write_edit_history(edit_history_path(*dir_), history);
+  } catch (const std::exception& e) {
+    emit journal_failed(QString::fromStdString(e.what()));
+  }
+}
+
+QString LabelEditor::restore_history() {
+  if (!dir_ || !sequence_ || !fs::exists(edit_history_path(*dir_))) return {};
+  try {
+    const EditHistory history = read_edit_history(edit_history_path(*dir_));
+    for (const auto& [frame, hash] : history.saved_hash) {
+      const auto scan = sequence_->index_of_frame(frame);
+      if (!scan || grid_hash(state(*scan).saved) != hash)
+        return tr("undo history of this folder not restored: scan %1 changed since it was saved").arg(frame);
+    }
+    for (const EditStep& step : history.steps) {
+      std::vector<EditCommand::Part> parts;
+      for (const auto& p : step.parts)
+        parts.push_back({*sequence_->index_of_frame(p.frame), p.edit, p.provenance_before, p.provenance_after});
+      undo_->push(new EditCommand(*this, std::move(parts), QString::fromStdString(step.text), true));
+    }
+    undo_->setClean();
+    return history.steps.empty() ? QString() : tr("undo history restored: %1 steps").arg(history.steps.size());
+  } catch (const std::exception& e) {
+    return tr("undo history of this folder not restored: %1").arg(QString::fromStdString(e.what()));
+  }
+}
+
+size_t LabelEditor::save_as(const fs::path& folder) {
+  if (!dir_ || !sequence_) throw Error("no labels folder is open");
+  if (fs::exists(folder) && !fs::is_empty(folder)) throw Error(folder.string() + ": not empty; choose an empty or new folder");
+  fs::create_directories(folder);
+  size_t scans = 0;
+  for (const auto& entry : fs::directory_iterator(*dir_)) {
+    if (!entry.is_regular_file()) continue;  // .journal, .wildocc stay with the old folder
+    fs::copy_file(entry.path(), folder / entry.path().filename(), fs::copy_options::overwrite_existing);
+    scans += entry.path().extension() == ".npy" && entry.path().stem().string().find('.') == std::string::npos;
+  }
+  const fs::path old = *dir_;
+  dir_ = folder;
+  try {
+    save();
+  } catch (...) {
+    dir_ = old;
+    throw;
+  }
+  return scans;
 }
 
 void LabelEditor::schedule_journal() {

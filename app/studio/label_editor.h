@@ -69,8 +69,19 @@ class LabelEditor : public QObject {
   QUndoStack* undo_stack() const { return undo_; }
   bool dirty() const;
   std::vector<size_t> dirty_scans() const;
-  // Writes every dirty scan (atomic; the automatic grid kept on first save).
+  // Writes every dirty scan (atomic; the automatic grid kept on first save),
+  // then the undo history (core/editing/edit_history.h). On failure the files
+  // not yet written are the old ones and every edit stays here (dirty).
   void save();
+  // Copies the folder's files (grids, side files, grid.yaml; not the journal)
+  // into `folder`, writes every dirty scan there, and edits there from now on.
+  // Returns the number of scans in the new folder. Throws when `folder` is
+  // not empty or cannot be written; the open folder is then unchanged.
+  size_t save_as(const std::filesystem::path& folder);
+  // The undo steps saved with the folder's labels, back on the stack when the
+  // saved grids are still those they led to. Returns what the user should be
+  // told (steps restored, or why not), empty when there was no history.
+  QString restore_history();
   // Writes the journals now (the timer does it a few seconds after a change).
   void write_journals();
 
@@ -95,6 +106,7 @@ class LabelEditor : public QObject {
   void schedule_journal();
   friend class EditCommand;
   void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after, bool forward);
+  void write_history();
 
   const Sequence* sequence_ = nullptr;
   std::optional<std::filesystem::path> dir_;

@@ -1,12 +1,25 @@
-// The studio on a dataset root: the sequence chooser, and labels folders of a
-// whole dataset (OUT/<seq>/ of `wildocc generate ROOT --out OUT`).
+// Opening what the studio shows: a sequence, a dataset root and its sequence
+// chooser, a labels folder (one sequence's, or a whole dataset's OUT/<seq>/),
+// a folder to compare with. Each goes through the session's unsaved-edits
+// rule first and leaves what was open as it was when it fails.
 #include <QComboBox>
 #include <QLabel>
 #include <QMessageBox>
+#include <QPushButton>
+#include <QSettings>
 #include <QToolBar>
 
+#include "app/studio/actions/action_registry.h"
+#include "app/studio/jobs/offocc_controller.h"
+#include "app/studio/jobs/pipeline_controller.h"
+#include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
+#include "app/studio/panels/class_panel.h"
+#include "app/studio/panels/review_panel.h"
+#include "app/studio/panels/sequence_panel.h"
+#include "app/studio/session/studio_session.h"
 #include "core/rellis/dataset.h"
+#include "core/rellis/layout.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -21,78 +34,178 @@ void MainWindow::build_dataset_bar() {
   dataset_bar_->addWidget(sequence_chooser_);
   connect(sequence_chooser_, qOverload<int>(&QComboBox::activated), this, [this](int index) {
     try {
-      switch_sequence(index, true);
+      if (switch_sequence(index, true) && session_->dataset()) {  // refused or failed: the chooser shows the open one
+        const QSignalBlocker block(sequence_chooser_);
+        sequence_chooser_->setCurrentIndex(sequence_chooser_->findText(QString::fromStdString(sequence()->name()), Qt::MatchStartsWith));
+      }
     } catch (const std::exception& e) {
-      QMessageBox::critical(this, tr("Cannot open sequence"), QString::fromStdString(e.what()));
+      report(tr("Opening the sequence"), QString::fromStdString(e.what()));
     }
   });
   dataset_bar_->hide();
+  connect(pipeline_, &PipelineController::generated, this, [this](const QString& folder) {
+    if (editor_->dirty()) {  // edited while the job ran: keep the edits, leave the result for later
+      status_->setText(tr("ground truth of this window is in %1; not opened, to keep your unsaved edits (save, then open it)").arg(folder));
+      return;
+    }
+    if (auto error = open_labels(folder, false)) return status_->setText(*error);
+    world_folder_.reset();
+    update_world_layers();
+    status_->setText(tr("ground truth of this window in %1").arg(folder));
+  });
+  connect(pipeline_, &PipelineController::failed, this, [this](const QString& message, bool cancelled) {
+    status_->setText(message);
+    if (!cancelled && isVisible()) QMessageBox::critical(this, tr("Generation failed"), message);
+  });
 }
+
+std::optional<QString> MainWindow::refused(const QString& title, const QString& message, bool interactive) {
+  status_->setText(message);
+  if (interactive) QMessageBox::critical(this, title, message);
+  return message;
+}
+
+void MainWindow::set_labels_format(std::optional<OccupancyFormat> format) { session_->set_forced_labels_format(format); }
+void MainWindow::set_calibration_roots(std::vector<fs::path> roots) { session_->set_calibration_roots(std::move(roots)); }
 
 std::optional<QString> MainWindow::open_sequence(const QString& folder, bool interactive, const QString& sequence_name) {
   const std::string text = folder.toStdString();
   if (is_sequence_folder(text)) {
-    dataset_.reset();
-    dataset_labels_.reset();
+    if (auto error = open_single_sequence(folder, interactive)) return error;
+    session_->close_dataset();
     dataset_bar_->hide();
-    return open_single_sequence(folder, interactive);
+    return std::nullopt;
   }
+  if (!settle_unsaved_edits(interactive)) return tr("cancelled: unsaved edits (save or discard them first)");
+  const DatasetSelection* selection = nullptr;
   try {
-    dataset_ = std::make_unique<DatasetSelection>(select_dataset(text, open_options_));
+    selection = &session_->open_dataset(text);
   } catch (const std::exception& e) {
-    const QString message = QString::fromStdString(e.what());
-    if (interactive) QMessageBox::critical(this, tr("Cannot open sequence"), message);
-    return message;
+    return refused(tr("Cannot open sequence"), QString::fromStdString(e.what()), interactive);
   }
-  dataset_labels_.reset();
+  int chosen = -1;
+  for (size_t i = 0; i < selection->sequences.size(); ++i)
+    if (QString::fromStdString(selection->sequences[i].name) == sequence_name || (sequence_name.isEmpty() && chosen < 0)) chosen = static_cast<int>(i);
+  if (chosen < 0) return refused(tr("Cannot open sequence"), tr("%1: no sequence %2 in the dataset").arg(folder, sequence_name), interactive);
   sequence_chooser_->clear();
-  int chosen = 0;
-  for (size_t i = 0; i < dataset_->sequences.size(); ++i) {
-    const auto& s = dataset_->sequences[i];
+  for (const auto& s : selection->sequences) {
     const QString name = QString::fromStdString(s.name);
     sequence_chooser_->addItem(s.frames ? tr("%1 (%2 scans of the split)").arg(name).arg(s.frames->size()) : name);
-    if (name == sequence_name) chosen = static_cast<int>(i);
   }
-  if (!sequence_name.isEmpty() && sequence_chooser_->itemText(chosen).section(' ', 0, 0) != sequence_name)
-    return tr("%1: no sequence %2 in the dataset").arg(folder, sequence_name);
   dataset_bar_->show();
   return switch_sequence(chosen, interactive);
 }
 
 QStringList MainWindow::dataset_sequences() const {
   QStringList names;
-  if (dataset_)
-    for (const auto& s : dataset_->sequences) names << QString::fromStdString(s.name);
+  if (session_->dataset())
+    for (const auto& s : session_->dataset()->sequences) names << QString::fromStdString(s.name);
   return names;
 }
 
 std::optional<QString> MainWindow::switch_sequence(int index, bool interactive) {
-  if (!dataset_ || index < 0 || index >= static_cast<int>(dataset_->sequences.size()))
+  const DatasetSelection* dataset = session_->dataset();
+  if (!dataset || index < 0 || index >= static_cast<int>(dataset->sequences.size()))
     return tr("no sequence %1 in the dataset").arg(index);
-  const auto& s = dataset_->sequences[static_cast<size_t>(index)];
-  const auto labels = dataset_labels_;
+  const auto& s = dataset->sequences[static_cast<size_t>(index)];
+  const auto labels = session_->dataset_labels();
   if (auto error = open_single_sequence(QString::fromStdString(s.folder.string()), interactive)) return error;
   sequence_chooser_->setCurrentIndex(index);
   // The first scan of the split, when the dataset was opened with one.
   if (s.frames && !s.frames->empty())
-    if (auto first = sequence_->index_of_frame(*s.frames->begin())) show_scan(static_cast<int>(*first));
-  if (labels) {
-    dataset_labels_ = labels;
-    if (fs::is_directory(*labels / s.name)) return open_labels_folder(QString::fromStdString((*labels / s.name).string()), interactive);
-    return tr("%1: no labels for sequence %2").arg(QString::fromStdString(labels->string()), QString::fromStdString(s.name));
+    if (auto first = sequence()->index_of_frame(*s.frames->begin())) show_scan(static_cast<int>(*first));
+  if (!labels) return std::nullopt;
+  session_->set_dataset_labels(labels);
+  if (fs::is_directory(*labels / s.name)) return open_labels_folder(QString::fromStdString((*labels / s.name).string()), interactive);
+  return tr("%1: no labels for sequence %2").arg(QString::fromStdString(labels->string()), QString::fromStdString(s.name));
+}
+
+std::optional<QString> MainWindow::open_single_sequence(const QString& folder, bool interactive) {
+  if (!settle_unsaved_edits(interactive)) return tr("cancelled: unsaved edits (save or discard them first)");
+  try {
+    session_->open_sequence(folder.toStdString());
+  } catch (const std::exception& e) {
+    return refused(tr("Cannot open sequence"), QString::fromStdString(e.what()), interactive);
   }
+  after_sequence_opened(folder);
   return std::nullopt;
+}
+
+void MainWindow::after_sequence_opened(const QString& folder) {
+  class_panel_->set_grid(session_->grid_spec());
+  clip_panel_->set_grid(session_->grid_spec());
+  review_panel_->set_folder(std::nullopt);
+  offocc_->clear();
+  QSettings settings;
+  settings.setValue("last_sequence", folder);
+  QStringList recent = recent_sequences();
+  recent.removeAll(folder);
+  recent.prepend(folder);
+  settings.setValue("recent_sequences", QVariant(recent.mid(0, 8)));
+  update_recent_menu();
+  world_folder_.reset();
+  compare_world_folder_.reset();
+  QStringList names;
+  for (size_t i = 0; i < sequence()->size(); ++i) names << QString::fromStdString(layout::frame_name(sequence()->frame(i)));
+  sequence_panel_->set_scans(names);
+  if (sequence()->size() > 0) show_scan(0);
+  update_title();
+  actions_->update_enabled();
 }
 
 std::optional<QString> MainWindow::open_labels(const QString& folder, bool interactive) {
   const fs::path dir = folder.toStdString();
   // A dataset's labels: one folder per sequence, the open one's shown.
-  if (dataset_ && sequence_ && !fs::exists(dir / "grid.yaml") && fs::is_directory(dir / sequence_->name())) {
-    dataset_labels_ = dir;
-    return open_labels_folder(QString::fromStdString((dir / sequence_->name()).string()), interactive);
+  if (session_->dataset() && sequence() && !fs::exists(dir / "grid.yaml") && fs::is_directory(dir / sequence()->name())) {
+    if (auto error = open_labels_folder(QString::fromStdString((dir / sequence()->name()).string()), interactive)) return error;
+    session_->set_dataset_labels(dir);
+    return std::nullopt;
   }
-  dataset_labels_.reset();
-  return open_labels_folder(folder, interactive);
+  if (auto error = open_labels_folder(folder, interactive)) return error;
+  session_->set_dataset_labels(std::nullopt);
+  return std::nullopt;
+}
+
+std::optional<QString> MainWindow::open_labels_folder(const QString& folder, bool interactive) {
+  // A folder that cannot be opened is said so before any question about unsaved edits.
+  try {
+    StudioSession::check_labels(folder.toStdString());
+  } catch (const std::exception& e) {
+    return refused(tr("Cannot open labels"), QString::fromStdString(e.what()), interactive);
+  }
+  if (!settle_unsaved_edits(interactive)) return tr("cancelled: unsaved edits (save or discard them first)");
+  try {
+    session_->open_labels(folder.toStdString());
+  } catch (const std::exception& e) {
+    return refused(tr("Cannot open labels"), QString::fromStdString(e.what()), interactive);
+  }
+  world_folder_.reset();
+  after_labels_opened(interactive);
+  return std::nullopt;
+}
+
+void MainWindow::after_labels_opened(bool interactive) {
+  try {
+    review_panel_->set_folder(session_->labels_dir());
+  } catch (const std::exception& e) {
+    status_->setText(tr("review progress starts empty: %1").arg(QString::fromStdString(e.what())));
+  }
+  if (save_as_button_) save_as_button_->hide();
+  if (interactive) offer_recovery();
+  const QString history = editor_->restore_history();
+  set_voxel_source(VoxelSource::Labels);
+  if (!history.isEmpty()) status_->setText(history);
+}
+
+std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {
+  try {
+    session_->open_compare(folder.toStdString());
+  } catch (const std::exception& e) {
+    return refused(tr("Cannot open labels"), QString::fromStdString(e.what()), interactive);
+  }
+  compare_world_folder_.reset();
+  set_compare(true);
+  return std::nullopt;
 }
 
 }  // namespace wildocc

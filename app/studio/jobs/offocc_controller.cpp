@@ -1,0 +1,131 @@
+#include "app/studio/jobs/offocc_controller.h"
+
+#include <QSettings>
+#include <QTableWidget>
+#include <cmath>
+
+#include "app/studio/session/studio_session.h"
+#include "core/common/progress.h"
+#include "core/metrics/confusion.h"
+#include "core/ontology/ontology.h"
+#include "widgets/jobs/background_job.h"
+#ifdef WILDOCC_HAVE_TORCH
+#include "core/offocc/offocc_engine.h"
+#endif
+
+namespace wildocc {
+
+OffoccController::OffoccController(StudioSession& session, BackgroundJob& job, QObject* parent)
+    : QObject(parent), session_(session), job_(job) {}
+
+OffoccController::~OffoccController() = default;
+
+QTableWidget* OffoccController::build_table(QWidget* parent) {
+  table_ = new QTableWidget(parent);
+  table_->setColumnCount(2);
+  table_->setHorizontalHeaderLabels({tr("IoU this scan"), tr("IoU all run")});
+  QStringList rows{tr("geometry")};
+  for (const auto& cls : Ontology::default_ontology().occupancy_classes())
+    if (cls.id != kEmpty && cls.id != kIgnore) rows << QString::fromStdString(cls.name);
+  table_->setRowCount(static_cast<int>(rows.size()));
+  table_->setVerticalHeaderLabels(rows);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setFocusPolicy(Qt::NoFocus);
+  table_->setToolTip(tr("Click a class to show only its voxels in the prediction-against-truth layer"));
+  connect(table_, &QTableWidget::cellClicked, this, [this](int row, int) {
+    set_highlight(static_cast<uint8_t>(row == 0 || highlight_ == row ? 0 : row));  // rows follow class ids 1–8
+  });
+  update_table();
+  return table_;
+}
+
+void OffoccController::set_checkpoint(const QString& folder) { QSettings().setValue("offocc/checkpoint", folder); }
+
+const OccupancyGrid* OffoccController::prediction(size_t scan) const {
+  const auto it = predictions_.find(scan);
+  return it == predictions_.end() ? nullptr : &it->second;
+}
+
+void OffoccController::set_prediction(size_t scan, OccupancyGrid prediction) {
+  if (auto reference = session_.reference_grid(scan)) {
+    auto cm = std::make_unique<ConfusionMatrix>();
+    cm->add(*reference, prediction);
+    confusions_[scan] = std::move(cm);
+  }
+  predictions_[scan] = std::move(prediction);
+  update_table();
+  emit prediction_added(scan);
+}
+
+bool OffoccController::run(QString* why) {
+#ifdef WILDOCC_HAVE_TORCH
+  const QString checkpoint = QSettings().value("offocc/checkpoint").toString();
+  if (checkpoint.isEmpty()) {
+    *why = tr("choose an OFFOcc checkpoint first: Pipeline › Choose OFFOcc checkpoint");
+    return false;
+  }
+  if (!session_.has_scan() || job_.running()) {
+    *why = job_.running() ? tr("a job is running") : tr("open a sequence first");
+    return false;
+  }
+  const auto scan = static_cast<size_t>(session_.current_scan());
+  auto result = std::make_shared<OccupancyGrid>();
+  job_.start(tr("Running OFFOcc"), [result, ckpt = checkpoint.toStdString(), root = session_.seq().root(), scan](Progress& progress) {
+    progress.begin("OFFOcc forward", 1);
+    *result = predict_scan(ckpt, root, scan);
+    progress.end();
+  });
+  auto connection = std::make_shared<QMetaObject::Connection>();
+  *connection = connect(&job_, &BackgroundJob::finished, this, [this, result, scan, connection](bool ok, bool cancelled, const QString& error) {
+    disconnect(*connection);
+    try {
+      if (ok) set_prediction(scan, std::move(*result));
+      else emit failed(cancelled ? tr("OFFOcc run cancelled") : error, cancelled);
+    } catch (const std::exception& e) {
+      emit failed(QString::fromStdString(e.what()), false);
+    }
+  });
+  return true;
+#else
+  *why = tr("this studio was built without LibTorch: install libtorch-dev and rebuild");
+  return false;
+#endif
+}
+
+double OffoccController::iou(uint8_t cls, bool all_scans) const {
+  ConfusionMatrix sum;
+  for (const auto& [scan, cm] : confusions_) {
+    if (!all_scans && static_cast<int>(scan) != session_.current_scan()) continue;
+    for (int t = 0; t < 256; ++t)
+      for (int p = 0; p < 256; ++p)
+        if (const uint64_t n = cm->at(static_cast<uint8_t>(t), static_cast<uint8_t>(p))) sum.add(static_cast<uint8_t>(t), static_cast<uint8_t>(p), n);
+  }
+  if (sum.total() == 0) return std::nan("");
+  return 100 * (cls == 0 ? sum.geometry_iou() : sum.class_iou(cls));
+}
+
+void OffoccController::update_table() {
+  if (!table_) return;
+  for (int row = 0; row < table_->rowCount(); ++row)
+    for (int column = 0; column < 2; ++column) {
+      const double value = iou(static_cast<uint8_t>(row), column == 1);
+      auto* item = new QTableWidgetItem(std::isnan(value) ? QString("–") : QString::number(value, 'f', 1));
+      if (row == highlight_ && row != 0) item->setBackground(QColor(255, 230, 120));
+      table_->setItem(row, column, item);
+    }
+}
+
+void OffoccController::set_highlight(uint8_t cls) {
+  highlight_ = cls;
+  update_table();
+  emit highlight_changed(cls);
+}
+
+void OffoccController::clear() {
+  predictions_.clear();
+  confusions_.clear();
+  highlight_ = 0;
+  update_table();
+}
+
+}  // namespace wildocc

@@ -1,0 +1,57 @@
+#pragma once
+// OFFOcc in the studio: the checkpoint (setting offocc/checkpoint), a run on
+// the current scan in the background, the predictions kept per scan, and the
+// per-class IoU table (this scan / all scans run) against the ground truth.
+#include <QObject>
+#include <QString>
+#include <map>
+#include <memory>
+
+#include "core/grid/occupancy_grid.h"
+
+class QTableWidget;
+class QWidget;
+
+namespace wildocc {
+
+class BackgroundJob;
+class ConfusionMatrix;
+class StudioSession;
+
+class OffoccController : public QObject {
+  Q_OBJECT
+ public:
+  OffoccController(StudioSession& session, BackgroundJob& job, QObject* parent = nullptr);
+  ~OffoccController() override;
+
+  QTableWidget* build_table(QWidget* parent);
+  QTableWidget* table() const { return table_; }
+  void set_checkpoint(const QString& folder);
+  // Starts a run on the current scan; false with `why` when it cannot start.
+  bool run(QString* why);
+  void set_prediction(size_t scan, OccupancyGrid prediction);
+  const std::map<size_t, OccupancyGrid>& predictions() const { return predictions_; }
+  const OccupancyGrid* prediction(size_t scan) const;
+  // IoU (%) of a class for the current scan / over all scans run; NaN when undefined. Class 0: geometry.
+  double iou(uint8_t cls, bool all_scans) const;
+  uint8_t highlight() const { return highlight_; }
+  void set_highlight(uint8_t cls);
+  void update_table();
+  // Predictions belong to a sequence: forgotten when another opens.
+  void clear();
+
+ signals:
+  void prediction_added(size_t scan);
+  void highlight_changed(uint8_t cls);
+  void failed(const QString& message, bool cancelled);
+
+ private:
+  StudioSession& session_;
+  BackgroundJob& job_;
+  std::map<size_t, OccupancyGrid> predictions_;
+  std::map<size_t, std::unique_ptr<ConfusionMatrix>> confusions_;
+  uint8_t highlight_ = 0;
+  QTableWidget* table_ = nullptr;
+};
+
+}  // namespace wildocc

@@ -1,0 +1,186 @@
+// Label editing in the window: saving (and Save As when the folder's journal
+// cannot be written), the unsaved-edits prompt, crash recovery, the box and
+// window edits, and keeping the view in step with each edit.
+#include <QFileDialog>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QStatusBar>
+
+#include "app/studio/actions/action_registry.h"
+#include "app/studio/edit_tools.h"
+#include "app/studio/jobs/offocc_controller.h"
+#include "app/studio/label_editor.h"
+#include "app/studio/main_window.h"
+#include "app/studio/panels/class_panel.h"
+#include "app/studio/panels/review_panel.h"
+#include "app/studio/session/studio_session.h"
+#include "core/editing/voxel_selection.h"
+#include "core/pipeline/generate.h"
+#include "widgets/views/scene_view.h"
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+bool MainWindow::settle_unsaved_edits(bool interactive) {
+  if (editor_->stroking()) editor_->end_stroke(tr("Brush"));
+  return session_->settle_unsaved_edits(interactive, [this] { return save_labels(); });
+}
+
+bool MainWindow::save_labels(QString* error) {
+  try {
+    const size_t scans = editor_->dirty_scans().size();
+    editor_->save();
+    status_->setText(tr("saved %1 edited scans to %2").arg(scans).arg(QString::fromStdString(editor_->folder().value_or("").string())));
+    return true;
+  } catch (const std::exception& e) {
+    const QString message = QString::fromStdString(e.what());
+    if (error) *error = message;
+    status_->setText(tr("not saved: %1 — your edits are still here").arg(message));
+    if (isVisible() && !testAttribute(Qt::WA_DontShowOnScreen))
+      QMessageBox::critical(this, tr("Cannot save labels"), message + tr("\nYour edits are still here; the files on disk are the previous ones. "
+                                                                         "File › Save labels as… writes them to another folder."));
+    return false;
+  }
+}
+
+bool MainWindow::save_labels_as(const QString& folder, QString* error) {
+  try {
+    const size_t scans = editor_->save_as(folder.toStdString());
+    session_->relocate_labels(folder.toStdString());  // the copy is the folder being edited now; nothing is re-read
+    review_panel_->keep_in(folder.toStdString());
+    status_->setText(tr("saved all %1 scans to %2; editing there").arg(scans).arg(folder));
+    if (save_as_button_) save_as_button_->hide();
+    return true;
+  } catch (const std::exception& e) {
+    const QString message = QString::fromStdString(e.what());
+    if (error) *error = message;
+    status_->setText(tr("not saved to %1: %2 — your edits are still here").arg(folder, message));
+    return false;
+  }
+}
+
+void MainWindow::choose_save_as() {
+  const QString folder = QFileDialog::getExistingDirectory(this, tr("Save the labels into another (empty) folder"));
+  if (!folder.isEmpty()) save_labels_as(folder);
+}
+
+// The journal protects unsaved edits against a crash; when it cannot be
+// written the edits are still in memory, and the user is told once and
+// offered another folder.
+void MainWindow::on_journal_failed(const QString& message) {
+  status_->setText(tr("Unsaved edits are NOT journaled (%1): they are kept in memory; save with Ctrl+S, "
+                      "or Save labels as… another folder").arg(message));
+  // Made on the first failure only: a button in the status bar, even hidden, makes it taller.
+  if (!save_as_button_) {
+    save_as_button_ = new QPushButton(tr("Save labels as…"), this);
+    save_as_button_->setObjectName("save_as_offer");
+    save_as_button_->setToolTip(tr("The journal cannot be written here: save every scan to another folder and edit there"));
+    statusBar()->addPermanentWidget(save_as_button_);
+    connect(save_as_button_, &QPushButton::clicked, this, [this] { choose_save_as(); });
+  }
+  save_as_button_->show();
+}
+
+void MainWindow::offer_recovery() {
+  const auto pending = editor_->pending_recovery();
+  if (pending.empty()) return;
+  const auto answer = QMessageBox::question(
+      this, tr("Restore unsaved edits?"),
+      tr("The studio stopped before saving edits of %1 scans in this folder. Restore them?").arg(pending.size()),
+      QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+  if (answer == QMessageBox::Yes) {
+    QStringList skipped;
+    const size_t voxels = editor_->restore(&skipped);
+    status_->setText(tr("restored %1 edited voxels").arg(voxels));
+    if (!skipped.isEmpty()) QMessageBox::warning(this, tr("Some edits were not restored"), skipped.join("\n"));
+  } else {
+    editor_->discard_recovery();
+  }
+}
+
+void MainWindow::update_edit_context() {
+  const bool editable = source_ == VoxelSource::Labels && session_->editable();
+  edit_tools_->set_context(editable ? std::optional<size_t>(current_scan()) : std::nullopt, session_->grid_spec(),
+                           [this] { return scene_view_->voxel_filter(); }, [this] { return class_panel_->lock_rules(); });
+}
+
+void MainWindow::on_edited(size_t scan) {
+  if (static_cast<int>(scan) != current_scan()) return;
+  try {
+    if (source_ == VoxelSource::Labels) {
+      grid_ = editor_->grid(scan);  // a copy: the view keeps a pointer to grid_
+      grid_loaded_ = true;
+      scene_view_->show_voxels(&grid_, session_->grid_spec(), occupancy_palette(sequence()->ontology()));
+      update_legend();
+    } else if (source_ == VoxelSource::Edits || source_ == VoxelSource::PredictionDiff) {  // the diff's reference changed
+      load_grid();
+    }
+  } catch (const std::exception& e) {
+    report(tr("Showing the edit"), QString::fromStdString(e.what()));
+  }
+}
+
+namespace {
+// TEMPORARY until the core version lands (core/editing/voxel_edit.h).
+VoxelEdit prediction_edit_stand_in(const OccupancyGrid& grid, const OccupancyGrid& prediction, const std::vector<uint32_t>& voxels,
+                                   const EditRules& rules) {
+  VoxelEdit edit;
+  for (uint32_t v : voxels) {
+    const uint8_t now = grid.labels()[v], predicted = prediction.labels()[v];
+    if (now != predicted && rules.allows(now)) edit.changes.push_back({v, now, predicted});
+  }
+  return edit;
+}
+
+QString not_editable() { return QObject::tr("box edits work on the generated labels layer (L) of an opened labels folder"); }
+}  // namespace
+
+bool MainWindow::edit_box(bool clear) {
+  if (source_ != VoxelSource::Labels || !session_->editable()) {
+    status_->setText(not_editable());
+    return false;
+  }
+  const auto [lo, hi] = clip_panel_->spun_box();
+  const auto scan = static_cast<size_t>(current_scan());
+  const uint8_t label = clear ? kEmpty : edit_tools_->label();
+  return editor_->apply({{scan, make_label_edit(editor_->grid(scan), select_box(session_->grid_spec(), lo, hi), label, edit_tools_->rules(), true)}},
+                        clear ? tr("Clear box") : tr("Relabel box"));
+}
+
+bool MainWindow::accept_prediction_in_box() {
+  if (source_ != VoxelSource::Labels || !session_->editable()) {
+    status_->setText(not_editable());
+    return false;
+  }
+  const auto scan = static_cast<size_t>(current_scan());
+  const OccupancyGrid* prediction = offocc_->prediction(scan);
+  if (!prediction) {
+    status_->setText(tr("no OFFOcc prediction for this scan to accept: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
+    return false;
+  }
+  const auto [lo, hi] = clip_panel_->spun_box();
+  const VoxelEdit edit = prediction_edit_stand_in(editor_->grid(scan), *prediction, select_box(session_->grid_spec(), lo, hi), edit_tools_->rules());
+  return editor_->apply({{scan, edit}}, tr("Accept prediction in box"), kAcceptedPrediction);
+}
+
+size_t MainWindow::apply_last_edit_to_window(bool confirm) {
+  if (!session_->editable() || !session_->labels_dir()) return 0;
+  const auto scan = static_cast<size_t>(current_scan());
+  const auto [first, last] = window_of_scan(*session_->labels_dir(), *sequence(), scan);
+  LabelEditor::Preview preview = editor_->preview_propagation(scan, first, last, edit_tools_->rules());
+  if (preview.edits.empty()) {
+    status_->setText(tr("the last edit of this scan changes nothing in the other scans of its window"));
+    return 0;
+  }
+  if (confirm && QMessageBox::question(this, tr("Apply to window"),
+                                       tr("The last edit changes %1 voxels in %2 other scans of scans %3–%4. Apply?")
+                                           .arg(preview.voxels).arg(preview.edits.size()).arg(first).arg(last - 1)) != QMessageBox::Yes)
+    return 0;
+  const size_t voxels = preview.voxels, scans = preview.edits.size();
+  editor_->apply(std::move(preview.edits), tr("Apply to window: %1 voxels in %2 scans").arg(voxels).arg(scans));
+  status_->setText(tr("applied to the window: %1 voxels in %2 scans (one undo step)").arg(voxels).arg(scans));
+  return voxels;
+}
+
+}  // namespace wildocc

@@ -1,0 +1,27 @@
+#pragma once
+// The Sequence dock: the scan list and the timeline under it.
+#include <QWidget>
+
+class QListWidget;
+class QSlider;
+
+namespace wildocc {
+
+class SequencePanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SequencePanel(QWidget* parent = nullptr);
+  void set_scans(const QStringList& names);
+  // Shows `index` as current without emitting scan_chosen.
+  void set_current(int index);
+  QListWidget* list() const { return list_; }
+
+ signals:
+  void scan_chosen(int index);
+
+ private:
+  QListWidget* list_ = nullptr;
+  QSlider* timeline_ = nullptr;
+};
+
+}  // namespace wildocc
