@@ -84,7 +84,18 @@ MainWindow::~MainWindow() = default;
 // a dialog when the window is on screen. The studio and the edits stay.
 void MainWindow::report(const QString& what, const QString& error) {
   status_->setText(tr("%1 failed: %2").arg(what, error));
-  if (isVisible() && !testAttribute(Qt::WA_DontShowOnScreen)) QMessageBox::warning(this, tr("WildOcc Studio"), status_->text());
+  notify(tr("WildOcc Studio"), status_->text());
+}
+
+// A box beside the window that does not block it: the user reads it while
+// the studio (and their edits) carry on.
+void MainWindow::notify(const QString& title, const QString& text) {
+  if (!isVisible()) return;
+  auto* box = new QMessageBox(QMessageBox::Warning, title, text, QMessageBox::Ok, this);
+  box->setObjectName("notification");
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->setModal(false);
+  box->show();
 }
 
 QDockWidget* MainWindow::add_dock(const QString& title, const char* name, QWidget* widget, Qt::DockWidgetArea area) {
@@ -147,7 +158,7 @@ void MainWindow::build_docks() {
   });
   connect(offocc_, &OffoccController::failed, this, [this](const QString& message, bool cancelled) {
     status_->setText(message);
-    if (!cancelled && isVisible()) QMessageBox::critical(this, tr("OFFOcc failed"), message);
+    if (!cancelled) notify(tr("OFFOcc failed"), message);
   });
   resizeDocks({sequence_dock, camera_dock}, {200, 420}, Qt::Horizontal);
 }

@@ -180,6 +180,7 @@ class MainWindow : public QMainWindow {
   VoxelFilter legend_filter() const;
   void update_world_layers();
   void report(const QString& what, const QString& error);
+  void notify(const QString& title, const QString& text);
   void closeEvent(QCloseEvent* event) override;
 
   StudioSession* session_ = nullptr;

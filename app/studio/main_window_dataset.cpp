@@ -55,7 +55,7 @@ void MainWindow::build_dataset_bar() {
   });
   connect(pipeline_, &PipelineController::failed, this, [this](const QString& message, bool cancelled) {
     status_->setText(message);
-    if (!cancelled && isVisible()) QMessageBox::critical(this, tr("Generation failed"), message);
+    if (!cancelled) notify(tr("Generation failed"), message);
   });
 }
 

@@ -37,8 +37,7 @@ bool MainWindow::save_labels(QString* error) {
     const QString message = QString::fromStdString(e.what());
     if (error) *error = message;
     status_->setText(tr("not saved: %1 — your edits are still here").arg(message));
-    if (isVisible() && !testAttribute(Qt::WA_DontShowOnScreen))
-      QMessageBox::critical(this, tr("Cannot save labels"), message + tr("\nYour edits are still here; the files on disk are the previous ones. "
+    notify(tr("Cannot save labels"), message + tr("\nYour edits are still here; the files on disk are the previous ones. "
                                                                          "File › Save labels as… writes them to another folder."));
     return false;
   }

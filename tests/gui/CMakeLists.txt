@@ -46,3 +46,10 @@ target_compile_definitions(test_release_studio PRIVATE WILDOCC_STUDIO="$<TARGET_
 add_dependencies(test_release_studio wildocc-studio wildocc-render)
 add_test(NAME test_release_studio COMMAND test_release_studio)
 set_tests_properties(test_release_studio PROPERTIES LABELS gui)
+
+# The faults of a labeller's day through the real window (docs/studio.md).
+add_executable(test_studio_faults test_studio_faults.cpp studio_driver.h)
+target_link_libraries(test_studio_faults PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+target_compile_definitions(test_studio_faults PRIVATE WILDOCC_SCREENSHOT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME test_studio_faults COMMAND test_studio_faults)
+set_tests_properties(test_studio_faults PROPERTIES LABELS gui)
