@@ -1,7 +1,12 @@
 #include "core/grid/voxel_geometry.h"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/common/error.h"
 
 namespace wildocc {
 
@@ -23,12 +28,16 @@ constexpr FaceDef kFaces[6] = {
 }  // namespace
 
 VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter) {
+  return exposed_faces(grid, spec, filter, {0, 0, 0}, spec.dims);
+}
+
+VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter, const VoxelIndex& lo,
+                         const VoxelIndex& hi) {
   VoxelFaces out;
-  const auto& d = spec.dims;
   auto shown = [&](int i, int j, int k) { return grid.contains(i, j, k) && filter.shows(grid.at(i, j, k), i, j, k); };
-  for (int i = 0; i < d[0]; ++i)
-    for (int j = 0; j < d[1]; ++j)
-      for (int k = 0; k < d[2]; ++k) {
+  for (int i = lo[0]; i < hi[0]; ++i)
+    for (int j = lo[1]; j < hi[1]; ++j)
+      for (int k = lo[2]; k < hi[2]; ++k) {
         if (!shown(i, j, k)) continue;
         const uint8_t label = grid.at(i, j, k);
         const auto voxel = static_cast<uint32_t>(spec.linear_index(i, j, k));
@@ -40,6 +49,84 @@ VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const 
           out.voxels.push_back(voxel);
         }
       }
+  return out;
+}
+
+void ChunkedFaces::clear() {
+  grid_ = {};
+  chunk_dims_ = {0, 0, 0};
+  chunks_.clear();
+  faces_ = 0;
+}
+
+void ChunkedFaces::reset(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter) {
+  if (grid.dims() != spec.dims) throw Error("grid and spec dims differ");
+  grid_ = grid;
+  spec_ = spec;
+  filter_ = filter;
+  for (int a = 0; a < 3; ++a) chunk_dims_[a] = (spec.dims[a] + chunk_ - 1) / chunk_;
+  chunks_.assign(static_cast<size_t>(chunk_dims_[0]) * chunk_dims_[1] * chunk_dims_[2], {});
+  std::vector<size_t> all(chunks_.size());
+  for (size_t c = 0; c < all.size(); ++c) all[c] = c;
+  rebuild(all);
+}
+
+size_t ChunkedFaces::chunk_of(int i, int j, int k) const {
+  return (static_cast<size_t>(i / chunk_) * chunk_dims_[1] + j / chunk_) * chunk_dims_[2] + k / chunk_;
+}
+
+std::pair<VoxelIndex, VoxelIndex> ChunkedFaces::chunk_box(size_t c) const {
+  const int ck = static_cast<int>(c % chunk_dims_[2]);
+  const int cj = static_cast<int>(c / chunk_dims_[2] % chunk_dims_[1]);
+  const int ci = static_cast<int>(c / chunk_dims_[2] / chunk_dims_[1]);
+  const VoxelIndex lo{ci * chunk_, cj * chunk_, ck * chunk_};
+  VoxelIndex hi;
+  for (int a = 0; a < 3; ++a) hi[a] = std::min(lo[a] + chunk_, spec_.dims[a]);
+  return {lo, hi};
+}
+
+void ChunkedFaces::rebuild(const std::vector<size_t>& chunks) {
+  // Chunks are independent, each written by one task: the result does not
+  // depend on the schedule. A full reset of a dense grid halves on 2 cores.
+  tbb::parallel_for(size_t(0), chunks.size(), [&](size_t n) {
+    const auto [lo, hi] = chunk_box(chunks[n]);
+    chunks_[chunks[n]] = exposed_faces(grid_, spec_, filter_, lo, hi);
+  });
+  faces_ = 0;
+  for (const VoxelFaces& f : chunks_) faces_ += f.face_count();
+}
+
+ChunkedFaces::Update ChunkedFaces::update(const OccupancyGrid& grid) {
+  if (grid.dims() != grid_.dims()) throw Error("the grid's dims changed since the chunks were built");
+  std::vector<uint8_t> changed(chunks_.size(), 0), rebuilt(chunks_.size(), 0);
+  const auto& now = grid.labels();
+  auto& before = grid_.labels();
+  const int nj = spec_.dims[1], nk = spec_.dims[2];
+  for (auto at = std::mismatch(now.begin(), now.end(), before.begin()); at.first != now.end();
+       at = std::mismatch(at.first + 1, now.end(), at.second + 1)) {
+    const auto v = static_cast<size_t>(at.first - now.begin());
+    *at.second = *at.first;
+    const int k = static_cast<int>(v % nk), j = static_cast<int>(v / nk % nj), i = static_cast<int>(v / nk / nj);
+    const size_t c = chunk_of(i, j, k);
+    changed[c] = rebuilt[c] = 1;
+    // The voxel's six faces are shared with its neighbours: one across a
+    // chunk border changes that chunk's faces too.
+    const VoxelIndex v3{i, j, k};
+    for (int a = 0; a < 3; ++a) {
+      for (int step : {-1, +1}) {
+        VoxelIndex n = v3;
+        n[a] += step;
+        if (n[a] < 0 || n[a] >= spec_.dims[a] || n[a] / chunk_ == v3[a] / chunk_) continue;
+        rebuilt[chunk_of(n[0], n[1], n[2])] = 1;
+      }
+    }
+  }
+  Update out;
+  for (size_t c = 0; c < chunks_.size(); ++c) {
+    if (changed[c]) out.changed.push_back(c);
+    if (rebuilt[c]) out.rebuilt.push_back(c);
+  }
+  rebuild(out.rebuilt);
   return out;
 }
 

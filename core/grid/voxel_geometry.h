@@ -30,6 +30,7 @@ struct VoxelFilter {
            k <= box_max[2] && k <= k_max;
   }
   bool shows(uint8_t label, int i, int j, int k) const { return visible[label] && in_box(i, j, k); }
+  bool operator==(const VoxelFilter& other) const = default;
   bool clips() const { return box_min != VoxelIndex{0, 0, 0} || box_max[0] < (1 << 30) || box_max[1] < (1 << 30) || box_max[2] < (1 << 30); }
 };
 
@@ -41,6 +42,53 @@ struct VoxelFaces {
 };
 
 VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter);
+// The faces of the voxels in [lo, hi) only (neighbours outside the box still
+// hide faces): the same faces, in the same order, as the whole-grid call
+// gives for those voxels.
+VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter, const VoxelIndex& lo,
+                         const VoxelIndex& hi);
+
+// A grid's exposed faces kept per chunk (blocks of chunk³ voxels), so an edit
+// rebuilds only the chunks whose faces it can change: those holding a changed
+// voxel and, for a voxel on a chunk's border, the chunk across that border
+// (the shared face appears or disappears there). Keeps a copy of the labels to
+// find what changed; spec and filter stay those of the last reset.
+class ChunkedFaces {
+ public:
+  explicit ChunkedFaces(int chunk = 16) : chunk_(chunk) {}
+  int chunk_size() const { return chunk_; }
+  // Rebuilds every chunk.
+  void reset(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter);
+  void clear();
+  struct Update {
+    std::vector<size_t> changed;  // chunks holding a changed voxel (ascending)
+    std::vector<size_t> rebuilt;  // those and their neighbours across a changed border voxel (ascending)
+  };
+  // `grid` has the dims of the last reset.
+  Update update(const OccupancyGrid& grid);
+
+  bool empty() const { return chunks_.empty(); }
+  const VoxelIndex& chunk_dims() const { return chunk_dims_; }
+  size_t chunk_count() const { return chunks_.size(); }
+  const VoxelFaces& chunk(size_t c) const { return chunks_[c]; }
+  size_t chunk_of(int i, int j, int k) const;
+  // The chunk's voxel box [lo, hi).
+  std::pair<VoxelIndex, VoxelIndex> chunk_box(size_t c) const;
+  size_t face_count() const { return faces_; }
+  const OccupancyGrid& grid() const { return grid_; }
+  const GridSpec& spec() const { return spec_; }
+  const VoxelFilter& filter() const { return filter_; }
+
+ private:
+  void rebuild(const std::vector<size_t>& chunks);
+  int chunk_;
+  OccupancyGrid grid_;
+  GridSpec spec_;
+  VoxelFilter filter_;
+  VoxelIndex chunk_dims_{0, 0, 0};
+  std::vector<VoxelFaces> chunks_;
+  size_t faces_ = 0;
+};
 
 struct VoxelHit {
   VoxelIndex voxel;

@@ -2,6 +2,10 @@
 // and pick logic, testable without a GPU.
 #include <QtTest/QtTest>
 
+#include <algorithm>
+#include <random>
+#include <tuple>
+
 #include "core/grid/grid_lod.h"
 #include "core/grid/voxel_geometry.h"
 #include "core/rellis/projection.h"
@@ -11,6 +15,53 @@ using namespace wildocc;
 
 namespace {
 GridSpec grid() { return GridSpec::from_range({0, -1, -1, 2, 1, 1}, 0.2); }  // 10×10×10
+
+// A face as a comparable value: voxel, label, corners.
+using Face = std::tuple<uint32_t, uint8_t, std::array<float, 12>>;
+std::vector<Face> face_set(const std::vector<const VoxelFaces*>& parts) {
+  std::vector<Face> out;
+  for (const VoxelFaces* faces : parts)
+    for (size_t f = 0; f < faces->face_count(); ++f) {
+      std::array<float, 12> corners;
+      for (size_t c = 0; c < 4; ++c)
+        for (int a = 0; a < 3; ++a) corners[3 * c + a] = faces->corners[4 * f + c][a];
+      out.emplace_back(faces->voxels[f], faces->labels[f], corners);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<Face> chunk_faces(const ChunkedFaces& chunks) {
+  std::vector<const VoxelFaces*> parts;
+  for (size_t c = 0; c < chunks.chunk_count(); ++c) parts.push_back(&chunks.chunk(c));
+  return face_set(parts);
+}
+
+// One round of edits: random voxels, voxels on a chunk border (either side),
+// and a brush-like ball; labels include empty and ignore.
+void random_edits(OccupancyGrid& occ, int chunk, std::mt19937& rng) {
+  const VoxelIndex d = occ.dims();
+  auto label = [&] {
+    const int r = static_cast<int>(rng() % 11);
+    return static_cast<uint8_t>(r == 9 ? 255 : r == 10 ? 0 : r);
+  };
+  auto coord = [&](int a) { return static_cast<int>(rng() % static_cast<unsigned>(d[static_cast<size_t>(a)])); };
+  for (int n = 0; n < 3; ++n) occ.set(coord(0), coord(1), coord(2), label());
+  for (int n = 0; n < 4; ++n) {
+    VoxelIndex v{coord(0), coord(1), coord(2)};
+    const int a = static_cast<int>(rng() % 3);
+    const int border = chunk * static_cast<int>(1 + rng() % static_cast<unsigned>(std::max(1, (d[static_cast<size_t>(a)] - 1) / chunk)));
+    v[static_cast<size_t>(a)] = std::min(d[static_cast<size_t>(a)] - 1, border - static_cast<int>(rng() % 2));
+    occ.set(v[0], v[1], v[2], label());
+  }
+  const VoxelIndex c{coord(0), coord(1), coord(2)};
+  const uint8_t paint = label();
+  for (int i = c[0] - 2; i <= c[0] + 2; ++i)
+    for (int j = c[1] - 2; j <= c[1] + 2; ++j)
+      for (int k = c[2] - 2; k <= c[2] + 2; ++k)
+        if (occ.contains(i, j, k) && (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]) <= 4)
+          occ.set(i, j, k, paint);
+}
 }  // namespace
 
 class TestVoxelGeometry : public QObject {
@@ -106,6 +157,55 @@ class TestVoxelGeometry : public QObject {
     QCOMPARE(hit->voxel[2], 0);
     const Eigen::Vector3d p = Eigen::Vector3d(0.1, -0.9, 1.5) + Eigen::Vector3d(1, 1, -2).normalized() * hit->distance;
     QCOMPARE(*g.voxel_of(p + Eigen::Vector3d(1, 1, -2).normalized() * 1e-6), hit->voxel);
+  }
+
+  void a_sub_box_gives_the_whole_grids_faces_of_its_voxels() {
+    const GridSpec g = grid();
+    OccupancyGrid occ(g.dims);
+    std::mt19937 rng(3);
+    for (auto& l : occ.labels()) l = rng() % 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
+    const VoxelFaces whole = exposed_faces(occ, g, {});
+    const VoxelFaces left = exposed_faces(occ, g, {}, {0, 0, 0}, {4, 10, 10});
+    const VoxelFaces right = exposed_faces(occ, g, {}, {4, 0, 0}, {10, 10, 10});
+    QCOMPARE(left.face_count() + right.face_count(), whole.face_count());
+    QVERIFY(face_set({&left, &right}) == face_set({&whole}));
+  }
+
+  // The view's incremental path: after random edits (many on chunk borders),
+  // the chunks hold exactly the faces a full rebuild gives, under filters.
+  void chunked_faces_follow_edits_exactly() {
+    const GridSpec g = GridSpec::from_range({0, -2.8, -2, 7.4, 3.0, 2.2}, 0.2);  // 37×29×21: partial chunks
+    VoxelFilter hidden_class;
+    hidden_class.visible[3] = false;
+    VoxelFilter slice;
+    slice.k_max = 11;
+    VoxelFilter box;
+    box.box_min = {3, 7, 2};
+    box.box_max = {30, 20, 15};
+    VoxelFilter all = box;
+    all.visible[5] = false;
+    all.k_max = 9;
+    int filter_index = 0;
+    for (const VoxelFilter& filter : {VoxelFilter{}, hidden_class, slice, box, all}) {
+      std::mt19937 rng(11 + filter_index++);
+      OccupancyGrid occ(g.dims);
+      for (auto& l : occ.labels()) l = rng() % 5 < 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
+      ChunkedFaces chunks(8);
+      chunks.reset(occ, g, filter);
+      QCOMPARE(chunks.chunk_dims(), (VoxelIndex{5, 4, 3}));
+      const VoxelFaces initial = exposed_faces(occ, g, filter);
+      QVERIFY(chunk_faces(chunks) == face_set({&initial}));
+      for (int round = 0; round < 60; ++round) {
+        random_edits(occ, chunks.chunk_size(), rng);
+        const ChunkedFaces::Update update = chunks.update(occ);
+        QVERIFY(std::includes(update.rebuilt.begin(), update.rebuilt.end(), update.changed.begin(), update.changed.end()));
+        QVERIFY(chunks.grid() == occ);
+        const VoxelFaces full = exposed_faces(occ, g, filter);
+        QCOMPARE(chunks.face_count(), full.face_count());
+        if (chunk_faces(chunks) != face_set({&full}))
+          QFAIL(qPrintable(QString("filter %1, round %2: chunk faces differ from a full rebuild").arg(filter_index - 1).arg(round)));
+      }
+    }
   }
 
   void points_project_through_the_calibration() {
