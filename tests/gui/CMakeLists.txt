@@ -46,3 +46,8 @@ target_compile_definitions(test_release_studio PRIVATE WILDOCC_STUDIO="$<TARGET_
 add_dependencies(test_release_studio wildocc-studio wildocc-render)
 add_test(NAME test_release_studio COMMAND test_release_studio)
 set_tests_properties(test_release_studio PROPERTIES LABELS gui)
+
+# SceneLayers' chunked voxel faces across edits and brush strokes (no rendering).
+add_executable(test_scene_layers test_scene_layers.cpp)
+target_link_libraries(test_scene_layers PRIVATE wildocc_widgets wildocc_test_support Qt5::Test)
+add_test(NAME test_scene_layers COMMAND test_scene_layers)

@@ -11,6 +11,8 @@
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkMatrix4x4.h>
 
@@ -18,6 +20,7 @@
 #include <cmath>
 
 #include <algorithm>
+#include <utility>
 
 #include "core/grid/grid_lod.h"
 
@@ -48,11 +51,20 @@ struct SceneLayers::Impl {
   vtkNew<vtkPolyData> voxels;
   vtkNew<vtkPolyDataMapper> voxel_mapper;
   vtkNew<vtkActor> voxel_actor;
-  vtkNew<vtkPolyData> coarse_voxels;  // the lighter stand-in while the camera moves
+  vtkNew<vtkPolyData> coarse_voxels;  // the lighter stand-in while the camera moves or a stroke paints
   vtkNew<vtkPolyDataMapper> coarse_mapper;
   vtkNew<vtkActor> coarse_actor;
-  size_t coarse_faces = 0;
-  bool interacting = false, voxels_on = true;
+  vtkNew<vtkPolyData> focus_voxels;  // a stroke's chunks at full resolution, over the stand-in
+  vtkNew<vtkPolyDataMapper> focus_mapper;
+  vtkNew<vtkActor> focus_actor;
+  size_t coarse_faces = 0, focus_faces = 0;
+  bool interacting = false, voxels_on = true, stroking = false;
+  // The faces by chunk; the polydata above are filled from them when drawn.
+  ChunkedFaces fine{kChunk};
+  ChunkedFaces coarse{kChunk / 2};  // of the factor-2 stand-in: its chunk c covers fine chunk c
+  Palette palette{};
+  std::vector<uint8_t> focus;  // per fine chunk: changed by the current stroke
+  bool fine_stale = false, coarse_stale = true;
   vtkNew<vtkPolyData> guides;
   vtkNew<vtkPolyDataMapper> guide_mapper;
   vtkNew<vtkActor> guide_actor;
@@ -90,6 +102,14 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->coarse_actor->SetMapper(impl_->coarse_mapper);
   impl_->coarse_actor->SetVisibility(false);
   impl_->renderer->AddActor(impl_->coarse_actor);
+  impl_->focus_mapper->SetInputData(impl_->focus_voxels);
+  impl_->focus_mapper->SetColorModeToDirectScalars();
+  impl_->focus_mapper->SetScalarModeToUseCellData();
+  impl_->focus_actor->SetMapper(impl_->focus_mapper);
+  impl_->focus_actor->SetVisibility(false);
+  impl_->focus_actor->GetProperty()->BackfaceCullingOn();
+  impl_->coarse_actor->GetProperty()->BackfaceCullingOn();
+  impl_->renderer->AddActor(impl_->focus_actor);
   impl_->guide_mapper->SetInputData(impl_->guides);
   impl_->guide_actor->SetMapper(impl_->guide_mapper);
   impl_->guide_actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
@@ -282,49 +302,136 @@ void SceneLayers::rebuild_colors() {
 }
 
 namespace {
-// One quad per exposed face, coloured by its voxel's label.
-size_t fill_faces(vtkPolyData* data, const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette,
-                  const VoxelFilter& filter) {
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkCellArray> quads;
+// One quad per face of the listed chunks, coloured by its voxel's label.
+// The arrays are written in place, not cell by cell.
+size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vector<size_t>& chunks, const Palette& palette) {
+  size_t count = 0;
+  for (size_t c : chunks) count += faces.chunk(c).face_count();
+  vtkNew<vtkFloatArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(static_cast<vtkIdType>(4 * count));
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(count + 1));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(4 * count));
   vtkNew<vtkUnsignedCharArray> colors;
   colors->SetNumberOfComponents(3);
-  size_t count = 0;
-  if (grid) {
-    const VoxelFaces faces = exposed_faces(*grid, spec, filter);
-    count = faces.face_count();
-    points->SetNumberOfPoints(static_cast<vtkIdType>(faces.corners.size()));
-    for (size_t c = 0; c < faces.corners.size(); ++c)
-      points->SetPoint(static_cast<vtkIdType>(c), faces.corners[c].x(), faces.corners[c].y(), faces.corners[c].z());
-    colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
-    for (size_t f = 0; f < count; ++f) {
-      const vtkIdType ids[4] = {static_cast<vtkIdType>(4 * f), static_cast<vtkIdType>(4 * f + 1),
-                                static_cast<vtkIdType>(4 * f + 2), static_cast<vtkIdType>(4 * f + 3)};
-      quads->InsertNextCell(4, ids);
-      const Rgb rgb = palette[faces.labels[f]];
-      const unsigned char tuple[3] = {rgb[0], rgb[1], rgb[2]};
-      colors->SetTypedTuple(static_cast<vtkIdType>(f), tuple);
+  colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
+  float* p = xyz->GetPointer(0);
+  unsigned char* rgb = colors->GetPointer(0);
+  vtkIdType f = 0;
+  for (size_t c : chunks) {
+    const VoxelFaces& chunk = faces.chunk(c);
+    for (const Eigen::Vector3f& corner : chunk.corners) p = std::copy(corner.data(), corner.data() + 3, p);
+    for (uint8_t label : chunk.labels) {
+      offsets->SetValue(f, 4 * f);
+      for (vtkIdType n = 0; n < 4; ++n) connectivity->SetValue(4 * f + n, 4 * f + n);
+      rgb = std::copy(palette[label].begin(), palette[label].end(), rgb);
+      ++f;
     }
   }
+  offsets->SetValue(f, 4 * f);
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  vtkNew<vtkCellArray> quads;
+  quads->SetData(offsets, connectivity);
   data->SetPoints(points);
   data->SetPolys(quads);
   data->GetCellData()->SetScalars(colors);
   data->Modified();
   return count;
 }
+
+std::vector<size_t> all_chunks(const ChunkedFaces& faces) {
+  std::vector<size_t> out(faces.chunk_count());
+  for (size_t c = 0; c < out.size(); ++c) out[c] = c;
+  return out;
+}
+
+// Faces depend on the grid's geometry, not on its sensor pose.
+bool same_geometry(const GridSpec& a, const GridSpec& b) {
+  return a.min == b.min && a.voxel_size == b.voxel_size && a.dims == b.dims;
+}
 }  // namespace
 
 void SceneLayers::set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette,
                              const VoxelFilter& filter) {
-  impl_->faces = fill_faces(impl_->voxels, grid, spec, palette, filter);
-  impl_->coarse_faces = 0;
-  if (grid && impl_->faces > kLightFaces) {
-    const CoarseGrid coarse = coarsen(*grid, spec, filter, 2);
-    impl_->coarse_faces = fill_faces(impl_->coarse_voxels, &coarse.grid, coarse.spec, palette, VoxelFilter{});
+  Impl& m = *impl_;
+  const bool same = grid && !m.fine.empty() && same_geometry(spec, m.fine.spec()) && palette == m.palette &&
+                    filter == m.fine.filter() && grid->dims() == m.fine.grid().dims();
+  m.palette = palette;
+  if (!same) {
+    // Another grid geometry, colours or filter: every face may differ.
+    if (grid) m.fine.reset(*grid, spec, filter);
+    else m.fine.clear();
+    m.coarse.clear();
+    m.coarse_faces = 0;
+    m.focus.assign(m.fine.chunk_count(), 0);
+    rebuild_focus();
+    m.coarse_stale = m.fine_stale = true;
   } else {
-    fill_faces(impl_->coarse_voxels, nullptr, spec, palette, filter);
+    const ChunkedFaces::Update update = m.fine.update(*grid);
+    if (!update.rebuilt.empty()) {
+      m.fine_stale = true;
+      if (m.stroking) {
+        // The stroke's chunks change, the stand-in's others do not: it only
+        // has to leave out the chunks new to the stroke.
+        std::vector<size_t> added;
+        for (size_t c : update.changed)
+          if (!std::exchange(m.focus[c], uint8_t(1))) added.push_back(c);
+        if (!added.empty()) leave_out_of_stand_in(added);
+        rebuild_focus();
+      } else {
+        m.coarse_stale = true;
+      }
+    }
   }
+  m.faces = m.fine.face_count();
   apply_voxel_visibility();
+}
+
+void SceneLayers::rebuild_focus() {
+  Impl& m = *impl_;
+  std::vector<size_t> chunks;
+  for (size_t c = 0; c < m.focus.size(); ++c)
+    if (m.focus[c]) chunks.push_back(c);
+  m.focus_faces = fill_faces(m.focus_voxels, m.fine, chunks, m.palette);
+}
+
+namespace {
+// Empties the stand-in's blocks over the given fine chunks (a factor-2 block
+// lies in one chunk: chunks have an even size).
+void clear_blocks(OccupancyGrid& stand_in, const ChunkedFaces& fine, const std::vector<size_t>& chunks) {
+  for (size_t c : chunks) {
+    const auto [lo, hi] = fine.chunk_box(c);
+    for (int i = lo[0] / 2; i < (hi[0] + 1) / 2; ++i)
+      for (int j = lo[1] / 2; j < (hi[1] + 1) / 2; ++j)
+        for (int k = lo[2] / 2; k < (hi[2] + 1) / 2; ++k) stand_in.set(i, j, k, kEmpty);
+  }
+}
+}  // namespace
+
+void SceneLayers::refresh_coarse() {
+  Impl& m = *impl_;
+  m.coarse_stale = false;
+  CoarseGrid stand_in = coarsen(m.fine.grid(), m.fine.spec(), m.fine.filter(), 2);
+  // A stroke's chunks are drawn at full resolution: left out here, so the
+  // stand-in's faces toward them are exposed.
+  std::vector<size_t> focus;
+  for (size_t c = 0; c < m.focus.size(); ++c)
+    if (m.focus[c]) focus.push_back(c);
+  clear_blocks(stand_in.grid, m.fine, focus);
+  if (m.coarse.empty()) m.coarse.reset(stand_in.grid, stand_in.spec, VoxelFilter{});
+  else m.coarse.update(stand_in.grid);
+  m.coarse_faces = fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
+}
+
+void SceneLayers::leave_out_of_stand_in(const std::vector<size_t>& chunks) {
+  Impl& m = *impl_;
+  if (m.coarse_stale || m.coarse.empty()) return;  // refresh_coarse leaves out every stroke chunk
+  OccupancyGrid stand_in = m.coarse.grid();
+  clear_blocks(stand_in, m.fine, chunks);
+  m.coarse.update(stand_in);
+  m.coarse_faces = fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
 }
 
 void SceneLayers::set_interacting(bool interacting) {
@@ -332,10 +439,41 @@ void SceneLayers::set_interacting(bool interacting) {
   apply_voxel_visibility();
 }
 
+void SceneLayers::begin_stroke() {
+  Impl& m = *impl_;
+  m.stroking = true;
+  std::fill(m.focus.begin(), m.focus.end(), 0);
+  rebuild_focus();
+  apply_voxel_visibility();
+}
+
+void SceneLayers::end_stroke() {
+  Impl& m = *impl_;
+  if (!m.stroking) return;
+  m.stroking = false;
+  if (std::find(m.focus.begin(), m.focus.end(), 1) != m.focus.end()) m.coarse_stale = true;  // the left-out chunks return
+  std::fill(m.focus.begin(), m.focus.end(), 0);
+  rebuild_focus();
+  apply_voxel_visibility();
+}
+
+bool SceneLayers::stroking() const { return impl_->stroking; }
+size_t SceneLayers::focus_face_count() const { return impl_->focus_faces; }
+
+// Builds what is about to be drawn and only that: the stand-in is not
+// rebuilt while a full-resolution grid is shown, nor the full grid during a
+// heavy grid's stroke.
 void SceneLayers::apply_voxel_visibility() {
-  const bool light = impl_->interacting && impl_->coarse_faces > 0;
-  impl_->voxel_actor->SetVisibility(impl_->voxels_on && !light);
-  impl_->coarse_actor->SetVisibility(impl_->voxels_on && light);
+  Impl& m = *impl_;
+  const bool light = m.fine.face_count() > kLightFaces && (m.interacting || m.stroking);
+  if (light && m.coarse_stale) refresh_coarse();
+  if (!light && m.fine_stale) {
+    fill_faces(m.voxels, m.fine, all_chunks(m.fine), m.palette);
+    m.fine_stale = false;
+  }
+  m.voxel_actor->SetVisibility(m.voxels_on && !light);
+  m.coarse_actor->SetVisibility(m.voxels_on && light);
+  m.focus_actor->SetVisibility(m.voxels_on && light && m.stroking);
 }
 
 void SceneLayers::set_points_visible(bool visible) { impl_->actor->SetVisibility(visible); }

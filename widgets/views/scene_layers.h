@@ -32,7 +32,9 @@ class SceneLayers {
   // `index`: the scan's place in its sequence (its colour by source scan).
   void set_scan(const Scan& scan, const GridSpec& grid, const Ontology& ontology, uint32_t index = 0);
   void set_coloring(CloudColoring coloring);
-  // Nothing is kept of `grid`: its faces are built now.
+  // Nothing is kept of `grid` (a copy of its labels is): its faces are built
+  // now. With spec, palette and filter as last time only the chunks of faces
+  // the changed voxels touch are rebuilt (ChunkedFaces).
   void set_voxels(const OccupancyGrid* grid, const GridSpec& spec, const Palette& palette, const VoxelFilter& filter);
   // Polylines in the ego frame (the trajectory, the camera frustum), drawn as
   // one line layer; each inner vector is one polyline.
@@ -51,8 +53,24 @@ class SceneLayers {
   // While the camera moves, a grid of more than kLightFaces exposed faces is
   // drawn as its factor-2 coarse stand-in (core/grid/grid_lod.h).
   static constexpr size_t kLightFaces = 100'000;
+  // Faces are kept in chunks of kChunk³ voxels (ChunkedFaces). 8 beat 16 on a
+  // dense grid: a stroke's chunks at full resolution are 7 k faces, not 31 k.
+  static constexpr int kChunk = 8;
   void set_interacting(bool interacting);
+  // The stand-in's faces; built when first needed after a change (the next
+  // set_interacting(true) or begin_stroke), 0 before.
   size_t light_face_count() const;
+  // A brush stroke: until end_stroke, a grid of more than kLightFaces faces is
+  // drawn as its coarse stand-in except the chunks the stroke has changed,
+  // which stay at full resolution and follow every set_voxels; so a dab's
+  // frame costs about what a light grid's does. end_stroke draws the whole
+  // grid at full resolution again (render after it). A light grid is drawn
+  // as always.
+  void begin_stroke();
+  void end_stroke();
+  bool stroking() const;
+  // Faces drawn at full resolution during the stroke.
+  size_t focus_face_count() const;
   bool voxels_visible() const;
   void reset_camera();
   size_t point_count() const;
@@ -62,6 +80,10 @@ class SceneLayers {
   void rebuild_colors();
   void rebuild_world_colors();
   void apply_voxel_visibility();
+  void rebuild_voxel_geometry();
+  void refresh_coarse();
+  void leave_out_of_stand_in(const std::vector<size_t>& chunks);
+  void rebuild_focus();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
