@@ -29,6 +29,8 @@ namespace {
 struct Stroke {
   std::vector<double> ms;
   size_t voxels = 0;
+  size_t focus_faces = 0, light_faces = 0;  // drawn at the last dab, if the view drew a stroke light
+  double release_ms = 0;                    // the button's release to its frame
 };
 
 Stroke stroke(MainWindow& window) {
@@ -45,7 +47,12 @@ Stroke stroke(MainWindow& window) {
     QApplication::sendEvent(view, &move);  // dab, edit, rebuild, render: all synchronous
     s.ms.push_back(static_cast<double>(timer.nsecsElapsed()) / 1e6);
   }
+  s.focus_faces = window.scene_view()->layers().focus_face_count();
+  s.light_faces = window.scene_view()->layers().light_face_count();
+  QElapsedTimer release;
+  release.start();
   QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, start + QPoint(view->width() / 2, 0));
+  s.release_ms = static_cast<double>(release.nsecsElapsed()) / 1e6;
   const OccupancyGrid& after = window.editor().grid(0);
   for (size_t v = 0; v < after.size(); ++v) s.voxels += after.labels()[v] != before.labels()[v];
   return s;
@@ -58,6 +65,9 @@ void report(const char* what, MainWindow& window, Stroke s) {
   std::printf("%s: %zu occupied voxels, %zu faces; brush dab to updated frame: median %.1f ms, mean %.1f ms, max %.1f ms (%zu voxels painted)\n",
               what, window.shown_grid()->occupied_count(), window.scene_view()->voxel_face_count(), s.ms[s.ms.size() / 2],
               total / s.ms.size(), s.ms.back(), s.voxels);
+  if (window.scene_view()->layers().stroking() || s.focus_faces > 0)
+    std::printf("  drawn during the stroke: %zu faces at full resolution, %zu of the stand-in\n", s.focus_faces, s.light_faces);
+  std::printf("  release to frame: %.1f ms\n", s.release_ms);
   QElapsedTimer timer;
   timer.start();
   for (int f = 0; f < 5; ++f) window.scene_view()->render_frame();
