@@ -31,8 +31,8 @@ VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const 
   return exposed_faces(grid, spec, filter, {0, 0, 0}, spec.dims);
 }
 
-VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter, const VoxelIndex& lo,
-                         const VoxelIndex& hi) {
+VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter,
+                         const VoxelIndex& lo, const VoxelIndex& hi) {
   VoxelFaces out;
   auto shown = [&](int i, int j, int k) { return grid.contains(i, j, k) && filter.shows(grid.at(i, j, k), i, j, k); };
   for (int i = lo[0]; i < hi[0]; ++i)
@@ -106,7 +106,8 @@ ChunkedFaces::Update ChunkedFaces::update(const OccupancyGrid& grid) {
        at = std::mismatch(at.first + 1, now.end(), at.second + 1)) {
     const auto v = static_cast<size_t>(at.first - now.begin());
     *at.second = *at.first;
-    const int k = static_cast<int>(v % nk), j = static_cast<int>(v / nk % nj), i = static_cast<int>(v / nk / nj);
+    const int k = static_cast<int>(v % nk), j = static_cast<int>(v / nk % nj),
+              i = static_cast<int>(v / nk / nj);
     const size_t c = chunk_of(i, j, k);
     changed[c] = rebuilt[c] = 1;
     // The voxel's six faces are shared with its neighbours: one across a

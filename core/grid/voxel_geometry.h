@@ -45,8 +45,8 @@ VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const 
 // The faces of the voxels in [lo, hi) only (neighbours outside the box still
 // hide faces): the same faces, in the same order, as the whole-grid call
 // gives for those voxels.
-VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter, const VoxelIndex& lo,
-                         const VoxelIndex& hi);
+VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter,
+                         const VoxelIndex& lo, const VoxelIndex& hi);
 
 // A grid's exposed faces kept per chunk (blocks of chunk³ voxels), so an edit
 // rebuilds only the chunks whose faces it can change: those holding a changed

@@ -66,7 +66,8 @@ void report(const char* what, MainWindow& window, Stroke s) {
               what, window.shown_grid()->occupied_count(), window.scene_view()->voxel_face_count(), s.ms[s.ms.size() / 2],
               total / s.ms.size(), s.ms.back(), s.voxels);
   if (window.scene_view()->layers().stroking() || s.focus_faces > 0)
-    std::printf("  drawn during the stroke: %zu faces at full resolution, %zu of the stand-in\n", s.focus_faces, s.light_faces);
+    std::printf("  drawn during the stroke: %zu faces at full resolution, %zu of the stand-in\n",
+                s.focus_faces, s.light_faces);
   std::printf("  release to frame: %.1f ms\n", s.release_ms);
   QElapsedTimer timer;
   timer.start();

@@ -45,12 +45,15 @@ void random_edits(OccupancyGrid& occ, int chunk, std::mt19937& rng) {
     const int r = static_cast<int>(rng() % 11);
     return static_cast<uint8_t>(r == 9 ? 255 : r == 10 ? 0 : r);
   };
-  auto coord = [&](int a) { return static_cast<int>(rng() % static_cast<unsigned>(d[static_cast<size_t>(a)])); };
+  auto coord = [&](int a) {
+    return static_cast<int>(rng() % static_cast<unsigned>(d[static_cast<size_t>(a)]));
+  };
   for (int n = 0; n < 3; ++n) occ.set(coord(0), coord(1), coord(2), label());
   for (int n = 0; n < 4; ++n) {
     VoxelIndex v{coord(0), coord(1), coord(2)};
     const int a = static_cast<int>(rng() % 3);
-    const int border = chunk * static_cast<int>(1 + rng() % static_cast<unsigned>(std::max(1, (d[static_cast<size_t>(a)] - 1) / chunk)));
+    const int border = chunk * static_cast<int>(1 + rng() % static_cast<unsigned>(std::max(
+                                                                1, (d[static_cast<size_t>(a)] - 1) / chunk)));
     v[static_cast<size_t>(a)] = std::min(d[static_cast<size_t>(a)] - 1, border - static_cast<int>(rng() % 2));
     occ.set(v[0], v[1], v[2], label());
   }
@@ -59,7 +62,8 @@ void random_edits(OccupancyGrid& occ, int chunk, std::mt19937& rng) {
   for (int i = c[0] - 2; i <= c[0] + 2; ++i)
     for (int j = c[1] - 2; j <= c[1] + 2; ++j)
       for (int k = c[2] - 2; k <= c[2] + 2; ++k)
-        if (occ.contains(i, j, k) && (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]) <= 4)
+        if (occ.contains(i, j, k) &&
+            (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]) <= 4)
           occ.set(i, j, k, paint);
 }
 }  // namespace
@@ -198,12 +202,15 @@ class TestVoxelGeometry : public QObject {
       for (int round = 0; round < 60; ++round) {
         random_edits(occ, chunks.chunk_size(), rng);
         const ChunkedFaces::Update update = chunks.update(occ);
-        QVERIFY(std::includes(update.rebuilt.begin(), update.rebuilt.end(), update.changed.begin(), update.changed.end()));
+        QVERIFY(std::includes(update.rebuilt.begin(), update.rebuilt.end(), update.changed.begin(),
+                              update.changed.end()));
         QVERIFY(chunks.grid() == occ);
         const VoxelFaces full = exposed_faces(occ, g, filter);
         QCOMPARE(chunks.face_count(), full.face_count());
         if (chunk_faces(chunks) != face_set({&full}))
-          QFAIL(qPrintable(QString("filter %1, round %2: chunk faces differ from a full rebuild").arg(filter_index - 1).arg(round)));
+          QFAIL(qPrintable(QString("filter %1, round %2: chunk faces differ from a full rebuild")
+                               .arg(filter_index - 1)
+                               .arg(round)));
       }
     }
   }

@@ -27,7 +27,8 @@ std::vector<VoxelIndex> paint_ball(OccupancyGrid& grid, VoxelIndex c, int r, uin
   for (int i = c[0] - r; i <= c[0] + r; ++i)
     for (int j = c[1] - r; j <= c[1] + r; ++j)
       for (int k = c[2] - r; k <= c[2] + r; ++k)
-        if (grid.contains(i, j, k) && (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]) <= r * r &&
+        if (grid.contains(i, j, k) &&
+            (i - c[0]) * (i - c[0]) + (j - c[1]) * (j - c[1]) + (k - c[2]) * (k - c[2]) <= r * r &&
             grid.at(i, j, k) != label) {
           grid.set(i, j, k, label);
           changed.push_back({i, j, k});
@@ -36,7 +37,8 @@ std::vector<VoxelIndex> paint_ball(OccupancyGrid& grid, VoxelIndex c, int r, uin
 }
 
 // Chunk boxes [lo, hi) holding any of `voxels`.
-std::set<std::pair<VoxelIndex, VoxelIndex>> chunk_boxes(const GridSpec& spec, const std::vector<VoxelIndex>& voxels) {
+std::set<std::pair<VoxelIndex, VoxelIndex>> chunk_boxes(const GridSpec& spec,
+                                                        const std::vector<VoxelIndex>& voxels) {
   const int n = SceneLayers::kChunk;
   std::set<std::pair<VoxelIndex, VoxelIndex>> out;
   for (const VoxelIndex& v : voxels) {

@@ -4,6 +4,9 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -11,10 +14,7 @@
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
-#include <vtkFloatArray.h>
-#include <vtkIdTypeArray.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkMatrix4x4.h>
 
 #include <QColor>
 #include <cmath>
@@ -304,7 +304,8 @@ void SceneLayers::rebuild_colors() {
 namespace {
 // One quad per face of the listed chunks, coloured by its voxel's label.
 // The arrays are written in place, not cell by cell.
-size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vector<size_t>& chunks, const Palette& palette) {
+size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vector<size_t>& chunks,
+                  const Palette& palette) {
   size_t count = 0;
   for (size_t c : chunks) count += faces.chunk(c).face_count();
   vtkNew<vtkFloatArray> xyz;
@@ -361,8 +362,10 @@ void SceneLayers::set_voxels(const OccupancyGrid* grid, const GridSpec& spec, co
   m.palette = palette;
   if (!same) {
     // Another grid geometry, colours or filter: every face may differ.
-    if (grid) m.fine.reset(*grid, spec, filter);
-    else m.fine.clear();
+    if (grid)
+      m.fine.reset(*grid, spec, filter);
+    else
+      m.fine.clear();
     m.coarse.clear();
     m.coarse_faces = 0;
     m.focus.assign(m.fine.chunk_count(), 0);
@@ -420,8 +423,10 @@ void SceneLayers::refresh_coarse() {
   for (size_t c = 0; c < m.focus.size(); ++c)
     if (m.focus[c]) focus.push_back(c);
   clear_blocks(stand_in.grid, m.fine, focus);
-  if (m.coarse.empty()) m.coarse.reset(stand_in.grid, stand_in.spec, VoxelFilter{});
-  else m.coarse.update(stand_in.grid);
+  if (m.coarse.empty())
+    m.coarse.reset(stand_in.grid, stand_in.spec, VoxelFilter{});
+  else
+    m.coarse.update(stand_in.grid);
   m.coarse_faces = fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
 }
 
@@ -451,14 +456,19 @@ void SceneLayers::end_stroke() {
   Impl& m = *impl_;
   if (!m.stroking) return;
   m.stroking = false;
-  if (std::find(m.focus.begin(), m.focus.end(), 1) != m.focus.end()) m.coarse_stale = true;  // the left-out chunks return
+  if (std::find(m.focus.begin(), m.focus.end(), 1) != m.focus.end())
+    m.coarse_stale = true;  // the left-out chunks return
   std::fill(m.focus.begin(), m.focus.end(), 0);
   rebuild_focus();
   apply_voxel_visibility();
 }
 
-bool SceneLayers::stroking() const { return impl_->stroking; }
-size_t SceneLayers::focus_face_count() const { return impl_->focus_faces; }
+bool SceneLayers::stroking() const {
+  return impl_->stroking;
+}
+size_t SceneLayers::focus_face_count() const {
+  return impl_->focus_faces;
+}
 
 // Builds what is about to be drawn and only that: the stand-in is not
 // rebuilt while a full-resolution grid is shown, nor the full grid during a
