@@ -53,3 +53,8 @@ target_link_libraries(test_studio_faults PRIVATE wildocc_studio_ui wildocc_test_
 target_compile_definitions(test_studio_faults PRIVATE WILDOCC_SCREENSHOT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME test_studio_faults COMMAND test_studio_faults)
 set_tests_properties(test_studio_faults PROPERTIES LABELS gui)
+
+# SceneLayers' chunked voxel faces across edits and brush strokes (no rendering).
+add_executable(test_scene_layers test_scene_layers.cpp)
+target_link_libraries(test_scene_layers PRIVATE wildocc_widgets wildocc_test_support Qt5::Test)
+add_test(NAME test_scene_layers COMMAND test_scene_layers)
