@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "core/grid/occupancy_grid.h"
@@ -24,8 +25,35 @@ struct VoxelEdit {
   size_t size() const { return changes.size(); }
   void apply(OccupancyGrid& grid) const;
   void revert(OccupancyGrid& grid) const;
-  // This edit followed by `later`, one change per voxel (a brush stroke's dabs).
+  // This edit followed by `later`, one change per voxel (a brush stroke's
+  // dabs); voxels changed back to what they were are dropped. Costs later's
+  // size, not this edit's: a stroke's dabs stay cheap however long it gets.
   void merge(const VoxelEdit& later);
+
+ private:
+  // Where each voxel's change sits in `changes`, kept from one merge to the
+  // next. A cache: rebuilt when `changes` was altered other than by merge
+  // (its size or buffer moved), and never copied or moved, so an edit kept
+  // on the undo stack does not carry it.
+  struct Positions {
+    std::unordered_map<uint32_t, uint32_t> of;
+    const VoxelChange* data = nullptr;
+    size_t size = 0;
+    Positions() = default;
+    // noexcept, so that containers of edits (undo parts) move them rather than copy.
+    Positions(const Positions&) noexcept {}
+    Positions& operator=(const Positions&) noexcept {
+      of.clear();
+      data = nullptr;
+      size = 0;
+      return *this;
+    }
+    bool describes(const std::vector<VoxelChange>& changes) const {
+      return data == changes.data() && size == changes.size();
+    }
+    void rebuild(const std::vector<VoxelChange>& changes);
+  };
+  Positions positions_;
 };
 
 struct EditRules {

@@ -3,6 +3,8 @@
 // through the world frame, and the review queue.
 #include <QtTest/QtTest>
 
+#include <map>
+#include <random>
 #include <set>
 
 #include "core/common/atomic_file.h"
@@ -75,6 +77,73 @@ class TestEditing : public QObject {
     QVERIFY(replay == grid);
     stroke.revert(grid);
     QVERIFY(grid == original);
+  }
+
+  // Many small dabs, voxels revisited and some changed back: the merged edit
+  // is what the former merge (a map of every change rebuilt per dab) gave,
+  // change for change and in the same order.
+  void a_long_stroke_merges_as_before() {
+    const GridSpec g = small();
+    OccupancyGrid grid = two_blobs(g);
+    const OccupancyGrid original = grid;
+    const auto former_merge = [](VoxelEdit& into, const VoxelEdit& later) {
+      std::map<uint32_t, size_t> at;
+      for (size_t n = 0; n < into.changes.size(); ++n) at[into.changes[n].index] = n;
+      for (const auto& c : later.changes) {
+        if (auto it = at.find(c.index); it != at.end()) {
+          into.changes[it->second].after = c.after;
+        } else {
+          at[c.index] = into.changes.size();
+          into.changes.push_back(c);
+        }
+      }
+      std::erase_if(into.changes, [](const VoxelChange& c) { return c.before == c.after; });
+    };
+    std::mt19937 rng(5);
+    VoxelEdit stroke, expected;
+    for (int d = 0; d < 400; ++d) {
+      std::vector<uint32_t> voxels;
+      for (int n = 0; n < 6; ++n) voxels.push_back(static_cast<uint32_t>(rng() % 600));  // a corner: many repeats
+      const auto label = static_cast<uint8_t>(rng() % 4);  // 0..3: voxels often return to what they were
+      const VoxelEdit dab = make_label_edit(grid, voxels, label, {}, false);
+      dab.apply(grid);
+      stroke.merge(dab);
+      former_merge(expected, dab);
+      if (d == 200) stroke = VoxelEdit(stroke);  // a copy starts without the merge's index and still merges right
+      if (d % 50 == 0) QCOMPARE(stroke.changes, expected.changes);
+    }
+    QCOMPARE(stroke.changes, expected.changes);
+    // One change per voxel: from its label before the stroke to its label now.
+    std::set<uint32_t> once;
+    for (const auto& c : stroke.changes) {
+      QVERIFY(once.insert(c.index).second);
+      QCOMPARE(c.before, original.labels()[c.index]);
+      QCOMPARE(c.after, grid.labels()[c.index]);
+    }
+    size_t differ = 0;
+    for (size_t v = 0; v < grid.size(); ++v) differ += grid.labels()[v] != original.labels()[v];
+    QCOMPARE(stroke.size(), differ);
+    QVERIFY(differ > 50);
+  }
+
+  // The index survives between merges, so a stroke's cost grows with its dabs,
+  // not with the square of its voxels (20 000 dabs into a 20 000-voxel edit).
+  // The old merge rebuilt a map of every change per dab: seconds here.
+  void merging_a_dab_costs_the_dab_not_the_stroke() {
+    VoxelEdit stroke;
+    for (uint32_t v = 0; v < 20000; ++v) stroke.changes.push_back({v, 1, 2});
+    QElapsedTimer timer;
+    timer.start();
+    for (uint32_t d = 0; d < 20000; ++d) {
+      VoxelEdit dab;
+      dab.changes.push_back({20000 + d, 0, 3});   // a new voxel
+      dab.changes.push_back({d, 2, 4});           // a voxel the stroke already holds
+      stroke.merge(dab);
+    }
+    QVERIFY2(timer.elapsed() < 2000, qPrintable(QString::number(timer.elapsed())));
+    QCOMPARE(stroke.size(), size_t(40000));
+    QCOMPARE(stroke.changes[7], (VoxelChange{7, 1, 4}));
+    QCOMPARE(stroke.changes[20007], (VoxelChange{20007, 0, 3}));
   }
 
   void the_tools_select_what_they_should() {
