@@ -4,6 +4,33 @@
 
 namespace wildocc {
 
+namespace {
+// Empty and ignore are never drawn: no tool sees them as a voxel.
+bool unseen(uint8_t label) { return label == kEmpty || label == kIgnore; }
+
+VoxelIndex unravel(const OccupancyGrid& grid, uint32_t v) {
+  const auto ny = static_cast<uint32_t>(grid.dims()[1]), nz = static_cast<uint32_t>(grid.dims()[2]);
+  return {static_cast<int>(v / (ny * nz)), static_cast<int>(v / nz % ny), static_cast<int>(v % nz)};
+}
+
+// Every edit is built here, so the rules are applied the same way whatever
+// the tool; `target_of(v)` is the label voxel v should take.
+template <class TargetOf>
+VoxelEdit make_edit(const OccupancyGrid& grid, const std::vector<uint32_t>& voxels, const EditRules& rules,
+                    bool occupied_only, TargetOf target_of) {
+  VoxelEdit edit;
+  for (uint32_t v : voxels) {
+    if (v >= grid.size()) continue;
+    const uint8_t current = grid.labels()[v], target = target_of(v);
+    if (current == target || (occupied_only && unseen(current))) continue;
+    const VoxelIndex at = unravel(grid, v);
+    if (!rules.allows(current, at[0], at[1], at[2])) continue;
+    edit.changes.push_back({v, current, target});
+  }
+  return edit;
+}
+}  // namespace
+
 void VoxelEdit::apply(OccupancyGrid& grid) const {
   for (const auto& c : changes) grid.labels()[c.index] = c.after;
 }
@@ -40,17 +67,23 @@ void VoxelEdit::merge(const VoxelEdit& later) {
   positions_.size = changes.size();
 }
 
+bool EditRules::allows(uint8_t current, int i, int j, int k) const {
+  if (!allows(current)) return false;
+  // Air is filled only where the labeller sees the space (inside the z-slice
+  // and the clipping box); a voxel of a class changes only if it is drawn.
+  return unseen(current) ? view.in_box(i, j, k) : view.shows(current, i, j, k);
+}
+
 VoxelEdit make_label_edit(const OccupancyGrid& grid, const std::vector<uint32_t>& voxels, uint8_t label,
                           const EditRules& rules, bool occupied_only) {
-  VoxelEdit edit;
-  for (uint32_t v : voxels) {
-    if (v >= grid.size()) continue;
-    const uint8_t current = grid.labels()[v];
-    if (current == label || !rules.allows(current)) continue;
-    if (occupied_only && current == kEmpty) continue;
-    edit.changes.push_back({v, current, label});
-  }
-  return edit;
+  return make_edit(grid, voxels, rules, occupied_only, [label](uint32_t) { return label; });
+}
+
+VoxelEdit make_prediction_edit(const OccupancyGrid& grid, const OccupancyGrid& prediction,
+                               const std::vector<uint32_t>& voxels, const EditRules& rules) {
+  if (prediction.dims() != grid.dims()) return {};
+  // The prediction may add voxels where the labels have none: air is filled too.
+  return make_edit(grid, voxels, rules, false, [&prediction](uint32_t v) { return prediction.labels()[v]; });
 }
 
 }  // namespace wildocc

@@ -2,7 +2,8 @@
 // A manual edit of one scan's grid, stored as voxel deltas (index, before,
 // after: 6 bytes a voxel) so that hundreds of undo steps cost little memory.
 // Rules decide which voxels an edit may touch: locked classes are never
-// overwritten, and "only relabel A → B" restricts an edit to voxels of A.
+// overwritten, "only relabel A → B" restricts an edit to voxels of A, and
+// every tool edits only what the view shows (docs/label-editing.md).
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "core/grid/occupancy_grid.h"
+#include "core/grid/voxel_geometry.h"
 
 namespace wildocc {
 
@@ -59,13 +61,29 @@ struct VoxelEdit {
 struct EditRules {
   std::array<bool, 256> locked{};      // true: voxels of this class are never changed
   std::optional<uint8_t> only_from;    // set: only voxels of this class are changed
+  // What the view shows (legend visibility, z-slice, clipping box); the
+  // default shows every class everywhere. Propagation to other scans
+  // (carry_edit) does not use it: those voxels sit elsewhere in their grid.
+  VoxelFilter view;
+  // The class rules alone: locks and "only relabel".
   bool allows(uint8_t current) const { return !locked[current] && (!only_from || *only_from == current); }
+  // The one decision every tool's edit goes through ("edit what you see"):
+  // the class rules, and a voxel of a class changes only where it is shown;
+  // empty (and ignore) voxels, never drawn, only inside the z-slice and the box.
+  bool allows(uint8_t current, int i, int j, int k) const;
 };
 
 // The edit that sets `voxels` to `label`, leaving out voxels the rules
-// protect and voxels that already hold it. `occupied_only`: empty voxels are
-// left alone (a brush relabels or erases what is there; it does not fill air).
+// protect and voxels that already hold it. `occupied_only`: empty and ignore
+// voxels are left alone (a brush relabels or erases what is there; it does
+// not fill air).
 VoxelEdit make_label_edit(const OccupancyGrid& grid, const std::vector<uint32_t>& voxels, uint8_t label,
                           const EditRules& rules, bool occupied_only);
+
+// The edit that sets `voxels` to what `prediction` (OFFOcc's grid of the same
+// scan) says, occupied or empty, under the same rules; nothing when the
+// prediction's dims differ from the grid's.
+VoxelEdit make_prediction_edit(const OccupancyGrid& grid, const OccupancyGrid& prediction,
+                               const std::vector<uint32_t>& voxels, const EditRules& rules);
 
 }  // namespace wildocc

@@ -38,7 +38,8 @@ std::vector<uint32_t> select_box(const GridSpec& spec, VoxelIndex lo, VoxelIndex
   return out;
 }
 
-std::vector<uint32_t> flood_fill(const OccupancyGrid& grid, const GridSpec& spec, const VoxelIndex& seed) {
+std::vector<uint32_t> flood_fill(const OccupancyGrid& grid, const GridSpec& spec, const VoxelIndex& seed,
+                                 const VoxelFilter& view) {
   std::vector<uint32_t> out;
   if (!spec.contains(seed[0], seed[1], seed[2])) return out;
   const uint8_t label = grid.at(seed[0], seed[1], seed[2]);
@@ -52,7 +53,7 @@ std::vector<uint32_t> flood_fill(const OccupancyGrid& grid, const GridSpec& spec
     out.push_back(static_cast<uint32_t>(spec.linear_index(v[0], v[1], v[2])));
     for (const auto& s : steps) {
       const VoxelIndex n{v[0] + s[0], v[1] + s[1], v[2] + s[2]};
-      if (!spec.contains(n[0], n[1], n[2])) continue;
+      if (!spec.contains(n[0], n[1], n[2]) || !view.in_box(n[0], n[1], n[2])) continue;
       const size_t linear = spec.linear_index(n[0], n[1], n[2]);
       if (seen[linear] || grid.labels()[linear] != label) continue;
       seen[linear] = 1;

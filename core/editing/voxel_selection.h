@@ -17,8 +17,11 @@ std::vector<uint32_t> select_sphere(const GridSpec& spec, const Eigen::Vector3d&
 // Every voxel of the inclusive index box, clamped to the grid.
 std::vector<uint32_t> select_box(const GridSpec& spec, VoxelIndex lo, VoxelIndex hi);
 
-// The 6-connected component of `seed`'s class that contains `seed`.
-std::vector<uint32_t> flood_fill(const OccupancyGrid& grid, const GridSpec& spec, const VoxelIndex& seed);
+// The 6-connected component of `seed`'s class that contains `seed`, spreading
+// only through voxels inside `view`'s z-slice and clipping box: a fill does not
+// reach shown voxels through hidden ones (the class is the seed's throughout).
+std::vector<uint32_t> flood_fill(const OccupancyGrid& grid, const GridSpec& spec, const VoxelIndex& seed,
+                                 const VoxelFilter& view = VoxelFilter());
 
 // The voxels of column (i, j): all of them (`whole`), or those from the
 // lowest to the highest occupied one (filling the gaps between).

@@ -146,6 +146,64 @@ class TestEditing : public QObject {
     QCOMPARE(stroke.changes[20007], (VoxelChange{20007, 0, 3}));
   }
 
+  // One decision for every tool: a voxel of a class changes only where the
+  // view shows it; air only inside the z-slice and the clipping box.
+  void the_rules_keep_edits_to_what_the_view_shows() {
+    const GridSpec g = small();
+    const OccupancyGrid grid = two_blobs(g);
+    const auto all = select_box(g, {0, 0, 0}, {19, 19, 9});
+    EditRules hide_bush;
+    hide_bush.view.visible[3] = false;
+    const VoxelEdit paint = make_label_edit(grid, all, 5, hide_bush, true);
+    QCOMPARE(paint.size(), size_t(3));  // the three tree voxels
+    for (const auto& c : paint.changes) QCOMPARE(c.before, uint8_t(2));
+    EditRules slice;
+    slice.view.k_max = 1;
+    const VoxelEdit fill = make_label_edit(grid, all, 5, slice, false);
+    for (const auto& c : fill.changes) QVERIFY(g.unravel(c.index)[2] <= 1);
+    QCOMPARE(fill.size(), size_t(20 * 20 * 2));  // every voxel of layers 0 and 1, air included
+    EditRules box;
+    box.view.box_min = {3, 3, 0};
+    box.view.box_max = {19, 19, 9};
+    const VoxelEdit erase = make_label_edit(grid, all, 0, box, true);
+    QCOMPARE(erase.size(), size_t(2 * 2 * 3 + 2));  // the bush's i, j ∈ {3, 4} and the tree apart
+    for (const auto& c : erase.changes) QVERIFY(g.unravel(c.index)[0] >= 3 && g.unravel(c.index)[1] >= 3);
+    // Ignore is never drawn: a brush leaves it, a fill inside the view takes it.
+    OccupancyGrid with_ignore = grid;
+    with_ignore.set(0, 0, 0, kIgnore);
+    const uint32_t ignored = static_cast<uint32_t>(g.linear_index(0, 0, 0));
+    QVERIFY(make_label_edit(with_ignore, {ignored}, 5, {}, true).empty());
+    QCOMPARE(make_label_edit(with_ignore, {ignored}, 5, {}, false).size(), size_t(1));
+    // A flood fill does not reach through the clipped layer k = 1 to the bush's top.
+    VoxelFilter no_middle;
+    no_middle.box_max = {19, 19, 0};
+    QCOMPARE(flood_fill(grid, g, {3, 3, 0}, no_middle).size(), size_t(9));
+  }
+
+  // Accepting the prediction: voxels take its label, occupied or empty,
+  // under the same rules.
+  void a_prediction_edit_takes_the_prediction_where_the_rules_allow() {
+    const GridSpec g = small();
+    const OccupancyGrid grid = two_blobs(g);
+    OccupancyGrid prediction = grid;
+    prediction.set(3, 3, 1, 4);   // relabel a bush voxel
+    prediction.set(10, 10, 0, 0); // remove a tree voxel
+    prediction.set(0, 0, 5, 6);   // add a barrier voxel in the air
+    const auto all = select_box(g, {0, 0, 0}, {19, 19, 9});
+    VoxelEdit accept = make_prediction_edit(grid, prediction, all, {});
+    QCOMPARE(accept.size(), size_t(3));
+    OccupancyGrid edited = grid;
+    accept.apply(edited);
+    QVERIFY(edited == prediction);
+    EditRules rules;
+    rules.locked[2] = true;  // the tree
+    rules.view.k_max = 4;    // the new barrier is above the slice
+    accept = make_prediction_edit(grid, prediction, all, rules);
+    QCOMPARE(accept.size(), size_t(1));
+    QCOMPARE(accept.changes[0], (VoxelChange{static_cast<uint32_t>(g.linear_index(3, 3, 1)), 3, 4}));
+    QVERIFY(make_prediction_edit(grid, OccupancyGrid({2, 2, 2}), all, {}).empty());  // another grid's dims
+  }
+
   void the_tools_select_what_they_should() {
     const GridSpec g = small();
     const OccupancyGrid grid = two_blobs(g);
