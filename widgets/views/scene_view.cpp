@@ -35,6 +35,7 @@ struct SceneView::Impl {
   std::vector<SceneView*> linked;
   QPoint press;
   bool tool = false, tool_drag = false;
+  bool alt_press = false;  // the left press that may become an Alt+click held Alt
   class Outline* outline = nullptr;
 };
 
@@ -173,7 +174,9 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
   if (event->type() == QEvent::Resize) impl_->outline->setGeometry(impl_->widget->rect());
   if (impl_->tool && route_to_tool(event)) return true;
   if (event->type() == QEvent::MouseButtonPress) {
-    impl_->press = static_cast<QMouseEvent*>(event)->pos();
+    const auto* mouse = static_cast<QMouseEvent*>(event);
+    impl_->press = mouse->pos();
+    impl_->alt_press = mouse->button() == Qt::LeftButton && (mouse->modifiers() & Qt::AltModifier);
   } else if (event->type() == QEvent::MouseMove) {
     if (static_cast<QMouseEvent*>(event)->buttons() != Qt::NoButton) QTimer::singleShot(0, this, [this] { render_linked(); });
   } else if (event->type() == QEvent::Wheel) {
@@ -181,8 +184,11 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
   } else if (event->type() == QEvent::MouseButtonRelease) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
     // A click, not the end of a camera drag.
-    if (mouse->button() == Qt::LeftButton && (mouse->pos() - impl_->press).manhattanLength() < 4)
+    if (mouse->button() == Qt::LeftButton && (mouse->pos() - impl_->press).manhattanLength() < 4) {
       if (auto hit = pick(mouse->pos())) emit voxel_picked(hit->voxel);
+      if (impl_->alt_press) emit alt_clicked(mouse->pos());
+    }
+    impl_->alt_press = false;
   }
   return QWidget::eventFilter(watched, event);
 }

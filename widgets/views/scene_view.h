@@ -57,7 +57,8 @@ class SceneView : public QWidget {
 
   // Editing: while a tool is active the left button goes to it (tool_*
   // signals) and Ctrl+wheel to tool_wheel; Alt+left, the middle and right
-  // buttons and the wheel still move the camera.
+  // buttons and the wheel still move the camera. An Alt+left click (press and
+  // release without moving) is alt_clicked, with or without a tool.
   void set_tool_active(bool active);
   bool tool_active() const;
   // The ray under a widget position, ego frame: origin and direction.
@@ -78,6 +79,8 @@ class SceneView : public QWidget {
   void tool_dragged(QPoint position, Qt::KeyboardModifiers modifiers);
   void tool_released(QPoint position, Qt::KeyboardModifiers modifiers);
   void tool_wheel(int steps);
+  // Alt+left press and release on one spot (an Alt+drag turns the camera instead).
+  void alt_clicked(QPoint position);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
