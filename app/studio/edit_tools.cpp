@@ -9,6 +9,7 @@
 #include <QLabel>
 
 #include "app/studio/label_editor.h"
+#include "core/editing/edited_labels.h"
 #include "core/editing/voxel_selection.h"
 #include "core/ontology/ontology.h"
 #include "widgets/views/scene_view.h"
@@ -32,6 +33,9 @@ const ToolInfo kTools[] = {
     {EditTool::ColumnFill, "Fill &column", QKeySequence(Qt::Key_U), "Click: the column from its lowest to its highest voxel takes the class."},
     {EditTool::ColumnClear, "Clear c&olumn", QKeySequence(Qt::SHIFT | Qt::Key_U), "Click: the whole column is cleared."},
     {EditTool::AddVoxel, "&Add voxel on surface", QKeySequence(Qt::Key_M), "Click a voxel face: a voxel of the class is added in front of it."},
+    {EditTool::Eyedropper, "E&yedropper", QKeySequence(Qt::Key_I), "Click a voxel: its class becomes the class (Alt+click does it in any tool)."},
+    {EditTool::AcceptPrediction, "Accept &prediction brush", QKeySequence(Qt::SHIFT | Qt::Key_K),
+     "Drag: voxels under the brush take OFFOcc's prediction, occupied or empty; Ctrl+wheel sizes the brush."},
 };
 }  // namespace
 
@@ -83,6 +87,7 @@ EditTools::EditTools(SceneView& view, LabelEditor& editor, QWidget* parent) : QW
   connect(&view_, &SceneView::tool_dragged, this, &EditTools::drag);
   connect(&view_, &SceneView::tool_released, this, &EditTools::release);
   connect(&view_, &SceneView::tool_wheel, this, [this](int steps) { set_radius(radius() * (steps > 0 ? 1.25 : 0.8)); });
+  connect(&view_, &SceneView::alt_clicked, this, &EditTools::eyedrop);
 }
 
 void EditTools::set_context(std::optional<size_t> scan, const GridSpec& spec, std::function<VoxelFilter()> filter,
@@ -93,11 +98,28 @@ void EditTools::set_context(std::optional<size_t> scan, const GridSpec& spec, st
   locks_ = std::move(locks);
 }
 
+void EditTools::set_prediction_source(std::function<const OccupancyGrid*()> prediction) {
+  prediction_ = std::move(prediction);
+}
+
+const OccupancyGrid* EditTools::prediction() const {
+  const OccupancyGrid* grid = prediction_ ? prediction_() : nullptr;
+  // A grid of other dims cannot be walked with this scan's geometry.
+  return grid && grid->dims() == spec_.dims ? grid : nullptr;
+}
+
+void EditTools::tell(const QString& text) {
+  hint_->setText(text);
+  emit message(text);
+}
+
 void EditTools::set_tool(EditTool tool) {
   tool_ = tool;
   for (QAction* a : tool_actions_) a->setChecked(a->data().toInt() == static_cast<int>(tool));
   for (const auto& info : kTools)
-    if (info.tool == tool) hint_->setText(tr(info.hint) + (tool == EditTool::Navigate ? QString() : tr(" Alt+drag turns the camera.")));
+    if (info.tool == tool) hint_->setText(tr(info.hint) + (tool == EditTool::Navigate ? QString() : tr(" Alt+drag turns the camera; Alt+click picks the class.")));
+  if (tool == EditTool::AcceptPrediction && scan_ && !prediction())
+    hint_->setText(hint_->text() + tr(" No OFFOcc prediction for this scan yet (Pipeline › Run OFFOcc)."));
   view_.set_tool_active(tool != EditTool::Navigate);
   if (editor_.stroking()) editor_.end_stroke(tr("Brush"));
   polygon_.clear();
@@ -116,6 +138,7 @@ void EditTools::set_front_only(bool on) { front_only_->setChecked(on); }
 
 EditRules EditTools::rules() const {
   EditRules rules = locks_ ? locks_() : EditRules{};
+  if (filter_) rules.view = filter_();
   if (const int from = only_from_->currentData().toInt(); from >= 0) rules.only_from = static_cast<uint8_t>(from);
   return rules;
 }
@@ -125,18 +148,49 @@ QString EditTools::class_name(uint8_t label) const {
   return cls ? QString::fromStdString(cls->name) : QString::number(label);
 }
 
+bool EditTools::accept_prediction_in_box(VoxelIndex lo, VoxelIndex hi) {
+  if (!editable()) {
+    tell(tr("accepting the prediction works on the generated labels layer (L) of an opened labels folder"));
+    return false;
+  }
+  const OccupancyGrid* predicted = prediction();
+  if (!predicted) {
+    tell(tr("no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
+    return false;
+  }
+  VoxelEdit edit = make_prediction_edit(editor_.grid(*scan_), *predicted, select_box(spec_, lo, hi), rules());
+  const size_t count = edit.size();
+  if (!editor_.apply({{*scan_, std::move(edit)}}, tr("Accept prediction in box"), kAcceptedPrediction)) {
+    tell(tr("the box's shown voxels already agree with the prediction"));
+    return false;
+  }
+  tell(tr("%1 voxels of the box took the prediction").arg(count));
+  return true;
+}
+
+bool EditTools::editable() const { return scan_ && editor_.is_open() && editor_.has_file(*scan_); }
+
 void EditTools::press(const QPoint& position, Qt::KeyboardModifiers modifiers) {
-  if (!scan_ || !editor_.is_open() || !editor_.has_file(*scan_)) return;
+  if (!editable()) return;
   switch (tool_) {
     case EditTool::Paint:
     case EditTool::Erase:
       editor_.begin_stroke(*scan_);
       dab(position);
       break;
+    case EditTool::AcceptPrediction:
+      if (!prediction()) {
+        tell(tr("no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
+        return;
+      }
+      editor_.begin_stroke(*scan_, kAcceptedPrediction);
+      dab(position);
+      break;
     case EditTool::Rectangle:
     case EditTool::Lasso:
       polygon_ = {position};
       break;
+    case EditTool::Eyedropper: eyedrop(position); break;
     default: click_tool(position, modifiers & Qt::ShiftModifier); break;
   }
 }
@@ -155,7 +209,9 @@ void EditTools::drag(const QPoint& position, Qt::KeyboardModifiers) {
 
 void EditTools::release(const QPoint& position, Qt::KeyboardModifiers modifiers) {
   if (editor_.stroking()) {
-    editor_.end_stroke(tool_ == EditTool::Paint ? tr("Paint %1").arg(class_name(label())) : tr("Erase"));
+    editor_.end_stroke(tool_ == EditTool::Paint    ? tr("Paint %1").arg(class_name(label()))
+                       : tool_ == EditTool::Erase ? tr("Erase")
+                                                  : tr("Accept prediction"));
     return;
   }
   if (polygon_.empty()) return;
@@ -171,14 +227,43 @@ void EditTools::release(const QPoint& position, Qt::KeyboardModifiers modifiers)
   select_polygon(polygon, modifiers & Qt::ShiftModifier);
 }
 
-void EditTools::dab(const QPoint& position) {
-  const OccupancyGrid& grid = editor_.grid(*scan_);
+std::optional<VoxelIndex> EditTools::brush_center(const QPoint& position, const OccupancyGrid* predicted) const {
   const auto [origin, direction] = view_.ray_at(position);
-  const auto hit = first_voxel_on_ray(grid, spec_, filter_(), origin, direction);
-  if (!hit) return;
-  const VoxelIndex& v = hit->voxel;
-  const auto voxels = select_sphere(spec_, spec_.center(v[0], v[1], v[2]), radius());
-  editor_.stroke_dab(make_label_edit(grid, voxels, tool_ == EditTool::Erase ? kEmpty : label(), rules(), true));
+  const VoxelFilter filter = filter_();
+  auto hit = first_voxel_on_ray(editor_.grid(*scan_), spec_, filter, origin, direction);
+  // The prediction may show a voxel the labels lack: the brush reaches it too.
+  if (predicted)
+    if (const auto p = first_voxel_on_ray(*predicted, spec_, filter, origin, direction); p && (!hit || p->distance < hit->distance))
+      hit = p;
+  if (!hit) return std::nullopt;
+  return hit->voxel;
+}
+
+void EditTools::dab(const QPoint& position) {
+  const OccupancyGrid* predicted = tool_ == EditTool::AcceptPrediction ? prediction() : nullptr;
+  if (tool_ == EditTool::AcceptPrediction && !predicted) return;
+  const auto v = brush_center(position, predicted);
+  if (!v) return;
+  const OccupancyGrid& grid = editor_.grid(*scan_);
+  const auto voxels = select_sphere(spec_, spec_.center((*v)[0], (*v)[1], (*v)[2]), radius());
+  editor_.stroke_dab(predicted ? make_prediction_edit(grid, *predicted, voxels, rules())
+                               : make_label_edit(grid, voxels, tool_ == EditTool::Erase ? kEmpty : label(), rules(), true));
+}
+
+void EditTools::eyedrop(const QPoint& position) {
+  if (!editable()) {
+    if (tool_ == EditTool::Eyedropper) tell(tr("the eyedropper reads the generated labels layer (L) of an opened labels folder"));
+    return;
+  }
+  const auto v = brush_center(position, nullptr);
+  if (!v) {
+    tell(tr("Eyedropper: no shown voxel under the cursor"));
+    return;
+  }
+  const uint8_t picked = editor_.grid(*scan_).at((*v)[0], (*v)[1], (*v)[2]);
+  if (classes_->findData(picked) < 0) return;  // not a class of the palette (cannot happen for a shown voxel)
+  set_label(picked);
+  tell(tr("Eyedropper: the class is now %1").arg(class_name(picked)));
 }
 
 void EditTools::select_polygon(const std::vector<QPoint>& polygon, bool erase) {
@@ -208,7 +293,7 @@ void EditTools::click_tool(const QPoint& position, bool erase) {
   const VoxelIndex& v = hit->voxel;
   if (tool_ == EditTool::FloodFill) {
     const uint8_t target = erase ? kEmpty : label();
-    editor_.apply({{*scan_, make_label_edit(grid, flood_fill(grid, spec_, v), target, rules(), true)}},
+    editor_.apply({{*scan_, make_label_edit(grid, flood_fill(grid, spec_, v, filter), target, rules(), true)}},
                   erase ? tr("Flood clear") : tr("Flood fill %1").arg(class_name(target)));
   } else if (tool_ == EditTool::ColumnFill) {
     editor_.apply({{*scan_, make_label_edit(grid, select_column(grid, spec_, v[0], v[1], false), label(), rules(), false)}},
