@@ -30,6 +30,13 @@ add_dependencies(test_label_editing studio_edit_child)
 add_test(NAME test_label_editing COMMAND test_label_editing)
 set_tests_properties(test_label_editing PROPERTIES LABELS gui)
 
+# Every tool edits only what the view shows (hidden classes, z-slice, clipping
+# box, locks); the eyedropper; accepting OFFOcc's prediction.
+add_executable(test_edit_visibility test_edit_visibility.cpp)
+target_link_libraries(test_edit_visibility PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+add_test(NAME test_edit_visibility COMMAND test_edit_visibility)
+set_tests_properties(test_edit_visibility PROPERTIES LABELS gui)
+
 # OFFOcc's overlay in the studio (the Run OFFOcc part needs LibTorch).
 add_executable(test_offocc_overlay test_offocc_overlay.cpp)
 target_link_libraries(test_offocc_overlay PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
