@@ -210,7 +210,12 @@ class TestEditVisibility : public QObject {
         const auto before = voxel_before_hit(original_, kSpec, window_->scene_view()->voxel_filter(), origin, direction);
         return before && protects(rule, static_cast<uint32_t>(kSpec.linear_index((*before)[0], (*before)[1], (*before)[2])));
       }
-      default: return true;  // rectangle and lasso: any shown voxel
+      default:  // rectangle and lasso: a protected voxel shows right beside the cursor, inside the selection
+        for (int dx : {-10, 0, 10})
+          for (int dy : {-10, 0, 10})
+            if (const auto near = window_->scene_view()->pick(at + QPoint(dx, dy)))
+              if (guarded(static_cast<uint32_t>(kSpec.linear_index(near->voxel[0], near->voxel[1], near->voxel[2])))) return true;
+        return false;
     }
   }
 
