@@ -3,6 +3,8 @@
 // through the world frame, and the review queue.
 #include <QtTest/QtTest>
 
+#include <map>
+#include <random>
 #include <set>
 
 #include "core/common/atomic_file.h"
@@ -75,6 +77,131 @@ class TestEditing : public QObject {
     QVERIFY(replay == grid);
     stroke.revert(grid);
     QVERIFY(grid == original);
+  }
+
+  // Many small dabs, voxels revisited and some changed back: the merged edit
+  // is what the former merge (a map of every change rebuilt per dab) gave,
+  // change for change and in the same order.
+  void a_long_stroke_merges_as_before() {
+    const GridSpec g = small();
+    OccupancyGrid grid = two_blobs(g);
+    const OccupancyGrid original = grid;
+    const auto former_merge = [](VoxelEdit& into, const VoxelEdit& later) {
+      std::map<uint32_t, size_t> at;
+      for (size_t n = 0; n < into.changes.size(); ++n) at[into.changes[n].index] = n;
+      for (const auto& c : later.changes) {
+        if (auto it = at.find(c.index); it != at.end()) {
+          into.changes[it->second].after = c.after;
+        } else {
+          at[c.index] = into.changes.size();
+          into.changes.push_back(c);
+        }
+      }
+      std::erase_if(into.changes, [](const VoxelChange& c) { return c.before == c.after; });
+    };
+    std::mt19937 rng(5);
+    VoxelEdit stroke, expected;
+    for (int d = 0; d < 400; ++d) {
+      std::vector<uint32_t> voxels;
+      for (int n = 0; n < 6; ++n) voxels.push_back(static_cast<uint32_t>(rng() % 600));  // a corner: many repeats
+      const auto label = static_cast<uint8_t>(rng() % 4);  // 0..3: voxels often return to what they were
+      const VoxelEdit dab = make_label_edit(grid, voxels, label, {}, false);
+      dab.apply(grid);
+      stroke.merge(dab);
+      former_merge(expected, dab);
+      if (d == 200) stroke = VoxelEdit(stroke);  // a copy starts without the merge's index and still merges right
+      if (d % 50 == 0) QCOMPARE(stroke.changes, expected.changes);
+    }
+    QCOMPARE(stroke.changes, expected.changes);
+    // One change per voxel: from its label before the stroke to its label now.
+    std::set<uint32_t> once;
+    for (const auto& c : stroke.changes) {
+      QVERIFY(once.insert(c.index).second);
+      QCOMPARE(c.before, original.labels()[c.index]);
+      QCOMPARE(c.after, grid.labels()[c.index]);
+    }
+    size_t differ = 0;
+    for (size_t v = 0; v < grid.size(); ++v) differ += grid.labels()[v] != original.labels()[v];
+    QCOMPARE(stroke.size(), differ);
+    QVERIFY(differ > 50);
+  }
+
+  // The index survives between merges, so a stroke's cost grows with its dabs,
+  // not with the square of its voxels (20 000 dabs into a 20 000-voxel edit).
+  // The old merge rebuilt a map of every change per dab: seconds here.
+  void merging_a_dab_costs_the_dab_not_the_stroke() {
+    VoxelEdit stroke;
+    for (uint32_t v = 0; v < 20000; ++v) stroke.changes.push_back({v, 1, 2});
+    QElapsedTimer timer;
+    timer.start();
+    for (uint32_t d = 0; d < 20000; ++d) {
+      VoxelEdit dab;
+      dab.changes.push_back({20000 + d, 0, 3});   // a new voxel
+      dab.changes.push_back({d, 2, 4});           // a voxel the stroke already holds
+      stroke.merge(dab);
+    }
+    QVERIFY2(timer.elapsed() < 2000, qPrintable(QString::number(timer.elapsed())));
+    QCOMPARE(stroke.size(), size_t(40000));
+    QCOMPARE(stroke.changes[7], (VoxelChange{7, 1, 4}));
+    QCOMPARE(stroke.changes[20007], (VoxelChange{20007, 0, 3}));
+  }
+
+  // One decision for every tool: a voxel of a class changes only where the
+  // view shows it; air only inside the z-slice and the clipping box.
+  void the_rules_keep_edits_to_what_the_view_shows() {
+    const GridSpec g = small();
+    const OccupancyGrid grid = two_blobs(g);
+    const auto all = select_box(g, {0, 0, 0}, {19, 19, 9});
+    EditRules hide_bush;
+    hide_bush.view.visible[3] = false;
+    const VoxelEdit paint = make_label_edit(grid, all, 5, hide_bush, true);
+    QCOMPARE(paint.size(), size_t(3));  // the three tree voxels
+    for (const auto& c : paint.changes) QCOMPARE(c.before, uint8_t(2));
+    EditRules slice;
+    slice.view.k_max = 1;
+    const VoxelEdit fill = make_label_edit(grid, all, 5, slice, false);
+    for (const auto& c : fill.changes) QVERIFY(g.unravel(c.index)[2] <= 1);
+    QCOMPARE(fill.size(), size_t(20 * 20 * 2));  // every voxel of layers 0 and 1, air included
+    EditRules box;
+    box.view.box_min = {3, 3, 0};
+    box.view.box_max = {19, 19, 9};
+    const VoxelEdit erase = make_label_edit(grid, all, 0, box, true);
+    QCOMPARE(erase.size(), size_t(2 * 2 * 3 + 2));  // the bush's i, j ∈ {3, 4} and the tree apart
+    for (const auto& c : erase.changes) QVERIFY(g.unravel(c.index)[0] >= 3 && g.unravel(c.index)[1] >= 3);
+    // Ignore is never drawn: a brush leaves it, a fill inside the view takes it.
+    OccupancyGrid with_ignore = grid;
+    with_ignore.set(0, 0, 0, kIgnore);
+    const uint32_t ignored = static_cast<uint32_t>(g.linear_index(0, 0, 0));
+    QVERIFY(make_label_edit(with_ignore, {ignored}, 5, {}, true).empty());
+    QCOMPARE(make_label_edit(with_ignore, {ignored}, 5, {}, false).size(), size_t(1));
+    // A flood fill does not reach through the clipped layer k = 1 to the bush's top.
+    VoxelFilter no_middle;
+    no_middle.box_max = {19, 19, 0};
+    QCOMPARE(flood_fill(grid, g, {3, 3, 0}, no_middle).size(), size_t(9));
+  }
+
+  // Accepting the prediction: voxels take its label, occupied or empty,
+  // under the same rules.
+  void a_prediction_edit_takes_the_prediction_where_the_rules_allow() {
+    const GridSpec g = small();
+    const OccupancyGrid grid = two_blobs(g);
+    OccupancyGrid prediction = grid;
+    prediction.set(3, 3, 1, 4);   // relabel a bush voxel
+    prediction.set(10, 10, 0, 0); // remove a tree voxel
+    prediction.set(0, 0, 5, 6);   // add a barrier voxel in the air
+    const auto all = select_box(g, {0, 0, 0}, {19, 19, 9});
+    VoxelEdit accept = make_prediction_edit(grid, prediction, all, {});
+    QCOMPARE(accept.size(), size_t(3));
+    OccupancyGrid edited = grid;
+    accept.apply(edited);
+    QVERIFY(edited == prediction);
+    EditRules rules;
+    rules.locked[2] = true;  // the tree
+    rules.view.k_max = 4;    // the new barrier is above the slice
+    accept = make_prediction_edit(grid, prediction, all, rules);
+    QCOMPARE(accept.size(), size_t(1));
+    QCOMPARE(accept.changes[0], (VoxelChange{static_cast<uint32_t>(g.linear_index(3, 3, 1)), 3, 4}));
+    QVERIFY(make_prediction_edit(grid, OccupancyGrid({2, 2, 2}), all, {}).empty());  // another grid's dims
   }
 
   void the_tools_select_what_they_should() {
