@@ -121,7 +121,7 @@ void EditTools::set_tool(EditTool tool) {
   if (tool == EditTool::AcceptPrediction && scan_ && !prediction())
     hint_->setText(hint_->text() + tr(" No OFFOcc prediction for this scan yet (Pipeline › Run OFFOcc)."));
   view_.set_tool_active(tool != EditTool::Navigate);
-  if (editor_.stroking()) editor_.end_stroke(tr("Brush"));
+  finish_stroke();
   polygon_.clear();
   view_.set_outline({});
 }
@@ -170,12 +170,48 @@ bool EditTools::accept_prediction_in_box(VoxelIndex lo, VoxelIndex hi) {
 
 bool EditTools::editable() const { return scan_ && editor_.is_open() && editor_.has_file(*scan_); }
 
+// The mouse slots come from the view's event handling: nothing may escape
+// them (a scan whose file fails to read, a full disk); the user is told.
+template <typename Work>
+void EditTools::guarded(Work&& work) {
+  try {
+    work();
+  } catch (const std::exception& e) {
+    if (editor_.stroking()) finish_stroke();
+    tell(tr("the edit failed: %1").arg(QString::fromStdString(e.what())));
+  }
+}
+
+void EditTools::begin_stroke(uint8_t provenance) {
+  editor_.begin_stroke(*scan_, provenance);
+  view_.layers().begin_stroke();  // a heavy grid draws its stroke light (SceneLayers)
+}
+
+void EditTools::finish_stroke(const QString& text) {
+  if (!editor_.stroking()) return;
+  editor_.end_stroke(text.isEmpty() ? tr("Brush") : text);
+  view_.layers().end_stroke();
+  view_.render_frame();
+}
+
 void EditTools::press(const QPoint& position, Qt::KeyboardModifiers modifiers) {
+  guarded([&] { press_tool(position, modifiers); });
+}
+
+void EditTools::drag(const QPoint& position, Qt::KeyboardModifiers modifiers) {
+  guarded([&] { drag_tool(position, modifiers); });
+}
+
+void EditTools::release(const QPoint& position, Qt::KeyboardModifiers modifiers) {
+  guarded([&] { release_tool(position, modifiers); });
+}
+
+void EditTools::press_tool(const QPoint& position, Qt::KeyboardModifiers modifiers) {
   if (!editable()) return;
   switch (tool_) {
     case EditTool::Paint:
     case EditTool::Erase:
-      editor_.begin_stroke(*scan_);
+      begin_stroke(kManualEdit);
       dab(position);
       break;
     case EditTool::AcceptPrediction:
@@ -183,7 +219,7 @@ void EditTools::press(const QPoint& position, Qt::KeyboardModifiers modifiers) {
         tell(tr("no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
         return;
       }
-      editor_.begin_stroke(*scan_, kAcceptedPrediction);
+      begin_stroke(kAcceptedPrediction);
       dab(position);
       break;
     case EditTool::Rectangle:
@@ -195,7 +231,7 @@ void EditTools::press(const QPoint& position, Qt::KeyboardModifiers modifiers) {
   }
 }
 
-void EditTools::drag(const QPoint& position, Qt::KeyboardModifiers) {
+void EditTools::drag_tool(const QPoint& position, Qt::KeyboardModifiers) {
   if (editor_.stroking()) {
     dab(position);
   } else if (tool_ == EditTool::Rectangle && !polygon_.empty()) {
@@ -207,11 +243,11 @@ void EditTools::drag(const QPoint& position, Qt::KeyboardModifiers) {
   }
 }
 
-void EditTools::release(const QPoint& position, Qt::KeyboardModifiers modifiers) {
+void EditTools::release_tool(const QPoint& position, Qt::KeyboardModifiers modifiers) {
   if (editor_.stroking()) {
-    editor_.end_stroke(tool_ == EditTool::Paint    ? tr("Paint %1").arg(class_name(label()))
-                       : tool_ == EditTool::Erase ? tr("Erase")
-                                                  : tr("Accept prediction"));
+    finish_stroke(tool_ == EditTool::Paint    ? tr("Paint %1").arg(class_name(label()))
+                  : tool_ == EditTool::Erase ? tr("Erase")
+                                             : tr("Accept prediction"));
     return;
   }
   if (polygon_.empty()) return;

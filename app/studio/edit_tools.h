@@ -69,6 +69,8 @@ class EditTools : public QWidget {
   // empty) under rules(), as one undo step of provenance kAcceptedPrediction.
   // False, with message() saying why, when nothing changed.
   bool accept_prediction_in_box(VoxelIndex lo, VoxelIndex hi);
+  // Ends a brush stroke in progress (one undo step) and draws the grid whole again.
+  void finish_stroke(const QString& text = {});
 
  signals:
   // What a tool did or why it did nothing (for the status bar; also the panel's hint).
@@ -80,6 +82,12 @@ class EditTools : public QWidget {
   void press(const QPoint& position, Qt::KeyboardModifiers modifiers);
   void drag(const QPoint& position, Qt::KeyboardModifiers modifiers);
   void release(const QPoint& position, Qt::KeyboardModifiers modifiers);
+  void press_tool(const QPoint& position, Qt::KeyboardModifiers modifiers);
+  void drag_tool(const QPoint& position, Qt::KeyboardModifiers modifiers);
+  void release_tool(const QPoint& position, Qt::KeyboardModifiers modifiers);
+  template <typename Work>
+  void guarded(Work&& work);
+  void begin_stroke(uint8_t provenance);
   void dab(const QPoint& position);
   void select_polygon(const std::vector<QPoint>& polygon, bool erase);
   void click_tool(const QPoint& position, bool erase);

@@ -7,6 +7,7 @@
 
 #include "core/common/error.h"
 #include "core/editing/edit_history.h"
+#include "core/editing/edited_scans.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/propagation.h"
 #include "core/formats/occupancy_io.h"
@@ -19,11 +20,6 @@ namespace {
 constexpr int kJournalDelayMs = 2000;  // "every few seconds of editing"
 }
 
-struct LabelEditor::ScanState {
-  OccupancyGrid saved, current;
-  std::vector<uint8_t> saved_provenance, provenance;
-  bool dirty() const { return current != saved || provenance != saved_provenance; }
-};
 
 // One undo step: per scan, the voxel deltas and each voxel's provenance
 // before and after.
@@ -73,52 +69,36 @@ void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, con
   sequence_ = &sequence;
   dir_ = labels_dir;
   spec_ = spec;
+  store_ = std::make_unique<EditedScans>(sequence, labels_dir, spec, format);
 }
 
 void LabelEditor::close() {
   journal_timer_->stop();
   undo_->clear();
-  scans_.clear();
+  store_.reset();
   stroke_.reset();
   dir_.reset();
   sequence_ = nullptr;
 }
 
-bool LabelEditor::has_file(size_t scan) const {
-  return dir_ && sequence_ && scan < sequence_->size() && fs::exists(edited_path(*dir_, sequence_->frame(scan)));
-}
+bool LabelEditor::has_file(size_t scan) const { return store_ && store_->has_file(scan); }
 
-LabelEditor::ScanState& LabelEditor::state(size_t scan) {
-  if (!dir_ || !sequence_ || scan >= sequence_->size()) throw Error("no labels folder is open for editing");
-  auto& slot = scans_[scan];
-  if (!slot) {
-    auto s = std::make_unique<ScanState>();
-    const uint32_t frame = sequence_->frame(scan);
-    const fs::path file = edited_path(*dir_, frame);
-    s->saved = fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_->ontology())
-                                : OccupancyGrid(spec_.dims);
-    s->saved_provenance = read_provenance(*dir_, frame, s->saved.size());
-    s->current = s->saved;
-    s->provenance = s->saved_provenance;
-    slot = std::move(s);
-  }
-  return *slot;
+EditedScans::Scan& LabelEditor::state(size_t scan) {
+  if (!store_) throw Error("no labels folder is open for editing");
+  return store_->scan(scan);
 }
 
 const OccupancyGrid& LabelEditor::grid(size_t scan) { return state(scan).current; }
 const std::vector<uint8_t>& LabelEditor::provenance(size_t scan) { return state(scan).provenance; }
 
 OccupancyGrid LabelEditor::automatic_grid(size_t scan) {
-  const fs::path original = automatic_path(*dir_, sequence_->frame(scan));
-  if (fs::exists(original)) return read_occupancy(original, format_, spec_, sequence_->ontology());
-  return state(scan).saved;
+  if (!store_) throw Error("no labels folder is open for editing");
+  return store_->automatic_grid(scan);
 }
 
 void LabelEditor::apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance, bool forward) {
-  ScanState& s = state(scan);
-  if (forward) edit.apply(s.current);
-  else edit.revert(s.current);
-  for (size_t n = 0; n < edit.changes.size(); ++n) s.provenance[edit.changes[n].index] = provenance[n];
+  state(scan);
+  store_->apply(scan, edit, provenance, forward);
   schedule_journal();
   emit changed(scan);
 }
@@ -127,7 +107,7 @@ bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text, 
   std::vector<EditCommand::Part> parts;
   for (auto& [scan, edit] : edits) {
     if (edit.empty()) continue;
-    const ScanState& s = state(scan);
+    const EditedScans::Scan& s = state(scan);
     EditCommand::Part part{scan, std::move(edit), {}, {}};
     for (const auto& c : part.edit.changes) part.provenance_before.push_back(s.provenance[c.index]);
     part.provenance_after.assign(part.edit.size(), provenance);
@@ -148,7 +128,7 @@ void LabelEditor::begin_stroke(size_t scan, uint8_t provenance) {
 
 void LabelEditor::stroke_dab(const VoxelEdit& dab) {
   if (!stroke_ || dab.empty()) return;
-  ScanState& s = state(stroke_->scan);
+  EditedScans::Scan& s = state(stroke_->scan);
   dab.apply(s.current);
   for (const auto& c : dab.changes) s.provenance[c.index] = stroke_source_;
   stroke_->edit.merge(dab);
@@ -159,7 +139,7 @@ void LabelEditor::end_stroke(const QString& text) {
   if (!stroke_) return;
   Stroke stroke = std::move(*stroke_);
   stroke_.reset();
-  ScanState& s = state(stroke.scan);
+  EditedScans::Scan& s = state(stroke.scan);
   // merge() dropped voxels the stroke changed and changed back: their provenance returns too.
   std::vector<uint8_t> kept(s.provenance.size(), 0);
   for (const auto& c : stroke.edit.changes) kept[c.index] = 1;
@@ -201,25 +181,13 @@ LabelEditor::Preview LabelEditor::preview_propagation(size_t scan, size_t first,
   return preview;
 }
 
-bool LabelEditor::dirty() const {
-  return std::any_of(scans_.begin(), scans_.end(), [](const auto& s) { return s.second->dirty(); });
-}
+bool LabelEditor::dirty() const { return store_ && store_->dirty(); }
 
-std::vector<size_t> LabelEditor::dirty_scans() const {
-  std::vector<size_t> out;
-  for (const auto& [scan, s] : scans_)
-    if (s->dirty()) out.push_back(scan);
-  return out;
-}
+std::vector<size_t> LabelEditor::dirty_scans() const { return store_ ? store_->dirty_scans() : std::vector<size_t>{}; }
 
 void LabelEditor::save() {
-  if (!dir_) return;
-  for (size_t scan : dirty_scans()) {
-    ScanState& s = *scans_[scan];
-    save_edited_scan(*dir_, sequence_->frame(scan), spec_, s.current, s.provenance, format_);
-    s.saved = s.current;
-    s.saved_provenance = s.provenance;
-  }
+  if (!store_) return;
+  store_->save();
   undo_->setClean();
   emit dirty_changed(false);
   write_history();
@@ -275,16 +243,19 @@ size_t LabelEditor::save_as(const fs::path& folder) {
   fs::create_directories(folder);
   size_t scans = 0;
   for (const auto& entry : fs::directory_iterator(*dir_)) {
-    if (!entry.is_regular_file()) continue;  // .journal, .wildocc stay with the old folder
+    // The journal and the studio's own state (.journal, .wildocc) stay with the old folder.
+    if (!entry.is_regular_file() || entry.path().filename().string().starts_with('.')) continue;
     fs::copy_file(entry.path(), folder / entry.path().filename(), fs::copy_options::overwrite_existing);
     scans += entry.path().extension() == ".npy" && entry.path().stem().string().find('.') == std::string::npos;
   }
   const fs::path old = *dir_;
   dir_ = folder;
+  store_->move_to(folder);
   try {
     save();
   } catch (...) {
     dir_ = old;
+    store_->move_to(old);
     throw;
   }
   return scans;
@@ -297,17 +268,9 @@ void LabelEditor::schedule_journal() {
 // A timer slot: nothing may escape it (an exception here used to end the
 // studio and every unsaved edit with it).
 void LabelEditor::write_journals() {
-  if (!dir_) return;
+  if (!store_) return;
   try {
-    for (const auto& [scan, s] : scans_) {
-      const fs::path file = journal_path(*dir_, sequence_->frame(scan));
-      if (s->dirty()) {
-        write_journal(file, s->saved, s->current, s->saved_provenance, s->provenance);
-      } else {
-        std::error_code ignored;
-        fs::remove(file, ignored);
-      }
-    }
+    store_->write_journals();
     journal_failing_ = false;
   } catch (const std::exception& e) {
     if (!journal_failing_) emit journal_failed(QString::fromStdString(e.what()));
@@ -317,11 +280,7 @@ void LabelEditor::write_journals() {
 }
 
 std::vector<size_t> LabelEditor::pending_recovery() const {
-  std::vector<size_t> out;
-  if (!dir_ || !sequence_) return out;
-  for (uint32_t frame : journaled_frames(*dir_))
-    if (auto scan = sequence_->index_of_frame(frame)) out.push_back(*scan);
-  return out;
+  return store_ ? store_->journaled_scans() : std::vector<size_t>{};
 }
 
 size_t LabelEditor::restore(QStringList* skipped) {
@@ -330,7 +289,7 @@ size_t LabelEditor::restore(QStringList* skipped) {
   for (size_t scan : pending_recovery()) {
     const fs::path file = journal_path(*dir_, sequence_->frame(scan));
     try {
-      ScanState& s = state(scan);
+      EditedScans::Scan& s = state(scan);
       const Journal journal = read_journal(file, s.saved.size());
       if (journal.base_hash != grid_hash(s.saved)) {
         if (skipped) *skipped << QString::fromStdString(file.string() + ": the saved grid changed since; not applied");
@@ -354,11 +313,7 @@ size_t LabelEditor::restore(QStringList* skipped) {
 }
 
 void LabelEditor::discard_recovery() {
-  if (!dir_ || !sequence_) return;
-  for (size_t scan : pending_recovery()) {
-    std::error_code ignored;
-    fs::remove(journal_path(*dir_, sequence_->frame(scan)), ignored);
-  }
+  if (store_) store_->remove_journals();
 }
 
 }  // namespace wildocc

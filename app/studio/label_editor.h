@@ -2,8 +2,9 @@
 // The studio's label editing state: the edited grids of the scans touched so
 // far (each beside the grid last saved), one QUndoStack over all of them, the
 // crash journal written a few seconds after each change, saving, restoring
-// after a crash, and carrying an edit to the rest of the window. The voxel
-// work itself is core's (core/editing); this class keeps it undoable and safe.
+// after a crash, and carrying an edit to the rest of the window. The grids
+// and their files are core's (core/editing/edited_scans.h), the voxel work
+// too; this class keeps it undoable and safe.
 #include <QObject>
 #include <QStringList>
 #include <QString>
@@ -12,6 +13,7 @@
 #include <optional>
 
 #include "core/editing/edited_labels.h"
+#include "core/editing/edited_scans.h"
 #include "core/editing/voxel_edit.h"
 #include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
@@ -101,8 +103,7 @@ class LabelEditor : public QObject {
   void journal_failed(const QString& message);
 
  private:
-  struct ScanState;
-  ScanState& state(size_t scan);
+  EditedScans::Scan& state(size_t scan);
   void schedule_journal();
   friend class EditCommand;
   void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after, bool forward);
@@ -112,7 +113,7 @@ class LabelEditor : public QObject {
   std::optional<std::filesystem::path> dir_;
   GridSpec spec_;
   OccupancyFormat format_ = OccupancyFormat::WildOcc;
-  std::map<size_t, std::unique_ptr<ScanState>> scans_;
+  std::unique_ptr<EditedScans> store_;  // the grids; core/editing/edited_scans.h
   QUndoStack* undo_ = nullptr;
   QTimer* journal_timer_ = nullptr;
   bool journal_failing_ = false;

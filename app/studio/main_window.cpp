@@ -70,6 +70,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   connect(editor_, &LabelEditor::journal_failed, this, &MainWindow::on_journal_failed);
   edit_tools_ = new EditTools(*scene_view_, *editor_, this);
+  edit_tools_->set_prediction_source([this]() -> const OccupancyGrid* {
+    return session_->has_scan() ? offocc_->prediction(static_cast<size_t>(current_scan())) : nullptr;
+  });
+  connect(edit_tools_, &EditTools::message, status_, &QLabel::setText);
   actions_ = new ActionRegistry(*this, [this](const QString& what, const QString& error) { report(what, error); });
   build_docks();
   declare_actions();
@@ -277,7 +281,7 @@ void MainWindow::update_overlay(const Scan& scan) {
 void MainWindow::show_scan(int index) {
   const Sequence* seq = sequence();
   if (!seq || index < 0 || index >= static_cast<int>(seq->size())) return;
-  if (editor_->stroking()) editor_->end_stroke(tr("Brush"));  // a scan switch keeps every edit
+  edit_tools_->finish_stroke();  // a scan switch keeps every edit
   session_->set_current_scan(index);
   sequence_panel_->set_current(index);
   const auto i = static_cast<size_t>(index);

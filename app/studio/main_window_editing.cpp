@@ -23,7 +23,7 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 bool MainWindow::settle_unsaved_edits(bool interactive) {
-  if (editor_->stroking()) editor_->end_stroke(tr("Brush"));
+  edit_tools_->finish_stroke();
   return session_->settle_unsaved_edits(interactive, [this] { return save_labels(); });
 }
 
@@ -121,17 +121,6 @@ void MainWindow::on_edited(size_t scan) {
 }
 
 namespace {
-// TEMPORARY until the core version lands (core/editing/voxel_edit.h).
-VoxelEdit prediction_edit_stand_in(const OccupancyGrid& grid, const OccupancyGrid& prediction, const std::vector<uint32_t>& voxels,
-                                   const EditRules& rules) {
-  VoxelEdit edit;
-  for (uint32_t v : voxels) {
-    const uint8_t now = grid.labels()[v], predicted = prediction.labels()[v];
-    if (now != predicted && rules.allows(now)) edit.changes.push_back({v, now, predicted});
-  }
-  return edit;
-}
-
 QString not_editable() { return QObject::tr("box edits work on the generated labels layer (L) of an opened labels folder"); }
 }  // namespace
 
@@ -152,15 +141,8 @@ bool MainWindow::accept_prediction_in_box() {
     status_->setText(not_editable());
     return false;
   }
-  const auto scan = static_cast<size_t>(current_scan());
-  const OccupancyGrid* prediction = offocc_->prediction(scan);
-  if (!prediction) {
-    status_->setText(tr("no OFFOcc prediction for this scan to accept: Pipeline › Run OFFOcc (Ctrl+Shift+P)"));
-    return false;
-  }
   const auto [lo, hi] = clip_panel_->spun_box();
-  const VoxelEdit edit = prediction_edit_stand_in(editor_->grid(scan), *prediction, select_box(session_->grid_spec(), lo, hi), edit_tools_->rules());
-  return editor_->apply({{scan, edit}}, tr("Accept prediction in box"), kAcceptedPrediction);
+  return edit_tools_->accept_prediction_in_box(lo, hi);
 }
 
 size_t MainWindow::apply_last_edit_to_window(bool confirm) {

@@ -126,21 +126,18 @@ class TestEditing : public QObject {
     QVERIFY(differ > 50);
   }
 
-  // The index survives between merges, so a stroke's cost grows with its dabs,
-  // not with the square of its voxels (20 000 dabs into a 20 000-voxel edit).
-  // The old merge rebuilt a map of every change per dab: seconds here.
-  void merging_a_dab_costs_the_dab_not_the_stroke() {
+  // A long stroke (20 000 dabs into a 20 000-voxel edit): one change per
+  // voxel, each keeping its first `before` and its last `after`. (Its cost is
+  // bench_edit's to show; the old merge rebuilt a map of every change per dab.)
+  void a_long_stroke_keeps_one_change_per_voxel() {
     VoxelEdit stroke;
     for (uint32_t v = 0; v < 20000; ++v) stroke.changes.push_back({v, 1, 2});
-    QElapsedTimer timer;
-    timer.start();
     for (uint32_t d = 0; d < 20000; ++d) {
       VoxelEdit dab;
       dab.changes.push_back({20000 + d, 0, 3});   // a new voxel
       dab.changes.push_back({d, 2, 4});           // a voxel the stroke already holds
       stroke.merge(dab);
     }
-    QVERIFY2(timer.elapsed() < 2000, qPrintable(QString::number(timer.elapsed())));
     QCOMPARE(stroke.size(), size_t(40000));
     QCOMPARE(stroke.changes[7], (VoxelChange{7, 1, 4}));
     QCOMPARE(stroke.changes[20007], (VoxelChange{20007, 0, 3}));

@@ -105,10 +105,18 @@ class TestStudio : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QVERIFY(!window.open_sequence(sequence_, false));
     const size_t all = window.scene_view()->voxel_face_count();
+    // A pixel showing a voxel of the far half (i >= 50), before the clipping.
+    QWidget* w = window.scene_view()->findChild<QWidget*>();
+    QPoint far;
+    for (int y = 10; y < w->height() - 10 && far.isNull(); y += 5)
+      for (int x = 10; x < w->width() - 10 && far.isNull(); x += 5)
+        if (const auto hit = window.scene_view()->pick({x, y}); hit && hit->voxel[0] >= 50) far = {x, y};
+    QVERIFY(!far.isNull());
     window.set_clip_box(std::pair{VoxelIndex{0, 0, 0}, VoxelIndex{49, 99, 39}});  // the nearer half ahead
     const size_t clipped = window.scene_view()->voxel_face_count();
     QVERIFY(clipped > 0 && clipped < all);
-    QVERIFY(!window.scene_view()->pick({-1, -1}));
+    const auto through = window.scene_view()->pick(far);  // the far voxel is gone: nothing, or a nearer one
+    QVERIFY(!through || through->voxel[0] <= 49);
     window.set_clip_box(std::nullopt);
     QCOMPARE(window.scene_view()->voxel_face_count(), all);
   }
@@ -125,18 +133,28 @@ class TestStudio : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QVERIFY(!window.open_sequence(sequence_, false));
     const QString out = tmp_.path() + "/studio-generated";
+    QSignalSpy finished(&window.job(), &BackgroundJob::finished);
     window.generate_current_window(out);
     QVERIFY(window.job().running());
     window.job().cancel();
     window.job().wait();
     QVERIFY(!window.job().running());
+    QCOMPARE(finished.count(), 1);
+    QCOMPARE(finished.front().at(0).toBool(), false);  // not finished …
+    QCOMPARE(finished.front().at(1).toBool(), true);   // … but cancelled
     QCOMPARE(window.voxel_source(), VoxelSource::Truth);  // nothing shown from a cancelled run
 
     window.generate_current_window(out);
     QVERIFY(window.job().running());
-    QApplication::processEvents();  // the GUI thread is free while the job runs
+    // The window answers while the job runs: a key moves to the next scan at once.
+    QApplication::setActiveWindow(&window);
+    QTest::keyClick(&window, Qt::Key_Right);
+    QCOMPARE(window.current_scan(), 1);
     QVERIFY(window.job().running());
+    QTest::keyClick(&window, Qt::Key_Left);
     window.job().wait();
+    QCOMPARE(finished.count(), 2);
+    QCOMPARE(finished.back().at(0).toBool(), true);
     QCOMPARE(window.voxel_source(), VoxelSource::Labels);
     QVERIFY(window.shown_grid() && window.shown_grid()->occupied_count() > 1000);
     QVERIFY(QFile::exists(out + "/intermediate/window_000000/aggregated.ply"));
