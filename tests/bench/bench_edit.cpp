@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   window.scene_view()->grab_frame();
   report("generated scan grid", window, stroke(window));
 
-  // A dense grid in place of scan 0's file.
+  // A dense grid in place of scan 0's file (the first stroke saved: the studio opens nothing over unsaved edits).
+  if (!window.save_labels()) return 1;
   const GridSpec spec = GridSpec::paper_default();
   OccupancyGrid dense(spec.dims);
   std::mt19937 rng(7);
