@@ -7,8 +7,8 @@
 
 #include "core/common/error.h"
 #include "core/editing/edit_history.h"
-#include "core/editing/edited_scans.h"
 #include "core/editing/edited_labels.h"
+#include "core/editing/edited_scans.h"
 #include "core/editing/propagation.h"
 #include "core/formats/occupancy_io.h"
 #include "core/rellis/sequence.h"
@@ -19,7 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 constexpr int kJournalDelayMs = 2000;  // "every few seconds of editing"
 }
-
 
 // One undo step: per scan, the voxel deltas and each voxel's provenance
 // before and after.
@@ -42,7 +41,8 @@ class EditCommand : public QUndoCommand {
     for (const Part& p : parts_) editor_.apply_edit(p.scan, p.edit, p.provenance_after, true);
   }
   void undo() override {
-    for (auto p = parts_.rbegin(); p != parts_.rend(); ++p) editor_.apply_edit(p->scan, p->edit, p->provenance_before, false);
+    for (auto p = parts_.rbegin(); p != parts_.rend(); ++p)
+      editor_.apply_edit(p->scan, p->edit, p->provenance_before, false);
   }
   const std::vector<Part>& parts() const { return parts_; }
 
@@ -63,7 +63,8 @@ LabelEditor::LabelEditor(QObject* parent) : QObject(parent) {
 
 LabelEditor::~LabelEditor() = default;
 
-void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, const GridSpec& spec, OccupancyFormat format) {
+void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, const GridSpec& spec,
+                       OccupancyFormat format) {
   format_ = format;
   close();
   sequence_ = &sequence;
@@ -81,22 +82,29 @@ void LabelEditor::close() {
   sequence_ = nullptr;
 }
 
-bool LabelEditor::has_file(size_t scan) const { return store_ && store_->has_file(scan); }
+bool LabelEditor::has_file(size_t scan) const {
+  return store_ && store_->has_file(scan);
+}
 
 EditedScans::Scan& LabelEditor::state(size_t scan) {
   if (!store_) throw Error("no labels folder is open for editing");
   return store_->scan(scan);
 }
 
-const OccupancyGrid& LabelEditor::grid(size_t scan) { return state(scan).current; }
-const std::vector<uint8_t>& LabelEditor::provenance(size_t scan) { return state(scan).provenance; }
+const OccupancyGrid& LabelEditor::grid(size_t scan) {
+  return state(scan).current;
+}
+const std::vector<uint8_t>& LabelEditor::provenance(size_t scan) {
+  return state(scan).provenance;
+}
 
 OccupancyGrid LabelEditor::automatic_grid(size_t scan) {
   if (!store_) throw Error("no labels folder is open for editing");
   return store_->automatic_grid(scan);
 }
 
-void LabelEditor::apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance, bool forward) {
+void LabelEditor::apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance,
+                             bool forward) {
   state(scan);
   store_->apply(scan, edit, provenance, forward);
   schedule_journal();
@@ -166,14 +174,16 @@ std::optional<VoxelEdit> LabelEditor::last_edit_of(size_t scan) const {
   return std::nullopt;
 }
 
-LabelEditor::Preview LabelEditor::preview_propagation(size_t scan, size_t first, size_t last, const EditRules& rules) {
+LabelEditor::Preview LabelEditor::preview_propagation(size_t scan, size_t first, size_t last,
+                                                      const EditRules& rules) {
   Preview preview;
   const auto edit = last_edit_of(scan);
   if (!edit || !sequence_) return preview;
   const auto world_from_ego = [&](size_t i) { return sequence_->poses()[i] * spec_.sensor_to_ego.inverse(); };
   for (size_t other = first; other < std::min(last, sequence_->size()); ++other) {
     if (other == scan || !has_file(other)) continue;
-    VoxelEdit carried = carry_edit(*edit, spec_, world_from_ego(scan), world_from_ego(other), grid(other), rules);
+    VoxelEdit carried =
+        carry_edit(*edit, spec_, world_from_ego(scan), world_from_ego(other), grid(other), rules);
     if (carried.empty()) continue;
     preview.voxels += carried.size();
     preview.edits[other] = std::move(carried);
@@ -181,9 +191,13 @@ LabelEditor::Preview LabelEditor::preview_propagation(size_t scan, size_t first,
   return preview;
 }
 
-bool LabelEditor::dirty() const { return store_ && store_->dirty(); }
+bool LabelEditor::dirty() const {
+  return store_ && store_->dirty();
+}
 
-std::vector<size_t> LabelEditor::dirty_scans() const { return store_ ? store_->dirty_scans() : std::vector<size_t>{}; }
+std::vector<size_t> LabelEditor::dirty_scans() const {
+  return store_ ? store_->dirty_scans() : std::vector<size_t>{};
+}
 
 void LabelEditor::save() {
   if (!store_) return;
@@ -227,11 +241,13 @@ QString LabelEditor::restore_history() {
     for (const EditStep& step : history.steps) {
       std::vector<EditCommand::Part> parts;
       for (const auto& p : step.parts)
-        parts.push_back({*sequence_->index_of_frame(p.frame), p.edit, p.provenance_before, p.provenance_after});
+        parts.push_back(
+            {*sequence_->index_of_frame(p.frame), p.edit, p.provenance_before, p.provenance_after});
       undo_->push(new EditCommand(*this, std::move(parts), QString::fromStdString(step.text), true));
     }
     undo_->setClean();
-    return history.steps.empty() ? QString() : tr("undo history restored: %1 steps").arg(history.steps.size());
+    return history.steps.empty() ? QString()
+                                 : tr("undo history restored: %1 steps").arg(history.steps.size());
   } catch (const std::exception& e) {
     return tr("undo history of this folder not restored: %1").arg(QString::fromStdString(e.what()));
   }
@@ -239,14 +255,16 @@ QString LabelEditor::restore_history() {
 
 size_t LabelEditor::save_as(const fs::path& folder) {
   if (!dir_ || !sequence_) throw Error("no labels folder is open");
-  if (fs::exists(folder) && !fs::is_empty(folder)) throw Error(folder.string() + ": not empty; choose an empty or new folder");
+  if (fs::exists(folder) && !fs::is_empty(folder))
+    throw Error(folder.string() + ": not empty; choose an empty or new folder");
   fs::create_directories(folder);
   size_t scans = 0;
   for (const auto& entry : fs::directory_iterator(*dir_)) {
     // The journal and the studio's own state (.journal, .wildocc) stay with the old folder.
     if (!entry.is_regular_file() || entry.path().filename().string().starts_with('.')) continue;
     fs::copy_file(entry.path(), folder / entry.path().filename(), fs::copy_options::overwrite_existing);
-    scans += entry.path().extension() == ".npy" && entry.path().stem().string().find('.') == std::string::npos;
+    scans +=
+        entry.path().extension() == ".npy" && entry.path().stem().string().find('.') == std::string::npos;
   }
   const fs::path old = *dir_;
   dir_ = folder;
@@ -292,7 +310,8 @@ size_t LabelEditor::restore(QStringList* skipped) {
       EditedScans::Scan& s = state(scan);
       const Journal journal = read_journal(file, s.saved.size());
       if (journal.base_hash != grid_hash(s.saved)) {
-        if (skipped) *skipped << QString::fromStdString(file.string() + ": the saved grid changed since; not applied");
+        if (skipped)
+          *skipped << QString::fromStdString(file.string() + ": the saved grid changed since; not applied");
         continue;
       }
       EditCommand::Part part{scan, {}, {}, {}};
@@ -307,7 +326,8 @@ size_t LabelEditor::restore(QStringList* skipped) {
       if (skipped) *skipped << QString::fromStdString(e.what());
     }
   }
-  if (!parts.empty()) undo_->push(new EditCommand(*this, std::move(parts), tr("Restore unsaved edits"), false));
+  if (!parts.empty())
+    undo_->push(new EditCommand(*this, std::move(parts), tr("Restore unsaved edits"), false));
   emit dirty_changed(dirty());
   return voxels;
 }

@@ -6,8 +6,8 @@
 // and their files are core's (core/editing/edited_scans.h), the voxel work
 // too; this class keeps it undoable and safe.
 #include <QObject>
-#include <QStringList>
 #include <QString>
+#include <QStringList>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -106,7 +106,8 @@ class LabelEditor : public QObject {
   EditedScans::Scan& state(size_t scan);
   void schedule_journal();
   friend class EditCommand;
-  void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after, bool forward);
+  void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after,
+                  bool forward);
   void write_history();
 
   const Sequence* sequence_ = nullptr;
@@ -123,7 +124,7 @@ class LabelEditor : public QObject {
   };
   std::optional<Stroke> stroke_;
   std::vector<uint8_t> stroke_provenance_;  // the scan's provenance when the stroke began
-  uint8_t stroke_source_ = kManualEdit;              // the provenance the stroke's voxels take
+  uint8_t stroke_source_ = kManualEdit;     // the provenance the stroke's voxels take
 };
 
 }  // namespace wildocc

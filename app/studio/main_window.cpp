@@ -2,7 +2,6 @@
 
 #include <QAction>
 #include <QCloseEvent>
-#include <QTableWidget>
 #include <QDockWidget>
 #include <QLabel>
 #include <QListWidget>
@@ -11,6 +10,7 @@
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QTableWidget>
 #include <QTimer>
 #include <QUndoView>
 
@@ -48,18 +48,22 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   play_timer_ = new QTimer(this);
   play_timer_->setInterval(100);  // 10 Hz, the LiDAR's rate
   connect(play_timer_, &QTimer::timeout, this, [this] {
-    if (sequence() && current_scan() + 1 < static_cast<int>(sequence()->size())) step(+1);
-    else toggle_play();
+    if (sequence() && current_scan() + 1 < static_cast<int>(sequence()->size()))
+      step(+1);
+    else
+      toggle_play();
   });
   connect(scene_view_, &SceneView::voxel_picked, this, &MainWindow::pick_voxel);
   job_ = new BackgroundJob(this);
   editor_ = new LabelEditor(this);
   session_ = new StudioSession(*editor_, this);
   session_->set_prompt([this](size_t scans) {
-    const auto answer = QMessageBox::question(this, tr("Unsaved edits"), tr("%1 scans have unsaved label edits. Save them?").arg(scans),
-                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-    return answer == QMessageBox::Save ? StudioSession::Answer::Save
-           : answer == QMessageBox::Discard ? StudioSession::Answer::Discard : StudioSession::Answer::Cancel;
+    const auto answer = QMessageBox::question(
+        this, tr("Unsaved edits"), tr("%1 scans have unsaved label edits. Save them?").arg(scans),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    return answer == QMessageBox::Save      ? StudioSession::Answer::Save
+           : answer == QMessageBox::Discard ? StudioSession::Answer::Discard
+                                            : StudioSession::Answer::Cancel;
   });
   pipeline_ = new PipelineController(*session_, *job_, this);
   offocc_ = new OffoccController(*session_, *job_, this);
@@ -74,7 +78,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     return session_->has_scan() ? offocc_->prediction(static_cast<size_t>(current_scan())) : nullptr;
   });
   connect(edit_tools_, &EditTools::message, status_, &QLabel::setText);
-  actions_ = new ActionRegistry(*this, [this](const QString& what, const QString& error) { report(what, error); });
+  actions_ =
+      new ActionRegistry(*this, [this](const QString& what, const QString& error) { report(what, error); });
   build_docks();
   declare_actions();
   build_dataset_bar();
@@ -102,7 +107,8 @@ void MainWindow::notify(const QString& title, const QString& text) {
   box->show();
 }
 
-QDockWidget* MainWindow::add_dock(const QString& title, const char* name, QWidget* widget, Qt::DockWidgetArea area) {
+QDockWidget* MainWindow::add_dock(const QString& title, const char* name, QWidget* widget,
+                                  Qt::DockWidgetArea area) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(name);
   dock->setWidget(widget);
@@ -130,7 +136,8 @@ void MainWindow::build_docks() {
   connect(clip_panel_, &ClipPanel::box_changed, this, [this] {
     apply_legend_filter();
     if (session_->has_scan())
-      scene_view_->set_guides(scan_guides(*sequence(), session_->grid_spec(), static_cast<size_t>(current_scan()), clip_panel_->clip_box()));
+      scene_view_->set_guides(scan_guides(*sequence(), session_->grid_spec(),
+                                          static_cast<size_t>(current_scan()), clip_panel_->clip_box()));
   });
   connect(clip_panel_, &ClipPanel::relabel_requested, this, [this] { edit_box(false); });
   connect(clip_panel_, &ClipPanel::clear_requested, this, [this] { edit_box(true); });
@@ -147,18 +154,22 @@ void MainWindow::build_docks() {
     pick_voxel(v);
   });
   connect(review_panel_, &ReviewPanel::progress_not_saved, this, [this](const QString& message) {
-    status_->setText(tr("review progress not saved (kept in memory, tried again at the next mark): %1").arg(message));
+    status_->setText(
+        tr("review progress not saved (kept in memory, tried again at the next mark): %1").arg(message));
   });
   QDockWidget* review_dock = add_dock(tr("Review queue"), "review", review_panel_, Qt::RightDockWidgetArea);
   tabifyDockWidget(history_dock, review_dock);
-  QDockWidget* iou_dock = add_dock(tr("OFFOcc IoU"), "offocc", offocc_->build_table(this), Qt::RightDockWidgetArea);
+  QDockWidget* iou_dock =
+      add_dock(tr("OFFOcc IoU"), "offocc", offocc_->build_table(this), Qt::RightDockWidgetArea);
   tabifyDockWidget(review_dock, iou_dock);
   connect(offocc_, &OffoccController::prediction_added, this, [this](size_t scan) {
     if (static_cast<int>(scan) == current_scan()) set_voxel_source(VoxelSource::PredictionDiff);
   });
   connect(offocc_, &OffoccController::highlight_changed, this, [this] {
-    if (source_ == VoxelSource::PredictionDiff) load_grid();
-    else set_voxel_source(VoxelSource::PredictionDiff);
+    if (source_ == VoxelSource::PredictionDiff)
+      load_grid();
+    else
+      set_voxel_source(VoxelSource::PredictionDiff);
   });
   connect(offocc_, &OffoccController::failed, this, [this](const QString& message, bool cancelled) {
     status_->setText(message);
@@ -169,13 +180,18 @@ void MainWindow::build_docks() {
 
 void MainWindow::set_coloring(CloudColoring coloring) {
   for (int m = 0; m < 4; ++m)
-    if (QAction* a = actions_->find(QString("view.coloring.%1").arg(m))) a->setChecked(m == static_cast<int>(coloring));
+    if (QAction* a = actions_->find(QString("view.coloring.%1").arg(m)))
+      a->setChecked(m == static_cast<int>(coloring));
   scene_view_->set_coloring(coloring);
   compare_view_->set_coloring(coloring);
 }
 
-void MainWindow::set_clip_box(std::optional<std::pair<VoxelIndex, VoxelIndex>> box) { clip_panel_->set_box(box); }
-void MainWindow::set_z_slice(int k) { class_panel_->set_z_slice(k); }
+void MainWindow::set_clip_box(std::optional<std::pair<VoxelIndex, VoxelIndex>> box) {
+  clip_panel_->set_box(box);
+}
+void MainWindow::set_z_slice(int k) {
+  class_panel_->set_z_slice(k);
+}
 
 void MainWindow::set_voxel_source(VoxelSource source) {
   source_ = source;
@@ -204,25 +220,31 @@ void MainWindow::show_layer(const LayerView& view, const VoxelLayer& layer) {
   if (view.grid) grid_ = *view.grid;
   vote_ = view.vote;
   if (!view.status.isEmpty()) status_->setText(view.status);
-  if (vote_ && sequence()) review_panel_->set_scan(sequence()->frame(static_cast<size_t>(current_scan())), vote_, session_->grid_spec());
-  else review_panel_->clear_scan();
+  if (vote_ && sequence())
+    review_panel_->set_scan(sequence()->frame(static_cast<size_t>(current_scan())), vote_,
+                            session_->grid_spec());
+  else
+    review_panel_->clear_scan();
   VoxelFilter filter = legend_filter();
   if (layer.shows_kinds()) filter.visible = VoxelFilter{}.visible;  // the legend filters classes, not kinds
   scene_view_->set_voxel_filter(filter, false);
-  const Palette palette = layer.shows_kinds() ? difference_palette() : occupancy_palette(sequence()->ontology());
+  const Palette palette =
+      layer.shows_kinds() ? difference_palette() : occupancy_palette(sequence()->ontology());
   scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, session_->grid_spec(), palette);
 }
 
 void MainWindow::show_compare_grid() {
   std::optional<OccupancyGrid> other;
   try {
-    if (source_ != VoxelSource::None) other = session_->read_compare_grid();  // both views follow the layer's on/off
+    if (source_ != VoxelSource::None)
+      other = session_->read_compare_grid();  // both views follow the layer's on/off
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
   }
   if (other) compare_grid_ = std::move(*other);
   compare_view_->set_voxel_filter(legend_filter(), false);
-  compare_view_->show_voxels(other ? &compare_grid_ : nullptr, session_->grid_spec(), occupancy_palette(sequence()->ontology()));
+  compare_view_->show_voxels(other ? &compare_grid_ : nullptr, session_->grid_spec(),
+                             occupancy_palette(sequence()->ontology()));
 }
 
 void MainWindow::set_compare(bool on) {
@@ -231,7 +253,8 @@ void MainWindow::set_compare(bool on) {
   compare_view_->setVisible(on);
   if (on && session_->has_scan()) {
     const auto scan = static_cast<size_t>(current_scan());
-    compare_view_->show_scan(sequence()->load_scan(scan), session_->grid_spec(), sequence()->ontology(), static_cast<uint32_t>(scan));
+    compare_view_->show_scan(sequence()->load_scan(scan), session_->grid_spec(), sequence()->ontology(),
+                             static_cast<uint32_t>(scan));
     compare_view_->set_guides(scan_guides(*sequence(), session_->grid_spec(), scan, clip_panel_->clip_box()));
     update_world_layers();
     load_grid();
@@ -303,7 +326,11 @@ void MainWindow::show_scan(int index) {
       camera = tr(" · camera overlay and frustum off: %1 (wildocc info lists where it was looked for)")
                    .arg(QString::fromStdString(seq->calibration().camera_missing()));
     status_->setText(tr("scan %1 of %2 · %3 points of %4 records%5")
-                         .arg(index + 1).arg(seq->size()).arg(scan.points.size()).arg(scan.record_count).arg(camera));
+                         .arg(index + 1)
+                         .arg(seq->size())
+                         .arg(scan.points.size())
+                         .arg(scan.record_count)
+                         .arg(camera));
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
   }
@@ -323,9 +350,11 @@ void MainWindow::update_world_layers() {
   std::array<bool, 4> shown{};
   for (size_t l = 0; l < 4; ++l) shown[l] = actions_->find(QString("layers.window.%1").arg(l))->isChecked();
   const auto scan = static_cast<size_t>(current_scan());
-  QString problem = update_window_layers(*scene_view_, *sequence(), session_->grid_spec(), scan, session_->labels_dir(), world_folder_, shown);
+  QString problem = update_window_layers(*scene_view_, *sequence(), session_->grid_spec(), scan,
+                                         session_->labels_dir(), world_folder_, shown);
   if (compare_ && session_->compare_dir())
-    problem += update_window_layers(*compare_view_, *sequence(), session_->grid_spec(), scan, session_->compare_dir(), compare_world_folder_, shown);
+    problem += update_window_layers(*compare_view_, *sequence(), session_->grid_spec(), scan,
+                                    session_->compare_dir(), compare_world_folder_, shown);
   if (!problem.isEmpty()) status_->setText(problem);
 }
 
@@ -336,9 +365,14 @@ void MainWindow::pick_voxel(const VoxelIndex& v) {
   const OccupancyClass* cls = sequence()->ontology().find_occupancy(label);
   const Eigen::Vector3d c = spec.center(v[0], v[1], v[2]);
   QString text = tr("voxel (%1, %2, %3)\ncentre (%4, %5, %6) m, ego frame\nclass %7 (%8)")
-                     .arg(v[0]).arg(v[1]).arg(v[2])
-                     .arg(c.x(), 0, 'f', 2).arg(c.y(), 0, 'f', 2).arg(c.z(), 0, 'f', 2)
-                     .arg(cls ? QString::fromStdString(cls->name) : "?").arg(label);
+                     .arg(v[0])
+                     .arg(v[1])
+                     .arg(v[2])
+                     .arg(c.x(), 0, 'f', 2)
+                     .arg(c.y(), 0, 'f', 2)
+                     .arg(c.z(), 0, 'f', 2)
+                     .arg(cls ? QString::fromStdString(cls->name) : "?")
+                     .arg(label);
   if (vote_)
     if (const long r = vote_->row_of(static_cast<uint32_t>(spec.linear_index(v[0], v[1], v[2]))); r >= 0)
       text += tr("\nvote confidence %1\nnearest point %2 m")
@@ -347,32 +381,55 @@ void MainWindow::pick_voxel(const VoxelIndex& v) {
   properties_->setText(text);
 }
 
-QString MainWindow::properties_text() const { return properties_->text(); }
-QString MainWindow::status_text() const { return status_->text(); }
-int MainWindow::current_scan() const { return session_->current_scan(); }
-const Sequence* MainWindow::sequence() const { return session_->sequence(); }
-ImageView* MainWindow::image_view() const { return camera_panel_->image_view(); }
-QListWidget* MainWindow::scan_list() const { return sequence_panel_->list(); }
-QTreeWidget* MainWindow::legend() const { return class_panel_->legend(); }
-QString MainWindow::cache_folder() const { return session_->cache_folder(); }
-QString MainWindow::shortcuts_text() const { return actions_->shortcut_table(); }
+QString MainWindow::properties_text() const {
+  return properties_->text();
+}
+QString MainWindow::status_text() const {
+  return status_->text();
+}
+int MainWindow::current_scan() const {
+  return session_->current_scan();
+}
+const Sequence* MainWindow::sequence() const {
+  return session_->sequence();
+}
+ImageView* MainWindow::image_view() const {
+  return camera_panel_->image_view();
+}
+QListWidget* MainWindow::scan_list() const {
+  return sequence_panel_->list();
+}
+QTreeWidget* MainWindow::legend() const {
+  return class_panel_->legend();
+}
+QString MainWindow::cache_folder() const {
+  return session_->cache_folder();
+}
+QString MainWindow::shortcuts_text() const {
+  return actions_->shortcut_table();
+}
 
 void MainWindow::step(int delta) {
   if (sequence()) show_scan(std::clamp(current_scan() + delta, 0, static_cast<int>(sequence()->size()) - 1));
 }
 
 void MainWindow::toggle_play() {
-  if (play_timer_->isActive()) play_timer_->stop();
-  else if (sequence()) play_timer_->start();
+  if (play_timer_->isActive())
+    play_timer_->stop();
+  else if (sequence())
+    play_timer_->start();
 }
 
 void MainWindow::update_title() {
   // [*]: Qt shows the dirty marker there while there are unsaved edits.
-  setWindowTitle(sequence() ? tr("%1[*] — WildOcc Studio").arg(QString::fromStdString(sequence()->root().string()))
-                            : tr("WildOcc Studio[*]"));
+  setWindowTitle(sequence()
+                     ? tr("%1[*] — WildOcc Studio").arg(QString::fromStdString(sequence()->root().string()))
+                     : tr("WildOcc Studio[*]"));
 }
 
-QStringList MainWindow::recent_sequences() const { return QSettings().value("recent_sequences").toStringList(); }
+QStringList MainWindow::recent_sequences() const {
+  return QSettings().value("recent_sequences").toStringList();
+}
 
 void MainWindow::restore_settings() {
   QSettings settings;
@@ -397,12 +454,24 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 // ---- OFFOcc, the pipeline ------------------------------------------------
 
-void MainWindow::set_offocc_checkpoint(const QString& folder) { offocc_->set_checkpoint(folder); }
-void MainWindow::set_prediction(size_t scan, OccupancyGrid prediction) { offocc_->set_prediction(scan, std::move(prediction)); }
-bool MainWindow::has_prediction(size_t scan) const { return offocc_->prediction(scan) != nullptr; }
-double MainWindow::prediction_iou(uint8_t cls, bool all_scans) const { return offocc_->iou(cls, all_scans); }
-void MainWindow::highlight_class(uint8_t cls) { offocc_->set_highlight(cls); }
-QTableWidget* MainWindow::iou_table() const { return offocc_->table(); }
+void MainWindow::set_offocc_checkpoint(const QString& folder) {
+  offocc_->set_checkpoint(folder);
+}
+void MainWindow::set_prediction(size_t scan, OccupancyGrid prediction) {
+  offocc_->set_prediction(scan, std::move(prediction));
+}
+bool MainWindow::has_prediction(size_t scan) const {
+  return offocc_->prediction(scan) != nullptr;
+}
+double MainWindow::prediction_iou(uint8_t cls, bool all_scans) const {
+  return offocc_->iou(cls, all_scans);
+}
+void MainWindow::highlight_class(uint8_t cls) {
+  offocc_->set_highlight(cls);
+}
+QTableWidget* MainWindow::iou_table() const {
+  return offocc_->table();
+}
 
 bool MainWindow::run_offocc() {
   QString why;
@@ -421,10 +490,20 @@ void MainWindow::generate_current_window(const QString& out) {
 
 // ---- the review queue ----------------------------------------------------
 
-void MainWindow::set_review_threshold(double threshold) { review_panel_->set_threshold(threshold); }
-size_t MainWindow::review_queue_size() const { return review_panel_->size(); }
-size_t MainWindow::reviewed_count() const { return review_panel_->reviewed_count(); }
-void MainWindow::review_step(int delta) { review_panel_->step(delta); }
-std::optional<VoxelIndex> MainWindow::review_current() const { return review_panel_->current(); }
+void MainWindow::set_review_threshold(double threshold) {
+  review_panel_->set_threshold(threshold);
+}
+size_t MainWindow::review_queue_size() const {
+  return review_panel_->size();
+}
+size_t MainWindow::reviewed_count() const {
+  return review_panel_->reviewed_count();
+}
+void MainWindow::review_step(int delta) {
+  review_panel_->step(delta);
+}
+std::optional<VoxelIndex> MainWindow::review_current() const {
+  return review_panel_->current();
+}
 
 }  // namespace wildocc

@@ -22,7 +22,9 @@
 namespace wildocc {
 
 namespace {
-QKeySequence key(int k) { return QKeySequence(k); }
+QKeySequence key(int k) {
+  return QKeySequence(k);
+}
 }  // namespace
 
 void MainWindow::declare_actions() {
@@ -30,42 +32,71 @@ void MainWindow::declare_actions() {
   declare_edit_actions();
   declare_view_actions();
   declare_pipeline_actions();
-  actions_->add({"help.shortcuts", tr("&Help"), tr("&Shortcuts"), {QKeySequence::HelpContents}, {}, "help-contents"}, [this] {
-    QMessageBox::information(this, tr("Shortcuts"), actions_->shortcut_table());
-  });
+  actions_->add(
+      {"help.shortcuts", tr("&Help"), tr("&Shortcuts"), {QKeySequence::HelpContents}, {}, "help-contents"},
+      [this] { QMessageBox::information(this, tr("Shortcuts"), actions_->shortcut_table()); });
   actions_->build_menus(*menuBar());
   update_recent_menu();
 }
 
 void MainWindow::declare_file_actions() {
   const QString file = tr("&File");
-  actions_->add({"file.open", file, tr("&Open sequence…"), {QKeySequence::Open}, {}, "document-open"}, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open RELLIS-3D sequence"), QSettings().value("last_sequence").toString());
-    if (!folder.isEmpty()) open_sequence(folder);
-  });
+  actions_->add({"file.open", file, tr("&Open sequence…"), {QKeySequence::Open}, {}, "document-open"},
+                [this] {
+                  const QString folder = QFileDialog::getExistingDirectory(
+                      this, tr("Open RELLIS-3D sequence"), QSettings().value("last_sequence").toString());
+                  if (!folder.isEmpty()) open_sequence(folder);
+                });
   const auto has_sequence = [this] { return sequence() != nullptr; };
-  actions_->add({"file.open_labels", file, tr("Open &labels folder…"), {key(Qt::CTRL | Qt::SHIFT | Qt::Key_O)}, {}, {}, false, {}, has_sequence}, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a folder of WildOcc .npy grids"));
-    if (!folder.isEmpty()) open_labels(folder);
-  });
-  actions_->add({"file.open_compare", file, tr("Open labels folder to &compare…"), {}, {}, {}, false, {}, has_sequence}, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a second folder of WildOcc .npy grids"));
-    if (!folder.isEmpty()) open_compare_labels(folder);
-  });
+  actions_->add({"file.open_labels",
+                 file,
+                 tr("Open &labels folder…"),
+                 {key(Qt::CTRL | Qt::SHIFT | Qt::Key_O)},
+                 {},
+                 {},
+                 false,
+                 {},
+                 has_sequence},
+                [this] {
+                  const QString folder =
+                      QFileDialog::getExistingDirectory(this, tr("Open a folder of WildOcc .npy grids"));
+                  if (!folder.isEmpty()) open_labels(folder);
+                });
+  actions_->add(
+      {"file.open_compare", file, tr("Open labels folder to &compare…"), {}, {}, {}, false, {}, has_sequence},
+      [this] {
+        const QString folder =
+            QFileDialog::getExistingDirectory(this, tr("Open a second folder of WildOcc .npy grids"));
+        if (!folder.isEmpty()) open_compare_labels(folder);
+      });
   actions_->separator(file);
-  actions_->add({"file.save", file, tr("&Save labels"), {QKeySequence::Save}, {}, "document-save"}, [this] { save_labels(); });
-  actions_->add({"file.save_as", file, tr("Save labels &as…"), {QKeySequence::SaveAs},
-                 tr("Every scan of the folder, edited or not, into another folder; editing goes on there"), "document-save-as",
-                 false, {}, [this] { return editor_->is_open(); }},
+  actions_->add({"file.save", file, tr("&Save labels"), {QKeySequence::Save}, {}, "document-save"},
+                [this] { save_labels(); });
+  actions_->add({"file.save_as",
+                 file,
+                 tr("Save labels &as…"),
+                 {QKeySequence::SaveAs},
+                 tr("Every scan of the folder, edited or not, into another folder; editing goes on there"),
+                 "document-save-as",
+                 false,
+                 {},
+                 [this] { return editor_->is_open(); }},
                 [this] { choose_save_as(); });
   actions_->separator(file);
-  actions_->add({"file.quit", file, tr("&Quit"), {QKeySequence::Quit}, {}, "application-exit"}, [this] { close(); });
+  actions_->add({"file.quit", file, tr("&Quit"), {QKeySequence::Quit}, {}, "application-exit"},
+                [this] { close(); });
 }
 
 void MainWindow::declare_edit_actions() {
   const QString edit = tr("&Edit");
-  actions_->adopt({"edit.undo", edit, tr("&Undo"), {QKeySequence::Undo}, {}, "edit-undo"}, editor_->undo_stack()->createUndoAction(this));
-  actions_->adopt({"edit.redo", edit, tr("&Redo"), {key(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), key(Qt::CTRL | Qt::Key_Y)}, {}, "edit-redo"},
+  actions_->adopt({"edit.undo", edit, tr("&Undo"), {QKeySequence::Undo}, {}, "edit-undo"},
+                  editor_->undo_stack()->createUndoAction(this));
+  actions_->adopt({"edit.redo",
+                   edit,
+                   tr("&Redo"),
+                   {key(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), key(Qt::CTRL | Qt::Key_Y)},
+                   {},
+                   "edit-redo"},
                   editor_->undo_stack()->createRedoAction(this));
   actions_->separator(edit);
   for (QAction* tool : edit_tools_->tool_actions()) {
@@ -76,51 +107,91 @@ void MainWindow::declare_edit_actions() {
   int n = 0;
   for (const auto& cls : Ontology::default_ontology().occupancy_classes()) {
     if (cls.id == kEmpty || cls.id == kIgnore || n >= 9) continue;
-    actions_->add({QString("edit.class.%1").arg(QString::fromStdString(cls.name)), edit + "/" + tr("&Class"),
-                   QString("&%1 %2").arg(n + 1).arg(QString::fromStdString(cls.name)), {key(Qt::Key_1 + n)}},
+    actions_->add({QString("edit.class.%1").arg(QString::fromStdString(cls.name)),
+                   edit + "/" + tr("&Class"),
+                   QString("&%1 %2").arg(n + 1).arg(QString::fromStdString(cls.name)),
+                   {key(Qt::Key_1 + n)}},
                   [this, id = cls.id] { edit_tools_->set_label(id); });
     ++n;
   }
   actions_->separator(edit);
   const auto editable = [this] { return session_->editable(); };
-  actions_->add({"edit.apply_to_window", edit, tr("Apply last edit to the &window…"), {key(Qt::CTRL | Qt::SHIFT | Qt::Key_W)}, {}, {}, false, {}, editable},
+  actions_->add({"edit.apply_to_window",
+                 edit,
+                 tr("Apply last edit to the &window…"),
+                 {key(Qt::CTRL | Qt::SHIFT | Qt::Key_W)},
+                 {},
+                 {},
+                 false,
+                 {},
+                 editable},
                 [this] { apply_last_edit_to_window(true); });
-  actions_->add({"edit.box_relabel", edit, tr("Relabel the clipping &box"), {}, {}, {}, false, {}, editable}, [this] { edit_box(false); });
-  actions_->add({"edit.box_accept", edit, tr("Accept the &prediction in the clipping box"), {}, {}, {}, false, {}, editable},
+  actions_->add({"edit.box_relabel", edit, tr("Relabel the clipping &box"), {}, {}, {}, false, {}, editable},
+                [this] { edit_box(false); });
+  actions_->add({"edit.box_accept",
+                 edit,
+                 tr("Accept the &prediction in the clipping box"),
+                 {},
+                 {},
+                 {},
+                 false,
+                 {},
+                 editable},
                 [this] { accept_prediction_in_box(); });
   actions_->separator(edit);
-  actions_->add({"review.next", edit + "/" + tr("Re&view"), tr("Next uncertain voxel"), {key(Qt::Key_BracketRight)}}, [this] { review_step(+1); });
-  actions_->add({"review.previous", edit + "/" + tr("Re&view"), tr("Previous uncertain voxel"), {key(Qt::Key_BracketLeft)}},
+  actions_->add(
+      {"review.next", edit + "/" + tr("Re&view"), tr("Next uncertain voxel"), {key(Qt::Key_BracketRight)}},
+      [this] { review_step(+1); });
+  actions_->add({"review.previous",
+                 edit + "/" + tr("Re&view"),
+                 tr("Previous uncertain voxel"),
+                 {key(Qt::Key_BracketLeft)}},
                 [this] { review_step(-1); });
-  actions_->add({"review.done", edit + "/" + tr("Re&view"), tr("Uncertain voxel done, next"), {key(Qt::Key_Return), key(Qt::Key_Enter)}},
+  actions_->add({"review.done",
+                 edit + "/" + tr("Re&view"),
+                 tr("Uncertain voxel done, next"),
+                 {key(Qt::Key_Return), key(Qt::Key_Enter)}},
                 [this] { review_panel_->mark_done(); });
 }
 
 void MainWindow::declare_view_actions() {
   const QString scans = tr("&Scans"), layers = tr("&Layers"), view = tr("&View");
-  actions_->add({"scans.next", scans, tr("&Next scan"), {key(Qt::Key_Right), key(Qt::Key_PageDown)}, {}, "go-next"}, [this] { step(+1); });
-  actions_->add({"scans.previous", scans, tr("&Previous scan"), {key(Qt::Key_Left), key(Qt::Key_PageUp)}, {}, "go-previous"}, [this] { step(-1); });
-  actions_->add({"scans.first", scans, tr("&First scan"), {key(Qt::Key_Home)}, {}, "go-first"}, [this] { show_scan(0); });
+  actions_->add(
+      {"scans.next", scans, tr("&Next scan"), {key(Qt::Key_Right), key(Qt::Key_PageDown)}, {}, "go-next"},
+      [this] { step(+1); });
+  actions_->add({"scans.previous",
+                 scans,
+                 tr("&Previous scan"),
+                 {key(Qt::Key_Left), key(Qt::Key_PageUp)},
+                 {},
+                 "go-previous"},
+                [this] { step(-1); });
+  actions_->add({"scans.first", scans, tr("&First scan"), {key(Qt::Key_Home)}, {}, "go-first"},
+                [this] { show_scan(0); });
   actions_->add({"scans.last", scans, tr("&Last scan"), {key(Qt::Key_End)}, {}, "go-last"}, [this] {
     if (sequence()) show_scan(static_cast<int>(sequence()->size()) - 1);
   });
-  actions_->add({"scans.play", scans, tr("&Play / pause"), {key(Qt::Key_Space)}, {}, "media-playback-start"}, [this] { toggle_play(); });
+  actions_->add({"scans.play", scans, tr("&Play / pause"), {key(Qt::Key_Space)}, {}, "media-playback-start"},
+                [this] { toggle_play(); });
 
-  QAction* points = actions_->add({"layers.points", layers, tr("Scan &points"), {key(Qt::Key_P)}, {}, {}, true},
-                                  [this](bool on) { scene_view_->set_points_visible(on); });
+  QAction* points =
+      actions_->add({"layers.points", layers, tr("Scan &points"), {key(Qt::Key_P)}, {}, {}, true},
+                    [this](bool on) { scene_view_->set_points_visible(on); });
   points->setChecked(true);
   actions_->separator(layers);
   for (const auto& layer : voxel_layers()) {
-    QAction* a = actions_->add({"layers.voxels." + layer->id(), layers, layer->name(), {layer->key()}, {}, {}, true, "voxel layers"},
-                               [this, source = layer->source()] { set_voxel_source(source); });
+    QAction* a = actions_->add(
+        {"layers.voxels." + layer->id(), layers, layer->name(), {layer->key()}, {}, {}, true, "voxel layers"},
+        [this, source = layer->source()] { set_voxel_source(source); });
     a->setChecked(layer->source() == source_);
   }
   actions_->separator(layers);
-  QAction* overlay = actions_->add({"layers.camera_points", layers, tr("Points on the camera &image"), {key(Qt::Key_O)}, {}, {}, true},
-                                   [this](bool on) {
-                                     overlay_ = on;
-                                     show_scan(current_scan());
-                                   });
+  QAction* overlay = actions_->add(
+      {"layers.camera_points", layers, tr("Points on the camera &image"), {key(Qt::Key_O)}, {}, {}, true},
+      [this](bool on) {
+        overlay_ = on;
+        show_scan(current_scan());
+      });
   overlay->setChecked(true);
   actions_->separator(layers);
   const std::pair<QString, int> window_layers[] = {{tr("Window: &aggregated cloud"), Qt::Key_A},
@@ -128,44 +199,83 @@ void MainWindow::declare_view_actions() {
                                                    {tr("Window: non-ground mesh (&fine)"), Qt::Key_F},
                                                    {tr("Window: &whole-scene mesh"), Qt::Key_W}};
   for (int l = 0; l < 4; ++l)
-    actions_->add({QString("layers.window.%1").arg(l), layers, window_layers[l].first, {key(window_layers[l].second)},
-                   tr("needs a labels folder written with wildocc generate --save-intermediate"), {}, true},
+    actions_->add({QString("layers.window.%1").arg(l),
+                   layers,
+                   window_layers[l].first,
+                   {key(window_layers[l].second)},
+                   tr("needs a labels folder written with wildocc generate --save-intermediate"),
+                   {},
+                   true},
                   [this] { update_world_layers(); });
   actions_->separator(layers);
-  QAction* guides = actions_->add({"layers.guides", layers, tr("&Trajectory and camera frustum"), {key(Qt::Key_J)}, {}, {}, true},
-                                  [this](bool on) { scene_view_->set_guides_visible(on); });
+  QAction* guides = actions_->add(
+      {"layers.guides", layers, tr("&Trajectory and camera frustum"), {key(Qt::Key_J)}, {}, {}, true},
+      [this](bool on) { scene_view_->set_guides_visible(on); });
   guides->setChecked(true);
 
   const QString modes[] = {tr("Colour by &class"), tr("Colour by &intensity"), tr("Colour by &height"),
                            tr("Colour by &source scan (aggregated cloud)")};
   for (int m = 0; m < 4; ++m) {
-    QAction* a = actions_->add({QString("view.coloring.%1").arg(m), view, modes[m], {key(Qt::ALT | (Qt::Key_1 + m))}, {}, {}, true, "coloring"},
+    QAction* a = actions_->add({QString("view.coloring.%1").arg(m),
+                                view,
+                                modes[m],
+                                {key(Qt::ALT | (Qt::Key_1 + m))},
+                                {},
+                                {},
+                                true,
+                                "coloring"},
                                [this, m] { set_coloring(static_cast<CloudColoring>(m)); });
     a->setChecked(m == 0);
   }
   actions_->separator(view);
-  actions_->add({"view.compare", view, tr("&Compare side by side (truth, or a second labels folder)"), {key(Qt::Key_C)}, {}, {}, true},
+  actions_->add({"view.compare",
+                 view,
+                 tr("&Compare side by side (truth, or a second labels folder)"),
+                 {key(Qt::Key_C)},
+                 {},
+                 {},
+                 true},
                 [this](bool on) { set_compare(on); });
-  actions_->add({"view.reset_camera", view, tr("&Reset camera"), {key(Qt::Key_R)}, {}, "zoom-fit-best"}, [this] { scene_view_->reset_camera(); });
-  actions_->add({"view.clip", view, tr("Clip to &box (see the Clipping box panel)"), {key(Qt::Key_B)}}, [this] { clip_panel_->toggle(); });
+  actions_->add({"view.reset_camera", view, tr("&Reset camera"), {key(Qt::Key_R)}, {}, "zoom-fit-best"},
+                [this] { scene_view_->reset_camera(); });
+  actions_->add({"view.clip", view, tr("Clip to &box (see the Clipping box panel)"), {key(Qt::Key_B)}},
+                [this] { clip_panel_->toggle(); });
 }
 
 void MainWindow::declare_pipeline_actions() {
   const QString pipeline = tr("&Pipeline");
   const auto can_start = [this] { return session_->has_scan() && !job_->running(); };
-  actions_->add({"pipeline.generate", pipeline, tr("&Generate ground truth for this scan's window"), {key(Qt::CTRL | Qt::Key_G)},
-                 tr("Runs wildocc generate for the window holding this scan, in the background; results are cached"), {}, false, {}, can_start},
-                [this] { generate_current_window(); });
-  actions_->add({"pipeline.offocc", pipeline, tr("Run &OFFOcc on this scan"), {key(Qt::CTRL | Qt::SHIFT | Qt::Key_P)}, {}, {}, false, {}, can_start},
+  actions_->add(
+      {"pipeline.generate",
+       pipeline,
+       tr("&Generate ground truth for this scan's window"),
+       {key(Qt::CTRL | Qt::Key_G)},
+       tr("Runs wildocc generate for the window holding this scan, in the background; results are cached"),
+       {},
+       false,
+       {},
+       can_start},
+      [this] { generate_current_window(); });
+  actions_->add({"pipeline.offocc",
+                 pipeline,
+                 tr("Run &OFFOcc on this scan"),
+                 {key(Qt::CTRL | Qt::SHIFT | Qt::Key_P)},
+                 {},
+                 {},
+                 false,
+                 {},
+                 can_start},
                 [this] { run_offocc(); });
   actions_->add({"pipeline.checkpoint", pipeline, tr("Choose OFFOcc c&heckpoint…")}, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("OFFOcc checkpoint folder (wildocc train --out)"),
-                                                             QSettings().value("offocc/checkpoint").toString());
+    const QString folder =
+        QFileDialog::getExistingDirectory(this, tr("OFFOcc checkpoint folder (wildocc train --out)"),
+                                          QSettings().value("offocc/checkpoint").toString());
     if (!folder.isEmpty()) set_offocc_checkpoint(folder);
   });
   actions_->add({"pipeline.config", pipeline, tr("Choose pipeline &config…")}, [this] {
-    const QString file = QFileDialog::getOpenFileName(this, tr("Ground-truth config (YAML, as resources/configs/generate.yaml)"),
-                                                      QSettings().value("pipeline/config").toString(), tr("YAML (*.yaml *.yml)"));
+    const QString file = QFileDialog::getOpenFileName(
+        this, tr("Ground-truth config (YAML, as resources/configs/generate.yaml)"),
+        QSettings().value("pipeline/config").toString(), tr("YAML (*.yaml *.yml)"));
     if (!file.isEmpty()) QSettings().setValue("pipeline/config", file);
   });
 }
@@ -184,7 +294,8 @@ void MainWindow::update_recent_menu() {
   recent->clear();
   const QStringList folders = recent_sequences();
   for (int r = 0; r < folders.size(); ++r) {
-    QAction* a = recent->addAction(QString("&%1 %2").arg(r + 1).arg(folders[r]), this, [this, folder = folders[r]] { open_sequence(folder); });
+    QAction* a = recent->addAction(QString("&%1 %2").arg(r + 1).arg(folders[r]), this,
+                                   [this, folder = folders[r]] { open_sequence(folder); });
     a->setShortcut(key(Qt::CTRL | Qt::ALT | (Qt::Key_1 + r)));
   }
   recent->setEnabled(!folders.isEmpty());

@@ -34,9 +34,11 @@ void MainWindow::build_dataset_bar() {
   dataset_bar_->addWidget(sequence_chooser_);
   connect(sequence_chooser_, qOverload<int>(&QComboBox::activated), this, [this](int index) {
     try {
-      if (switch_sequence(index, true) && session_->dataset()) {  // refused or failed: the chooser shows the open one
+      if (switch_sequence(index, true) &&
+          session_->dataset()) {  // refused or failed: the chooser shows the open one
         const QSignalBlocker block(sequence_chooser_);
-        sequence_chooser_->setCurrentIndex(sequence_chooser_->findText(QString::fromStdString(sequence()->name()), Qt::MatchStartsWith));
+        sequence_chooser_->setCurrentIndex(
+            sequence_chooser_->findText(QString::fromStdString(sequence()->name()), Qt::MatchStartsWith));
       }
     } catch (const std::exception& e) {
       report(tr("Opening the sequence"), QString::fromStdString(e.what()));
@@ -45,7 +47,9 @@ void MainWindow::build_dataset_bar() {
   dataset_bar_->hide();
   connect(pipeline_, &PipelineController::generated, this, [this](const QString& folder) {
     if (editor_->dirty()) {  // edited while the job ran: keep the edits, leave the result for later
-      status_->setText(tr("ground truth of this window is in %1; not opened, to keep your unsaved edits (save, then open it)").arg(folder));
+      status_->setText(tr("ground truth of this window is in %1; not opened, to keep your unsaved edits "
+                          "(save, then open it)")
+                           .arg(folder));
       return;
     }
     if (auto error = open_labels(folder, false)) return status_->setText(*error);
@@ -65,10 +69,15 @@ std::optional<QString> MainWindow::refused(const QString& title, const QString& 
   return message;
 }
 
-void MainWindow::set_labels_format(std::optional<OccupancyFormat> format) { session_->set_forced_labels_format(format); }
-void MainWindow::set_calibration_roots(std::vector<fs::path> roots) { session_->set_calibration_roots(std::move(roots)); }
+void MainWindow::set_labels_format(std::optional<OccupancyFormat> format) {
+  session_->set_forced_labels_format(format);
+}
+void MainWindow::set_calibration_roots(std::vector<fs::path> roots) {
+  session_->set_calibration_roots(std::move(roots));
+}
 
-std::optional<QString> MainWindow::open_sequence(const QString& folder, bool interactive, const QString& sequence_name) {
+std::optional<QString> MainWindow::open_sequence(const QString& folder, bool interactive,
+                                                 const QString& sequence_name) {
   const std::string text = folder.toStdString();
   if (is_sequence_folder(text)) {
     if (auto error = open_single_sequence(folder, interactive)) return error;
@@ -85,12 +94,17 @@ std::optional<QString> MainWindow::open_sequence(const QString& folder, bool int
   }
   int chosen = -1;
   for (size_t i = 0; i < selection->sequences.size(); ++i)
-    if (QString::fromStdString(selection->sequences[i].name) == sequence_name || (sequence_name.isEmpty() && chosen < 0)) chosen = static_cast<int>(i);
-  if (chosen < 0) return refused(tr("Cannot open sequence"), tr("%1: no sequence %2 in the dataset").arg(folder, sequence_name), interactive);
+    if (QString::fromStdString(selection->sequences[i].name) == sequence_name ||
+        (sequence_name.isEmpty() && chosen < 0))
+      chosen = static_cast<int>(i);
+  if (chosen < 0)
+    return refused(tr("Cannot open sequence"),
+                   tr("%1: no sequence %2 in the dataset").arg(folder, sequence_name), interactive);
   sequence_chooser_->clear();
   for (const auto& s : selection->sequences) {
     const QString name = QString::fromStdString(s.name);
-    sequence_chooser_->addItem(s.frames ? tr("%1 (%2 scans of the split)").arg(name).arg(s.frames->size()) : name);
+    sequence_chooser_->addItem(s.frames ? tr("%1 (%2 scans of the split)").arg(name).arg(s.frames->size())
+                                        : name);
   }
   dataset_bar_->show();
   return switch_sequence(chosen, interactive);
@@ -116,8 +130,10 @@ std::optional<QString> MainWindow::switch_sequence(int index, bool interactive) 
     if (auto first = sequence()->index_of_frame(*s.frames->begin())) show_scan(static_cast<int>(*first));
   if (!labels) return std::nullopt;
   session_->set_dataset_labels(labels);
-  if (fs::is_directory(*labels / s.name)) return open_labels_folder(QString::fromStdString((*labels / s.name).string()), interactive);
-  return tr("%1: no labels for sequence %2").arg(QString::fromStdString(labels->string()), QString::fromStdString(s.name));
+  if (fs::is_directory(*labels / s.name))
+    return open_labels_folder(QString::fromStdString((*labels / s.name).string()), interactive);
+  return tr("%1: no labels for sequence %2")
+      .arg(QString::fromStdString(labels->string()), QString::fromStdString(s.name));
 }
 
 std::optional<QString> MainWindow::open_single_sequence(const QString& folder, bool interactive) {
@@ -146,7 +162,8 @@ void MainWindow::after_sequence_opened(const QString& folder) {
   world_folder_.reset();
   compare_world_folder_.reset();
   QStringList names;
-  for (size_t i = 0; i < sequence()->size(); ++i) names << QString::fromStdString(layout::frame_name(sequence()->frame(i)));
+  for (size_t i = 0; i < sequence()->size(); ++i)
+    names << QString::fromStdString(layout::frame_name(sequence()->frame(i)));
   sequence_panel_->set_scans(names);
   if (sequence()->size() > 0) show_scan(0);
   update_title();
@@ -156,8 +173,11 @@ void MainWindow::after_sequence_opened(const QString& folder) {
 std::optional<QString> MainWindow::open_labels(const QString& folder, bool interactive) {
   const fs::path dir = folder.toStdString();
   // A dataset's labels: one folder per sequence, the open one's shown.
-  if (session_->dataset() && sequence() && !fs::exists(dir / "grid.yaml") && fs::is_directory(dir / sequence()->name())) {
-    if (auto error = open_labels_folder(QString::fromStdString((dir / sequence()->name()).string()), interactive)) return error;
+  if (session_->dataset() && sequence() && !fs::exists(dir / "grid.yaml") &&
+      fs::is_directory(dir / sequence()->name())) {
+    if (auto error =
+            open_labels_folder(QString::fromStdString((dir / sequence()->name()).string()), interactive))
+      return error;
     session_->set_dataset_labels(dir);
     return std::nullopt;
   }

@@ -31,14 +31,17 @@ bool MainWindow::save_labels(QString* error) {
   try {
     const size_t scans = editor_->dirty_scans().size();
     editor_->save();
-    status_->setText(tr("saved %1 edited scans to %2").arg(scans).arg(QString::fromStdString(editor_->folder().value_or("").string())));
+    status_->setText(tr("saved %1 edited scans to %2")
+                         .arg(scans)
+                         .arg(QString::fromStdString(editor_->folder().value_or("").string())));
     return true;
   } catch (const std::exception& e) {
     const QString message = QString::fromStdString(e.what());
     if (error) *error = message;
     status_->setText(tr("not saved: %1 — your edits are still here").arg(message));
-    notify(tr("Cannot save labels"), message + tr("\nYour edits are still here; the files on disk are the previous ones. "
-                                                                         "File › Save labels as… writes them to another folder."));
+    notify(tr("Cannot save labels"),
+           message + tr("\nYour edits are still here; the files on disk are the previous ones. "
+                        "File › Save labels as… writes them to another folder."));
     return false;
   }
 }
@@ -46,7 +49,8 @@ bool MainWindow::save_labels(QString* error) {
 bool MainWindow::save_labels_as(const QString& folder, QString* error) {
   try {
     const size_t scans = editor_->save_as(folder.toStdString());
-    session_->relocate_labels(folder.toStdString());  // the copy is the folder being edited now; nothing is re-read
+    session_->relocate_labels(
+        folder.toStdString());  // the copy is the folder being edited now; nothing is re-read
     review_panel_->keep_in(folder.toStdString());
     status_->setText(tr("saved all %1 scans to %2; editing there").arg(scans).arg(folder));
     if (save_as_button_) save_as_button_->hide();
@@ -60,7 +64,8 @@ bool MainWindow::save_labels_as(const QString& folder, QString* error) {
 }
 
 void MainWindow::choose_save_as() {
-  const QString folder = QFileDialog::getExistingDirectory(this, tr("Save the labels into another (empty) folder"));
+  const QString folder =
+      QFileDialog::getExistingDirectory(this, tr("Save the labels into another (empty) folder"));
   if (!folder.isEmpty()) save_labels_as(folder);
 }
 
@@ -69,12 +74,14 @@ void MainWindow::choose_save_as() {
 // offered another folder.
 void MainWindow::on_journal_failed(const QString& message) {
   status_->setText(tr("Unsaved edits are NOT journaled (%1): they are kept in memory; save with Ctrl+S, "
-                      "or Save labels as… another folder").arg(message));
+                      "or Save labels as… another folder")
+                       .arg(message));
   // Made on the first failure only: a button in the status bar, even hidden, makes it taller.
   if (!save_as_button_) {
     save_as_button_ = new QPushButton(tr("Save labels as…"), this);
     save_as_button_->setObjectName("save_as_offer");
-    save_as_button_->setToolTip(tr("The journal cannot be written here: save every scan to another folder and edit there"));
+    save_as_button_->setToolTip(
+        tr("The journal cannot be written here: save every scan to another folder and edit there"));
     statusBar()->addPermanentWidget(save_as_button_);
     connect(save_as_button_, &QPushButton::clicked, this, [this] { choose_save_as(); });
   }
@@ -86,13 +93,15 @@ void MainWindow::offer_recovery() {
   if (pending.empty()) return;
   const auto answer = QMessageBox::question(
       this, tr("Restore unsaved edits?"),
-      tr("The studio stopped before saving edits of %1 scans in this folder. Restore them?").arg(pending.size()),
+      tr("The studio stopped before saving edits of %1 scans in this folder. Restore them?")
+          .arg(pending.size()),
       QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
   if (answer == QMessageBox::Yes) {
     QStringList skipped;
     const size_t voxels = editor_->restore(&skipped);
     status_->setText(tr("restored %1 edited voxels").arg(voxels));
-    if (!skipped.isEmpty()) QMessageBox::warning(this, tr("Some edits were not restored"), skipped.join("\n"));
+    if (!skipped.isEmpty())
+      QMessageBox::warning(this, tr("Some edits were not restored"), skipped.join("\n"));
   } else {
     editor_->discard_recovery();
   }
@@ -100,8 +109,9 @@ void MainWindow::offer_recovery() {
 
 void MainWindow::update_edit_context() {
   const bool editable = source_ == VoxelSource::Labels && session_->editable();
-  edit_tools_->set_context(editable ? std::optional<size_t>(current_scan()) : std::nullopt, session_->grid_spec(),
-                           [this] { return scene_view_->voxel_filter(); }, [this] { return class_panel_->lock_rules(); });
+  edit_tools_->set_context(
+      editable ? std::optional<size_t>(current_scan()) : std::nullopt, session_->grid_spec(),
+      [this] { return scene_view_->voxel_filter(); }, [this] { return class_panel_->lock_rules(); });
 }
 
 void MainWindow::on_edited(size_t scan) {
@@ -112,7 +122,8 @@ void MainWindow::on_edited(size_t scan) {
       grid_loaded_ = true;
       scene_view_->show_voxels(&grid_, session_->grid_spec(), occupancy_palette(sequence()->ontology()));
       update_legend();
-    } else if (source_ == VoxelSource::Edits || source_ == VoxelSource::PredictionDiff) {  // the diff's reference changed
+    } else if (source_ == VoxelSource::Edits ||
+               source_ == VoxelSource::PredictionDiff) {  // the diff's reference changed
       load_grid();
     }
   } catch (const std::exception& e) {
@@ -121,7 +132,9 @@ void MainWindow::on_edited(size_t scan) {
 }
 
 namespace {
-QString not_editable() { return QObject::tr("box edits work on the generated labels layer (L) of an opened labels folder"); }
+QString not_editable() {
+  return QObject::tr("box edits work on the generated labels layer (L) of an opened labels folder");
+}
 }  // namespace
 
 bool MainWindow::edit_box(bool clear) {
@@ -132,8 +145,10 @@ bool MainWindow::edit_box(bool clear) {
   const auto [lo, hi] = clip_panel_->spun_box();
   const auto scan = static_cast<size_t>(current_scan());
   const uint8_t label = clear ? kEmpty : edit_tools_->label();
-  return editor_->apply({{scan, make_label_edit(editor_->grid(scan), select_box(session_->grid_spec(), lo, hi), label, edit_tools_->rules(), true)}},
-                        clear ? tr("Clear box") : tr("Relabel box"));
+  return editor_->apply(
+      {{scan, make_label_edit(editor_->grid(scan), select_box(session_->grid_spec(), lo, hi), label,
+                              edit_tools_->rules(), true)}},
+      clear ? tr("Clear box") : tr("Relabel box"));
 }
 
 bool MainWindow::accept_prediction_in_box() {
@@ -154,12 +169,17 @@ size_t MainWindow::apply_last_edit_to_window(bool confirm) {
     status_->setText(tr("the last edit of this scan changes nothing in the other scans of its window"));
     return 0;
   }
-  if (confirm && QMessageBox::question(this, tr("Apply to window"),
-                                       tr("The last edit changes %1 voxels in %2 other scans of scans %3–%4. Apply?")
-                                           .arg(preview.voxels).arg(preview.edits.size()).arg(first).arg(last - 1)) != QMessageBox::Yes)
+  if (confirm &&
+      QMessageBox::question(this, tr("Apply to window"),
+                            tr("The last edit changes %1 voxels in %2 other scans of scans %3–%4. Apply?")
+                                .arg(preview.voxels)
+                                .arg(preview.edits.size())
+                                .arg(first)
+                                .arg(last - 1)) != QMessageBox::Yes)
     return 0;
   const size_t voxels = preview.voxels, scans = preview.edits.size();
-  editor_->apply(std::move(preview.edits), tr("Apply to window: %1 voxels in %2 scans").arg(voxels).arg(scans));
+  editor_->apply(std::move(preview.edits),
+                 tr("Apply to window: %1 voxels in %2 scans").arg(voxels).arg(scans));
   status_->setText(tr("applied to the window: %1 voxels in %2 scans (one undo step)").arg(voxels).arg(scans));
   return voxels;
 }

@@ -12,9 +12,13 @@ namespace {
 constexpr char kMagic[] = "WILDOCC-HISTORY-1\n";
 constexpr uint32_t kMaxCount = 1u << 28;  // no field of a real history comes near; larger means corrupt
 
-void put(std::string& out, const void* p, size_t n) { out.append(static_cast<const char*>(p), n); }
+void put(std::string& out, const void* p, size_t n) {
+  out.append(static_cast<const char*>(p), n);
+}
 template <typename T>
-void put(std::string& out, T value) { put(out, &value, sizeof value); }
+void put(std::string& out, T value) {
+  put(out, &value, sizeof value);
+}
 
 class Reader {
  public:
@@ -30,7 +34,8 @@ class Reader {
   // A count of items of at least `each` bytes: more than the bytes left means corrupt.
   uint32_t count(size_t each = 1) {
     const auto n = get<uint32_t>();
-    if (n > kMaxCount || n * each > bytes_.size() - at_) throw DataError(file_, "corrupt edit history (a count of " + std::to_string(n) + ")");
+    if (n > kMaxCount || n * each > bytes_.size() - at_)
+      throw DataError(file_, "corrupt edit history (a count of " + std::to_string(n) + ")");
     return n;
   }
   std::string text(size_t n) {
@@ -51,7 +56,9 @@ class Reader {
 };
 }  // namespace
 
-fs::path edit_history_path(const fs::path& labels_dir) { return labels_dir / ".wildocc" / "history.bin"; }
+fs::path edit_history_path(const fs::path& labels_dir) {
+  return labels_dir / ".wildocc" / "history.bin";
+}
 
 void write_edit_history(const fs::path& file, const EditHistory& history) {
   std::string out(kMagic);
@@ -109,7 +116,8 @@ EditHistory read_edit_history(const fs::path& file) {
         part.provenance_before[c] = in.get<uint8_t>();
         part.provenance_after[c] = in.get<uint8_t>();
       }
-      if (!history.saved_hash.count(part.frame)) throw DataError(file, "corrupt edit history (a step on an unrecorded scan)");
+      if (!history.saved_hash.count(part.frame))
+        throw DataError(file, "corrupt edit history (a step on an unrecorded scan)");
     }
   }
   if (!in.done()) throw DataError(file, "corrupt edit history (bytes after the last step)");

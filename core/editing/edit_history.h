@@ -25,8 +25,9 @@ struct EditStep {
 };
 
 struct EditHistory {
-  std::map<uint32_t, uint64_t> saved_hash;  // per touched frame: grid_hash of the grid saved with this history
-  std::vector<EditStep> steps;              // oldest first
+  std::map<uint32_t, uint64_t>
+      saved_hash;               // per touched frame: grid_hash of the grid saved with this history
+  std::vector<EditStep> steps;  // oldest first
   bool operator==(const EditHistory&) const = default;
 };
 

@@ -23,7 +23,8 @@ EditedScans::Scan& EditedScans::scan(size_t index) {
     auto s = std::make_unique<Scan>();
     const uint32_t frame = sequence_.frame(index);
     const fs::path file = edited_path(dir_, frame);
-    s->saved = fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_.ontology()) : OccupancyGrid(spec_.dims);
+    s->saved = fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_.ontology())
+                                : OccupancyGrid(spec_.dims);
     s->saved_provenance = read_provenance(dir_, frame, s->saved.size());
     s->current = s->saved;
     s->provenance = s->saved_provenance;
@@ -38,10 +39,13 @@ OccupancyGrid EditedScans::automatic_grid(size_t index) {
   return scan(index).saved;
 }
 
-void EditedScans::apply(size_t index, const VoxelEdit& edit, const std::vector<uint8_t>& provenance, bool forward) {
+void EditedScans::apply(size_t index, const VoxelEdit& edit, const std::vector<uint8_t>& provenance,
+                        bool forward) {
   Scan& s = scan(index);
-  if (forward) edit.apply(s.current);
-  else edit.revert(s.current);
+  if (forward)
+    edit.apply(s.current);
+  else
+    edit.revert(s.current);
   for (size_t n = 0; n < edit.changes.size(); ++n) s.provenance[edit.changes[n].index] = provenance[n];
 }
 

@@ -42,7 +42,9 @@ size_t ReviewProgress::count(uint32_t frame, ReviewMark mark) const {
   return n;
 }
 
-fs::path review_progress_path(const fs::path& labels_dir) { return labels_dir / ".wildocc" / "review.json"; }
+fs::path review_progress_path(const fs::path& labels_dir) {
+  return labels_dir / ".wildocc" / "review.json";
+}
 
 void write_review_progress(const fs::path& file, const ReviewProgress& progress) {
   fs::create_directories(file.parent_path());
@@ -63,8 +65,10 @@ ReviewProgress read_review_progress(const fs::path& file) {
     if (doc.value("format", "") != kFormat) throw DataError(file, std::string("not a ") + kFormat + " file");
     for (const auto& [name, scan] : doc.at("scans").items()) {
       const uint32_t frame = static_cast<uint32_t>(std::stoul(name));
-      for (uint32_t voxel : scan.at("done").get<std::vector<uint32_t>>()) progress.mark(frame, voxel, ReviewMark::Done);
-      for (uint32_t voxel : scan.at("skipped").get<std::vector<uint32_t>>()) progress.mark(frame, voxel, ReviewMark::Skipped);
+      for (uint32_t voxel : scan.at("done").get<std::vector<uint32_t>>())
+        progress.mark(frame, voxel, ReviewMark::Done);
+      for (uint32_t voxel : scan.at("skipped").get<std::vector<uint32_t>>())
+        progress.mark(frame, voxel, ReviewMark::Skipped);
     }
   } catch (const DataError&) {
     throw;

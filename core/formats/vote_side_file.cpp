@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "core/common/error.h"
-#include "core/ontology/ontology.h"
 #include "core/formats/npz.h"
+#include "core/ontology/ontology.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -25,7 +25,8 @@ std::vector<float> float_column(const std::map<std::string, NpyArray>& arrays, c
   if (it == arrays.end()) throw DataError(file, "no array '" + name + "'");
   const NpyArray& a = it->second;
   if (a.dtype != "<f4" || a.shape.size() != 1)
-    throw DataError(file, "'" + name + "' is " + a.dtype + " of shape " + shape_string(a.shape) + ", not <f4 of one dimension");
+    throw DataError(file, "'" + name + "' is " + a.dtype + " of shape " + shape_string(a.shape) +
+                              ", not <f4 of one dimension");
   if (a.element_count() != rows)
     throw DataError(file, "'" + name + "' has " + std::to_string(a.element_count()) + " values for " +
                               std::to_string(rows) + " voxels of the grid");

@@ -17,7 +17,9 @@
 
 namespace wildocc::test {
 
-inline QWidget* vtk_widget(MainWindow& window) { return window.scene_view()->findChild<QWidget*>(); }
+inline QWidget* vtk_widget(MainWindow& window) {
+  return window.scene_view()->findChild<QWidget*>();
+}
 
 inline void move_to(QWidget* widget, const QPoint& p, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
   QMouseEvent move(QEvent::MouseMove, p, widget->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, modifiers);
@@ -25,10 +27,12 @@ inline void move_to(QWidget* widget, const QPoint& p, Qt::KeyboardModifiers modi
 }
 
 // A left-button drag through the points, as a user's mouse would make it.
-inline void drag(QWidget* widget, const std::vector<QPoint>& points, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+inline void drag(QWidget* widget, const std::vector<QPoint>& points,
+                 Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
   QTest::mousePress(widget, Qt::LeftButton, modifiers, points.front());
   for (size_t n = 1; n < points.size(); ++n)
-    for (int step = 1; step <= 4; ++step) move_to(widget, points[n - 1] + (points[n] - points[n - 1]) * step / 4, modifiers);
+    for (int step = 1; step <= 4; ++step)
+      move_to(widget, points[n - 1] + (points[n] - points[n - 1]) * step / 4, modifiers);
   QTest::mouseRelease(widget, Qt::LeftButton, modifiers, points.back());
 }
 
@@ -38,7 +42,8 @@ inline QPoint pixel_on(MainWindow& window, uint8_t label = 0) {
   for (int y = w->height() / 3; y < w->height() - 10; y += 7)
     for (int x = 20; x < w->width() - 20; x += 7)
       if (const auto hit = window.scene_view()->pick({x, y}))
-        if (label == 0 || window.shown_grid()->at(hit->voxel[0], hit->voxel[1], hit->voxel[2]) == label) return {x, y};
+        if (label == 0 || window.shown_grid()->at(hit->voxel[0], hit->voxel[1], hit->voxel[2]) == label)
+          return {x, y};
   return {};
 }
 
@@ -68,7 +73,8 @@ class ModalAnswers {
 };
 
 inline OccupancyGrid grid_on_disk(const std::filesystem::path& file) {
-  return read_occupancy(file, OccupancyFormat::WildOcc, GridSpec::paper_default(), Ontology::default_ontology());
+  return read_occupancy(file, OccupancyFormat::WildOcc, GridSpec::paper_default(),
+                        Ontology::default_ontology());
 }
 
 }  // namespace wildocc::test

@@ -39,7 +39,9 @@ class TestStudioFaults : public QObject {
     fs::copy(generated_.toStdString(), to, fs::copy_options::recursive);
     return QString::fromStdString(to.string());
   }
-  static fs::path path(const QString& folder, const char* file) { return fs::path(folder.toStdString()) / file; }
+  static fs::path path(const QString& folder, const char* file) {
+    return fs::path(folder.toStdString()) / file;
+  }
 
   void open(MainWindow& window, const QString& labels) {
     window.show();
@@ -58,7 +60,8 @@ class TestStudioFaults : public QObject {
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
     QSettings().clear();
-    sequence_ = QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
+    sequence_ =
+        QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
     SilentProgress quiet;
     GtConfig gt;
     gt.depth_ground = 7;
@@ -89,7 +92,8 @@ class TestStudioFaults : public QObject {
     QVERIFY(window.save_labels_as(elsewhere));
     QVERIFY(!window.isWindowModified() && !offer->isVisible());
     QVERIFY(grid_on_disk(path(elsewhere, "000000.npy")) == painted);
-    QVERIFY(grid_on_disk(path(elsewhere, "000001.npy")) == grid_on_disk(path(labels, "000001.npy")));  // unedited scans too
+    QVERIFY(grid_on_disk(path(elsewhere, "000001.npy")) ==
+            grid_on_disk(path(labels, "000001.npy")));  // unedited scans too
     QVERIFY(fs::exists(path(elsewhere, "grid.yaml")));
     QVERIFY(grid_on_disk(path(labels, "000000.npy")) == before);
     QTest::keyClick(&window, Qt::Key_2);  // another class: the stroke changes the voxels again
@@ -107,7 +111,8 @@ class TestStudioFaults : public QObject {
     open(window, labels);
     QVERIFY(paint_a_stroke(window));
     const OccupancyGrid painted = window.editor().grid(0);
-    write_bytes(path(labels, "000000_provenance.npz") / "in-the-way", "x");  // the disk changes under the studio
+    write_bytes(path(labels, "000000_provenance.npz") / "in-the-way",
+                "x");  // the disk changes under the studio
     QString error;
     QVERIFY(!window.save_labels(&error));
     QVERIFY2(error.contains("000000_provenance.npz"), qPrintable(error));
@@ -265,9 +270,11 @@ class TestStudioFaults : public QObject {
     for (const QString& id : ids) {
       QAction* a = window.actions().find(id);
       QVERIFY2(table.contains(a->text().remove('&').toHtmlEscaped()), qPrintable(id));
-      for (const QKeySequence& k : a->shortcuts()) QVERIFY2(table.contains(k.toString(QKeySequence::NativeText).toHtmlEscaped()), qPrintable(id));
+      for (const QKeySequence& k : a->shortcuts())
+        QVERIFY2(table.contains(k.toString(QKeySequence::NativeText).toHtmlEscaped()), qPrintable(id));
     }
-    for (const char* expected : {"Paint brush", "Flood fill", "grass", "Next uncertain voxel"}) QVERIFY2(table.contains(expected), expected);
+    for (const char* expected : {"Paint brush", "Flood fill", "grass", "Next uncertain voxel"})
+      QVERIFY2(table.contains(expected), expected);
     QCOMPARE(window.actions().find("view.reset_camera")->shortcut(), QKeySequence("Ctrl+Alt+R"));
     QVERIFY(table.contains(QKeySequence("Ctrl+Alt+R").toString(QKeySequence::NativeText)));
   }

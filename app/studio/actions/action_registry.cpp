@@ -33,9 +33,13 @@ QAction* ActionRegistry::add(ActionSpec spec, std::function<void()> slot) {
   return add(std::move(spec), [slot = std::move(slot)](bool) { slot(); });
 }
 
-QAction* ActionRegistry::adopt(ActionSpec spec, QAction* action) { return install(std::move(spec), action); }
+QAction* ActionRegistry::adopt(ActionSpec spec, QAction* action) {
+  return install(std::move(spec), action);
+}
 
-void ActionRegistry::separator(const QString& menu) { entries_.push_back({ActionSpec{{}, menu}, nullptr, true}); }
+void ActionRegistry::separator(const QString& menu) {
+  entries_.push_back({ActionSpec{{}, menu}, nullptr, true});
+}
 
 QAction* ActionRegistry::install(ActionSpec spec, QAction* action) {
   if (find(spec.id)) throw std::logic_error("action declared twice: " + spec.id.toStdString());
@@ -100,8 +104,10 @@ void ActionRegistry::build_menus(QMenuBar& bar) {
   for (Entry& e : entries_) {
     if (e.spec.menu.isEmpty()) continue;  // a shortcut without a menu entry
     QMenu* menu = menu_at(bar, e.spec.menu);
-    if (e.is_separator) menu->addSeparator();
-    else menu->addAction(e.action);
+    if (e.is_separator)
+      menu->addSeparator();
+    else
+      menu->addAction(e.action);
   }
   update_enabled();
 }

@@ -22,14 +22,14 @@ class QWidget;
 namespace wildocc {
 
 struct ActionSpec {
-  QString id;                       // stable: "file.open", "edit.tool.paint" (the override key)
-  QString menu;                     // "&File" or a submenu path "&Edit/&Tools"
-  QString text;                     // with its & mnemonic
+  QString id;    // stable: "file.open", "edit.tool.paint" (the override key)
+  QString menu;  // "&File" or a submenu path "&Edit/&Tools"
+  QString text;  // with its & mnemonic
   QList<QKeySequence> shortcuts;
   QString tooltip;
-  QString icon;                     // a freedesktop theme name ("document-open"), may be empty
+  QString icon;  // a freedesktop theme name ("document-open"), may be empty
   bool checkable = false;
-  QString group;                    // exclusive group of checkable actions, may be empty
+  QString group;                       // exclusive group of checkable actions, may be empty
   std::function<bool()> enabled_when;  // empty: always enabled
 };
 

@@ -33,13 +33,16 @@ QTableWidget* OffoccController::build_table(QWidget* parent) {
   table_->setFocusPolicy(Qt::NoFocus);
   table_->setToolTip(tr("Click a class to show only its voxels in the prediction-against-truth layer"));
   connect(table_, &QTableWidget::cellClicked, this, [this](int row, int) {
-    set_highlight(static_cast<uint8_t>(row == 0 || highlight_ == row ? 0 : row));  // rows follow class ids 1–8
+    set_highlight(
+        static_cast<uint8_t>(row == 0 || highlight_ == row ? 0 : row));  // rows follow class ids 1–8
   });
   update_table();
   return table_;
 }
 
-void OffoccController::set_checkpoint(const QString& folder) { QSettings().setValue("offocc/checkpoint", folder); }
+void OffoccController::set_checkpoint(const QString& folder) {
+  QSettings().setValue("offocc/checkpoint", folder);
+}
 
 const OccupancyGrid* OffoccController::prediction(size_t scan) const {
   const auto it = predictions_.find(scan);
@@ -70,21 +73,25 @@ bool OffoccController::run(QString* why) {
   }
   const auto scan = static_cast<size_t>(session_.current_scan());
   auto result = std::make_shared<OccupancyGrid>();
-  job_.start(tr("Running OFFOcc"), [result, ckpt = checkpoint.toStdString(), root = session_.seq().root(), scan](Progress& progress) {
+  job_.start(tr("Running OFFOcc"), [result, ckpt = checkpoint.toStdString(), root = session_.seq().root(),
+                                    scan](Progress& progress) {
     progress.begin("OFFOcc forward", 1);
     *result = predict_scan(ckpt, root, scan);
     progress.end();
   });
   auto connection = std::make_shared<QMetaObject::Connection>();
-  *connection = connect(&job_, &BackgroundJob::finished, this, [this, result, scan, connection](bool ok, bool cancelled, const QString& error) {
-    disconnect(*connection);
-    try {
-      if (ok) set_prediction(scan, std::move(*result));
-      else emit failed(cancelled ? tr("OFFOcc run cancelled") : error, cancelled);
-    } catch (const std::exception& e) {
-      emit failed(QString::fromStdString(e.what()), false);
-    }
-  });
+  *connection = connect(&job_, &BackgroundJob::finished, this,
+                        [this, result, scan, connection](bool ok, bool cancelled, const QString& error) {
+                          disconnect(*connection);
+                          try {
+                            if (ok)
+                              set_prediction(scan, std::move(*result));
+                            else
+                              emit failed(cancelled ? tr("OFFOcc run cancelled") : error, cancelled);
+                          } catch (const std::exception& e) {
+                            emit failed(QString::fromStdString(e.what()), false);
+                          }
+                        });
   return true;
 #else
   *why = tr("this studio was built without LibTorch: install libtorch-dev and rebuild");
@@ -98,7 +105,8 @@ double OffoccController::iou(uint8_t cls, bool all_scans) const {
     if (!all_scans && static_cast<int>(scan) != session_.current_scan()) continue;
     for (int t = 0; t < 256; ++t)
       for (int p = 0; p < 256; ++p)
-        if (const uint64_t n = cm->at(static_cast<uint8_t>(t), static_cast<uint8_t>(p))) sum.add(static_cast<uint8_t>(t), static_cast<uint8_t>(p), n);
+        if (const uint64_t n = cm->at(static_cast<uint8_t>(t), static_cast<uint8_t>(p)))
+          sum.add(static_cast<uint8_t>(t), static_cast<uint8_t>(p), n);
   }
   if (sum.total() == 0) return std::nan("");
   return 100 * (cls == 0 ? sum.geometry_iou() : sum.class_iou(cls));

@@ -33,16 +33,22 @@ bool PipelineController::start(const QString& out, QString* why) {
   const fs::path root = session_.seq().root();
   const auto scan = static_cast<size_t>(session_.current_scan());
   // The job opens its own Sequence: the window may open another meanwhile.
-  job_.start(tr("Generating ground truth"), [root, scan, config, target = folder.toStdString()](Progress& progress) {
-    const Sequence seq = Sequence::open(root);
-    generate_ground_truth(seq, target, config, progress, scan);
-  });
+  job_.start(tr("Generating ground truth"),
+             [root, scan, config, target = folder.toStdString()](Progress& progress) {
+               const Sequence seq = Sequence::open(root);
+               generate_ground_truth(seq, target, config, progress, scan);
+             });
   auto connection = std::make_shared<QMetaObject::Connection>();
-  *connection = connect(&job_, &BackgroundJob::finished, this, [this, folder, connection](bool ok, bool cancelled, const QString& error) {
-    disconnect(*connection);
-    if (ok) emit generated(folder);
-    else emit failed(cancelled ? tr("generation cancelled; finished scans are kept and reused") : error, cancelled);
-  });
+  *connection = connect(
+      &job_, &BackgroundJob::finished, this,
+      [this, folder, connection](bool ok, bool cancelled, const QString& error) {
+        disconnect(*connection);
+        if (ok)
+          emit generated(folder);
+        else
+          emit failed(cancelled ? tr("generation cancelled; finished scans are kept and reused") : error,
+                      cancelled);
+      });
   return true;
 }
 

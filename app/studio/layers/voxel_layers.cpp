@@ -11,7 +11,9 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-QString tr(const char* text) { return QCoreApplication::translate("VoxelLayer", text); }
+QString tr(const char* text) {
+  return QCoreApplication::translate("VoxelLayer", text);
+}
 
 QString diff_status(const char* format, const DiffCounts& counts) {
   return tr(format)
@@ -36,7 +38,9 @@ class TruthVoxels : public VoxelLayer {
   QString id() const override { return "truth"; }
   QString name() const override { return tr("Voxels: &truth"); }
   QKeySequence key() const override { return Qt::Key_T; }
-  LayerView build(const LayerInputs& in) const override { return {in.session.read_grid(VoxelSource::Truth), {}, {}}; }
+  LayerView build(const LayerInputs& in) const override {
+    return {in.session.read_grid(VoxelSource::Truth), {}, {}};
+  }
 };
 
 // The labels as edited so far, with the pipeline's vote for the review queue.
@@ -93,7 +97,8 @@ class EditVoxels : public VoxelLayer {
     const auto scan = static_cast<size_t>(in.session.current_scan());
     DiffCounts counts;
     LayerView view{diff_grids(in.editor.automatic_grid(scan), in.editor.grid(scan), &counts), {}, {}};
-    view.status = diff_status("edits against the automatic grid: %1 same, %2 removed, %3 added, %4 relabelled", counts);
+    view.status =
+        diff_status("edits against the automatic grid: %1 same, %2 removed, %3 added, %4 relabelled", counts);
     return view;
   }
 };
@@ -140,7 +145,9 @@ class PredictionDiffVoxels : public VoxelLayer {
     DiffCounts counts;
     LayerView view{diff_grids(truth, prediction, &counts), {}, {}};
     view.status = diff_status(
-        "prediction against ground truth: %1 true positive, %2 false negative, %3 false positive, %4 wrong class", counts);
+        "prediction against ground truth: %1 true positive, %2 false negative, %3 false positive, %4 wrong "
+        "class",
+        counts);
     return view;
   }
 };

@@ -3,8 +3,8 @@
 // key, a palette (classes, or the kinds of a difference) and builds the grid
 // it shows for the current scan from what the studio has open. Adding a layer
 // is one class and one line in voxel_layers().
-#include <QString>
 #include <QKeySequence>
+#include <QString>
 #include <functional>
 #include <map>
 #include <memory>

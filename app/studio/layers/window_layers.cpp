@@ -1,7 +1,7 @@
 #include "app/studio/layers/window_layers.h"
 
-#include <QCoreApplication>
 #include <Eigen/Geometry>
+#include <QCoreApplication>
 
 #include "core/formats/cloud_io.h"
 #include "core/pipeline/generate.h"
@@ -14,7 +14,8 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-void add_box(std::vector<std::vector<Eigen::Vector3f>>& lines, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+void add_box(std::vector<std::vector<Eigen::Vector3f>>& lines, const Eigen::Vector3d& lo,
+             const Eigen::Vector3d& hi) {
   const auto corner = [&](int c) {
     return Eigen::Vector3f((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
   };
@@ -24,13 +25,14 @@ void add_box(std::vector<std::vector<Eigen::Vector3f>>& lines, const Eigen::Vect
 }
 }  // namespace
 
-std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, const GridSpec& spec, size_t scan,
-                                                      const std::optional<VoxelBox>& clip) {
+std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, const GridSpec& spec,
+                                                      size_t scan, const std::optional<VoxelBox>& clip) {
   // Everything in the scan's ego frame: the trajectory through every pose,
   // and the camera frustum out to 4 m.
   const Eigen::Isometry3d ego_from_world = (sequence.poses()[scan] * spec.sensor_to_ego.inverse()).inverse();
   std::vector<std::vector<Eigen::Vector3f>> lines(1);
-  for (const auto& pose : sequence.poses()) lines[0].push_back((ego_from_world * pose.translation()).cast<float>());
+  for (const auto& pose : sequence.poses())
+    lines[0].push_back((ego_from_world * pose.translation()).cast<float>());
   if (sequence.calibration().camera_ready())  // no frustum drawn from a default mount
     for (const auto& edge : camera_frustum(sequence.calibration(), 4.0)) {
       lines.emplace_back();
@@ -61,14 +63,16 @@ QString update_window_layers(SceneView& view, const Sequence& sequence, const Gr
       layers.clear_world_layers();
       loaded = folder;
       if (!folder) {
-        problem = QCoreApplication::translate("WindowLayers",
-                                              "no intermediate outputs for this scan's window: Pipeline › Generate "
-                                              "(Ctrl+G), or wildocc generate --save-intermediate");
+        problem =
+            QCoreApplication::translate("WindowLayers",
+                                        "no intermediate outputs for this scan's window: Pipeline › Generate "
+                                        "(Ctrl+G), or wildocc generate --save-intermediate");
       } else {
         try {
           if (fs::exists(*folder / files[0])) layers.set_world_cloud(read_point_cloud(*folder / files[0]));
           for (int l = 1; l < 4; ++l)
-            if (fs::exists(*folder / files[l])) layers.set_world_mesh(kinds[l], read_mesh(*folder / files[l]));
+            if (fs::exists(*folder / files[l]))
+              layers.set_world_mesh(kinds[l], read_mesh(*folder / files[l]));
         } catch (const std::exception& e) {
           problem = QString::fromStdString(e.what());
         }

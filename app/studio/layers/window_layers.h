@@ -20,8 +20,8 @@ class Sequence;
 class SceneView;
 
 // Polylines in the scan's ego frame.
-std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, const GridSpec& spec, size_t scan,
-                                                      const std::optional<VoxelBox>& clip);
+std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, const GridSpec& spec,
+                                                      size_t scan, const std::optional<VoxelBox>& clip);
 
 // Shows the window layers chosen in `shown` (aggregate, ground, non-ground,
 // whole-scene mesh) in `view`, reading them from the labels folder's

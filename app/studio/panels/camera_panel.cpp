@@ -15,7 +15,8 @@ CameraPanel::CameraPanel(QWidget* parent) : QWidget(parent) {
   opacity->setValue(80);
   opacity->setFocusPolicy(Qt::NoFocus);
   opacity->setToolTip(tr("Opacity of the projected points"));
-  connect(opacity, &QSlider::valueChanged, this, [this](int v) { image_view_->set_overlay_opacity(v / 100.0); });
+  connect(opacity, &QSlider::valueChanged, this,
+          [this](int v) { image_view_->set_overlay_opacity(v / 100.0); });
   layout->addWidget(image_view_, 1);
   layout->addWidget(opacity);
 }

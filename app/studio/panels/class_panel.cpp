@@ -81,7 +81,8 @@ VoxelFilter ClassPanel::filter() const {
   if (z_slice_ >= 0) filter.k_max = z_slice_;
   for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
     QTreeWidgetItem* item = legend_->topLevelItem(r);
-    filter.visible[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(0) == Qt::Checked;
+    filter.visible[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] =
+        item->checkState(0) == Qt::Checked;
   }
   return filter;
 }
@@ -90,7 +91,8 @@ EditRules ClassPanel::lock_rules() const {
   EditRules rules;
   for (int r = 0; r < legend_->topLevelItemCount(); ++r) {
     QTreeWidgetItem* item = legend_->topLevelItem(r);
-    rules.locked[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] = item->checkState(2) == Qt::Checked;
+    rules.locked[static_cast<size_t>(item->data(0, Qt::UserRole).toInt())] =
+        item->checkState(2) == Qt::Checked;
   }
   return rules;
 }

@@ -36,8 +36,10 @@ ClipPanel::ClipPanel(QWidget* parent) : QWidget(parent) {
   auto* relabel = new QPushButton(tr("Relabel box"), buttons);
   auto* clear = new QPushButton(tr("Clear box"), buttons);
   auto* accept = new QPushButton(tr("Accept prediction"), buttons);
-  relabel->setToolTip(tr("The box's shown voxels take the Edit panel's class (locks and 'only relabel' apply)"));
-  accept->setToolTip(tr("The box's shown voxels take OFFOcc's prediction (occupied or empty), marked as accepted"));
+  relabel->setToolTip(
+      tr("The box's shown voxels take the Edit panel's class (locks and 'only relabel' apply)"));
+  accept->setToolTip(
+      tr("The box's shown voxels take OFFOcc's prediction (occupied or empty), marked as accepted"));
   for (QPushButton* b : {relabel, clear, accept}) b->setFocusPolicy(Qt::NoFocus);
   h->addWidget(relabel);
   h->addWidget(clear);
@@ -68,8 +70,10 @@ VoxelBox ClipPanel::spun_box() const {
 }
 
 void ClipPanel::update_box() {
-  if (check_->isChecked()) clip_ = spun_box();
-  else clip_.reset();
+  if (check_->isChecked())
+    clip_ = spun_box();
+  else
+    clip_.reset();
   emit box_changed();
 }
 
@@ -85,6 +89,8 @@ void ClipPanel::set_box(const std::optional<VoxelBox>& box) {
   update_box();
 }
 
-void ClipPanel::toggle() { check_->toggle(); }
+void ClipPanel::toggle() {
+  check_->toggle();
+}
 
 }  // namespace wildocc

@@ -87,8 +87,11 @@ void ReviewPanel::rebuild() {
   for (const ReviewItem& item : queue_) {
     const VoxelIndex v = spec_.unravel(item.voxel);
     const ReviewMark m = progress_.mark_of(frame_, item.voxel);
-    list_->addItem(tr("(%1, %2, %3)  confidence %4").arg(v[0]).arg(v[1]).arg(v[2]).arg(item.confidence, 0, 'f', 2) +
-                   (m == ReviewMark::Done ? tr("  · done") : m == ReviewMark::Skipped ? tr("  · skipped") : QString()));
+    list_->addItem(
+        tr("(%1, %2, %3)  confidence %4").arg(v[0]).arg(v[1]).arg(v[2]).arg(item.confidence, 0, 'f', 2) +
+        (m == ReviewMark::Done      ? tr("  · done")
+         : m == ReviewMark::Skipped ? tr("  · skipped")
+                                    : QString()));
   }
   update_label();
 }
@@ -113,7 +116,8 @@ std::optional<VoxelIndex> ReviewPanel::current() const {
 void ReviewPanel::step(int delta) {
   if (queue_.empty()) return;
   position_ = std::clamp(position_ + delta, 0, static_cast<int>(queue_.size()) - 1);
-  if (progress_.mark_of(frame_, queue_[static_cast<size_t>(position_)].voxel) == ReviewMark::None) mark(ReviewMark::Skipped);
+  if (progress_.mark_of(frame_, queue_[static_cast<size_t>(position_)].voxel) == ReviewMark::None)
+    mark(ReviewMark::Skipped);
   {
     const QSignalBlocker block(list_);
     list_->setCurrentRow(position_);

@@ -24,8 +24,10 @@ bool StudioSession::settle_unsaved_edits(bool interactive, const std::function<b
   if (!editor_.dirty()) return true;
   if (!interactive || !prompt_) return false;  // never dropped without the user's word
   switch (prompt_(editor_.dirty_scans().size())) {
-    case Answer::Cancel: return false;
-    case Answer::Save: return save();
+    case Answer::Cancel:
+      return false;
+    case Answer::Save:
+      return save();
     case Answer::Discard:
       editor_.discard_recovery();
       editor_.close();
@@ -61,7 +63,8 @@ const DatasetSelection& StudioSession::open_dataset(const std::string& text) {
 }
 
 void StudioSession::open_dataset_sequence(size_t index) {
-  if (!dataset_ || index >= dataset_->sequences.size()) throw Error("no sequence " + std::to_string(index) + " in the dataset");
+  if (!dataset_ || index >= dataset_->sequences.size())
+    throw Error("no sequence " + std::to_string(index) + " in the dataset");
   open_sequence(dataset_->sequences[index].folder);
 }
 
@@ -77,7 +80,8 @@ void StudioSession::check_labels(const fs::path& folder) {
 
 void StudioSession::open_labels(const fs::path& folder) {
   if (!fs::is_directory(folder)) throw Error(folder.string() + ": folder does not exist");
-  const LabelsFolder recorded = read_labels_folder(folder);  // throws for a malformed grid.yaml: nothing changed yet
+  const LabelsFolder recorded =
+      read_labels_folder(folder);  // throws for a malformed grid.yaml: nothing changed yet
   labels_dir_ = folder;
   labels_format_ = forced_format_.value_or(recorded.format.value_or(OccupancyFormat::WildOcc));
   // wildocc-v1 files carry their own grid (raw os1 frame); they are read into
@@ -89,7 +93,8 @@ void StudioSession::open_labels(const fs::path& folder) {
 
 void StudioSession::open_compare(const fs::path& folder) {
   if (!fs::is_directory(folder)) throw Error(folder.string() + ": folder does not exist");
-  compare_format_ = forced_format_.value_or(read_labels_folder(folder).format.value_or(OccupancyFormat::WildOcc));
+  compare_format_ =
+      forced_format_.value_or(read_labels_folder(folder).format.value_or(OccupancyFormat::WildOcc));
   compare_dir_ = folder;
 }
 
@@ -116,7 +121,8 @@ std::optional<OccupancyGrid> StudioSession::read_grid(VoxelSource source) const 
 std::optional<OccupancyGrid> StudioSession::read_compare_grid() const {
   if (!compare_dir_) return read_grid(VoxelSource::Truth);
   if (!has_scan()) return std::nullopt;
-  const fs::path file = *compare_dir_ / (layout::frame_name(sequence_->frame(static_cast<size_t>(current_))) + ".npy");
+  const fs::path file =
+      *compare_dir_ / (layout::frame_name(sequence_->frame(static_cast<size_t>(current_))) + ".npy");
   if (!fs::exists(file)) return std::nullopt;
   return read_occupancy(file, compare_format_, grid_spec_, sequence_->ontology());
 }

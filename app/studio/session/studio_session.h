@@ -65,13 +65,17 @@ class StudioSession : public QObject {
   const GridSpec& grid_spec() const { return grid_spec_; }
   int current_scan() const { return current_; }
   void set_current_scan(int scan) { current_ = scan; }
-  bool has_scan() const { return sequence_ && current_ >= 0 && current_ < static_cast<int>(sequence_->size()); }
+  bool has_scan() const {
+    return sequence_ && current_ >= 0 && current_ < static_cast<int>(sequence_->size());
+  }
   LabelEditor& editor() const { return editor_; }
   // The current scan has an editable labels file.
   bool editable() const;
 
   void set_forced_labels_format(std::optional<OccupancyFormat> format) { forced_format_ = format; }
-  void set_calibration_roots(std::vector<std::filesystem::path> roots) { open_options_.calib_roots = std::move(roots); }
+  void set_calibration_roots(std::vector<std::filesystem::path> roots) {
+    open_options_.calib_roots = std::move(roots);
+  }
 
   // The file a layer reads for the current scan (truth .npz, labels .npy).
   std::optional<std::filesystem::path> grid_file(VoxelSource source) const;
