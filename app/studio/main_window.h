@@ -151,6 +151,7 @@ class MainWindow : public QMainWindow {
   void declare_view_actions();
   void declare_pipeline_actions();
   void update_recent_menu();
+  void show_shortcuts();
   // main_window_dataset.cpp
   void build_dataset_bar();
   std::optional<QString> open_single_sequence(const QString& folder, bool interactive);

@@ -1,12 +1,15 @@
 // Every action of the studio, declared once (app/studio/actions/action_registry.h).
 // Ids are stable: they key the user's shortcut overrides (QSettings "shortcuts/<id>").
 #include <QAction>
+#include <QDialog>
 #include <QFileDialog>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSettings>
+#include <QTextBrowser>
 #include <QUndoStack>
+#include <QVBoxLayout>
 
 #include "app/studio/actions/action_registry.h"
 #include "app/studio/edit_tools.h"
@@ -34,7 +37,7 @@ void MainWindow::declare_actions() {
   declare_pipeline_actions();
   actions_->add(
       {"help.shortcuts", tr("&Help"), tr("&Shortcuts"), {QKeySequence::HelpContents}, {}, "help-contents"},
-      [this] { QMessageBox::information(this, tr("Shortcuts"), actions_->shortcut_table()); });
+      [this] { show_shortcuts(); });
   actions_->build_menus(*menuBar());
   update_recent_menu();
 }
@@ -278,6 +281,21 @@ void MainWindow::declare_pipeline_actions() {
         QSettings().value("pipeline/config").toString(), tr("YAML (*.yaml *.yml)"));
     if (!file.isEmpty()) QSettings().setValue("pipeline/config", file);
   });
+}
+
+// Every action with its menu and keys, in a window of its own that scrolls
+// (seventy-odd rows do not fit a message box) and does not block the studio.
+void MainWindow::show_shortcuts() {
+  auto* dialog = new QDialog(this);
+  dialog->setObjectName("shortcuts");
+  dialog->setWindowTitle(tr("Shortcuts"));
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  auto* text = new QTextBrowser(dialog);
+  text->setHtml(actions_->shortcut_table());
+  auto* layout = new QVBoxLayout(dialog);
+  layout->addWidget(text);
+  dialog->resize(640, 640);
+  dialog->show();
 }
 
 // Recent sequences change at run time: a submenu of File, outside the registry's fixed declarations.

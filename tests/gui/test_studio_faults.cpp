@@ -4,12 +4,14 @@
 // progress, undo history) and every action listed and re-keyable.
 #include <QAction>
 #include <QApplication>
+#include <QDialog>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTextBrowser>
 #include <QUndoStack>
 #include <filesystem>
 
@@ -276,6 +278,16 @@ class TestStudioFaults : public QObject {
     for (const char* expected : {"Paint brush", "Flood fill", "grass", "Next uncertain voxel"})
       QVERIFY2(table.contains(expected), expected);
     QCOMPARE(window.actions().find("view.reset_camera")->shortcut(), QKeySequence("Ctrl+Alt+R"));
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QApplication::setActiveWindow(&window);
+    QTest::keyClick(&window, Qt::Key_F1);  // the window the user gets: every row, scrollable
+    auto* dialog = window.findChild<QDialog*>("shortcuts");
+    QVERIFY(dialog && dialog->isVisible());
+    auto* shown = dialog->findChild<QTextBrowser*>();
+    QVERIFY(shown && shown->toPlainText().contains("Accept prediction brush") &&
+            shown->toPlainText().contains("Eyedropper"));
+    dialog->grab().save(QString(WILDOCC_SCREENSHOT_DIR) + "/shortcuts.png");
     QVERIFY(table.contains(QKeySequence("Ctrl+Alt+R").toString(QKeySequence::NativeText)));
   }
 };
