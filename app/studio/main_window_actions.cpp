@@ -78,7 +78,7 @@ void MainWindow::declare_file_actions() {
   actions_->add({"file.save_as",
                  file,
                  tr("Save labels &as…"),
-                 {QKeySequence::SaveAs},
+                 {key(Qt::CTRL | Qt::SHIFT | Qt::Key_S)},
                  tr("Every scan of the folder, edited or not, into another folder; editing goes on there"),
                  "document-save-as",
                  false,
