@@ -26,14 +26,19 @@ inline void move_to(QWidget* widget, const QPoint& p, Qt::KeyboardModifiers modi
   QApplication::sendEvent(widget, &move);
 }
 
-// A left-button drag through the points, as a user's mouse would make it.
-inline void drag(QWidget* widget, const std::vector<QPoint>& points,
-                 Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+// A left-button drag through the points, as a user's mouse would make it;
+// returns every position the mouse went through.
+inline std::vector<QPoint> drag(QWidget* widget, const std::vector<QPoint>& points,
+                                Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+  std::vector<QPoint> path{points.front()};
   QTest::mousePress(widget, Qt::LeftButton, modifiers, points.front());
   for (size_t n = 1; n < points.size(); ++n)
-    for (int step = 1; step <= 4; ++step)
-      move_to(widget, points[n - 1] + (points[n] - points[n - 1]) * step / 4, modifiers);
+    for (int step = 1; step <= 4; ++step) {
+      path.push_back(points[n - 1] + (points[n] - points[n - 1]) * step / 4);
+      move_to(widget, path.back(), modifiers);
+    }
   QTest::mouseRelease(widget, Qt::LeftButton, modifiers, points.back());
+  return path;
 }
 
 // A widget position over a shown voxel of `label` (any class when 0); null when none.

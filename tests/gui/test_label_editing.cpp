@@ -6,11 +6,11 @@
 
 #include <QMessageBox>
 #include <QPolygonF>
-#include <QPushButton>
-#include <QTimer>
 #include <QProcess>
+#include <QPushButton>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QUndoStack>
 #include <random>
@@ -19,21 +19,25 @@
 #include "app/studio/edit_tools.h"
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
-#include "widgets/jobs/background_job.h"
 #include "core/common/progress.h"
 #include "core/editing/edited_labels.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
 #include "core/rellis/sequence.h"
+#include "tests/gui/studio_driver.h"
 #include "tests/support/test_support.h"
+#include "widgets/jobs/background_job.h"
 #include "widgets/views/scene_view.h"
 
 using namespace wildocc;
+using namespace wildocc::test;
 namespace fs = std::filesystem;
 
 namespace {
-uint8_t class_id(const char* name) { return Ontology::default_ontology().find_occupancy(name)->id; }
+uint8_t class_id(const char* name) {
+  return Ontology::default_ontology().find_occupancy(name)->id;
+}
 
 size_t count_label(const OccupancyGrid& grid, uint8_t label) {
   return static_cast<size_t>(std::count(grid.labels().begin(), grid.labels().end(), label));
@@ -46,28 +50,6 @@ std::set<uint32_t> changed_voxels(const OccupancyGrid& a, const OccupancyGrid& b
   return out;
 }
 
-QWidget* vtk_widget(MainWindow& window) { return window.scene_view()->findChild<QWidget*>(); }
-
-void move_to(QWidget* widget, const QPoint& p, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-  QMouseEvent move(QEvent::MouseMove, p, widget->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, modifiers);
-  QApplication::sendEvent(widget, &move);
-}
-
-// A left-button drag through the points, as a user's mouse would make it;
-// returns every position the mouse went through.
-std::vector<QPoint> drag(QWidget* widget, const std::vector<QPoint>& points, Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-  std::vector<QPoint> path{points.front()};
-  QTest::mousePress(widget, Qt::LeftButton, modifiers, points.front());
-  for (size_t n = 1; n < points.size(); ++n) {
-    const QPoint a = points[n - 1], b = points[n];
-    for (int step = 1; step <= 4; ++step) {
-      path.push_back(a + (b - a) * step / 4);
-      move_to(widget, path.back(), modifiers);
-    }
-  }
-  QTest::mouseRelease(widget, Qt::LeftButton, modifiers, points.back());
-  return path;
-}
 }  // namespace
 
 class TestLabelEditing : public QObject {
@@ -91,30 +73,12 @@ class TestLabelEditing : public QObject {
     window.scene_view()->grab_frame();
   }
 
-  // The paint brush (K) dragged 30 px over the labels; false when no voxel is on screen.
-  bool paint_a_stroke(MainWindow& window) {
-    QTest::keyClick(&window, Qt::Key_K);
-    const QPoint at = pixel_on(window);
-    if (at.isNull()) return false;
-    drag(vtk_widget(window), {at, at + QPoint(30, 0)});
-    return true;
-  }
-
-  // A widget position over a voxel of `label` (any class when 0).
-  QPoint pixel_on(MainWindow& window, uint8_t label = 0) {
-    QWidget* w = vtk_widget(window);
-    for (int y = w->height() / 3; y < w->height() - 10; y += 7)
-      for (int x = 20; x < w->width() - 20; x += 7)
-        if (const auto hit = window.scene_view()->pick({x, y}))
-          if (label == 0 || window.shown_grid()->at(hit->voxel[0], hit->voxel[1], hit->voxel[2]) == label) return {x, y};
-    return {};
-  }
-
  private slots:
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
     QSettings().clear();
-    sequence_ = QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
+    sequence_ =
+        QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
     SilentProgress quiet;
     GtConfig gt;
     gt.depth_ground = 7;
@@ -145,8 +109,9 @@ class TestLabelEditing : public QObject {
     QVERIFY(window.isWindowModified());
     QTest::keyClick(&window, Qt::Key_S, Qt::ControlModifier);
     QVERIFY(!window.isWindowModified());
-    const OccupancyGrid saved = read_occupancy(fs::path(labels.toStdString()) / "000000.npy", OccupancyFormat::WildOcc,
-                                               GridSpec::paper_default(), Ontology::default_ontology());
+    const OccupancyGrid saved =
+        read_occupancy(fs::path(labels.toStdString()) / "000000.npy", OccupancyFormat::WildOcc,
+                       GridSpec::paper_default(), Ontology::default_ontology());
     QVERIFY(saved == painted);
   }
 
@@ -193,8 +158,9 @@ class TestLabelEditing : public QObject {
     window.generate_current_window(out);
     QCOMPARE(asked, 2);
     QVERIFY(window.job().running());
-    const OccupancyGrid saved = read_occupancy(fs::path(labels.toStdString()) / "000000.npy", OccupancyFormat::WildOcc,
-                                               GridSpec::paper_default(), Ontology::default_ontology());
+    const OccupancyGrid saved =
+        read_occupancy(fs::path(labels.toStdString()) / "000000.npy", OccupancyFormat::WildOcc,
+                       GridSpec::paper_default(), Ontology::default_ontology());
     QVERIFY(saved == painted);
     window.job().wait();
     QTRY_VERIFY(QFile::exists(out + "/000000.npy"));
@@ -219,7 +185,7 @@ class TestLabelEditing : public QObject {
     for (uint32_t v : changed) QCOMPARE(painted.labels()[v], class_id("bush"));
     QVERIFY(window.isWindowModified());
     QCOMPARE(window.editor().undo_stack()->count(), 1);  // a stroke is one undo step
-    QVERIFY(*window.shown_grid() == painted);              // the view shows the edit
+    QVERIFY(*window.shown_grid() == painted);            // the view shows the edit
 
     QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);
     QVERIFY(window.editor().grid(0) == original);
@@ -231,8 +197,10 @@ class TestLabelEditing : public QObject {
     const GridSpec spec = GridSpec::paper_default();
     const Ontology& ontology = Ontology::default_ontology();
     const uint32_t frame = window.sequence()->frame(0);
-    QVERIFY(read_occupancy(edited_path(labels.toStdString(), frame), OccupancyFormat::WildOcc, spec, ontology) == painted);
-    QVERIFY(read_occupancy(automatic_path(labels.toStdString(), frame), OccupancyFormat::WildOcc, spec, ontology) == original);
+    QVERIFY(read_occupancy(edited_path(labels.toStdString(), frame), OccupancyFormat::WildOcc, spec,
+                           ontology) == painted);
+    QVERIFY(read_occupancy(automatic_path(labels.toStdString(), frame), OccupancyFormat::WildOcc, spec,
+                           ontology) == original);
     const auto provenance = read_provenance(labels.toStdString(), frame, painted.size());
     for (uint32_t v : changed) QCOMPARE(provenance[v], uint8_t(kManualEdit));
 
@@ -302,10 +270,12 @@ class TestLabelEditing : public QObject {
     QVERIFY(window.editor().grid(0) == original);
 
     for (int r = 0; r < window.legend()->topLevelItemCount(); ++r)
-      if (window.legend()->topLevelItem(r)->text(0) == "grass") window.legend()->topLevelItem(r)->setCheckState(2, Qt::Checked);
+      if (window.legend()->topLevelItem(r)->text(0) == "grass")
+        window.legend()->topLevelItem(r)->setCheckState(2, Qt::Checked);
     drag(vtk_widget(window), stroke);
     QCOMPARE(count_label(window.editor().grid(0), grass), count_label(original, grass));
-    for (uint32_t v : changed_voxels(original, window.editor().grid(0))) QVERIFY(original.labels()[v] != grass);
+    for (uint32_t v : changed_voxels(original, window.editor().grid(0)))
+      QVERIFY(original.labels()[v] != grass);
   }
 
   void a_fix_applied_to_the_window_changes_the_same_place_in_the_other_scans() {
@@ -329,7 +299,8 @@ class TestLabelEditing : public QObject {
     const Sequence& seq = *window.sequence();
     const auto world = [&](size_t scan, uint32_t v) {
       const VoxelIndex i = spec.unravel(v);
-      return Eigen::Vector3d(seq.poses()[scan] * spec.sensor_to_ego.inverse() * spec.center(i[0], i[1], i[2]));
+      return Eigen::Vector3d(seq.poses()[scan] * spec.sensor_to_ego.inverse() *
+                             spec.center(i[0], i[1], i[2]));
     };
     size_t scans_changed = 0, total = 0;
     for (size_t s : {0, 2, 3}) {
@@ -337,9 +308,9 @@ class TestLabelEditing : public QObject {
       scans_changed += !changed.empty();
       total += changed.size();
       for (uint32_t v : changed) {
-        QCOMPARE(before[s].labels()[v], tree);               // only tree voxels change …
+        QCOMPARE(before[s].labels()[v], tree);                  // only tree voxels change …
         QCOMPARE(window.editor().grid(s).labels()[v], kEmpty);  // … to empty
-        double nearest = 1e9;                                // … where scan 1's tree was
+        double nearest = 1e9;                                   // … where scan 1's tree was
         for (uint32_t e : erased) nearest = std::min(nearest, (world(s, v) - world(1, e)).norm());
         QVERIFY2(nearest < 0.2, qPrintable(QString::number(nearest)));
       }
@@ -360,7 +331,8 @@ class TestLabelEditing : public QObject {
     QTest::keyClick(&window, Qt::Key_BracketRight);
     const auto first = window.review_current();
     QVERIFY(first);
-    QVERIFY(window.properties_text().contains(QString("voxel (%1, %2, %3)").arg((*first)[0]).arg((*first)[1]).arg((*first)[2])));
+    QVERIFY(window.properties_text().contains(
+        QString("voxel (%1, %2, %3)").arg((*first)[0]).arg((*first)[1]).arg((*first)[2])));
     QVERIFY(window.properties_text().contains("vote confidence"));
     QTest::keyClick(&window, Qt::Key_BracketRight);
     QVERIFY(window.review_current() != first);
@@ -369,7 +341,8 @@ class TestLabelEditing : public QObject {
     QCOMPARE(window.reviewed_count(), size_t(2));
     // The camera flew there: the voxel is under the view's centre.
     QWidget* w = vtk_widget(window);
-    const auto p = window.scene_view()->widget_position(GridSpec::paper_default().center((*first)[0], (*first)[1], (*first)[2]));
+    const auto p = window.scene_view()->widget_position(
+        GridSpec::paper_default().center((*first)[0], (*first)[1], (*first)[2]));
     QVERIFY(p && std::abs(p->x() - w->width() / 2.0) < 3 && std::abs(p->y() - w->height() / 2.0) < 3);
   }
 
@@ -406,7 +379,8 @@ class TestLabelEditing : public QObject {
     const QString labels = fresh_labels();
     const GridSpec spec = GridSpec::paper_default();
     const Ontology& ontology = Ontology::default_ontology();
-    const OccupancyGrid original = read_occupancy(edited_path(labels.toStdString(), 0), OccupancyFormat::WildOcc, spec, ontology);
+    const OccupancyGrid original =
+        read_occupancy(edited_path(labels.toStdString(), 0), OccupancyFormat::WildOcc, spec, ontology);
     std::mt19937 rng(11);
     for (int round = 0; round < 3; ++round) {
       QProcess child;
@@ -419,7 +393,8 @@ class TestLabelEditing : public QObject {
       QThread::usleep(rng() % 30000);  // somewhere inside a later save
       child.kill();
       child.waitForFinished(-1);
-      const OccupancyGrid on_disk = read_occupancy(edited_path(labels.toStdString(), 0), OccupancyFormat::WildOcc, spec, ontology);
+      const OccupancyGrid on_disk =
+          read_occupancy(edited_path(labels.toStdString(), 0), OccupancyFormat::WildOcc, spec, ontology);
       // Either of the two states the child alternates between, never a mix or a torn file.
       uint8_t state = 0;
       for (size_t v = 0; v < on_disk.size(); ++v) {
@@ -431,7 +406,8 @@ class TestLabelEditing : public QObject {
         QCOMPARE(on_disk.labels()[v], state);
       }
       QVERIFY(state == 6 || state == 8);
-      QVERIFY(read_occupancy(automatic_path(labels.toStdString(), 0), OccupancyFormat::WildOcc, spec, ontology) == original);
+      QVERIFY(read_occupancy(automatic_path(labels.toStdString(), 0), OccupancyFormat::WildOcc, spec,
+                             ontology) == original);
     }
   }
 };
