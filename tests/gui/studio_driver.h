@@ -77,6 +77,24 @@ class ModalAnswers {
   QStringList texts;
 };
 
+// A fresh copy of the generated labels folder `generated` under `under`, for one test to edit.
+inline QString copy_labels(const QString& generated, const QString& under, int& copies) {
+  const std::filesystem::path to =
+      std::filesystem::path(under.toStdString()) / ("labels" + std::to_string(copies++));
+  std::filesystem::copy(generated.toStdString(), to, std::filesystem::copy_options::recursive);
+  return QString::fromStdString(to.string());
+}
+
+// The window shown and active on the sequence and labels, as a user opens them.
+inline void open_window(MainWindow& window, const QString& sequence, const QString& labels) {
+  window.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+  QApplication::setActiveWindow(&window);
+  QVERIFY(!window.open_sequence(sequence, false));
+  QVERIFY(!window.open_labels(labels, false));
+  window.scene_view()->grab_frame();
+}
+
 inline OccupancyGrid grid_on_disk(const std::filesystem::path& file) {
   return read_occupancy(file, OccupancyFormat::WildOcc, GridSpec::paper_default(),
                         Ontology::default_ontology());

@@ -58,20 +58,9 @@ class TestLabelEditing : public QObject {
   QString sequence_, generated_;
   int copies_ = 0;
 
-  QString fresh_labels() {
-    const fs::path to = fs::path(tmp_.path().toStdString()) / ("labels" + std::to_string(copies_++));
-    fs::copy(generated_.toStdString(), to, fs::copy_options::recursive);
-    return QString::fromStdString(to.string());
-  }
+  QString fresh_labels() { return copy_labels(generated_, tmp_.path(), copies_); }
 
-  void open(MainWindow& window, const QString& labels) {
-    window.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QApplication::setActiveWindow(&window);
-    QVERIFY(!window.open_sequence(sequence_, false));
-    QVERIFY(!window.open_labels(labels, false));
-    window.scene_view()->grab_frame();
-  }
+  void open(MainWindow& window, const QString& labels) { open_window(window, sequence_, labels); }
 
  private slots:
   void initTestCase() {
