@@ -21,7 +21,7 @@ struct GenerateOptions {
   std::optional<std::string> mode, vote, trim, voxelize;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
-  bool save_intermediate = false, quiet = false;
+  bool save_intermediate = false, quiet = false, no_overwrite = false;
 };
 
 GtConfig make_config(const GenerateOptions& o) {
@@ -52,6 +52,8 @@ void print_windows(const GenerateReport& r) {
 }
 
 void print_totals(const GenerateReport& r) {
+  if (r.scans_rewritten_other_config > 0)
+    std::printf("%zu scans held another config's output and were rewritten\n", r.scans_rewritten_other_config);
   if (r.scans_kept_edited > 0)
     std::printf("%zu hand-edited scans kept as they are (they have a _provenance.npz)\n", r.scans_kept_edited);
   std::printf("%zu scans written, %zu skipped (already done or hand-edited), %.1f s: %.2f scans/s; vote %.2f M voxels/s\n",
@@ -80,8 +82,9 @@ void run(const GenerateOptions& o) {
   const DatasetSelection d = select_dataset(o.input, {o.calib_roots});
   const Ontology& ontology = ontology_from(o.ontology);
   TerminalProgress progress(!o.quiet);
+  const OnConfigChange on_change = o.no_overwrite ? OnConfigChange::Refuse : OnConfigChange::Rewrite;
   if (d.whole_root) {
-    const DatasetGenerateReport r = generate_dataset(d, o.out, config, ontology, progress);
+    const DatasetGenerateReport r = generate_dataset(d, o.out, config, ontology, progress, on_change);
     for (const auto& s : r.sequences) {
       std::printf("%s:\n", s.name.c_str());
       print_windows(s.report);
@@ -91,7 +94,7 @@ void run(const GenerateOptions& o) {
   }
   const Sequence seq = d.open(0, ontology);
   d.scans_of(0, seq);  // a split naming a frame the sequence lacks is an error before any work
-  const GenerateReport r = generate_ground_truth(seq, o.out, config, progress, std::nullopt, d.sequences[0].frames);
+  const GenerateReport r = generate_ground_truth(seq, o.out, config, progress, std::nullopt, d.sequences[0].frames, on_change);
   print_windows(r);
   print_totals(r);
 }
@@ -123,6 +126,8 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--grid", o->grid, kGridHelp);
   cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
   cmd->add_flag("--save-intermediate", o->save_intermediate, "write the aggregated cloud and the meshes as PLY");
+  cmd->add_flag("--no-overwrite", o->no_overwrite,
+                "refuse to replace scans another config wrote (default: rewrite them; scans of this config are skipped)");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
   cmd->callback([o] { run(*o); });
 }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -44,6 +45,16 @@ void commit(const fs::path& tmp, const fs::path& target) {
   fsync_path(folder, O_RDONLY | O_DIRECTORY);
 }
 
+// Fault injection for the tests of disk-full handling (tests/core/
+// test_reliability.cpp, tests/cli): WILDOCC_FAIL_WRITES=TEXT makes every
+// atomic write whose target's file name contains TEXT fail once its temporary
+// file is written, exactly as a full disk would at the last block.
+void inject_write_fault(const fs::path& target, const fs::path& tmp) {
+  const char* pattern = std::getenv("WILDOCC_FAIL_WRITES");
+  if (!pattern || !*pattern || target.filename().string().find(pattern) == std::string::npos) return;
+  throw DataError(tmp, std::string("write failed: ") + std::strerror(ENOSPC) + " (injected by WILDOCC_FAIL_WRITES)");
+}
+
 void ensure_parent(const fs::path& target) {
   if (!target.has_parent_path()) return;
   std::error_code ec;
@@ -70,6 +81,7 @@ void write_file_atomically(const fs::path& target, const std::function<void(cons
   try {
     write_to(tmp);
     if (!fs::exists(tmp)) throw DataError(target, "writer produced no file");
+    inject_write_fault(target, tmp);
     commit(tmp, target);
   } catch (...) {
     std::error_code ec;

@@ -5,6 +5,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/fnv1a.h"
 #include "core/formats/npz.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
@@ -15,12 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr char kJournalMagic[8] = {'W', 'O', 'J', 'O', 'U', 'R', 'N', '1'};
-
-uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (size_t n = 0; n < size; ++n) h = (h ^ p[n]) * 1099511628211ull;
-  return h;
-}
 
 template <typename T>
 void put(std::string& out, const T& value) {

@@ -15,6 +15,9 @@
 
 namespace wildocc {
 
+// Every grid is within kMaxGridVoxels (grid_spec.h), so a linear index fits.
+static_assert(kMaxGridVoxels - 1 <= UINT32_MAX, "voxel indices are stored as uint32");
+
 struct VoxelChange {
   uint32_t index;  // linear, C order (docs/conventions.md)
   uint8_t before, after;

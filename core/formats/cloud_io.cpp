@@ -3,6 +3,7 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
 
 #include <cstring>
@@ -17,6 +18,19 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
+
+// PCL prints its parser's complaints to stderr before our own refusal; a
+// refusal is one "FILE: PROBLEM" line, so PCL is kept quiet while it reads.
+class QuietPcl {
+ public:
+  QuietPcl() : before_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(before_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL before_;
+};
 
 void add_field(pcl::PCLPointCloud2& cloud, const std::string& name, uint8_t datatype, uint32_t size) {
   pcl::PCLPointField field;
@@ -186,6 +200,7 @@ PointCloud read_point_cloud(const fs::path& file) {
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
   is_pcd(file) ? check_pcd_header(file) : check_ply_header(file);
   pcl::PCLPointCloud2 cloud;
+  const QuietPcl quiet;
   int rc = is_pcd(file) ? pcl::io::loadPCDFile(file.string(), cloud) : pcl::io::loadPLYFile(file.string(), cloud);
   if (rc < 0) throw DataError(file, "PCL could not parse the file");
   return from_pcl(cloud, file);
@@ -207,6 +222,7 @@ TriangleMesh read_mesh(const fs::path& file) {
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
   check_ply_header(file);
   pcl::PolygonMesh mesh;
+  const QuietPcl quiet;
   if (pcl::io::loadPLYFile(file.string(), mesh) < 0) throw DataError(file, "PCL could not parse the mesh");
   PointCloud vertices = from_pcl(mesh.cloud, file);
   TriangleMesh out;

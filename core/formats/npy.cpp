@@ -1,7 +1,10 @@
 #include "core/formats/npy.h"
 
+#include <charconv>
 #include <cstring>
+#include <limits>
 #include <numeric>
+#include <optional>
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
@@ -38,11 +41,33 @@ std::vector<size_t> parse_shape(const std::string& rest, const std::filesystem::
     if (pos >= inner.size()) break;
     size_t end = pos;
     while (end < inner.size() && std::isdigit(static_cast<unsigned char>(inner[end]))) ++end;
-    if (end == pos) throw DataError(origin, "npy header: bad shape '" + inner + "'");
-    shape.push_back(std::stoull(inner.substr(pos, end - pos)));
+    size_t value = 0;
+    const auto [stop, failed] = std::from_chars(inner.data() + pos, inner.data() + end, value);
+    if (end == pos || failed != std::errc() || stop != inner.data() + end)
+      throw DataError(origin, "npy header: bad shape '" + inner + "'");
+    shape.push_back(value);
     pos = end;
   }
   return shape;
+}
+
+// Kind letter (b, i, u, f, c) and a whole byte count after the byte-order mark.
+size_t checked_item_size(const std::string& dtype, const std::filesystem::path& origin) {
+  size_t size = 0;
+  const char* digits = dtype.data() + 2;
+  const auto [stop, failed] = std::from_chars(digits, dtype.data() + dtype.size(), size);
+  const bool known_kind = dtype.size() >= 3 && std::strchr("biufc", dtype[1]) != nullptr && dtype[1] != '\0';
+  if (!known_kind || failed != std::errc() || stop != dtype.data() + dtype.size() || size == 0 || size > 16)
+    throw DataError(origin, "dtype '" + dtype + "' is not a plain numeric type");
+  return size;
+}
+
+// Bytes the shape needs, or nullopt when that does not fit a size_t.
+std::optional<size_t> data_bytes_of(const std::vector<size_t>& shape, size_t item_size) {
+  size_t bytes = item_size;
+  for (size_t extent : shape)
+    if (__builtin_mul_overflow(bytes, extent, &bytes)) return std::nullopt;
+  return bytes;
 }
 }  // namespace
 
@@ -51,8 +76,10 @@ size_t NpyArray::element_count() const {
 }
 
 size_t NpyArray::item_size() const {
+  size_t size = 0;
   if (dtype.size() < 3) return 0;
-  return static_cast<size_t>(std::stoul(dtype.substr(2)));
+  std::from_chars(dtype.data() + 2, dtype.data() + dtype.size(), size);
+  return size;
 }
 
 std::string shape_string(const std::vector<size_t>& shape) {
@@ -85,7 +112,9 @@ NpyArray parse_npy(std::string_view bytes, const std::filesystem::path& origin) 
   array.shape = parse_shape(header_value(header, "shape", origin), origin);
   if (array.dtype.size() < 3 || (array.dtype[0] != '<' && array.dtype[0] != '|'))
     throw DataError(origin, "dtype '" + array.dtype + "' is not a little-endian plain type");
-  const size_t data_bytes = array.element_count() * array.item_size();
+  const std::optional<size_t> needed = data_bytes_of(array.shape, checked_item_size(array.dtype, origin));
+  if (!needed) throw DataError(origin, "shape " + shape_string(array.shape) + " of " + array.dtype + " overflows any size");
+  const size_t data_bytes = *needed;
   const size_t start = offset + header_len;
   if (bytes.size() - start != data_bytes)
     throw DataError(origin, "data is " + std::to_string(bytes.size() - start) + " bytes, shape " +

@@ -2,6 +2,7 @@
 
 #include <zip.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "core/common/atomic_file.h"
@@ -16,15 +17,29 @@ struct ArchiveCloser {
 };
 using Archive = std::unique_ptr<zip_t, ArchiveCloser>;
 
+// The declared size is the archive's word only: read in chunks, so a header
+// claiming terabytes allocates no more than the member really holds.
+constexpr zip_uint64_t kMaxMemberBytes = zip_uint64_t(4) << 30;
+constexpr zip_uint64_t kChunkBytes = zip_uint64_t(1) << 20;
+
 std::string read_member(zip_t* archive, zip_uint64_t index, const fs::path& file) {
   zip_stat_t st;
-  if (zip_stat_index(archive, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE))
+  if (zip_stat_index(archive, index, 0, &st) != 0 || !(st.valid & ZIP_STAT_SIZE) || !(st.valid & ZIP_STAT_NAME))
     throw DataError(file, "cannot stat zip member " + std::to_string(index));
+  if (st.size > kMaxMemberBytes)
+    throw DataError(file, std::string("member ") + st.name + " declares " + std::to_string(st.size) +
+                              " bytes, more than the 4 GiB a member may hold");
   std::unique_ptr<zip_file_t, decltype(&zip_fclose)> member(zip_fopen_index(archive, index, 0), &zip_fclose);
-  if (!member) throw DataError(file, std::string("cannot open member ") + st.name);
-  std::string bytes(st.size, '\0');
-  const zip_int64_t got = zip_fread(member.get(), bytes.data(), st.size);
-  if (got < 0 || static_cast<zip_uint64_t>(got) != st.size) throw DataError(file, std::string("cannot read member ") + st.name);
+  if (!member) throw DataError(file, std::string("cannot open member ") + st.name + ": " + zip_strerror(archive));
+  std::string bytes;
+  while (bytes.size() < st.size) {
+    const size_t have = bytes.size();
+    const size_t want = static_cast<size_t>(std::min(kChunkBytes, st.size - have));
+    bytes.resize(have + want);
+    const zip_int64_t got = zip_fread(member.get(), bytes.data() + have, want);
+    if (got <= 0) throw DataError(file, std::string("member ") + st.name + " is shorter than it declares, or corrupt");
+    bytes.resize(have + static_cast<size_t>(got));
+  }
   return bytes;
 }
 }  // namespace
@@ -37,7 +52,9 @@ std::map<std::string, NpyArray> read_npz(const fs::path& file) {
   std::map<std::string, NpyArray> arrays;
   const zip_int64_t count = zip_get_num_entries(archive.get(), 0);
   for (zip_int64_t i = 0; i < count; ++i) {
-    std::string name = zip_get_name(archive.get(), static_cast<zip_uint64_t>(i), 0);
+    const char* raw_name = zip_get_name(archive.get(), static_cast<zip_uint64_t>(i), 0);
+    if (!raw_name) throw DataError(file, "zip member " + std::to_string(i) + " has no name");
+    std::string name = raw_name;
     const std::string bytes = read_member(archive.get(), static_cast<zip_uint64_t>(i), file);
     const fs::path origin = file.string() + ":" + name;
     if (name.ends_with(".npy")) name.resize(name.size() - 4);

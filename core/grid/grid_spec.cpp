@@ -15,20 +15,37 @@ Eigen::Isometry3d GridSpec::default_sensor_to_ego() {
   return t;
 }
 
+void check_grid_dims(const VoxelIndex& dims) {
+  size_t voxels = 1;
+  for (int extent : dims) {
+    if (extent <= 0) throw Error("grid: dimensions must be positive");
+    voxels *= static_cast<size_t>(extent);
+    if (voxels > kMaxGridVoxels)
+      throw Error("grid: " + std::to_string(dims[0]) + "×" + std::to_string(dims[1]) + "×" + std::to_string(dims[2]) +
+                  " voxels is more than the 2^30 a grid may hold (is the voxel size right?)");
+  }
+}
+
 GridSpec GridSpec::from_range(const std::array<double, 6>& range, double voxel_size) {
-  if (!(voxel_size > 0)) throw Error("grid: voxel size must be positive");
+  if (!(voxel_size > 0) || !std::isfinite(voxel_size)) throw Error("grid: voxel size must be a positive number");
+  for (double bound : range)
+    if (!std::isfinite(bound)) throw Error("grid: the range must be six finite numbers");
   GridSpec spec;
   spec.voxel_size = voxel_size;
   spec.min = Eigen::Vector3d(range[0], range[1], range[2]);
   for (int a = 0; a < 3; ++a) {
     const double extent = range[static_cast<size_t>(a + 3)] - range[static_cast<size_t>(a)];
     const double cells = extent / voxel_size;
+    if (!(cells < static_cast<double>(kMaxGridVoxels) + 1))
+      throw Error("grid: " + std::to_string(extent) + " m along axis " + std::to_string(a) + " is more than 2^30 voxels of " +
+                  std::to_string(voxel_size) + " m");
     const long rounded = std::lround(cells);
     if (rounded <= 0 || std::abs(cells - static_cast<double>(rounded)) > 1e-6)
       throw Error("grid: extent " + std::to_string(extent) + " m along axis " + std::to_string(a) +
                   " is not a positive whole number of " + std::to_string(voxel_size) + " m voxels");
     spec.dims[static_cast<size_t>(a)] = static_cast<int>(rounded);
   }
+  check_grid_dims(spec.dims);
   return spec;
 }
 

@@ -12,6 +12,16 @@ namespace wildocc {
 
 using VoxelIndex = std::array<int, 3>;
 
+// The largest grid any reader accepts: 2^30 voxels (1 GiB of labels, 16x the
+// paper's 256×256×32 world-scale grids). It keeps a linear voxel index inside
+// the uint32 the editing, journals and side files store, and turns a header
+// asking for an absurd grid (voxel size 0.0005 m) into a clear refusal instead
+// of bad_alloc.
+constexpr size_t kMaxGridVoxels = size_t(1) << 30;
+// Throws Error unless every extent is positive and their product is at most
+// kMaxGridVoxels.
+void check_grid_dims(const VoxelIndex& dims);
+
 struct GridSpec {
   Eigen::Vector3d min{0.0, -10.0, -2.0};  // ego frame, metres
   double voxel_size = 0.2;
@@ -33,7 +43,7 @@ struct GridSpec {
   // A preset name or a grid YAML file.
   static GridSpec from_name_or_file(const std::string& name_or_file);
   // Range [xmin ymin zmin xmax ymax zmax]; throws Error unless each extent is
-  // a whole number of voxels.
+  // a whole number of voxels and the grid is within kMaxGridVoxels.
   static GridSpec from_range(const std::array<double, 6>& range, double voxel_size);
 
   Eigen::Vector3d max() const { return min + voxel_size * Eigen::Vector3d(dims[0], dims[1], dims[2]); }

@@ -7,10 +7,14 @@
 
 namespace wildocc {
 
-OccupancyGrid::OccupancyGrid(VoxelIndex dims)
-    : dims_(dims), labels_(static_cast<size_t>(dims[0]) * dims[1] * dims[2], kEmpty) {
-  if (dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0) throw Error("occupancy grid: dimensions must be positive");
+namespace {
+size_t checked_voxel_count(const VoxelIndex& dims) {
+  check_grid_dims(dims);
+  return static_cast<size_t>(dims[0]) * static_cast<size_t>(dims[1]) * static_cast<size_t>(dims[2]);
 }
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(VoxelIndex dims) : dims_(dims), labels_(checked_voxel_count(dims), kEmpty) {}
 
 size_t OccupancyGrid::occupied_count() const {
   return static_cast<size_t>(

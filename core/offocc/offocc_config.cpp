@@ -1,5 +1,6 @@
 #include "core/offocc/offocc_config.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -48,6 +49,35 @@ std::string OffoccConfig::to_json() const {
   return j.dump(2);
 }
 
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("OFFOcc config: " + what);
+}
+
+// Every size the network allocates from, bounded before a tensor is made: a
+// checkpoint.json is input like any other file.
+void check_sizes(const OffoccConfig& c) {
+  for (int extent : c.grid) require(extent >= 1 && extent <= 1024, "grid extents must be 1–1024 voxels");
+  require(c.volume_stride >= 1 && c.volume_stride <= 16, "volume_stride must be 1–16");
+  for (int extent : c.volume()) require(extent >= 1, "grid / volume_stride must be at least 1 voxel along each axis");
+  require(c.num_classes >= 2 && c.num_classes <= 256, "num_classes must be 2–256");
+  require(c.resnet_depth == 18 || c.resnet_depth == 50 || c.resnet_depth == 101, "resnet_depth must be 18, 50 or 101");
+  require(c.resnet_width >= 1 && c.resnet_width <= 256, "resnet_width must be 1–256");
+  require(c.image_height >= 8 && c.image_height <= 4096 && c.image_width >= 8 && c.image_width <= 4096,
+          "image_height and image_width must be 8–4096 pixels");
+  for (int channels : {c.fpn_channels, c.context_channels, c.voxel_channels})
+    require(channels >= 1 && channels <= 1024, "fpn_channels, context_channels and voxel_channels must be 1–1024");
+  require(std::isfinite(c.depth_min) && std::isfinite(c.depth_max) && c.depth_step > 0 && c.depth_max > c.depth_min,
+          "depth_min < depth_max and depth_step > 0");
+  require((c.depth_max - c.depth_min) / c.depth_step <= 1024, "at most 1024 depth bins");
+  require(c.depth_bins() >= 1, "at least one depth bin");
+  require(c.sweeps >= 1 && c.sweeps <= 64, "sweeps must be 1–64");
+  require(c.temporal_frames >= 0 && c.temporal_frames <= 16 && c.temporal_spacing >= 0 && c.temporal_spacing <= 1000,
+          "temporal_frames must be 0–16 and temporal_spacing 0–1000");
+  require(c.epochs >= 0 && c.epochs <= 100000 && c.batch >= 1 && c.batch <= 1024, "epochs 0–100000, batch 1–1024");
+}
+}  // namespace
+
 OffoccConfig OffoccConfig::from_json(const std::string& text) {
   const auto j = nlohmann::json::parse(text);
   OffoccConfig c;
@@ -55,6 +85,7 @@ OffoccConfig OffoccConfig::from_json(const std::string& text) {
   if (j.contains(#f)) j.at(#f).get_to(c.f);
   WILDOCC_OFFOCC_FIELDS(X)
 #undef X
+  check_sizes(c);
   return c;
 }
 

@@ -142,6 +142,16 @@ size_t copy_matching(torch::nn::Module& from, torch::nn::Module& to) {
   return copied;
 }
 
+// LibTorch's errors carry its whole C++ backtrace; a refusal is one line.
+template <typename T>
+void load_torch_file(T& object, const fs::path& file) {
+  try {
+    torch::load(object, file.string());
+  } catch (const c10::Error& e) {
+    throw DataError(file, std::string("not a LibTorch archive of this model: ") + e.what_without_backtrace());
+  }
+}
+
 struct Loaded {
   OffoccConfig config;
   int modality = 0;
@@ -164,16 +174,22 @@ Loaded load_checkpoint(const fs::path& dir, torch::Device device) {
     throw DataError(meta, e.what());
   }
   l.model = OffoccModel(l.config, static_cast<Modality>(l.modality));
-  torch::load(l.model, (dir / "model.pt").string());
+  load_torch_file(l.model, dir / "model.pt");
   l.model->to(device);
   return l;
 }
 
+// Through write_file_atomically: fsynced, and a failed write (disk full)
+// leaves the previous checkpoint as it was.
 template <typename T>
 void save_atomically(const T& object, const fs::path& file) {
-  const fs::path tmp = file.string() + ".tmp";
-  torch::save(object, tmp.string());
-  fs::rename(tmp, file);
+  write_file_atomically(file, [&](const fs::path& tmp) {
+    try {
+      torch::save(object, tmp.string());
+    } catch (const c10::Error& e) {
+      throw DataError(tmp, e.what_without_backtrace());
+    }
+  });
 }
 
 
@@ -293,7 +309,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   if (o.resume && fs::exists(o.out / "checkpoint.json")) {
     Loaded previous = load_checkpoint(o.out, device);
     copy_matching(*previous.model, *model);
-    if (fs::exists(o.out / "optimizer.pt")) torch::load(optimizer, (o.out / "optimizer.pt").string());
+    if (fs::exists(o.out / "optimizer.pt")) load_torch_file(optimizer, o.out / "optimizer.pt");
     first_epoch = previous.epoch;
     best = previous.best_miou;
     report.epochs = read_log(o.out / "log.csv");  // the curves keep the earlier epochs

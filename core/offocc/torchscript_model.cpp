@@ -34,10 +34,16 @@ InferReport infer_torchscript(const fs::path& model_file, const DataSource& sour
     } catch (const std::exception& e) {
       throw DataError(meta, e.what());
     }
+    // The sizes of the tensors made for the model: bounded before any allocation.
+    if (config.image_height < 1 || config.image_height > 4096 || config.image_width < 1 || config.image_width > 4096)
+      throw DataError(meta, "image_height and image_width must be 1–4096 pixels");
+    if (config.sweeps < 1 || config.sweeps > 64) throw DataError(meta, "sweeps must be 1–64");
   }
   torch::jit::script::Module module;
   try {
     module = torch::jit::load(model_file.string());
+  } catch (const c10::Error& e) {
+    throw DataError(model_file, std::string("not a TorchScript model: ") + e.what_without_backtrace());
   } catch (const std::exception& e) {
     throw DataError(model_file, std::string("not a TorchScript model: ") + e.what());
   }
@@ -60,7 +66,12 @@ InferReport infer_torchscript(const fs::path& model_file, const DataSource& sour
     const auto image =
         torch::from_blob(const_cast<float*>(s.current.image.data()), {1, 3, config.image_height, config.image_width}).clone();
     const auto start = std::chrono::steady_clock::now();
-    const torch::Tensor logits = module.forward({lidar, image}).toTensor();
+    torch::Tensor logits;
+    try {
+      logits = module.forward({lidar, image}).toTensor();
+    } catch (const c10::Error& e) {
+      throw DataError(model_file, std::string("the model failed on scan ") + std::to_string(i) + ": " + e.what_without_backtrace());
+    }
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (logits.dim() != 5 || logits.size(0) != 1 || logits.size(1) < 2 || logits.size(2) != g[0] || logits.size(3) != g[1] ||
         logits.size(4) != g[2])

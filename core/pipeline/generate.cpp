@@ -6,6 +6,8 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/fnv1a.h"
+#include "core/common/folder_lock.h"
 #include "core/common/progress.h"
 #include "core/editing/edited_labels.h"
 #include "core/formats/cloud_io.h"
@@ -15,6 +17,7 @@
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/reconstruct.h"
+#include "core/pipeline/scan_record.h"
 #include "core/pipeline/voxelize.h"
 #include "core/pipeline/vote.h"
 #include "core/rellis/layout.h"
@@ -30,26 +33,69 @@ constexpr const char* kVersion = "0.1.0";
 
 fs::path label_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + ".npy"); }
 
-std::string previous_hash(const fs::path& out) {
+// The windows an earlier run recorded, so a resumed run keeps their entries.
+std::map<size_t, nlohmann::json> previous_windows(const fs::path& out) {
+  std::map<size_t, nlohmann::json> windows;
   try {
     const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
-    return manifest.value("config_hash", "");
+    for (const auto& w : manifest.at("windows"))
+      if (w.contains("config_hash")) windows[w.at("first_scan").get<size_t>()] = w;
   } catch (const std::exception&) {
-    return "";
   }
+  return windows;
 }
 
-void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& vote, const GridSpec& grid) {
+// The .npy first, then the side file that vouches for it (scan_record.h).
+void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& vote, const GridSpec& grid,
+                        const std::string& config_hash) {
   std::vector<int64_t> rows;
   rows.reserve(vote.voxels.size() * 4);
   for (size_t q = 0; q < vote.voxels.size(); ++q) {
     const auto [i, j, k] = grid.unravel(vote.voxels[q]);
     rows.insert(rows.end(), {i, j, k, vote.labels[q]});
   }
-  // Side file first: a scan counts as done once its .npy exists.
+  const std::string grid_bytes = serialize_npy(make_npy("<i8", {vote.voxels.size(), 4}, rows));
+  write_file_atomically(label_path(out, frame), grid_bytes);
+  const std::vector<uint8_t> hash(config_hash.begin(), config_hash.end());
+  const std::vector<uint64_t> digest{fnv1a(grid_bytes.data(), grid_bytes.size())};
   write_npz(vote_side_path(out, frame), {{"confidence", make_npy("<f4", {vote.confidence.size()}, vote.confidence)},
-                                         {"nearest_distance", make_npy("<f4", {vote.nearest_distance.size()}, vote.nearest_distance)}});
-  write_npy(label_path(out, frame), make_npy("<i8", {vote.voxels.size(), 4}, rows));
+                                         {"nearest_distance", make_npy("<f4", {vote.nearest_distance.size()}, vote.nearest_distance)},
+                                         {kConfigHashMember, make_npy("|u1", {hash.size()}, hash)},
+                                         {kGridDigestMember, make_npy("<u8", {1}, digest)}});
+}
+
+// What each selected scan needs; refuses before any work when `on_change` is
+// Refuse and a scan of another config would be replaced.
+struct ScanPlan {
+  std::vector<bool> todo;  // per scan of the sequence
+  size_t selected = 0, kept_edited = 0, other_config = 0;
+};
+
+ScanPlan plan_scans(const Sequence& seq, const fs::path& out, const std::string& hash, std::pair<size_t, size_t> range,
+                    const std::optional<std::set<uint32_t>>& frames, OnConfigChange on_change) {
+  ScanPlan plan;
+  plan.todo.assign(seq.size(), false);
+  std::string other_hash;
+  for (size_t i = range.first; i < range.second; ++i) {
+    const uint32_t frame = seq.frame(i);
+    if (frames && !frames->count(frame)) continue;
+    ++plan.selected;
+    // A hand-edited scan (studio) is never overwritten, whatever the config.
+    if (fs::exists(provenance_path(out, frame))) {
+      ++plan.kept_edited;
+      continue;
+    }
+    const ScanRecord record = read_scan_record(label_path(out, frame), vote_side_path(out, frame), hash);
+    if (record.state == ScanState::OtherConfig) {
+      ++plan.other_config;
+      if (other_hash.empty()) other_hash = record.config_hash.empty() ? "none recorded" : record.config_hash;
+    }
+    plan.todo[i] = record.state != ScanState::Done;
+  }
+  if (on_change == OnConfigChange::Refuse && plan.other_config > 0)
+    throw DataError(out, std::to_string(plan.other_config) + " scans were generated with another config (hash " + other_hash +
+                             ", this run's is " + hash + "); --no-overwrite keeps them: use another --out, or drop --no-overwrite to rewrite them");
+  return plan;
 }
 
 // Coarse ground + fine non-ground meshes, or one whole-scene mesh.
@@ -105,9 +151,15 @@ nlohmann::json to_json(const WindowReport& w) {
           {"scans_written", w.scans_written}, {"seconds", w.seconds}, {"peak_rss_gb", w.peak_rss_gb}};
 }
 
-void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq, const GenerateReport& r) {
+void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq, const GenerateReport& r,
+                    std::map<size_t, nlohmann::json> windows_by_first) {
+  for (const auto& w : r.windows) {
+    nlohmann::json entry = to_json(w);
+    entry["config_hash"] = c.hash();
+    windows_by_first[w.first] = entry;
+  }
   nlohmann::json windows = nlohmann::json::array();
-  for (const auto& w : r.windows) windows.push_back(to_json(w));
+  for (auto& [first, w] : windows_by_first) windows.push_back(std::move(w));
   const nlohmann::json manifest = {{"tool", "wildocc generate"}, {"version", kVersion}, {"sequence", seq.root().string()},
                                    {"config_hash", c.hash()}, {"config", nlohmann::json::parse(c.to_json())},
                                    {"scans_written", r.scans_written}, {"scans_skipped", r.scans_skipped}, {"scans_kept_edited", r.scans_kept_edited},
@@ -159,16 +211,28 @@ double peak_rss_gb() {
 }
 
 GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress,
-                                     std::optional<size_t> only_window_of, const std::optional<std::set<uint32_t>>& frames) {
+                                     std::optional<size_t> only_window_of, const std::optional<std::set<uint32_t>>& frames,
+                                     OnConfigChange on_change) {
   if (seq.size() == 0) throw DataError(seq.root(), "the sequence has no scans");
   if (!seq.has_labels()) throw DataError(seq.root(), "the sequence has no labels to vote with");
   if (c.window <= 0) throw Error("window must be positive");
   const auto start = Clock::now();
   fs::create_directories(out);
+  const FolderLock lock = FolderLock::acquire(out, "wildocc generate");
   record_labels_folder(out, OccupancyFormat::WildOcc, c.grid);
-  const bool resume = previous_hash(out) == c.hash();
+  const std::string hash = c.hash();
+  std::pair<size_t, size_t> range{0, seq.size()};
+  if (only_window_of) {
+    const size_t window = static_cast<size_t>(c.window);
+    range.first = *only_window_of / window * window;
+    range.second = std::min(seq.size(), range.first + window);
+  }
+  const ScanPlan plan = plan_scans(seq, out, hash, range, frames, on_change);
+  const auto recorded_windows = previous_windows(out);
   const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
   GenerateReport report;
+  report.scans_kept_edited = plan.kept_edited;
+  report.scans_rewritten_other_config = plan.other_config;
   for (size_t first = 0; first < seq.size(); first += static_cast<size_t>(c.window)) {
     const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
     if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
@@ -177,12 +241,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     for (size_t i = first; i < last; ++i) {
       if (frames && !frames->count(seq.frame(i))) continue;
       ++selected;
-      // A hand-edited scan (studio) is never overwritten, whatever the config.
-      if (fs::exists(provenance_path(out, seq.frame(i)))) {
-        ++report.scans_kept_edited;
-        continue;
-      }
-      if (!(resume && fs::exists(label_path(out, seq.frame(i))) && fs::exists(vote_side_path(out, seq.frame(i))))) todo.push_back(i);
+      if (plan.todo[i]) todo.push_back(i);
     }
     report.scans_skipped += selected - todo.size();
     if (todo.empty()) continue;
@@ -221,7 +280,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       vote_seconds += since(t);
       voxels += vote.voxels.size();
       t = Clock::now();
-      write_scan_outputs(out, seq.frame(i), vote, c.grid);
+      write_scan_outputs(out, seq.frame(i), vote, c.grid, hash);
       w.seconds["write"] += since(t);
       ++w.scans_written;
       progress.advance(n + 1);
@@ -234,10 +293,10 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     report.scans_written += w.scans_written;
     report.windows.push_back(w);
     report.seconds = since(start);
-    write_manifest(out, c, seq, report);
+    write_manifest(out, c, seq, report, recorded_windows);
   }
   report.seconds = since(start);
-  write_manifest(out, c, seq, report);
+  write_manifest(out, c, seq, report, recorded_windows);
   return report;
 }
 

@@ -5,8 +5,11 @@
 //   OUT/NNNNNN_vote.npz    per row: confidence (winning votes / k), nearest_distance (m)
 //   OUT/grid.yaml, OUT/manifest.json (config, version, hash, per-window stage timings)
 //   OUT/intermediate/window_FFFFFF/  aggregated.ply and the meshes (--save-intermediate)
-// Resumable: a scan whose outputs exist under a manifest of the same config
-// hash is skipped, and a window with nothing left to do is not reconstructed.
+// Resumable: a scan whose own side file records this config's hash (and the
+// digest of its .npy, scan_record.h) is skipped, and a window with nothing
+// left to do is not reconstructed. A scan of another config is rewritten, or,
+// with OnConfigChange::Refuse, the run stops before any work. The manifest
+// lists every window written so far with the config hash that wrote it.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -34,6 +37,7 @@ struct GenerateReport {
   std::vector<WindowReport> windows;
   size_t scans_written = 0, scans_skipped = 0;  // skipped includes kept_edited
   size_t scans_kept_edited = 0;                  // hand-edited in the studio: never overwritten
+  size_t scans_rewritten_other_config = 0;       // found holding another config's output
   double seconds = 0;
   size_t voxels_voted = 0;
   double vote_seconds = 0;
@@ -43,9 +47,11 @@ struct GenerateReport {
 // "generate this window"); the other windows are left as they are.
 // `frames`: write only these scans (a split's); a window still aggregates all
 // of its scans, so a scan's grid is the same whether or not a split is given.
+enum class OnConfigChange { Rewrite, Refuse };
 GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesystem::path& out, const GtConfig& config,
                                      Progress& progress, std::optional<size_t> only_window_of = std::nullopt,
-                                     const std::optional<std::set<uint32_t>>& frames = std::nullopt);
+                                     const std::optional<std::set<uint32_t>>& frames = std::nullopt,
+                                     OnConfigChange on_change = OnConfigChange::Rewrite);
 
 std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t frame);
 // The --save-intermediate folder of the window holding scan `scan` (window

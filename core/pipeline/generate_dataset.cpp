@@ -28,7 +28,7 @@ void write_run_manifest(const fs::path& out, const DatasetSelection& d, const Gt
 }  // namespace
 
 DatasetGenerateReport generate_dataset(const DatasetSelection& d, const fs::path& out, const GtConfig& config,
-                                       const Ontology& ontology, Progress& progress) {
+                                       const Ontology& ontology, Progress& progress, OnConfigChange on_change) {
   const auto start = std::chrono::steady_clock::now();
   DatasetGenerateReport report;
   fs::create_directories(out);
@@ -36,7 +36,8 @@ DatasetGenerateReport generate_dataset(const DatasetSelection& d, const fs::path
     const Sequence seq = d.open(i, ontology);
     const size_t selected = d.scans_of(i, seq).size();  // checks the split against the scans
     SequenceGenerateReport s{d.sequences[i].name, selected, {}};
-    s.report = generate_ground_truth(seq, out / d.sequences[i].name, config, progress, std::nullopt, d.sequences[i].frames);
+    s.report = generate_ground_truth(seq, out / d.sequences[i].name, config, progress, std::nullopt, d.sequences[i].frames,
+                                    on_change);
     report.sequences.push_back(std::move(s));
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_run_manifest(out, d, config, report);  // after each sequence: an interrupted run says how far it got

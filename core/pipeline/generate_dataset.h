@@ -27,6 +27,7 @@ struct DatasetGenerateReport {
 };
 
 DatasetGenerateReport generate_dataset(const DatasetSelection& selection, const std::filesystem::path& out,
-                                       const GtConfig& config, const Ontology& ontology, Progress& progress);
+                                       const GtConfig& config, const Ontology& ontology, Progress& progress,
+                                       OnConfigChange on_change = OnConfigChange::Rewrite);
 
 }  // namespace wildocc

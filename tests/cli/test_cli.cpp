@@ -1,6 +1,9 @@
 // The wildocc CLI as a user runs it: help, exit codes, and clear errors.
 #include <QtTest/QtTest>
 
+#include <signal.h>
+
+#include "core/common/folder_lock.h"
 #include "core/formats/npy.h"
 #include "core/rellis/layout.h"
 #include "tests/support/test_support.h"
@@ -81,6 +84,70 @@ class TestCli : public QObject {
     QCOMPARE(r.code, 0);
     QVERIFY(r.output.contains("geometry IoU") && r.output.contains("mIoU"));
     QVERIFY(fs::exists(path("eval.json")));
+  }
+
+  // A refusal is one "error: FILE: PROBLEM" line: no PCL parser chatter, no
+  // LibTorch backtrace (issue 12).
+  void refusals_are_one_line() {
+    test::write_small_sequence(path("one"), 1);
+    const QString seq = QString::fromStdString(path("one").string());
+    test::write_bytes(path("bad.ply"), "ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty float x\nend_header\n12");
+    test::write_bytes(path("bad.pcd"), "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 9\nHEIGHT 1\nPOINTS 9\nDATA binary\n1");
+    test::write_bytes(path("garbage.pt"), std::string(300, 'x'));
+    test::write_bytes(path("ckpt/checkpoint.json"), R"({"config": {}, "modality": "lidar", "epoch": 1})");
+    test::write_bytes(path("ckpt/model.pt"), std::string(300, 'x'));
+    const QStringList cases[] = {
+        {"convert", QString::fromStdString(path("bad.ply").string()), QString::fromStdString(path("x.pcd").string())},
+        {"convert", QString::fromStdString(path("bad.pcd").string()), QString::fromStdString(path("x.ply").string())},
+        {"infer", "--torchscript", QString::fromStdString(path("garbage.pt").string()), seq, "--out",
+         QString::fromStdString(path("pred").string()), "--quiet"},
+        {"infer", QString::fromStdString(path("ckpt").string()), seq, "--out", QString::fromStdString(path("pred").string()),
+         "--quiet"},
+    };
+    for (const QStringList& args : cases) {
+      const Result r = run(args);
+      const QStringList lines = r.output.trimmed().split('\n');
+      QVERIFY2(r.code == 1 && lines.size() == 1 && lines[0].startsWith("error: "), qPrintable(args.join(' ') + " →\n" + r.output));
+    }
+  }
+
+  void a_second_generate_on_one_folder_is_told_who_holds_it() {
+    const QString world = QString::fromStdString(path("lockworld").string());
+    QCOMPARE(run({"synth", "-q", "--out", world, "--scans", "3", "--columns", "512", "--image-size", "160x100"}).code, 0);
+    const QString out = QString::fromStdString(path("lockout").string());
+    const QStringList generate = {"generate", "-q", world + "/00000", "--out", out, "--depth-ground", "6", "--depth-non-ground", "7"};
+    QProcess first;
+    first.setProcessChannelMode(QProcess::MergedChannels);
+    first.start(qEnvironmentVariable("WILDOCC_CLI"), generate);
+    QVERIFY(first.waitForStarted(-1));
+    // Frozen while it holds the lock, so it cannot finish before the second starts.
+    while (!FolderLock::holder_of(out.toStdString())) QVERIFY(!first.waitForFinished(5));
+    ::kill(static_cast<pid_t>(first.processId()), SIGSTOP);
+    const Result second = run(generate);
+    QCOMPARE(second.code, 1);
+    QVERIFY2(second.output.contains("in use by wildocc generate (pid " + QString::number(first.processId()) + " on "),
+             qPrintable(second.output));
+    // Killed while holding it: the stale lock is taken over and the run completes.
+    ::kill(static_cast<pid_t>(first.processId()), SIGKILL);
+    QVERIFY(first.waitForFinished(-1));
+    const Result third = run(generate);
+    QVERIFY2(third.code == 0 && third.output.contains("3 scans written"), qPrintable(third.output));
+  }
+
+  void convert_on_a_full_disk_keeps_the_previous_file() {
+    test::write_small_sequence(path("fullseq"), 1);
+    write_npy(path("rows.npy"), make_npy("<i8", {2, 4}, std::vector<int64_t>{1, 2, 3, 1, 4, 5, 6, 2}));
+    const QString target = QString::fromStdString(path("out.npz").string());
+    QCOMPARE(run({"convert", QString::fromStdString(path("rows.npy").string()), target}).code, 0);
+    const std::string before = test::read_bytes(path("out.npz"));
+    write_npy(path("rows.npy"), make_npy("<i8", {1, 4}, std::vector<int64_t>{7, 7, 7, 3}));
+    qputenv("WILDOCC_FAIL_WRITES", "out.npz");
+    const Result r = run({"convert", QString::fromStdString(path("rows.npy").string()), target});
+    qunsetenv("WILDOCC_FAIL_WRITES");
+    QVERIFY2(r.code == 1 && r.output.contains("No space left on device"), qPrintable(r.output));
+    QCOMPARE(test::read_bytes(path("out.npz")), before);
+    for (const auto& entry : fs::directory_iterator(path("")))
+      QVERIFY2(entry.path().filename().string().find(".tmp-") == std::string::npos, entry.path().c_str());
   }
 
   void generate_rejects_a_scan_without_a_pose() {

@@ -170,7 +170,9 @@ class TestOccupancyFormats : public QObject {
 
   void numpy_reads_what_we_write_and_we_read_what_numpy_writes() {
     const std::string python = test::python_with_numpy();
-    if (python.empty()) QSKIP("Debian's python3-numpy is absent; cross-check skipped");
+    if (python.empty())
+      QFAIL("Debian's python3-numpy is missing: the cross-check needs it "
+            "(it is in packaging/debian-packages.txt; packaging/install-deps.sh installs it)");
     const GridSpec spec = small_grid();
     OccupancyGrid grid = random_grid(spec, 3);
     write_occupancy(path("ours.npy"), grid, OccupancyFormat::WildOcc, spec, ontology());

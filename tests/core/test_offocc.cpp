@@ -191,7 +191,8 @@ class TestOffocc : public QObject {
   void runs_a_torchscript_model_exported_by_python() {
     const std::string python = test::python_with_numpy();
     if (python.empty() || std::system((python + " -c 'import torch' 2>/dev/null").c_str()) != 0)
-      QSKIP("Debian's python3-torch is not installed: the TorchScript contract test needs it to export a model");
+      QFAIL("Debian's python3-torch is missing: the TorchScript contract test exports its model with it "
+            "(it is in packaging/debian-packages.txt; packaging/install-deps.sh installs it)");
     const fs::path dir = fs::path(tmp_.path().toStdString()) / "ts";
     fs::create_directories(dir);
     // A model that says "occupied, grass" wherever the LiDAR saw a point: the contract's channel 0.

@@ -3,6 +3,11 @@
 #include <QtTest/QtTest>
 #include <cmath>
 
+#include <signal.h>
+#include <unistd.h>
+
+
+#include "core/common/folder_lock.h"
 #include "core/common/progress.h"
 #include "core/formats/npz.h"
 #include "core/formats/occupancy_io.h"
@@ -12,11 +17,14 @@
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate.h"
 #include "core/pipeline/reconstruct.h"
+#include "core/pipeline/scan_record.h"
 #include "core/pipeline/voxelize.h"
 #include "core/pipeline/vote.h"
 #include "core/rellis/sequence.h"
 #include "core/rellis/sequence_writer.h"
 #include "core/synth/synth_sequence.h"
+#include "core/rellis/layout.h"
+#include <nlohmann/json.hpp>
 #include "tests/support/test_support.h"
 
 using namespace wildocc;
@@ -269,6 +277,83 @@ class TestPipeline : public QObject {
     QVERIFY(r.matrix.miou(ontology().evaluated_ids()) > 0.6);
   }
 
+  // Issue 12: run A, then run B stopped after its first window, then B again
+  // used to report "0 written" while the second window still held A's labels.
+  void a_resumed_run_never_mixes_two_configs() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig a = fast_config();
+    a.window = 3;  // two windows of three scans
+    GtConfig b = a;
+    b.k = 7;
+    const fs::path out = path("mixed");
+    QCOMPARE(generate_ground_truth(seq, out, a, quiet_).scans_written, size_t(6));
+    const std::string a_second_window = test::read_bytes(out / "000004.npy");
+    QCOMPARE(generate_ground_truth(seq, out, b, quiet_, size_t(0)).scans_written, size_t(3));  // B, "interrupted"
+    const auto record_of = [&](int frame, const GtConfig& c) {
+      const std::string stem = layout::frame_name(static_cast<uint32_t>(frame));
+      return read_scan_record(out / (stem + ".npy"), out / (stem + "_vote.npz"), c.hash());
+    };
+    QCOMPARE(int(record_of(4, b).state), int(ScanState::OtherConfig));
+    QCOMPARE(record_of(4, b).config_hash, a.hash());
+    // --no-overwrite: refused before any work, the files as they were.
+    WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, out, b, quiet_, std::nullopt, std::nullopt, OnConfigChange::Refuse),
+                              "3 scans were generated with another config");
+    QCOMPARE(test::read_bytes(out / "000004.npy"), a_second_window);
+    const GenerateReport again = generate_ground_truth(seq, out, b, quiet_);
+    QCOMPARE(again.scans_written, size_t(3));
+    QCOMPARE(again.scans_skipped, size_t(3));
+    QCOMPARE(again.scans_rewritten_other_config, size_t(3));
+    for (int frame = 0; frame < 6; ++frame) QCOMPARE(int(record_of(frame, b).state), int(ScanState::Done));
+    const auto manifest = nlohmann::json::parse(test::read_bytes(out / "manifest.json"));
+    QCOMPARE(manifest.at("windows").size(), size_t(2));
+    for (const auto& w : manifest.at("windows")) QCOMPARE(w.at("config_hash").get<std::string>(), b.hash());
+    // A pair that does not belong together (a crash between the two writes) is redone.
+    test::write_bytes(out / "000002.npy", test::read_bytes(out / "000001.npy"));
+    QCOMPARE(int(record_of(2, b).state), int(ScanState::Missing));
+    QCOMPARE(generate_ground_truth(seq, out, b, quiet_).scans_written, size_t(1));
+  }
+
+  void a_second_writer_is_told_who_holds_the_folder() {
+    const Sequence seq = Sequence::open(seq_);
+    const fs::path out = path("locked");
+    fs::create_directories(out);
+    const auto other = test::start_lock_holder(out);  // the other writer, a process of its own
+    const auto holder = static_cast<pid_t>(other->processId());
+    WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, out, fast_config(), quiet_),
+                              "in use by wildocc generate (pid " + std::to_string(holder) + " on ");
+    const auto holder_seen = FolderLock::holder_of(out);
+    QVERIFY(holder_seen && holder_seen->pid == holder && !holder_seen->since.empty());
+    QVERIFY(!fs::exists(out / "manifest.json"));
+    // Killed: its lock file stays, its lock does not; the next writer takes over.
+    ::kill(holder, SIGKILL);
+    QVERIFY(other->waitForFinished(-1));
+    QVERIFY(fs::exists(FolderLock::lock_file(out)));
+    QVERIFY(!FolderLock::holder_of(out));
+    GtConfig c = fast_config();
+    c.window = 3;
+    QCOMPARE(generate_ground_truth(seq, out, c, quiet_, size_t(0)).scans_written, size_t(3));
+  }
+
+  void a_full_disk_stops_generate_cleanly_and_the_run_resumes() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = fast_config();
+    c.window = 3;
+    GtConfig other = c;
+    other.k = 5;
+    const fs::path out = path("full");
+    generate_ground_truth(seq, out, other, quiet_);
+    const std::string before = test::read_bytes(out / "000004.npy");
+    qputenv("WILDOCC_FAIL_WRITES", "000004.npy");
+    WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, out, c, quiet_), "No space left on device");
+    qunsetenv("WILDOCC_FAIL_WRITES");
+    QCOMPARE(test::read_bytes(out / "000004.npy"), before);  // the previous file, whole
+    for (const auto& entry : fs::directory_iterator(out))
+      QVERIFY2(entry.path().filename().string().find(".tmp-") == std::string::npos, entry.path().c_str());
+    const GenerateReport resumed = generate_ground_truth(seq, out, c, quiet_);
+    QCOMPARE(resumed.scans_written, size_t(2));  // scans 4 and 5: 0–3 were written before the fault
+    QCOMPARE(resumed.scans_skipped, size_t(4));
+  }
+
   void bad_inputs_give_clear_messages() {
     const Sequence seq = Sequence::open(seq_);
     GtConfig c = fast_config();
@@ -294,5 +379,10 @@ class TestPipeline : public QObject {
   }
 };
 
-QTEST_APPLESS_MAIN(TestPipeline)
+int main(int argc, char** argv) {
+  test::hold_lock_if_asked(argc, argv);
+  QCoreApplication app(argc, argv);
+  TestPipeline test;
+  return QTest::qExec(&test, argc, argv);
+}
 #include "test_pipeline.moc"

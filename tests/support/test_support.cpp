@@ -1,8 +1,13 @@
 #include "tests/support/test_support.h"
 
+#include <unistd.h>
+
+#include <QCoreApplication>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "core/common/folder_lock.h"
 #include "core/rellis/poses.h"
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
@@ -83,6 +88,23 @@ ProcessResult run_process(const QString& program, const QStringList& args, const
   p.start(program, args);
   if (!p.waitForFinished(-1)) return {-1, "did not finish"};
   return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAll())};
+}
+
+void hold_lock_if_asked(int argc, char** argv) {
+  if (argc != 3 || std::string(argv[1]) != "--hold-lock") return;
+  const FolderLock lock = FolderLock::acquire(argv[2], "wildocc generate");
+  std::printf("held\n");
+  std::fflush(stdout);
+  for (;;) ::pause();
+}
+
+std::unique_ptr<QProcess> start_lock_holder(const fs::path& dir) {
+  auto holder = std::make_unique<QProcess>();
+  holder->setProcessChannelMode(QProcess::ForwardedErrorChannel);
+  holder->start(QCoreApplication::applicationFilePath(), {"--hold-lock", QString::fromStdString(dir.string())});
+  if (!holder->waitForReadyRead(-1) || holder->readLine().trimmed() != "held")
+    throw std::runtime_error("the lock holder did not start: is hold_lock_if_asked called in this test's main?");
+  return holder;
 }
 
 std::string python_with_numpy() {

@@ -2,7 +2,9 @@
 // Helpers shared by the test suites: small sequences on disk, raw files,
 // and an assertion that a call throws DataError mentioning a text.
 #include <QtTest/QtTest>
+#include <QProcess>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,7 +38,15 @@ ProcessResult run_process(const QString& program, const QStringList& args, const
 // The wildocc CLI (WILDOCC_CLI, set by CTest).
 inline ProcessResult run_cli(const QStringList& args) { return run_process(qEnvironmentVariable("WILDOCC_CLI"), args); }
 
-// Path of Debian's python3 with numpy, or empty when absent.
+// Another process holding a folder's lock (core/common/folder_lock.h): the
+// test binary itself, run as `BINARY --hold-lock DIR`. A test main that calls
+// hold_lock_if_asked(argc, argv) first serves it; start_lock_holder returns
+// once the lock is held, and the holder keeps it until killed.
+void hold_lock_if_asked(int argc, char** argv);
+std::unique_ptr<QProcess> start_lock_holder(const std::filesystem::path& dir);
+
+// Path of Debian's python3 with numpy, or empty when absent (a test that needs
+// it fails then: python3-numpy is in packaging/debian-packages.txt).
 std::string python_with_numpy();
 
 }  // namespace wildocc::test
@@ -53,5 +63,5 @@ std::string python_with_numpy();
       if (what_.find(text) == std::string::npos)                                               \
         QFAIL(("message '" + what_ + "' lacks '" + std::string(text) + "'").c_str());          \
     }                                                                                          \
-    if (!thrown_) QFAIL("expected a DataError mentioning '" + QByteArray(text) + "'");         \
+    if (!thrown_) QFAIL("expected a DataError mentioning '" + QByteArray(std::string(text).c_str()) + "'"); \
   } while (0)

@@ -1,0 +1,168 @@
+#include "core/common/folder_lock.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+namespace wildocc {
+namespace fs = std::filesystem;
+
+struct FolderLock::Held {
+  fs::path folder;
+  int fd = -1;
+  ~Held() {
+    if (fd >= 0) ::close(fd);  // closing the descriptor releases the flock
+  }
+};
+
+namespace {
+std::mutex registry_mutex;
+// Locks this process holds, by canonical folder: flock is per open file, so a
+// second open in the same process would otherwise block on itself.
+std::map<std::string, std::weak_ptr<FolderLock::Held>>& registry() {
+  static std::map<std::string, std::weak_ptr<FolderLock::Held>> held;
+  return held;
+}
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown host";
+  return name;
+}
+
+std::string read_descriptor(int fd) {
+  std::string text;
+  char buffer[4096];
+  off_t at = 0;
+  for (;;) {
+    const ssize_t got = ::pread(fd, buffer, sizeof buffer, at);
+    if (got <= 0 || text.size() > 65536) break;
+    text.append(buffer, static_cast<size_t>(got));
+    at += got;
+  }
+  return text;
+}
+
+LockHolder parse_holder(const std::string& text) {
+  LockHolder h;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    h.pid = j.value("pid", 0L);
+    h.host = j.value("host", "");
+    h.program = j.value("program", "");
+    h.since = j.value("since", "");
+  } catch (const std::exception&) {
+    h.program = "another process (it has not written its name yet)";
+  }
+  return h;
+}
+
+void write_holder(int fd, const fs::path& file, const std::string& program) {
+  const std::string text =
+      nlohmann::json{{"pid", static_cast<long>(::getpid())}, {"host", host_name()}, {"program", program}, {"since", utc_now()}}.dump() + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size()))
+    throw DataError(file, std::string("cannot write the lock file: ") + std::strerror(errno));
+}
+
+std::string key_of(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(dir, ec);
+  return (ec ? fs::absolute(dir) : canonical).lexically_normal().string();
+}
+
+int open_lock_file(const fs::path& dir, const fs::path& file) {
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  if (ec) throw DataError(dir, "cannot create " + file.parent_path().string() + " for the folder's lock: " + ec.message());
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw DataError(file, std::string("cannot open the folder's lock file: ") + std::strerror(errno));
+  return fd;
+}
+}  // namespace
+
+std::string LockHolder::describe() const {
+  std::string text = program.empty() ? "another process" : program;
+  if (pid > 0) text += " (pid " + std::to_string(pid) + (host.empty() ? "" : " on " + host) + (since.empty() ? "" : ", since " + since) + ")";
+  return text;
+}
+
+FolderBusy::FolderBusy(const fs::path& folder, LockHolder holder)
+    : DataError(folder, "in use by " + holder.describe() + "; wait for it to finish, or use another folder"),
+      holder_(std::move(holder)) {}
+
+fs::path FolderLock::lock_file(const fs::path& dir) { return dir / ".wildocc" / "lock"; }
+
+std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std::string& program, LockHolder* holder) {
+  const std::string key = key_of(dir);
+  std::lock_guard guard(registry_mutex);
+  if (auto held = registry()[key].lock()) return FolderLock(held);
+  const fs::path file = lock_file(dir);
+  const int fd = open_lock_file(dir, file);
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    const LockHolder other = parse_holder(read_descriptor(fd));
+    ::close(fd);
+    if (error != EWOULDBLOCK) throw DataError(file, std::string("cannot lock the folder: ") + std::strerror(error));
+    if (holder) *holder = other;
+    return std::nullopt;
+  }
+  auto held = std::make_shared<Held>();
+  held->folder = dir;
+  held->fd = fd;
+  write_holder(fd, file, program);
+  registry()[key] = held;
+  return FolderLock(held);
+}
+
+FolderLock FolderLock::acquire(const fs::path& dir, const std::string& program) {
+  LockHolder holder;
+  std::optional<FolderLock> lock = try_acquire(dir, program, &holder);
+  if (!lock) throw FolderBusy(dir, holder);
+  return std::move(*lock);
+}
+
+std::optional<LockHolder> FolderLock::holder_of(const fs::path& dir) {
+  {
+    std::lock_guard guard(registry_mutex);
+    const auto it = registry().find(key_of(dir));
+    if (it != registry().end() && !it->second.expired()) {
+      const int fd = ::open(lock_file(dir).c_str(), O_RDONLY | O_CLOEXEC);
+      LockHolder mine = fd >= 0 ? parse_holder(read_descriptor(fd)) : LockHolder{};
+      if (fd >= 0) ::close(fd);
+      return mine;
+    }
+  }
+  const int fd = ::open(lock_file(dir).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  std::optional<LockHolder> holder;
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) holder = parse_holder(read_descriptor(fd));
+  ::close(fd);  // a shared lock taken only to look is dropped at once
+  return holder;
+}
+
+FolderLock::~FolderLock() {
+  if (!held_) return;
+  std::lock_guard guard(registry_mutex);
+  held_.reset();  // the last owner in this process closes the descriptor
+}
+
+const fs::path& FolderLock::folder() const { return held_->folder; }
+
+}  // namespace wildocc

@@ -1,0 +1,59 @@
+#pragma once
+// One writer per output or labels folder: DIR/.wildocc/lock, held with an
+// advisory flock(2) for as long as the FolderLock lives. The kernel drops the
+// lock when its holder exits or is killed, so a stale lock (the file left by a
+// dead process) is taken over by the next writer with no guessing about pids;
+// on NFS, flock is carried by the lock manager across hosts. The file names
+// the holder (pid, host, program, since when) for the refusal message.
+// Within one process the lock is shared: the studio holding a labels folder
+// may run the pipeline into it.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/common/error.h"
+
+namespace wildocc {
+
+struct LockHolder {
+  long pid = 0;
+  std::string host, program, since;  // since: UTC, ISO 8601
+  std::string describe() const;      // "wildocc generate (pid 123 on host, since 2026-12-16T13:00:00Z)"
+};
+
+// Another process holds the folder.
+class FolderBusy : public DataError {
+ public:
+  FolderBusy(const std::filesystem::path& folder, LockHolder holder);
+  const LockHolder& holder() const { return holder_; }
+
+ private:
+  LockHolder holder_;
+};
+
+class FolderLock {
+ public:
+  // Takes DIR's lock (creating DIR/.wildocc); throws FolderBusy naming the
+  // holder, or DataError when the lock file cannot be made.
+  static FolderLock acquire(const std::filesystem::path& dir, const std::string& program);
+  // The same, but returns nullopt (and the holder) instead of throwing FolderBusy.
+  static std::optional<FolderLock> try_acquire(const std::filesystem::path& dir, const std::string& program,
+                                               LockHolder* holder = nullptr);
+  // Who holds DIR now, if anyone (this process included).
+  static std::optional<LockHolder> holder_of(const std::filesystem::path& dir);
+  static std::filesystem::path lock_file(const std::filesystem::path& dir);
+
+  FolderLock(FolderLock&&) noexcept = default;
+  FolderLock& operator=(FolderLock&&) noexcept = default;
+  ~FolderLock();
+  const std::filesystem::path& folder() const;
+
+  struct Held;
+
+ private:
+  explicit FolderLock(std::shared_ptr<Held> held) : held_(std::move(held)) {}
+  std::shared_ptr<Held> held_;
+};
+
+}  // namespace wildocc
