@@ -18,6 +18,9 @@ endif()
 
 option(WILDOCC_BUILD_GUI "Build the Qt/VTK widgets and the studio" ON)
 option(WILDOCC_BUILD_TESTS "Build the tests" ON)
+# Sanitizers (WILDOCC_SANITIZE) and the libFuzzer harnesses (WILDOCC_BUILD_FUZZERS):
+# see cmake/Sanitizers.cmake and docs/reliability.md.
+include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)
 
 add_subdirectory(resources)
 add_subdirectory(core)

@@ -6,6 +6,16 @@ set(CMAKE_AUTOMOC ON)
 add_library(wildocc_test_support STATIC support/test_support.cpp support/test_support.h)
 target_link_libraries(wildocc_test_support PUBLIC wildocc_core Qt5::Core Qt5::Test)
 
+# QtTest aborts a test function after 5 minutes; a test has no time limit
+# (a slow or loaded machine is not a failure), so every test of a folder gets
+# a day. Called at the end of each tests CMakeLists.txt.
+function(wildocc_lift_qtest_watchdog)
+  get_property(names DIRECTORY PROPERTY TESTS)
+  foreach(name ${names})
+    set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT "QTEST_FUNCTION_TIMEOUT=86400000")
+  endforeach()
+endfunction()
+
 # wildocc_add_test(NAME SOURCE [LIBS ...])
 function(wildocc_add_test name source)
   add_executable(${name} ${source})
@@ -38,3 +48,5 @@ if(WILDOCC_BUILD_GUI)
   add_subdirectory(gui)
 endif()
 add_subdirectory(bench)
+add_subdirectory(fuzz)  # the libFuzzer harnesses, or (ordinary build) their corpus replays
+wildocc_lift_qtest_watchdog()

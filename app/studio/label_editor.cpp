@@ -255,7 +255,10 @@ QString LabelEditor::restore_history() {
 
 size_t LabelEditor::save_as(const fs::path& folder) {
   if (!dir_ || !sequence_) throw Error("no labels folder is open");
-  if (fs::exists(folder) && !fs::is_empty(folder))
+  // Empty but for .wildocc/, where the caller took the folder's lock.
+  const auto holds_data = [](const fs::directory_entry& e) { return e.path().filename() != ".wildocc"; };
+  if (fs::exists(folder) &&
+      std::any_of(fs::directory_iterator(folder), fs::directory_iterator(), holds_data))
     throw Error(folder.string() + ": not empty; choose an empty or new folder");
   fs::create_directories(folder);
   size_t scans = 0;

@@ -422,9 +422,9 @@ void MainWindow::toggle_play() {
 
 void MainWindow::update_title() {
   // [*]: Qt shows the dirty marker there while there are unsaved edits.
-  setWindowTitle(sequence()
-                     ? tr("%1[*] — WildOcc Studio").arg(QString::fromStdString(sequence()->root().string()))
-                     : tr("WildOcc Studio[*]"));
+  const QString read_only = session_->read_only_holder() ? tr(" (labels read-only)") : QString();
+  setWindowTitle(sequence() ? tr("%1[*]%2 — WildOcc Studio").arg(QString::fromStdString(sequence()->root().string()), read_only)
+                            : tr("WildOcc Studio[*]"));
 }
 
 QStringList MainWindow::recent_sequences() const {

@@ -159,6 +159,7 @@ class MainWindow : public QMainWindow {
   std::optional<QString> refused(const QString& title, const QString& message, bool interactive);
   void after_sequence_opened(const QString& folder);
   void after_labels_opened(bool interactive);
+  QString not_editable() const;
   // main_window_editing.cpp
   bool settle_unsaved_edits(bool interactive = true);
   void offer_recovery();

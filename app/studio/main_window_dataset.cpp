@@ -215,6 +215,13 @@ void MainWindow::after_labels_opened(bool interactive) {
   const QString history = editor_->restore_history();
   set_voxel_source(VoxelSource::Labels);
   if (!history.isEmpty()) status_->setText(history);
+  update_title();
+  if (session_->read_only_holder()) {
+    status_->setText(not_editable());
+    if (interactive)
+      notify(tr("Labels opened read-only"),
+             not_editable() + tr(".\nThey show as they are on disk; open them again once it has finished to edit them."));
+  }
 }
 
 std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {

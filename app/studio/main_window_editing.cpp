@@ -28,6 +28,11 @@ bool MainWindow::settle_unsaved_edits(bool interactive) {
 }
 
 bool MainWindow::save_labels(QString* error) {
+  if (session_->read_only_holder()) {
+    status_->setText(not_editable());
+    if (error) *error = not_editable();
+    return false;
+  }
   try {
     const size_t scans = editor_->dirty_scans().size();
     editor_->save();
@@ -48,9 +53,10 @@ bool MainWindow::save_labels(QString* error) {
 
 bool MainWindow::save_labels_as(const QString& folder, QString* error) {
   try {
+    FolderLock lock = FolderLock::acquire(folder.toStdString(), "wildocc-studio");  // before anything is written
     const size_t scans = editor_->save_as(folder.toStdString());
-    session_->relocate_labels(
-        folder.toStdString());  // the copy is the folder being edited now; nothing is re-read
+    // The copy is the folder being edited now; nothing is re-read.
+    session_->relocate_labels(folder.toStdString(), std::move(lock));
     review_panel_->keep_in(folder.toStdString());
     status_->setText(tr("saved all %1 scans to %2; editing there").arg(scans).arg(folder));
     if (save_as_button_) save_as_button_->hide();
@@ -131,11 +137,11 @@ void MainWindow::on_edited(size_t scan) {
   }
 }
 
-namespace {
-QString not_editable() {
-  return QObject::tr("box edits work on the generated labels layer (L) of an opened labels folder");
+QString MainWindow::not_editable() const {
+  if (const auto& holder = session_->read_only_holder())
+    return tr("read-only: the labels folder is in use by %1").arg(QString::fromStdString(holder->describe()));
+  return tr("box edits work on the generated labels layer (L) of an opened labels folder");
 }
-}  // namespace
 
 bool MainWindow::edit_box(bool clear) {
   if (source_ != VoxelSource::Labels || !session_->editable()) {

@@ -13,6 +13,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/formats/cloud_header_check.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -151,43 +152,6 @@ PointCloud from_pcl(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
 
 bool is_pcd(const fs::path& file) { return file.extension() == ".pcd"; }
 
-// PCL 1.13's PCDReader dereferences a null pointer (SIGSEGV) on a file
-// without a PCD header, so the header is checked here before PCL sees it.
-void check_pcd_header(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  std::map<std::string, std::vector<std::string>> keys;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    std::vector<std::string> values;
-    for (std::string v; words >> v;) values.push_back(v);
-    keys[key] = values;
-    if (key == "DATA") break;
-    if (keys.size() > 16) break;
-  }
-  for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "DATA"})
-    if (!keys.count(key)) throw DataError(file, std::string("not a PCD file: header lacks ") + key);
-  const size_t fields = keys["FIELDS"].size();
-  if (fields == 0 || keys["SIZE"].size() != fields || keys["TYPE"].size() != fields)
-    throw DataError(file, "PCD header: FIELDS, SIZE and TYPE differ in length");
-  if (keys["DATA"].empty()) throw DataError(file, "PCD header: DATA has no kind");
-  const std::string& kind = keys["DATA"][0];
-  if (kind != "ascii" && kind != "binary" && kind != "binary_compressed")
-    throw DataError(file, "PCD header: unknown DATA kind '" + kind + "'");
-}
-
-void check_ply_header(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw DataError(file, "not a PLY file (no 'ply' magic)");
-  for (int n = 0; n < 10000 && std::getline(in, line);)
-    if (line.rfind("end_header", 0) == 0) return;
-  throw DataError(file, "PLY header has no end_header");
-}
-
 void require_extension(const fs::path& file) {
   if (file.extension() != ".ply" && file.extension() != ".pcd")
     throw DataError(file, "unknown cloud format (expected .ply or .pcd)");
@@ -198,7 +162,7 @@ void require_extension(const fs::path& file) {
 PointCloud read_point_cloud(const fs::path& file) {
   require_extension(file);
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
-  is_pcd(file) ? check_pcd_header(file) : check_ply_header(file);
+  is_pcd(file) ? check_pcd_header(file) : check_ply_header(file, /*mesh=*/false);
   pcl::PCLPointCloud2 cloud;
   const QuietPcl quiet;
   int rc = is_pcd(file) ? pcl::io::loadPCDFile(file.string(), cloud) : pcl::io::loadPLYFile(file.string(), cloud);
@@ -220,7 +184,7 @@ void write_point_cloud(const fs::path& file, const PointCloud& c) {
 TriangleMesh read_mesh(const fs::path& file) {
   if (file.extension() != ".ply") throw DataError(file, "meshes are read from .ply files");
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
-  check_ply_header(file);
+  check_ply_header(file, /*mesh=*/true);
   pcl::PolygonMesh mesh;
   const QuietPcl quiet;
   if (pcl::io::loadPLYFile(file.string(), mesh) < 0) throw DataError(file, "PCL could not parse the mesh");

@@ -80,9 +80,13 @@ VoxelIndex GridSpec::unravel(size_t linear) const {
 
 std::optional<VoxelIndex> GridSpec::voxel_of(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d q = (p - min) / voxel_size;
-  const VoxelIndex v{static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())),
-                     static_cast<int>(std::floor(q.z()))};
-  if (!contains(v[0], v[1], v[2])) return std::nullopt;
+  VoxelIndex v{};
+  for (int a = 0; a < 3; ++a) {
+    // Compared as doubles first: a far point (1e20 m) or NaN never reaches the int cast.
+    const double cell = std::floor(q[a]);
+    if (!(cell >= 0 && cell < dims[static_cast<size_t>(a)])) return std::nullopt;
+    v[static_cast<size_t>(a)] = static_cast<int>(cell);
+  }
   return v;
 }
 

@@ -215,7 +215,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
                                      OnConfigChange on_change) {
   if (seq.size() == 0) throw DataError(seq.root(), "the sequence has no scans");
   if (!seq.has_labels()) throw DataError(seq.root(), "the sequence has no labels to vote with");
-  if (c.window <= 0) throw Error("window must be positive");
+  c.check();
   const auto start = Clock::now();
   fs::create_directories(out);
   const FolderLock lock = FolderLock::acquire(out, "wildocc generate");

@@ -1,5 +1,7 @@
 #include "core/pipeline/gt_config.h"
 
+#include <cmath>
+
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
@@ -50,12 +52,29 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("k", c.k);
     get("memory_cap_gb", c.memory_cap_gb);
     if (y["grid"]) c.grid = GridSpec::from_yaml_file(file);
+    c.check();
+    c.to_json();  // throws for text that is not UTF-8 (tests/fuzz/findings/fuzz_gt_config)
+  } catch (const nlohmann::json::exception&) {
+    throw DataError(file, "holds text that is not UTF-8");
   } catch (const YAML::Exception& e) {
     throw DataError(file, std::string("invalid config YAML: ") + e.what());
   } catch (const Error& e) {
     throw DataError(file, e.what());
   }
   return c;
+}
+
+void GtConfig::check() const {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw Error("config: " + what);
+  };
+  require(window >= 1, "window must be at least 1 scan");
+  for (int depth : {depth_ground, depth_non_ground, depth_single}) require(depth >= 1 && depth <= 16, "Poisson depths must be 1–16");
+  require(k >= 1 && k <= 1000 && normal_k >= 1 && normal_k <= 1000, "k and normal_k must be 1–1000");
+  require(trim == "distance" || trim == "density" || trim == "both" || trim == "none", "trim must be distance, density, both or none");
+  for (double d : {trim_distance_ground, trim_distance_non_ground, crop_margin, memory_cap_gb})
+    require(std::isfinite(d) && d >= 0, "trim distances, crop_margin and memory_cap_gb must be finite and not negative");
+  require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
 }
 
 std::string GtConfig::to_json() const {

@@ -44,6 +44,8 @@ struct GtConfig {
   std::string to_json() const;
   // Changes whenever a setting that changes the output changes.
   std::string hash() const;
+  // Throws Error for a value outside what the pipeline accepts.
+  void check() const;
   std::vector<uint16_t> ground_raw_ids(const Ontology& ontology) const;
 };
 

@@ -124,10 +124,13 @@ SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, co
   result.seconds_normals = seconds_since(t);
 
   t = Clock::now();
-  auto [mesh, densities] = [&] {
+  // Not a structured binding: clang 14 cannot capture one in the lambdas below.
+  auto poisson = [&] {
     const QuietStdout quiet;
     return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(s.depth));
   }();
+  auto& mesh = std::get<0>(poisson);
+  auto& densities = std::get<1>(poisson);
   result.seconds_poisson = seconds_since(t);
   result.faces_untrimmed = mesh->triangles_.size();
 

@@ -129,7 +129,7 @@ DatasetSelection select_dataset(const std::string& text, const SequenceOpenOptio
     }
   if (selection.whole_root)
     for (const auto& [name, f] : frames)
-      if (std::none_of(kept.begin(), kept.end(), [&](auto& s) { return s.name == name; }))
+      if (std::none_of(kept.begin(), kept.end(), [&n = name](auto& s) { return s.name == n; }))
         throw DataError(list, "names sequence " + name + ", which " + selection.root.string() + " does not hold");
   if (kept.empty())
     throw DataError(list, "names no scan of " + (selection.whole_root ? selection.root.string()

@@ -182,9 +182,18 @@ class TestOffocc : public QObject {
     const fs::path out = fs::path(tmp_.path().toStdString()) / "pred";
     QCOMPARE(infer_offocc(o.out, DataSource{sequence_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
     QVERIFY(fs::exists(out / "000005.npy"));
-    // Resume continues from the saved epoch.
+    // A full disk while the next epoch's checkpoint is written: a clear
+    // error, the previous checkpoint whole, and no temporary left behind.
+    const std::string model_before = test::read_bytes(o.out / "model.pt"), meta_before = test::read_bytes(o.out / "checkpoint.json");
     o.config.epochs = 9;
     o.resume = true;
+    qputenv("WILDOCC_FAIL_WRITES", "model.pt");
+    WILDOCC_EXPECT_DATA_ERROR(train_offocc(o, quiet), "No space left on device");
+    qunsetenv("WILDOCC_FAIL_WRITES");
+    QVERIFY(test::read_bytes(o.out / "model.pt") == model_before && test::read_bytes(o.out / "checkpoint.json") == meta_before);
+    for (const auto& entry : fs::directory_iterator(o.out))
+      QVERIFY2(entry.path().filename().string().find(".tmp") == std::string::npos, entry.path().c_str());
+    // Resume continues from the saved epoch.
     QCOMPARE(train_offocc(o, quiet).epochs.size(), size_t(9));
   }
 

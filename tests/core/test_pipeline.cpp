@@ -73,6 +73,13 @@ class TestPipeline : public QObject {
     c.depth_single = 8;
     return c;
   }
+  // For the tests of resuming, locking and faults: what is written matters, not how good it is.
+  GtConfig cheap_config() {
+    GtConfig c = fast_config();
+    c.depth_ground = 6;
+    c.depth_non_ground = 6;
+    return c;
+  }
 
  private slots:
   void initTestCase() {
@@ -281,7 +288,7 @@ class TestPipeline : public QObject {
   // used to report "0 written" while the second window still held A's labels.
   void a_resumed_run_never_mixes_two_configs() {
     const Sequence seq = Sequence::open(seq_);
-    GtConfig a = fast_config();
+    GtConfig a = cheap_config();
     a.window = 3;  // two windows of three scans
     GtConfig b = a;
     b.k = 7;
@@ -319,7 +326,7 @@ class TestPipeline : public QObject {
     fs::create_directories(out);
     const auto other = test::start_lock_holder(out);  // the other writer, a process of its own
     const auto holder = static_cast<pid_t>(other->processId());
-    WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, out, fast_config(), quiet_),
+    WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, out, cheap_config(), quiet_),
                               "in use by wildocc generate (pid " + std::to_string(holder) + " on ");
     const auto holder_seen = FolderLock::holder_of(out);
     QVERIFY(holder_seen && holder_seen->pid == holder && !holder_seen->since.empty());
@@ -329,14 +336,14 @@ class TestPipeline : public QObject {
     QVERIFY(other->waitForFinished(-1));
     QVERIFY(fs::exists(FolderLock::lock_file(out)));
     QVERIFY(!FolderLock::holder_of(out));
-    GtConfig c = fast_config();
+    GtConfig c = cheap_config();
     c.window = 3;
     QCOMPARE(generate_ground_truth(seq, out, c, quiet_, size_t(0)).scans_written, size_t(3));
   }
 
   void a_full_disk_stops_generate_cleanly_and_the_run_resumes() {
     const Sequence seq = Sequence::open(seq_);
-    GtConfig c = fast_config();
+    GtConfig c = cheap_config();
     c.window = 3;
     GtConfig other = c;
     other.k = 5;

@@ -93,8 +93,9 @@ class TestStudioFaults : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(fs::exists(journal_path(elsewhere.toStdString(), 0)), 10000);
   }
 
-  // Saving fails (the provenance side file's place is taken by a folder):
-  // the grid on disk stays the old one, the edits stay, the user is told why.
+  // Saving fails (the provenance side file's place is taken by a folder, then
+  // a full disk): the grid on disk stays the old one, the edits stay, the user
+  // is told why.
   void a_failed_save_keeps_the_old_file_and_the_edits() {
     const QString labels = fresh_labels();
     const OccupancyGrid before = grid_on_disk(path(labels, "000000.npy"));
@@ -111,9 +112,47 @@ class TestStudioFaults : public QObject {
     keep_screenshot(window, "save-failed");
     QVERIFY(grid_on_disk(path(labels, "000000.npy")) == before);
     QVERIFY(window.isWindowModified() && window.editor().grid(0) == painted);
-    fs::remove_all(path(labels, "000000_provenance.npz"));  // the disk is fixed: the same edits save
-    QVERIFY(window.save_labels());
+    fs::remove_all(path(labels, "000000_provenance.npz"));
+    qputenv("WILDOCC_FAIL_WRITES", "000000.npy");  // now the disk is full as the grid is written
+    QVERIFY(!window.save_labels(&error));
+    qunsetenv("WILDOCC_FAIL_WRITES");
+    QVERIFY2(error.contains("No space left on device"), qPrintable(error));
+    QVERIFY(grid_on_disk(path(labels, "000000.npy")) == before);
+    QVERIFY(window.isWindowModified() && window.editor().grid(0) == painted);
+    for (const auto& entry : fs::directory_iterator(path(labels, "")))
+      QVERIFY2(entry.path().filename().string().find(".tmp-") == std::string::npos, entry.path().c_str());
+    QVERIFY(window.save_labels());  // the disk is fixed: the same edits save
     QVERIFY(grid_on_disk(path(labels, "000000.npy")) == painted);
+  }
+
+  // Another process (a second studio, `wildocc generate`) holds the labels
+  // folder: the labels open read-only and say who holds them; once that
+  // process is gone (killed: its lock file stays), they open for editing.
+  void labels_held_by_another_process_open_read_only() {
+    const QString labels = fresh_labels();
+    const OccupancyGrid before = grid_on_disk(path(labels, "000000.npy"));
+    auto other = start_lock_holder(labels.toStdString());
+    {
+      MainWindow window;
+      open(window, labels);
+      const QString status = window.status_text();
+      QVERIFY2(status.contains("read-only") && status.contains("pid " + QString::number(other->processId()) + " on "),
+               qPrintable(status));
+      QVERIFY(window.windowTitle().contains("read-only"));
+      keep_screenshot(window, "read-only");
+      QVERIFY(window.shown_grid() && window.shown_grid()->occupied_count() > 0);  // the labels show
+      QVERIFY(paint_a_stroke(window));
+      QVERIFY(!window.isWindowModified() && !window.editor().dirty());
+      QVERIFY(!window.save_labels());
+    }
+    QVERIFY(grid_on_disk(path(labels, "000000.npy")) == before);
+    other->kill();
+    QVERIFY(other->waitForFinished(-1));
+    MainWindow window;
+    open(window, labels);
+    QVERIFY(!window.status_text().contains("read-only"));
+    QVERIFY(paint_a_stroke(window));
+    QVERIFY(window.editor().dirty());
   }
 
   // A vote side file that is not one, or whose arrays do not fit the grid:
@@ -281,5 +320,10 @@ class TestStudioFaults : public QObject {
   }
 };
 
-QTEST_MAIN(TestStudioFaults)
+int main(int argc, char** argv) {
+  wildocc::test::hold_lock_if_asked(argc, argv);  // labels_held_by_another_process_open_read_only's other process
+  QApplication app(argc, argv);
+  TestStudioFaults test;
+  return QTest::qExec(&test, argc, argv);
+}
 #include "test_studio_faults.moc"

@@ -50,6 +50,8 @@ void StudioSession::open_sequence(const fs::path& folder) {
   sequence_.emplace(std::move(opened));
   grid_spec_ = spec;
   labels_dir_.reset();
+  labels_lock_.reset();
+  read_only_holder_.reset();
   compare_dir_.reset();
   current_ = -1;
   emit sequence_opened();
@@ -82,13 +84,39 @@ void StudioSession::open_labels(const fs::path& folder) {
   if (!fs::is_directory(folder)) throw Error(folder.string() + ": folder does not exist");
   const LabelsFolder recorded =
       read_labels_folder(folder);  // throws for a malformed grid.yaml: nothing changed yet
+  take_labels_lock(folder);
   labels_dir_ = folder;
   labels_format_ = forced_format_.value_or(recorded.format.value_or(OccupancyFormat::WildOcc));
   // wildocc-v1 files carry their own grid (raw os1 frame); they are read into
   // the sequence's grid, the same voxels in the ego frame.
   if (labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid) grid_spec_ = *recorded.grid;
-  if (sequence_) editor_.open(*sequence_, folder, grid_spec_, labels_format_);
+  if (sequence_ && !read_only_holder_) editor_.open(*sequence_, folder, grid_spec_, labels_format_);
+  if (read_only_holder_) editor_.close();
   emit labels_opened();
+}
+
+void StudioSession::take_labels_lock(const fs::path& folder) {
+  LockHolder holder;
+  std::optional<FolderLock> lock;
+  try {
+    lock = FolderLock::try_acquire(folder, "wildocc-studio", &holder);
+  } catch (const DataError&) {
+    // A folder we cannot write holds no lock either; saving into it reports
+    // that, and Save labels as… moves the edits elsewhere.
+    lock.reset();
+    holder = {};
+    labels_lock_.reset();
+    read_only_holder_.reset();
+    return;
+  }
+  labels_lock_ = std::move(lock);
+  read_only_holder_ = labels_lock_ ? std::nullopt : std::optional<LockHolder>(holder);
+}
+
+void StudioSession::relocate_labels(const fs::path& folder, FolderLock lock) {
+  labels_lock_ = std::move(lock);
+  read_only_holder_.reset();
+  labels_dir_ = folder;
 }
 
 void StudioSession::open_compare(const fs::path& folder) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/studio/layers/voxel_layers.h"
+#include "core/common/folder_lock.h"
 #include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
 #include "core/grid/occupancy_grid.h"
@@ -47,12 +48,17 @@ class StudioSession : public QObject {
   const DatasetSelection& open_dataset(const std::string& text);
   void open_dataset_sequence(size_t index);
   void close_dataset();
+  // Takes the folder's lock (core/common/folder_lock.h). When another process
+  // (a second studio, `wildocc generate`) holds it, the labels open read-only:
+  // they show, nothing can edit them, and read_only_holder() says who holds them.
   void open_labels(const std::filesystem::path& folder);
   // Throws what open_labels would for a folder that is missing or whose grid.yaml is malformed.
   static void check_labels(const std::filesystem::path& folder);
   void open_compare(const std::filesystem::path& folder);
   // The labels being edited now live in `folder` (after Save As).
-  void relocate_labels(const std::filesystem::path& folder) { labels_dir_ = folder; }
+  // `lock`: the new folder's, taken before anything was written there.
+  void relocate_labels(const std::filesystem::path& folder, FolderLock lock);
+  const std::optional<LockHolder>& read_only_holder() const { return read_only_holder_; }
   void set_dataset_labels(std::optional<std::filesystem::path> root) { dataset_labels_ = std::move(root); }
 
   const Sequence* sequence() const { return sequence_ ? &*sequence_ : nullptr; }
@@ -94,11 +100,14 @@ class StudioSession : public QObject {
   void labels_opened();
 
  private:
+  void take_labels_lock(const std::filesystem::path& folder);
   LabelEditor& editor_;
   std::function<Answer(size_t)> prompt_;
   std::optional<Sequence> sequence_;
   std::unique_ptr<DatasetSelection> dataset_;
   std::optional<std::filesystem::path> dataset_labels_, labels_dir_, compare_dir_;
+  std::optional<FolderLock> labels_lock_;
+  std::optional<LockHolder> read_only_holder_;
   std::optional<OccupancyFormat> forced_format_;
   OccupancyFormat labels_format_ = OccupancyFormat::WildOcc, compare_format_ = OccupancyFormat::WildOcc;
   SequenceOpenOptions open_options_;

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Builds WildOcc Studio with clang-14, AddressSanitizer + UndefinedBehaviorSanitizer
+# (and the libFuzzer harnesses) in build-asan/, and runs CTest there
+# (docs/reliability.md):
+#   packaging/run-asan-tests.sh core   core + CLI tests and the fuzz smoke tests, GUI off (CI)
+#   packaging/run-asan-tests.sh all    every test, GUI tests under packaging/with-display.sh
+# Any sanitizer report fails its test. Extra arguments go to ctest
+# (e.g. -R test_editing). WILDOCC_JOBS sets build and test parallelism (2).
+set -euo pipefail
+top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mode=${1:-core}
+[ $# -gt 0 ] && shift
+case "$mode" in
+  core) preset=asan-core ;;
+  all) preset=asan ;;
+  *) echo "usage: packaging/run-asan-tests.sh [core|all] [ctest arguments...]" >&2; exit 2 ;;
+esac
+jobs=${WILDOCC_JOBS:-2}
+command -v clang++-14 >/dev/null || { echo "run-asan-tests: clang++-14 missing (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
+
+cd "$top"
+start=$(date +%s)
+# Both presets share build-asan/: `all` after `core` only adds the GUI targets.
+cmake --preset "$preset"
+cmake --build --preset "$preset" -- -j"$jobs"
+built=$(date +%s)
+
+# Stop at the first report, with its stack; a report is a failed test.
+# LeakSanitizer skips only the third-party leaks of packaging/lsan.supp (each explained there).
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
+export LSAN_OPTIONS="suppressions=$top/packaging/lsan.supp:print_suppressions=0"
+# Sanitized code runs 2-5x slower: QtTest's 5-minute limit per test function
+# (which aborts the test, looking like a crash) becomes 30 minutes.
+export QTEST_FUNCTION_TIMEOUT="${QTEST_FUNCTION_TIMEOUT:-1800000}"
+cd "$top/build-asan"
+rc=0
+if [ "$mode" = core ]; then
+  ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?
+else
+  "$top/packaging/with-display.sh" ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?
+fi
+echo "run-asan-tests ($mode): build $((built - start)) s, tests $(( $(date +%s) - built )) s, ctest exit $rc"
+exit $rc

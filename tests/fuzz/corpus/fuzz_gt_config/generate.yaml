@@ -1,0 +1,20 @@
+# wildocc generate --config resources/configs/generate.yaml
+# The defaults, written out. Every key is optional.
+window: 400                 # consecutive scans reconstructed at once (paper: 400)
+mode: c2f                   # c2f: coarse ground + fine non-ground Poisson (paper); single: one whole-scene Poisson
+ground_classes: [grass, dirt, mud, puddle, water, asphalt, concrete]
+thin_ground: 0.10           # one point per cell of this size (m), before Poisson
+thin_non_ground: 0.04
+crop_margin: 2.0            # keep points within the window's grids grown by this (m)
+normal_k: 50                # neighbours for normals (k = 20 leaves 21 % of ground normals > 30° off)
+depth_ground: 8             # paper: 8
+depth_non_ground: 10        # paper: 13; depth 10 scored the same against the truth at a third of the time
+depth_single: 10            # SurroundOcc's baseline: 10–11
+trim: both                  # distance | density | both | none (both scored best against the truth)
+trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
+trim_distance_non_ground: 0.15
+trim_density_quantile: 0.10 # drop vertices below this quantile of Poisson density (SurroundOcc's 0.1)
+voxelize: faces             # faces: exact triangle-box rasterization; vertices: SurroundOcc's binning
+vote: knn                   # knn: majority of the k nearest labelled points; nearest: SurroundOcc
+k: 15
+memory_cap_gb: 0            # 0: 70 % of the memory available at start
