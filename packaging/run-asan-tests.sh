@@ -2,7 +2,9 @@
 # Builds WildOcc Studio with clang-14, AddressSanitizer + UndefinedBehaviorSanitizer
 # (and the libFuzzer harnesses) in build-asan/, and runs CTest there
 # (docs/reliability.md):
-#   packaging/run-asan-tests.sh core   core + CLI tests and the fuzz smoke tests, GUI off (CI)
+#   packaging/run-asan-tests.sh ci     what CI affords: the fast core tests and the fuzz smoke
+#                                      tests of the 22 harnesses without LibTorch, GUI off
+#   packaging/run-asan-tests.sh core   every core + CLI test and every fuzz smoke test, GUI off
 #   packaging/run-asan-tests.sh all    every test, GUI tests under packaging/with-display.sh
 # Any sanitizer report fails its test. Extra arguments go to ctest
 # (e.g. -R test_editing). WILDOCC_JOBS sets build and test parallelism (2).
@@ -10,10 +12,16 @@ set -euo pipefail
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 mode=${1:-core}
 [ $# -gt 0 ] && shift
+# CI's share (docs/reliability.md, "Sanitizers"): the slow core and CLI tests
+# (pipeline, CLI, synth, dataset, release, OFFOcc) take 1,900 s under ASan on
+# 2 cores, more than CI's budget; they run with `core`.
+ci_tests='^(test_ontology|test_rellis_io|test_occupancy_formats|test_cloud_io|test_grid_diff|test_editing|test_voxel_geometry|test_reliability|fuzz_.*)$'
+ci_targets="test_ontology test_rellis_io test_occupancy_formats test_cloud_io test_grid_diff test_editing test_voxel_geometry test_reliability"
 case "$mode" in
+  ci) preset=asan-core ;;
   core) preset=asan-core ;;
   all) preset=asan ;;
-  *) echo "usage: packaging/run-asan-tests.sh [core|all] [ctest arguments...]" >&2; exit 2 ;;
+  *) echo "usage: packaging/run-asan-tests.sh [ci|core|all] [ctest arguments...]" >&2; exit 2 ;;
 esac
 jobs=${WILDOCC_JOBS:-2}
 command -v clang++-14 >/dev/null || { echo "run-asan-tests: clang++-14 missing (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
@@ -22,7 +30,12 @@ cd "$top"
 start=$(date +%s)
 # Both presets share build-asan/: `all` after `core` only adds the GUI targets.
 cmake --preset "$preset"
-cmake --build --preset "$preset" -- -j"$jobs"
+if [ "$mode" = ci ]; then
+  harnesses=$(sed -n 's/^  \(fuzz_[a-z_0-9 ]*\).*/\1/p' tests/fuzz/CMakeLists.txt | tr '\n' ' ')
+  cmake --build build-asan -- -j"$jobs" $ci_targets $harnesses
+else
+  cmake --build --preset "$preset" -- -j"$jobs"
+fi
 built=$(date +%s)
 
 # Stop at the first report, with its stack; a report is a failed test.
@@ -35,7 +48,9 @@ export LSAN_OPTIONS="suppressions=$top/packaging/lsan.supp:print_suppressions=0"
 export QTEST_FUNCTION_TIMEOUT="${QTEST_FUNCTION_TIMEOUT:-1800000}"
 cd "$top/build-asan"
 rc=0
-if [ "$mode" = core ]; then
+if [ "$mode" = ci ]; then
+  ctest --output-on-failure -j "$jobs" --timeout 1800 -R "$ci_tests" -E 'fuzz_(checkpoint|torchscript)_json' "$@" || rc=$?
+elif [ "$mode" = core ]; then
   ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?
 else
   "$top/packaging/with-display.sh" ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?

@@ -6,4 +6,11 @@ top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$top/packaging/install-deps.sh"
 "$top/packaging/build.sh"
 cd "$top/build"
-"$top/packaging/with-display.sh" ctest --output-on-failure -j "${WILDOCC_JOBS:-$(nproc)}"
+rc=0
+"$top/packaging/with-display.sh" ctest --output-on-failure -j "${WILDOCC_JOBS:-$(nproc)}" || rc=$?
+# Then what CI affords under ASan + UBSan (clang-14, build-asan/): the fast core
+# tests and the fuzz smoke tests (docs/reliability.md). WILDOCC_SKIP_ASAN=1 skips it.
+if [ "${WILDOCC_SKIP_ASAN:-0}" != 1 ]; then
+  "$top/packaging/run-asan-tests.sh" ci || rc=$?
+fi
+exit $rc
