@@ -104,6 +104,8 @@ void check_ply_header(const fs::path& file, bool mesh) {
   for (size_t n = 0; n < kMaxHeaderLines && std::getline(in, line); ++n) {
     const auto w = words_of(line);
     if (w.empty() || w[0] == "comment") continue;
+    // PCL's parser asserts that an obj_info line starts with its keyword (fuzz_ply_cloud).
+    if (line[0] == ' ' || line[0] == '\t') throw DataError(file, "PLY header: line '" + shown(line) + "' starts with a space");
     if (w[0] == "end_header" && w.size() == 1) {
       ended = true;
       break;

@@ -2,10 +2,12 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/PolygonMesh.h>
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -111,7 +113,22 @@ pcl::PCLPointCloud2 to_pcl(const std::vector<std::array<float, 3>>& xyz, const s
   return cloud;
 }
 
+// What PCL parsed must hold every point it claims, and every field we read
+// must lie inside a point (a header PCL read differently from us once did
+// not: tests/fuzz/corpus/fuzz_pcd/regression-heap-overflow-*).
+void check_layout(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
+  const size_t points = static_cast<size_t>(cloud.width) * cloud.height;
+  if (cloud.point_step == 0 || points > cloud.data.size() / cloud.point_step)
+    throw DataError(file, "the parsed cloud holds fewer bytes than its " + std::to_string(points) + " points need");
+  for (const auto& f : cloud.fields) {
+    const size_t bytes = pcl::getFieldSize(f.datatype) * std::max<size_t>(f.count, 1);
+    if (bytes == 0 || f.offset > cloud.point_step || bytes > cloud.point_step - f.offset)
+      throw DataError(file, "field '" + f.name + "' lies outside its point");
+  }
+}
+
 PointCloud from_pcl(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
+  check_layout(cloud, file);
   const auto *x = find_field(cloud, "x"), *y = find_field(cloud, "y"), *z = find_field(cloud, "z");
   if (!x || !y || !z) throw DataError(file, "cloud has no x, y, z fields");
   for (const auto* f : {x, y, z})
@@ -126,11 +143,15 @@ PointCloud from_pcl(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
   }
   const auto* rgb = find_field(cloud, "rgb");
   if (!rgb) rgb = find_field(cloud, "rgba");
+  if (rgb && pcl::getFieldSize(rgb->datatype) != 4) throw DataError(file, "field '" + rgb->name + "' is not 4 bytes");
   if (rgb) {
     out.colors.resize(n);
     for (size_t p = 0; p < n; ++p) out.colors[p] = unpack_rgb(get<float>(cloud, p, *rgb));
   }
   if (const auto* f = find_field(cloud, "label")) {
+    if (f->datatype != pcl::PCLPointField::UINT8 && f->datatype != pcl::PCLPointField::UINT16 &&
+        f->datatype != pcl::PCLPointField::UINT32 && f->datatype != pcl::PCLPointField::INT32)
+      throw DataError(file, "field 'label' is not an unsigned 8-, 16- or 32-bit integer");
     out.labels.resize(n);
     for (size_t p = 0; p < n; ++p) {
       uint32_t l = f->datatype == pcl::PCLPointField::UINT16 ? get<uint16_t>(cloud, p, *f)
