@@ -34,6 +34,16 @@ std::string shown(const std::string& line) {
   return out;
 }
 
+// Printable ASCII, first character not a space; a trailing CR (a file from
+// Windows) is allowed.
+bool plain_header_line(const std::string& line) {
+  const size_t end = !line.empty() && line.back() == '\r' ? line.size() - 1 : line.size();
+  if (end == 0 || line[0] == ' ') return false;
+  for (size_t i = 0; i < end; ++i)
+    if (static_cast<unsigned char>(line[i]) < 0x20 || static_cast<unsigned char>(line[i]) > 0x7E) return false;
+  return true;
+}
+
 // Bytes after the header just read (0 when the header was the whole file).
 size_t body_bytes(std::ifstream& in, const fs::path& file) {
   const std::streamoff at = in.tellg();
@@ -104,8 +114,10 @@ void check_ply_header(const fs::path& file, bool mesh) {
   for (size_t n = 0; n < kMaxHeaderLines && std::getline(in, line); ++n) {
     const auto w = words_of(line);
     if (w.empty() || w[0] == "comment") continue;
-    // PCL's parser asserts that an obj_info line starts with its keyword (fuzz_ply_cloud).
-    if (line[0] == ' ' || line[0] == '\t') throw DataError(file, "PLY header: line '" + shown(line) + "' starts with a space");
+    // PCL's parser asserts that an obj_info line starts with its keyword, and
+    // splits on other whitespace than we do (form feeds, NULs: fuzz_ply_cloud):
+    // a header line is printable ASCII that starts with its keyword.
+    if (!plain_header_line(line)) throw DataError(file, "PLY header: line '" + shown(line) + "' is not plain ASCII words");
     if (w[0] == "end_header" && w.size() == 1) {
       ended = true;
       break;

@@ -186,7 +186,12 @@ PointCloud read_point_cloud(const fs::path& file) {
   is_pcd(file) ? check_pcd_header(file) : check_ply_header(file, /*mesh=*/false);
   pcl::PCLPointCloud2 cloud;
   const QuietPcl quiet;
-  int rc = is_pcd(file) ? pcl::io::loadPCDFile(file.string(), cloud) : pcl::io::loadPLYFile(file.string(), cloud);
+  int rc = -1;
+  try {
+    rc = is_pcd(file) ? pcl::io::loadPCDFile(file.string(), cloud) : pcl::io::loadPLYFile(file.string(), cloud);
+  } catch (const std::exception& e) {  // PCL throws std::length_error and others for some bodies (fuzz_pcd)
+    throw DataError(file, std::string("PCL could not parse the file: ") + e.what());
+  }
   if (rc < 0) throw DataError(file, "PCL could not parse the file");
   return from_pcl(cloud, file);
 }
@@ -208,7 +213,13 @@ TriangleMesh read_mesh(const fs::path& file) {
   check_ply_header(file, /*mesh=*/true);
   pcl::PolygonMesh mesh;
   const QuietPcl quiet;
-  if (pcl::io::loadPLYFile(file.string(), mesh) < 0) throw DataError(file, "PCL could not parse the mesh");
+  int rc = -1;
+  try {
+    rc = pcl::io::loadPLYFile(file.string(), mesh);
+  } catch (const std::exception& e) {
+    throw DataError(file, std::string("PCL could not parse the mesh: ") + e.what());
+  }
+  if (rc < 0) throw DataError(file, "PCL could not parse the mesh");
   PointCloud vertices = from_pcl(mesh.cloud, file);
   TriangleMesh out;
   out.vertices = std::move(vertices.positions);
