@@ -139,16 +139,8 @@ FolderLock FolderLock::acquire(const fs::path& dir, const std::string& program) 
 }
 
 std::optional<LockHolder> FolderLock::holder_of(const fs::path& dir) {
-  {
-    std::lock_guard guard(registry_mutex);
-    const auto it = registry().find(key_of(dir));
-    if (it != registry().end() && !it->second.expired()) {
-      const int fd = ::open(lock_file(dir).c_str(), O_RDONLY | O_CLOEXEC);
-      LockHolder mine = fd >= 0 ? parse_holder(read_descriptor(fd)) : LockHolder{};
-      if (fd >= 0) ::close(fd);
-      return mine;
-    }
-  }
+  // flock locks belong to open files, not processes: a lock this process
+  // holds through another descriptor blocks this look just as another's does.
   const int fd = ::open(lock_file(dir).c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   std::optional<LockHolder> holder;
