@@ -28,7 +28,12 @@ endfunction()
 wildocc_add_test(test_ontology core/test_ontology.cpp)
 wildocc_add_test(test_rellis_io core/test_rellis_io.cpp)
 wildocc_add_test(test_occupancy_formats core/test_occupancy_formats.cpp)
-wildocc_add_test(test_cloud_io core/test_cloud_io.cpp)
+# test_cloud_io reads what PCL's own writers make in every encoding (ASCII,
+# binary, LZF-compressed PCD), so it links PCL's io module.
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+wildocc_add_test(test_cloud_io core/test_cloud_io.cpp ${PCL_LIBRARIES})
+target_include_directories(test_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 wildocc_add_test(test_synth core/test_synth.cpp)
 wildocc_add_test(test_pipeline core/test_pipeline.cpp)
 wildocc_add_test(test_voxel_geometry core/test_voxel_geometry.cpp)

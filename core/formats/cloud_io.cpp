@@ -4,7 +4,6 @@
 #include <pcl/PolygonMesh.h>
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/console/print.h>
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
@@ -15,25 +14,14 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
-#include "core/formats/cloud_header_check.h"
+#include "core/formats/pcd_reader.h"
+#include "core/formats/ply_reader.h"
+#include "core/formats/point_table.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-
-// PCL prints its parser's complaints to stderr before our own refusal; a
-// refusal is one "FILE: PROBLEM" line, so PCL is kept quiet while it reads.
-class QuietPcl {
- public:
-  QuietPcl() : before_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
-  ~QuietPcl() { pcl::console::setVerbosityLevel(before_); }
-  QuietPcl(const QuietPcl&) = delete;
-  QuietPcl& operator=(const QuietPcl&) = delete;
-
- private:
-  pcl::console::VERBOSITY_LEVEL before_;
-};
 
 void add_field(pcl::PCLPointCloud2& cloud, const std::string& name, uint8_t datatype, uint32_t size) {
   pcl::PCLPointField field;
@@ -50,30 +38,11 @@ void put(pcl::PCLPointCloud2& cloud, size_t point, uint32_t offset, T value) {
   std::memcpy(&cloud.data[point * cloud.point_step + offset], &value, sizeof(T));
 }
 
-template <typename T>
-T get(const pcl::PCLPointCloud2& cloud, size_t point, const pcl::PCLPointField& field) {
-  T value{};
-  std::memcpy(&value, &cloud.data[point * cloud.point_step + field.offset], sizeof(T));
-  return value;
-}
-
-const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& cloud, const std::string& name) {
-  for (const auto& f : cloud.fields)
-    if (f.name == name) return &f;
-  return nullptr;
-}
-
 float pack_rgb(const Rgb& c) {
   const uint32_t packed = (static_cast<uint32_t>(c[0]) << 16) | (static_cast<uint32_t>(c[1]) << 8) | c[2];
   float f;
   std::memcpy(&f, &packed, sizeof f);
   return f;
-}
-
-Rgb unpack_rgb(float f) {
-  uint32_t packed;
-  std::memcpy(&packed, &f, sizeof packed);
-  return {static_cast<uint8_t>(packed >> 16), static_cast<uint8_t>(packed >> 8), static_cast<uint8_t>(packed)};
 }
 
 void check_attribute(size_t attribute_size, size_t n, const char* name) {
@@ -113,64 +82,6 @@ pcl::PCLPointCloud2 to_pcl(const std::vector<std::array<float, 3>>& xyz, const s
   return cloud;
 }
 
-// What PCL parsed must hold every point it claims, and every field we read
-// must lie inside a point (a header PCL read differently from us once did
-// not: tests/fuzz/corpus/fuzz_pcd/regression-heap-overflow-*).
-void check_layout(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
-  const size_t points = static_cast<size_t>(cloud.width) * cloud.height;
-  if (cloud.point_step == 0 || points > cloud.data.size() / cloud.point_step)
-    throw DataError(file, "the parsed cloud holds fewer bytes than its " + std::to_string(points) + " points need");
-  for (const auto& f : cloud.fields) {
-    const size_t bytes = pcl::getFieldSize(f.datatype) * std::max<size_t>(f.count, 1);
-    if (bytes == 0 || f.offset > cloud.point_step || bytes > cloud.point_step - f.offset)
-      throw DataError(file, "field '" + f.name + "' lies outside its point");
-  }
-}
-
-PointCloud from_pcl(const pcl::PCLPointCloud2& cloud, const fs::path& file) {
-  check_layout(cloud, file);
-  const auto *x = find_field(cloud, "x"), *y = find_field(cloud, "y"), *z = find_field(cloud, "z");
-  if (!x || !y || !z) throw DataError(file, "cloud has no x, y, z fields");
-  for (const auto* f : {x, y, z})
-    if (f->datatype != pcl::PCLPointField::FLOAT32) throw DataError(file, "x, y, z must be float32");
-  const size_t n = static_cast<size_t>(cloud.width) * cloud.height;
-  PointCloud out;
-  out.positions.resize(n);
-  for (size_t p = 0; p < n; ++p) out.positions[p] = {get<float>(cloud, p, *x), get<float>(cloud, p, *y), get<float>(cloud, p, *z)};
-  if (const auto* f = find_field(cloud, "intensity"); f && f->datatype == pcl::PCLPointField::FLOAT32) {
-    out.intensity.resize(n);
-    for (size_t p = 0; p < n; ++p) out.intensity[p] = get<float>(cloud, p, *f);
-  }
-  const auto* rgb = find_field(cloud, "rgb");
-  if (!rgb) rgb = find_field(cloud, "rgba");
-  if (rgb && pcl::getFieldSize(rgb->datatype) != 4) throw DataError(file, "field '" + rgb->name + "' is not 4 bytes");
-  if (rgb) {
-    out.colors.resize(n);
-    for (size_t p = 0; p < n; ++p) out.colors[p] = unpack_rgb(get<float>(cloud, p, *rgb));
-  }
-  if (const auto* f = find_field(cloud, "label")) {
-    if (f->datatype != pcl::PCLPointField::UINT8 && f->datatype != pcl::PCLPointField::UINT16 &&
-        f->datatype != pcl::PCLPointField::UINT32 && f->datatype != pcl::PCLPointField::INT32)
-      throw DataError(file, "field 'label' is not an unsigned 8-, 16- or 32-bit integer");
-    out.labels.resize(n);
-    for (size_t p = 0; p < n; ++p) {
-      uint32_t l = f->datatype == pcl::PCLPointField::UINT16 ? get<uint16_t>(cloud, p, *f)
-                   : f->datatype == pcl::PCLPointField::UINT8 ? get<uint8_t>(cloud, p, *f)
-                                                               : get<uint32_t>(cloud, p, *f);
-      if (l > 0xFFFF) throw DataError(file, "point " + std::to_string(p) + ": label " + std::to_string(l) + " exceeds 65535");
-      out.labels[p] = static_cast<uint16_t>(l);
-    }
-  }
-  if (const auto* f = find_field(cloud, "scan"); f && f->datatype == pcl::PCLPointField::UINT32) {
-    out.source_scan.resize(n);
-    for (size_t p = 0; p < n; ++p) out.source_scan[p] = get<uint32_t>(cloud, p, *f);
-  }
-  for (size_t p = 0; p < n; ++p)
-    for (float c : out.positions[p])
-      if (!std::isfinite(c)) throw DataError(file, "point " + std::to_string(p) + " has a NaN or infinite coordinate");
-  return out;
-}
-
 bool is_pcd(const fs::path& file) { return file.extension() == ".pcd"; }
 
 void require_extension(const fs::path& file) {
@@ -183,17 +94,7 @@ void require_extension(const fs::path& file) {
 PointCloud read_point_cloud(const fs::path& file) {
   require_extension(file);
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
-  is_pcd(file) ? check_pcd_header(file) : check_ply_header(file, /*mesh=*/false);
-  pcl::PCLPointCloud2 cloud;
-  const QuietPcl quiet;
-  int rc = -1;
-  try {
-    rc = is_pcd(file) ? pcl::io::loadPCDFile(file.string(), cloud) : pcl::io::loadPLYFile(file.string(), cloud);
-  } catch (const std::exception& e) {  // PCL throws std::length_error and others for some bodies (fuzz_pcd)
-    throw DataError(file, std::string("PCL could not parse the file: ") + e.what());
-  }
-  if (rc < 0) throw DataError(file, "PCL could not parse the file");
-  return from_pcl(cloud, file);
+  return cloud_from_table(is_pcd(file) ? read_pcd(file) : read_ply(file, /*with_faces=*/false).vertices, file);
 }
 
 void write_point_cloud(const fs::path& file, const PointCloud& c) {
@@ -210,29 +111,13 @@ void write_point_cloud(const fs::path& file, const PointCloud& c) {
 TriangleMesh read_mesh(const fs::path& file) {
   if (file.extension() != ".ply") throw DataError(file, "meshes are read from .ply files");
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
-  check_ply_header(file, /*mesh=*/true);
-  pcl::PolygonMesh mesh;
-  const QuietPcl quiet;
-  int rc = -1;
-  try {
-    rc = pcl::io::loadPLYFile(file.string(), mesh);
-  } catch (const std::exception& e) {
-    throw DataError(file, std::string("PCL could not parse the mesh: ") + e.what());
-  }
-  if (rc < 0) throw DataError(file, "PCL could not parse the mesh");
-  PointCloud vertices = from_pcl(mesh.cloud, file);
+  PlyContents ply = read_ply(file, /*with_faces=*/true);
+  PointCloud vertices = cloud_from_table(ply.vertices, file);
   TriangleMesh out;
   out.vertices = std::move(vertices.positions);
   out.vertex_colors = std::move(vertices.colors);
   out.vertex_labels = std::move(vertices.labels);
-  out.faces.reserve(mesh.polygons.size());
-  for (size_t f = 0; f < mesh.polygons.size(); ++f) {
-    const auto& v = mesh.polygons[f].vertices;
-    if (v.size() != 3) throw DataError(file, "face " + std::to_string(f) + " is not a triangle");
-    for (auto index : v)
-      if (index < 0 || static_cast<size_t>(index) >= out.vertices.size()) throw DataError(file, "face " + std::to_string(f) + " refers to a missing vertex");
-    out.faces.push_back({static_cast<uint32_t>(v[0]), static_cast<uint32_t>(v[1]), static_cast<uint32_t>(v[2])});
-  }
+  out.faces = std::move(ply.faces);
   return out;
 }
 

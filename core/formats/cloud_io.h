@@ -1,7 +1,9 @@
 #pragma once
-// Point clouds and triangle meshes as PLY (binary little-endian) and PCD, the
-// files CloudCompare, MeshLab and ParaView open. PCL does the format work;
-// its headers stay in cloud_io.cpp.
+// Point clouds and triangle meshes as PLY and PCD, the files CloudCompare,
+// MeshLab and ParaView open. Written binary (little-endian PLY, binary PCD)
+// by PCL; read by the project's own readers (ply_reader, pcd_reader), which
+// also take ASCII, big-endian PLY and binary_compressed PCD. PCL's headers
+// stay in the .cpp files.
 #include <array>
 #include <cstdint>
 #include <filesystem>

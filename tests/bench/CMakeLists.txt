@@ -1,6 +1,11 @@
 # Benchmarks: programs that print figures (not tests; no time limits).
 add_executable(bench_rellis_io bench_rellis_io.cpp)
 target_link_libraries(bench_rellis_io PRIVATE wildocc_core)
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+add_executable(bench_cloud_io bench_cloud_io.cpp)
+target_link_libraries(bench_cloud_io PRIVATE wildocc_core ${PCL_LIBRARIES})
+target_include_directories(bench_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 if(WILDOCC_BUILD_GUI)
   find_package(Qt5 REQUIRED COMPONENTS Widgets Test)
   add_executable(bench_render bench_render.cpp)

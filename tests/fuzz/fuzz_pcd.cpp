@@ -1,4 +1,4 @@
-// read_point_cloud (core/formats/cloud_io.h) on a .pcd (PCL's reader).
+// read_point_cloud (core/formats/cloud_io.h) on a .pcd (core/formats/pcd_reader).
 #include "core/formats/cloud_io.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"

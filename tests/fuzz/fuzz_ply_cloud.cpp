@@ -1,4 +1,4 @@
-// read_point_cloud (core/formats/cloud_io.h) on a .ply (PCL's reader), as the
+// read_point_cloud (core/formats/cloud_io.h) on a .ply (core/formats/ply_reader), as the
 // studio opens --save-intermediate's aggregated cloud and `convert` its input.
 #include "core/formats/cloud_io.h"
 #include "core/formats/occupancy_io.h"
