@@ -1,5 +1,6 @@
 // wildocc train / infer / baseline: OFFOcc (paper §IV) on LibTorch.
 #include <cstdio>
+#include <optional>
 
 #include "app/cli/commands.h"
 #include "core/formats/occupancy_convert.h"
@@ -138,24 +139,41 @@ void add_offocc(CLI::App& app) {
   struct BaselineCli {
     std::string kind, sequence, out;
     std::vector<std::string> train;
+    size_t max_train = 0;
+    int intensity_bins = 8;
+    bool quiet = false;
   };
   auto b = std::make_shared<BaselineCli>();
-  auto* baseline = app.add_subcommand("baseline", "Write a trivial baseline's predictions: empty, or the per-height most frequent class");
-  baseline->add_option("KIND", b->kind, "empty or height")->required()->check(CLI::IsMember({"empty", "height"}));
+  auto* baseline = app.add_subcommand(
+      "baseline", "Write a trivial baseline's predictions: empty, the per-height most frequent class, or the LiDAR copy");
+  baseline->add_option("KIND", b->kind,
+                       "empty; height (per layer the training labels' most frequent class); lidar (occupied wherever the "
+                       "input's sweeps hit: grass, or with --train the most frequent training label per height and intensity bin)")
+      ->required()
+      ->check(CLI::IsMember({"empty", "height", "lidar"}));
   baseline->add_option("SEQ", b->sequence, "sequence or dataset root to predict, either [@split]")->required();
-  baseline->add_option("--train", b->train, "training labels for 'height': SEQ:LABELS (repeatable)");
+  baseline->add_option("--train", b->train, "training labels for 'height' (needed) and 'lidar' (optional): SEQ:LABELS (repeatable)");
   baseline->add_option("--out", b->out, "folder for NNNNNN.npy predictions")->required();
+  baseline->add_option("--max-train-scans", b->max_train, "lidar: training scans the rule is learned from, spread evenly (0: all)");
+  baseline->add_option("--intensity-bins", b->intensity_bins, "lidar: intensity bins of the rule (quantiles)")->check(CLI::Range(1, 64));
+  baseline->add_flag("--quiet", b->quiet, "no progress bar");
   baseline->callback([b] {
     const GridSpec grid = GridSpec::paper_default();
+    TerminalProgress progress(!b->quiet);
     std::vector<uint8_t> layers;
+    std::optional<LidarCopyRule> rule;
     if (b->kind == "height") {
       if (b->train.empty()) throw Error("baseline height needs --train SEQ:LABELS");
       layers = per_height_majority(sources(b->train), grid);
     }
+    if (b->kind == "lidar" && !b->train.empty())
+      rule = learn_lidar_copy_rule(sources(b->train), grid, b->max_train, b->intensity_bins, progress);
+    const std::string name = b->kind == "lidar" ? (rule ? "LiDAR copy (learned labels)" : "LiDAR copy (grass)") : b->kind;
     for (const DataSource& source : DataSource::parse_all(b->sequence)) {
       const std::filesystem::path out = output_for(source, b->out);
-      const size_t n = write_baseline(source, layers, grid, out);
-      std::printf("%zu scans of the %s baseline written to %s\n", n, b->kind.c_str(), out.c_str());
+      const size_t n = b->kind == "lidar" ? write_lidar_copy(source, rule ? &*rule : nullptr, grid, out, progress)
+                                          : write_baseline(source, layers, grid, out);
+      std::printf("%zu scans of the %s baseline written to %s\n", n, name.c_str(), out.c_str());
     }
   });
 

@@ -6,6 +6,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
@@ -51,6 +52,117 @@ size_t write_baseline(const DataSource& source, const std::vector<uint8_t>& laye
     const Sequence& seq = data.sequence_of(i);
     write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid, seq.ontology());
   }
+  return data.size();
+}
+
+}  // namespace wildocc
+
+namespace wildocc {
+namespace {
+
+OffoccDataset lidar_only_dataset(const std::vector<DataSource>& sources, const GridSpec& grid) {
+  OffoccConfig config;  // the input every OFFOcc config sees: its sweeps, on the grid
+  config.temporal = false;
+  config.grid = grid.dims;
+  return OffoccDataset(sources, config, grid);
+}
+
+// Evenly spread sample indices, at most `max` of them (0: all).
+std::vector<size_t> spread(size_t total, size_t max) {
+  const size_t n = max == 0 ? total : std::min(total, max);
+  std::vector<size_t> picked;
+  for (size_t s = 0; s < n; ++s) picked.push_back(s * total / n);
+  return picked;
+}
+
+std::vector<float> quantile_edges(std::vector<float> values, int bins) {
+  std::vector<float> edges;
+  if (values.empty()) return edges;
+  std::sort(values.begin(), values.end());
+  for (int b = 1; b < bins; ++b) {
+    const float edge = values[values.size() * static_cast<size_t>(b) / static_cast<size_t>(bins)];
+    if (edges.empty() || edge > edges.back()) edges.push_back(edge);  // ties merge bins
+  }
+  return edges;
+}
+
+uint8_t grass_id() {
+  const OccupancyClass* grass = Ontology::default_ontology().find_occupancy("grass");
+  if (!grass) throw Error("the ontology has no 'grass' class for the LiDAR copy");
+  return grass->id;
+}
+
+}  // namespace
+
+size_t LidarCopyRule::cell(int layer, float intensity) const {
+  const auto bin = std::upper_bound(intensity_edges.begin(), intensity_edges.end(), intensity) - intensity_edges.begin();
+  return static_cast<size_t>(layer) * bins() + static_cast<size_t>(bin);
+}
+
+LidarCopyRule learn_lidar_copy_rule(const std::vector<DataSource>& train, const GridSpec& grid, size_t max_scans, int bins,
+                                    Progress& progress) {
+  for (const auto& source : train)
+    if (!source.labels) throw Error(source.sequence.string() + ": the LiDAR copy's rule needs a labels folder (SEQ:LABELS)");
+  if (bins < 1) throw Error("the LiDAR copy needs at least one intensity bin");
+  const OffoccDataset data = lidar_only_dataset(train, grid);
+  const std::vector<size_t> scans = spread(data.size(), max_scans);
+  const size_t voxels = static_cast<size_t>(grid.voxel_count());
+  // One pass keeps each hit voxel's (layer, intensity, label); a second bins them.
+  struct Hit {
+    int layer;
+    float intensity;
+    uint8_t label;
+  };
+  std::vector<Hit> hits;
+  progress.begin("learning the LiDAR copy's labels", scans.size());
+  for (size_t n = 0; n < scans.size(); ++n) {
+    progress.check_cancelled();
+    const std::vector<float> lidar = data.lidar_input(scans[n]);
+    const std::vector<uint8_t> labels = data.labels_of(scans[n]);
+    for (size_t v = 0; v < voxels; ++v)
+      if (lidar[v] > 0 && labels[v] != kIgnore) hits.push_back({grid.unravel(v)[2], lidar[voxels + v], labels[v]});
+    progress.advance(n + 1);
+  }
+  progress.end();
+  LidarCopyRule rule;
+  std::vector<float> intensities;
+  intensities.reserve(hits.size());
+  for (const Hit& h : hits) intensities.push_back(h.intensity);
+  rule.intensity_edges = quantile_edges(std::move(intensities), bins);
+  std::vector<std::array<uint64_t, 256>> counts(static_cast<size_t>(grid.dims[2]) * rule.bins());
+  for (auto& c : counts) c.fill(0);
+  for (const Hit& h : hits) ++counts[rule.cell(h.layer, h.intensity)][h.label];
+  const uint8_t fallback = grass_id();  // a (layer, bin) no training voxel fell in
+  for (const auto& c : counts) {
+    const auto best = std::max_element(c.begin(), c.end());
+    rule.labels.push_back(*best == 0 ? fallback : static_cast<uint8_t>(best - c.begin()));
+  }
+  return rule;
+}
+
+size_t write_lidar_copy(const DataSource& source, const LidarCopyRule* rule, const GridSpec& grid, const fs::path& out,
+                        Progress& progress) {
+  DataSource unlabelled = source;
+  unlabelled.labels.reset();
+  const OffoccDataset data = lidar_only_dataset({unlabelled}, grid);
+  if (rule && rule->labels.size() != static_cast<size_t>(grid.dims[2]) * rule->bins())
+    throw Error("the LiDAR copy's rule was learned on another grid");
+  const uint8_t grass = grass_id();
+  const size_t voxels = static_cast<size_t>(grid.voxel_count());
+  fs::create_directories(out);
+  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
+  progress.begin("writing the LiDAR copy", data.size());
+  for (size_t i = 0; i < data.size(); ++i) {
+    progress.check_cancelled();
+    const std::vector<float> lidar = data.lidar_input(i);
+    OccupancyGrid g(grid.dims);
+    for (size_t v = 0; v < voxels; ++v)
+      if (lidar[v] > 0) g.labels()[v] = rule ? rule->label_of(grid.unravel(v)[2], lidar[voxels + v]) : grass;
+    const Sequence& seq = data.sequence_of(i);
+    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid, seq.ontology());
+    progress.advance(i + 1);
+  }
+  progress.end();
   return data.size();
 }
 

@@ -17,3 +17,31 @@ size_t write_baseline(const DataSource& source, const std::vector<uint8_t>& laye
                       const std::filesystem::path& out);
 
 }  // namespace wildocc
+
+namespace wildocc {
+
+class Progress;
+
+// The LiDAR copy, the strongest trivial baseline OFFOcc's LiDAR input allows:
+// a voxel is occupied wherever any of the input's sweeps hit it, and empty
+// elsewhere. Untrained, every hit voxel is grass; with a rule learned from
+// training data, a hit voxel takes the most frequent label (empty included)
+// of the training voxels hit at its height layer and intensity bin.
+struct LidarCopyRule {
+  std::vector<float> intensity_edges;  // ascending; bin b holds edges[b-1] <= i < edges[b]
+  std::vector<uint8_t> labels;         // per (z layer, bin): labels[k * bins() + b]
+  size_t bins() const { return intensity_edges.size() + 1; }
+  size_t cell(int layer, float intensity) const;  // index into labels
+  uint8_t label_of(int layer, float intensity) const { return labels[cell(layer, intensity)]; }
+};
+
+// Learns the rule from (at most `max_scans`, spread over) the sources' scans
+// and labels, with `bins` intensity bins at the quantiles of hit voxels.
+LidarCopyRule learn_lidar_copy_rule(const std::vector<DataSource>& train, const GridSpec& grid, size_t max_scans,
+                                    int bins, Progress& progress);
+// Writes OUT/NNNNNN.npy for every scan of `source`: the copy, all grass
+// without a rule. Returns the scans written.
+size_t write_lidar_copy(const DataSource& source, const LidarCopyRule* rule, const GridSpec& grid,
+                        const std::filesystem::path& out, Progress& progress);
+
+}  // namespace wildocc

@@ -134,14 +134,12 @@ void complete_depth(std::vector<float>& depth, int rows, int cols, double max_de
     }
 }
 
-FrameArrays OffoccDataset::frame(size_t source, size_t scan) const {
+// The sweeps up to this scan, in this scan's ego frame, voxelized.
+std::vector<float> OffoccDataset::lidar_voxels(size_t source, size_t scan) const {
   const Sequence& seq = *sequences_[source];
   const std::array<int, 3> g = config_.grid;
   const size_t voxels = static_cast<size_t>(g[0]) * g[1] * g[2];
-  FrameArrays f;
-  f.frustum = frustums_[source];
-  // LiDAR: the sweeps up to this scan, in this scan's ego frame.
-  f.lidar.assign(4 * voxels, 0.0f);
+  std::vector<float> lidar(4 * voxels, 0.0f);
   std::vector<float> count(voxels, 0), intensity(voxels, 0), height(voxels, 0);
   const Eigen::Isometry3d ego_from_world = grid_.sensor_to_ego * seq.poses()[scan].inverse();
   const size_t first = scan + 1 >= static_cast<size_t>(config_.sweeps) ? scan + 1 - config_.sweeps : 0;
@@ -161,11 +159,20 @@ FrameArrays OffoccDataset::frame(size_t source, size_t scan) const {
   }
   for (size_t i = 0; i < voxels; ++i)
     if (count[i] > 0) {
-      f.lidar[i] = 1.0f;
-      f.lidar[voxels + i] = intensity[i] / count[i];
-      f.lidar[2 * voxels + i] = height[i] / count[i];
-      f.lidar[3 * voxels + i] = std::log1p(count[i]) / 3.0f;
+      lidar[i] = 1.0f;
+      lidar[voxels + i] = intensity[i] / count[i];
+      lidar[2 * voxels + i] = height[i] / count[i];
+      lidar[3 * voxels + i] = std::log1p(count[i]) / 3.0f;
     }
+  return lidar;
+}
+
+FrameArrays OffoccDataset::frame(size_t source, size_t scan) const {
+  const Sequence& seq = *sequences_[source];
+  FrameArrays f;
+  f.frustum = frustums_[source];
+  f.lidar = lidar_voxels(source, scan);
+  Scan points;
   // Image: resized, RGB, ImageNet-normalized.
   const int h = config_.image_height, w = config_.image_width;
   f.image.assign(3 * static_cast<size_t>(h) * w, 0.0f);
@@ -222,12 +229,19 @@ OffoccSample OffoccDataset::get(size_t i, bool with_previous) const {
       s.previous.push_back(frame(source, prev));
       s.warp.push_back(warp(source, scan, prev));
     }
-  if (const auto& labels = sources_[source].labels) {
-    const Sequence& seq = *sequences_[source];
-    const fs::path file = *labels / (layout::frame_name(seq.frame(scan)) + ".npy");
-    s.labels = read_occupancy(file, sources_[source].labels_format, grid_, seq.ontology()).labels();
-  }
+  s.labels = labels_of(i);
   return s;
+}
+
+std::vector<float> OffoccDataset::lidar_input(size_t i) const { return lidar_voxels(items_[i].first, items_[i].second); }
+
+std::vector<uint8_t> OffoccDataset::labels_of(size_t i) const {
+  const auto [source, scan] = items_[i];
+  const auto& labels = sources_[source].labels;
+  if (!labels) return {};
+  const Sequence& seq = *sequences_[source];
+  const fs::path file = *labels / (layout::frame_name(seq.frame(scan)) + ".npy");
+  return read_occupancy(file, sources_[source].labels_format, grid_, seq.ontology()).labels();
 }
 
 std::vector<double> OffoccDataset::class_frequency(size_t scans) const {

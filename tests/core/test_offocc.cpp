@@ -9,6 +9,7 @@
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
+#include "core/offocc/baselines.h"
 #include "core/offocc/dataset.h"
 #include "core/offocc/model/losses.h"
 #include "core/offocc/model/offocc_model.h"
@@ -16,6 +17,7 @@
 #include "core/offocc/torchscript_model.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
+#include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
 #include "tests/support/test_support.h"
 
@@ -109,6 +111,48 @@ class TestOffocc : public QObject {
     }
     QVERIFY(valid > s.warp[0].size() * 8 / 10);
     QVERIFY(same < valid);
+  }
+
+  // The LiDAR copy: occupied exactly where the input's sweeps hit, empty
+  // elsewhere; all grass untrained. The learned rule's labels agree with the
+  // truth on more hit voxels than grass does, and its intensity bins add to
+  // what the height layer alone gives (synthetic materials differ in intensity).
+  void the_lidar_copy_labels_hit_voxels_by_height_and_intensity() {
+    const GridSpec grid = GridSpec::paper_default();
+    const OffoccDataset data({DataSource{sequence_, labels_, std::nullopt}}, small_config(), grid);
+    SilentProgress quiet;
+    const auto agreement = [&](const LidarCopyRule* rule, const std::string& name) {
+      const fs::path out = fs::path(tmp_.path().toStdString()) / name;
+      const size_t written = write_lidar_copy(DataSource{sequence_, std::nullopt, std::nullopt}, rule, grid, out, quiet);
+      if (written != data.size()) throw Error("the copy wrote " + std::to_string(written) + " scans");
+      size_t agree = 0;
+      for (size_t i = 0; i < data.size(); ++i) {
+        const std::vector<float> lidar = data.lidar_input(i);
+        const std::vector<uint8_t> truth = data.labels_of(i);
+        const auto pred = read_occupancy(out / (layout::frame_name(data.sequence_of(i).frame(data.scan_of(i))) + ".npy"),
+                                         OccupancyFormat::WildOcc, grid, Ontology::default_ontology()).labels();
+        for (size_t v = 0; v < pred.size(); ++v) {
+          const bool hit = lidar[v] > 0;
+          if (!hit && pred[v] != kEmpty) throw Error(name + ": a voxel no sweep hit is occupied");
+          if (hit && !rule && pred[v] != Ontology::default_ontology().find_occupancy("grass")->id)
+            throw Error(name + ": a hit voxel of the untrained copy is not grass");
+          agree += hit && pred[v] == truth[v];
+        }
+      }
+      return agree;
+    };
+    const DataSource train{sequence_, labels_, std::nullopt};
+    const LidarCopyRule by_height = learn_lidar_copy_rule({train}, grid, 0, 1, quiet);
+    const LidarCopyRule by_height_and_intensity = learn_lidar_copy_rule({train}, grid, 0, 8, quiet);
+    QCOMPARE(by_height_and_intensity.labels.size(), size_t(40) * by_height_and_intensity.bins());
+    QVERIFY(by_height_and_intensity.bins() > 1);
+    const size_t grass = agreement(nullptr, "copy-grass");
+    const size_t height = agreement(&by_height, "copy-height");
+    const size_t both = agreement(&by_height_and_intensity, "copy-both");
+    qInfo("hit voxels agreeing with the truth: grass %zu, by height %zu, by height and intensity %zu", grass, height, both);
+    QVERIFY(height >= grass);
+    QVERIFY(both > height);
+    QVERIFY_EXCEPTION_THROWN(learn_lidar_copy_rule({DataSource{sequence_, std::nullopt, std::nullopt}}, grid, 0, 8, quiet), Error);
   }
 
   void depth_completion_fills_holes_and_keeps_the_nearer_surface() {
