@@ -42,8 +42,10 @@ struct TrainCli {
   std::optional<std::string> teacher, camera, init, labels_format;
   std::optional<int> resnet;
   std::optional<int> epochs, batch;
-  bool no_distill = false, no_temporal = false, resume = false, quiet = false;
+  bool no_distill = false, no_temporal = false, no_lidar_skip = false, resume = false, quiet = false;
   int threads = 0;
+  unsigned seed = 1;
+  std::optional<double> class_weight_power;
   size_t max_train = 0, max_val = 0;
 };
 
@@ -53,6 +55,9 @@ void run_train(const TrainCli& o) {
   if (o.epochs) t.config.epochs = *o.epochs;
   if (o.batch) t.config.batch = *o.batch;
   if (o.no_temporal) t.config.temporal = false;
+  if (o.no_lidar_skip) t.config.lidar_skip = false;
+  t.seed = o.seed;
+  if (o.class_weight_power) t.config.class_weight_power = *o.class_weight_power;
   if (o.resnet) t.config.resnet_depth = *o.resnet;
   if (o.init) t.init = std::filesystem::path(*o.init);
   t.modality = parse_modality(o.modality);
@@ -96,6 +101,10 @@ void add_offocc(CLI::App& app) {
   train->add_option("--batch", t->batch, "override the config's batch size");
   train->add_flag("--no-distill", t->no_distill, "camera: no distillation (ablation)");
   train->add_flag("--no-temporal", t->no_temporal, "no spatio-temporal alignment (ablation)");
+  train->add_flag("--no-lidar-skip", t->no_lidar_skip, "no full-resolution LiDAR path to the logits (ablation)");
+  train->add_option("--seed", t->seed, "seed of the weights' initialisation and the scan order");
+  train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
+      ->check(CLI::Range(0.0, 4.0));
   train->add_flag("--resume", t->resume, "continue from the checkpoint in --out");
   train->add_option("--threads", t->threads, "torch threads (0: all cores)");
   train->add_option("--max-train-scans", t->max_train, "scans per epoch (0: all)");

@@ -10,6 +10,9 @@ OffoccConfig OffoccConfig::tiny() {
   OffoccConfig c;
   c.lr = 1e-3;  // few steps on a CPU: a larger step than the paper's 3e-4 (paper config)
   c.epochs = 6;
+  // Full class weights made the LiDAR model predict 1.7× the truth's occupied
+  // voxels (50.8 geometry IoU); power 0.5 gave 67.2 (docs/offocc.md).
+  c.class_weight_power = 0.5;
   return c;
 }
 
@@ -38,7 +41,9 @@ OffoccConfig OffoccConfig::named(const std::string& name) {
 #define WILDOCC_OFFOCC_FIELDS(X)                                                                                  \
   X(name) X(grid) X(volume_stride) X(num_classes) X(resnet_depth) X(resnet_width) X(image_height) X(image_width) \
   X(fpn_channels) X(context_channels) X(depth_min) X(depth_max) X(depth_step) X(sweeps) X(voxel_channels)       \
+  X(lidar_skip)                                                                                                 \
   X(temporal) X(temporal_frames) X(temporal_spacing) X(lambda_distill) X(depth_weight) X(lovasz_weight) X(lr)   \
+  X(class_weight_power)   \
   X(weight_decay) X(epochs) X(batch)
 
 std::string OffoccConfig::to_json() const {
@@ -74,6 +79,7 @@ void check_sizes(const OffoccConfig& c) {
   require(c.sweeps >= 1 && c.sweeps <= 64, "sweeps must be 1–64");
   require(c.temporal_frames >= 0 && c.temporal_frames <= 16 && c.temporal_spacing >= 0 && c.temporal_spacing <= 1000,
           "temporal_frames must be 0–16 and temporal_spacing 0–1000");
+  require(std::isfinite(c.class_weight_power) && c.class_weight_power >= 0 && c.class_weight_power <= 4, "class_weight_power must be 0–4");
   require(c.epochs >= 0 && c.epochs <= 100000 && c.batch >= 1 && c.batch <= 1024, "epochs 0–100000, batch 1–1024");
 }
 }  // namespace
@@ -81,6 +87,7 @@ void check_sizes(const OffoccConfig& c) {
 OffoccConfig OffoccConfig::from_json(const std::string& text) {
   const auto j = nlohmann::json::parse(text);
   OffoccConfig c;
+  c.lidar_skip = false;  // checkpoints from before the skip have no such field, nor its weights
 #define X(f) \
   if (j.contains(#f)) j.at(#f).get_to(c.f);
   WILDOCC_OFFOCC_FIELDS(X)

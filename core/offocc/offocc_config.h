@@ -22,6 +22,7 @@ struct OffoccConfig {
   // LiDAR branch
   int sweeps = 10;
   int voxel_channels = 16;                // C of both volumes
+  bool lidar_skip = true;                 // full-resolution LiDAR path to the logits (docs/offocc.md)
   // Spatio-temporal alignment
   bool temporal = true;
   int temporal_frames = 3;                // k previous frames
@@ -30,6 +31,7 @@ struct OffoccConfig {
   double lambda_distill = 0.8;
   double depth_weight = 1.0;
   double lovasz_weight = 1.0;
+  double class_weight_power = 1.0;        // cross-entropy class weights (1/ln(1.02+f))^power; 0: unweighted
   double lr = 3e-4, weight_decay = 0.01;
   int epochs = 20, batch = 4;
 

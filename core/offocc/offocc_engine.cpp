@@ -277,12 +277,15 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   if (!o.val.empty()) val_set.emplace(o.val, c, grid);
   fs::create_directories(o.out);
 
-  // Class weights 1 / ln(1.02 + frequency): empty air dominates the voxels.
+  // Class weights (1 / ln(1.02 + frequency))^power: empty air dominates the
+  // voxels; power 1 is the usual weighting, smaller powers soften it
+  // (docs/offocc.md measures what each does to IoU).
   const auto freq = train_set.class_frequency(50);
   double total = 0;
   for (double f : freq) total += f;
   std::vector<float> weights;
-  for (double f : freq) weights.push_back(static_cast<float>(1.0 / std::log(1.02 + f / std::max(total, 1.0))));
+  for (double f : freq)
+    weights.push_back(static_cast<float>(std::pow(1.0 / std::log(1.02 + f / std::max(total, 1.0)), c.class_weight_power)));
   const auto class_weights = torch::tensor(weights).to(device);
 
   const auto modality = static_cast<Modality>(o.modality);

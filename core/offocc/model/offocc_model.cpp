@@ -137,7 +137,12 @@ LidarBranchImpl::LidarBranchImpl(const OffoccConfig& config) {
                                                       conv3d_block(c, c)));
 }
 
-torch::Tensor LidarBranchImpl::forward(const FrameTensors& frame) { return encoder->forward(frame.lidar); }
+torch::Tensor LidarBranchImpl::forward(const FrameTensors& frame, torch::Tensor* full_resolution) {
+  auto x = encoder[0]->as<ConvBlock3d>()->forward(frame.lidar);
+  if (full_resolution) *full_resolution = x;
+  for (size_t l = 1; l < encoder->size(); ++l) x = encoder[l]->as<ConvBlock3d>()->forward(x);
+  return x;
+}
 
 TemporalAlignImpl::TemporalAlignImpl(int channels, int frames) {
   encoder = register_module("encoder", conv3d_block(channels * (frames + 1), channels));
@@ -172,10 +177,29 @@ OffoccModelImpl::OffoccModelImpl(const OffoccConfig& config, Modality modality) 
   // of the LiDAR model on a CPU.
   const int s = config.volume_stride;
   head = register_module("head", nn::Sequential(conv3d_block(c, c), nn::Conv3d(nn::Conv3dOptions(c, config.num_classes * s * s * s, 1))));
+  // The stride-s volume blurs which voxel of each s³ block the sweeps hit, and
+  // copying the hits alone beat the LiDAR model (issue 13: 56.0 against 13.5
+  // geometry IoU; 58.5 against 17.0 with a skip from the stem's features
+  // alone, docs/offocc.md). So a 1×1×1 conv from the full-resolution input and
+  // stem features adds to the logits, and starts as the copy: "empty" loses
+  // 3 where a sweep hit and leads by 1.5 where none did; the rest of the
+  // network learns what to change.
+  if (modality != Modality::Camera && config.lidar_skip) {
+    lidar_skip = register_module("lidar_skip", nn::Conv3d(nn::Conv3dOptions(4 + c / 2, config.num_classes, 1)));
+    torch::NoGradGuard no_grad;
+    lidar_skip->weight.zero_();
+    lidar_skip->bias.zero_();
+    lidar_skip->weight[0][0].fill_(-3.0);  // class 0 (empty) ← input channel 0 (a sweep hit the voxel)
+    lidar_skip->bias[0].fill_(1.5);
+    // Convolutions do not see absolute height, which the per-height label of
+    // hit voxels shows to matter (the learned LiDAR copy, docs/offocc.md): a
+    // logit offset per class and z layer, one for hit voxels and one for the rest.
+    height_prior = register_parameter("height_prior", torch::zeros({2, config.num_classes, 1, 1, config.grid[2]}));
+  }
 }
 
-torch::Tensor OffoccModelImpl::lidar_volume(const ModelInput& input) {
-  auto current = lidar_branch->forward(input.current);
+torch::Tensor OffoccModelImpl::lidar_volume(const ModelInput& input, torch::Tensor& full_resolution) {
+  auto current = lidar_branch->forward(input.current, &full_resolution);
   if (lidar_align.is_empty()) return current;
   std::vector<torch::Tensor> previous;
   {
@@ -201,7 +225,8 @@ torch::Tensor OffoccModelImpl::camera_volume(const ModelInput& input, torch::Ten
 
 ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
   ModelOutput out;
-  if (modality_ != Modality::Camera) out.lidar_volume = lidar_volume(input);
+  torch::Tensor lidar_full_resolution;
+  if (modality_ != Modality::Camera) out.lidar_volume = lidar_volume(input, lidar_full_resolution);
   if (modality_ != Modality::Lidar) out.camera_volume = camera_volume(input, out.depth_logits);
   torch::Tensor fused;
   if (modality_ == Modality::Lidar) {
@@ -216,6 +241,12 @@ ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
   const int64_t b = sub.size(0), k = config_.num_classes, st = config_.volume_stride;
   const int64_t x = sub.size(2), y = sub.size(3), z = sub.size(4);
   out.logits = sub.view({b, k, st, st, st, x, y, z}).permute({0, 1, 5, 2, 6, 3, 7, 4}).reshape({b, k, x * st, y * st, z * st});
+  if (!lidar_skip.is_empty()) {
+    const auto& lidar = input.current.lidar;
+    const auto hit = lidar.slice(1, 0, 1);  // [B, 1, X, Y, Z]
+    out.logits = out.logits + lidar_skip->forward(torch::cat({lidar, lidar_full_resolution}, 1)) + hit * height_prior[0] +
+                 (1 - hit) * height_prior[1];
+  }
   return out;
 }
 

@@ -91,7 +91,9 @@ TORCH_MODULE(CameraBranch);
 class LidarBranchImpl : public torch::nn::Module {
  public:
   explicit LidarBranchImpl(const OffoccConfig& config);
-  torch::Tensor forward(const FrameTensors& frame);
+  // The stride-s feature volume [B, C, X/s, Y/s, Z/s]; `full_resolution`, when
+  // given, receives the stem's features [B, C/2, X, Y, Z] for the head's skip.
+  torch::Tensor forward(const FrameTensors& frame, torch::Tensor* full_resolution = nullptr);
 
  private:
   torch::nn::Sequential encoder{nullptr};
@@ -122,12 +124,14 @@ class OffoccModelImpl : public torch::nn::Module {
   TemporalAlign lidar_align{nullptr}, camera_align{nullptr};
 
  private:
-  torch::Tensor lidar_volume(const ModelInput& input);
+  torch::Tensor lidar_volume(const ModelInput& input, torch::Tensor& full_resolution);
   torch::Tensor camera_volume(const ModelInput& input, torch::Tensor& depth_logits);
   OffoccConfig config_;
   Modality modality_;
   torch::nn::Conv3d gate{nullptr};  // the fusion's W
   torch::nn::Sequential head{nullptr};
+  torch::nn::Conv3d lidar_skip{nullptr};  // full-resolution LiDAR features → logits (docs/offocc.md)
+  torch::Tensor height_prior;             // [2, K, 1, 1, Z]: per-layer logit offsets, hit / not hit
 };
 TORCH_MODULE(OffoccModel);
 
