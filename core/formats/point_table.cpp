@@ -61,6 +61,19 @@ bool parse_whole(std::string_view token, Wide& value) {
   return error == std::errc() && end == token.data() + token.size();
 }
 
+// A whole number as the integer type of `bytes` bytes (Wide for 8).
+template <typename Wide, typename T1, typename T2, typename T4>
+bool store_whole(std::string_view token, uint8_t bytes, uint8_t* out) {
+  Wide value = 0;
+  if (!parse_whole(token, value)) return false;
+  switch (bytes) {
+    case 1: return store_if_fits<T1>(value, out);
+    case 2: return store_if_fits<T2>(value, out);
+    case 4: return store_if_fits<T4>(value, out);
+    default: put(out, value); return true;
+  }
+}
+
 }  // namespace
 
 bool store_number(std::string_view token, ScalarType type, uint8_t* out) {
@@ -72,26 +85,8 @@ bool store_number(std::string_view token, ScalarType type, uint8_t* out) {
       type.bytes == 4 ? put(out, static_cast<float>(value)) : put(out, value);
       return true;
     }
-    case ScalarKind::Signed: {
-      int64_t value = 0;
-      if (!parse_whole(token, value)) return false;
-      switch (type.bytes) {
-        case 1: return store_if_fits<int8_t>(value, out);
-        case 2: return store_if_fits<int16_t>(value, out);
-        case 4: return store_if_fits<int32_t>(value, out);
-        default: put(out, value); return true;
-      }
-    }
-    case ScalarKind::Unsigned: {
-      uint64_t value = 0;
-      if (!parse_whole(token, value)) return false;
-      switch (type.bytes) {
-        case 1: return store_if_fits<uint8_t>(value, out);
-        case 2: return store_if_fits<uint16_t>(value, out);
-        case 4: return store_if_fits<uint32_t>(value, out);
-        default: put(out, value); return true;
-      }
-    }
+    case ScalarKind::Signed: return store_whole<int64_t, int8_t, int16_t, int32_t>(token, type.bytes, out);
+    case ScalarKind::Unsigned: return store_whole<uint64_t, uint8_t, uint16_t, uint32_t>(token, type.bytes, out);
   }
   return false;
 }

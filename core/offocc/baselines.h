@@ -16,10 +16,6 @@ std::vector<uint8_t> per_height_majority(const std::vector<DataSource>& train, c
 size_t write_baseline(const DataSource& source, const std::vector<uint8_t>& layers, const GridSpec& grid,
                       const std::filesystem::path& out);
 
-}  // namespace wildocc
-
-namespace wildocc {
-
 class Progress;
 
 // The LiDAR copy, the strongest trivial baseline OFFOcc's LiDAR input allows:
