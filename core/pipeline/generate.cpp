@@ -168,6 +168,11 @@ void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq,
 }
 }  // namespace
 
+void refuse_other_config(const Sequence& seq, const fs::path& out, const GtConfig& c,
+                         const std::optional<std::set<uint32_t>>& frames) {
+  plan_scans(seq, out, c.hash(), {0, seq.size()}, frames, OnConfigChange::Refuse);
+}
+
 fs::path vote_side_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + "_vote.npz"); }
 
 std::optional<fs::path> intermediate_folder(const fs::path& out, const Sequence& seq, size_t scan) {

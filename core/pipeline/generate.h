@@ -53,6 +53,12 @@ GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesy
                                      const std::optional<std::set<uint32_t>>& frames = std::nullopt,
                                      OnConfigChange on_change = OnConfigChange::Rewrite);
 
+// Throws the DataError that OnConfigChange::Refuse stops a run with when a
+// selected scan of OUT holds another config's output; a dataset root checks
+// every sequence with it before generating any (so nothing is written).
+void refuse_other_config(const Sequence& sequence, const std::filesystem::path& out, const GtConfig& config,
+                         const std::optional<std::set<uint32_t>>& frames = std::nullopt);
+
 std::filesystem::path vote_side_path(const std::filesystem::path& out, uint32_t frame);
 // The --save-intermediate folder of the window holding scan `scan` (window
 // size from OUT/manifest.json's config); empty when there is none.

@@ -31,6 +31,9 @@ DatasetGenerateReport generate_dataset(const DatasetSelection& d, const fs::path
                                        const Ontology& ontology, Progress& progress, OnConfigChange on_change) {
   const auto start = std::chrono::steady_clock::now();
   DatasetGenerateReport report;
+  if (on_change == OnConfigChange::Refuse)  // every sequence checked before any is generated
+    for (size_t i = 0; i < d.sequences.size(); ++i)
+      refuse_other_config(d.open(i, ontology), out / d.sequences[i].name, config, d.sequences[i].frames);
   fs::create_directories(out);
   for (size_t i = 0; i < d.sequences.size(); ++i) {
     const Sequence seq = d.open(i, ontology);

@@ -84,6 +84,21 @@ class TestRelease : public QObject {
     QCOMPARE(manifest.at("sequences")[1].at("scans_written").get<size_t>(), split.at("00001").size());
   }
 
+  // Issue 12: on a root, --no-overwrite used to refuse only on reaching the
+  // sequence of another config, after the ones before it were generated.
+  void no_overwrite_on_a_root_refuses_before_any_sequence_is_generated() {
+    const fs::path out = fs::path(tmp_.path().toStdString()) / "second-config";
+    fs::create_directories(out);
+    fs::copy(generated_ / "00001", out / "00001", fs::copy_options::recursive);  // the default config's
+    const Result r =
+        run({"generate", q(root_) + "@pt_test.lst", "--out", q(out), "--k", "7", "--no-overwrite", "-q"});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.output.contains("2 scans were generated with another config"), qPrintable(r.output));
+    QVERIFY2(!fs::exists(out / "00000"), "00000 was generated before 00001 was refused");
+    for (const std::string& stem : npy_stems(out / "00001"))
+      QCOMPARE(read_file(out / "00001" / (stem + ".npy")), read_file(generated_ / "00001" / (stem + ".npy")));
+  }
+
   void generate_of_a_sequence_split_keeps_the_old_forms() {
     const fs::path out = fs::path(tmp_.path().toStdString()) / "one";
     const Result r = run({"generate", q(root_ / "00001") + "@val", "--out", q(out), "-q"});
