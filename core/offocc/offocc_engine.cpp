@@ -24,6 +24,7 @@
 #include "core/formats/occupancy_io.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/metrics/confusion.h"
+#include "core/offocc/checkpoint_set.h"
 #include "core/ontology/ontology.h"
 #include "core/offocc/model/losses.h"
 #include "core/offocc/model/offocc_model.h"
@@ -152,12 +153,15 @@ void load_torch_file(T& object, const fs::path& file) {
   }
 }
 
+const std::vector<std::string> kWeightFiles = {"model.pt", "optimizer.pt"};  // with checkpoint.json: one set
+
 struct Loaded {
   OffoccConfig config;
   int modality = 0;
   int epoch = 0;
   double best_miou = 0;
   OffoccModel model{nullptr};
+  nlohmann::json meta;
 };
 
 Loaded load_checkpoint(const fs::path& dir, torch::Device device) {
@@ -165,16 +169,16 @@ Loaded load_checkpoint(const fs::path& dir, torch::Device device) {
   if (!fs::exists(meta)) throw DataError(dir, "not an OFFOcc checkpoint (no checkpoint.json)");
   Loaded l;
   try {
-    const auto j = nlohmann::json::parse(read_file(meta));
-    l.config = OffoccConfig::from_json(j.at("config").dump());
-    l.modality = parse_modality(j.at("modality"));
-    l.epoch = j.value("epoch", 0);
-    l.best_miou = j.value("best_val_miou", 0.0);
+    l.meta = nlohmann::json::parse(read_file(meta));
+    l.config = OffoccConfig::from_json(l.meta.at("config").dump());
+    l.modality = parse_modality(l.meta.at("modality"));
+    l.epoch = l.meta.value("epoch", 0);
+    l.best_miou = l.meta.value("best_val_miou", 0.0);
   } catch (const std::exception& e) {
     throw DataError(meta, e.what());
   }
   l.model = OffoccModel(l.config, static_cast<Modality>(l.modality));
-  load_torch_file(l.model, dir / "model.pt");
+  load_torch_file(l.model, committed_checkpoint_file(dir, "model.pt", l.meta));
   l.model->to(device);
   return l;
 }
@@ -312,7 +316,9 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   if (o.resume && fs::exists(o.out / "checkpoint.json")) {
     Loaded previous = load_checkpoint(o.out, device);
     copy_matching(*previous.model, *model);
-    if (fs::exists(o.out / "optimizer.pt")) load_torch_file(optimizer, o.out / "optimizer.pt");
+    const fs::path optimizer_file = committed_checkpoint_file(o.out, "optimizer.pt", previous.meta);
+    if (fs::exists(optimizer_file)) load_torch_file(optimizer, optimizer_file);
+    settle_checkpoint(o.out, kWeightFiles, previous.meta);
     first_epoch = previous.epoch;
     best = previous.best_miou;
     report.epochs = read_log(o.out / "log.csv");  // the curves keep the earlier epochs
@@ -374,13 +380,18 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     log.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     report.epochs.push_back(log);
     best = std::max(best, log.val_miou);
-    save_atomically(model, o.out / "model.pt");
-    save_atomically(optimizer, o.out / "optimizer.pt");
     const nlohmann::json meta = {{"config", nlohmann::json::parse(c.to_json())}, {"modality", modality_name(o.modality)},
                                  {"epoch", epoch + 1}, {"best_val_miou", best}, {"last_val_iou", log.val_iou},
                                  {"last_val_miou", log.val_miou}, {"distill", distill},
                                  {"teacher", o.teacher ? o.teacher->string() : ""}};
-    write_file_atomically(o.out / "checkpoint.json", meta.dump(2));
+    try {
+      save_atomically(model, pending_checkpoint_file(o.out, "model.pt"));
+      save_atomically(optimizer, pending_checkpoint_file(o.out, "optimizer.pt"));
+    } catch (...) {
+      discard_pending_checkpoint(o.out, kWeightFiles);  // the previous set stands
+      throw;
+    }
+    commit_checkpoint(o.out, kWeightFiles, meta);
     write_log(o.out, report.epochs);
   }
   report.checkpoint = o.out;

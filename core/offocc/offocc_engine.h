@@ -3,7 +3,8 @@
 // and the studio call. No torch in this header.
 //   CKPT/model.pt            the module's parameters and buffers (torch::save)
 //   CKPT/optimizer.pt        AdamW's state, for --resume
-//   CKPT/checkpoint.json     config, modality, epoch, best val mIoU
+//   CKPT/checkpoint.json     config, modality, epoch, best val mIoU, the digests of the two
+//                            above: the three are replaced as one set (checkpoint_set.h)
 //   OUT/log.csv, OUT/curves.png   per-epoch losses and val IoU / mIoU
 #include <filesystem>
 #include <optional>

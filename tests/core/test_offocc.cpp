@@ -5,10 +5,12 @@
 
 #include <QtTest/QtTest>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
+#include "core/offocc/checkpoint_set.h"
 #include "core/offocc/baselines.h"
 #include "core/offocc/dataset.h"
 #include "core/offocc/model/losses.h"
@@ -237,8 +239,31 @@ class TestOffocc : public QObject {
     QVERIFY(test::read_bytes(o.out / "model.pt") == model_before && test::read_bytes(o.out / "checkpoint.json") == meta_before);
     for (const auto& entry : fs::directory_iterator(o.out))
       QVERIFY2(entry.path().filename().string().find(".tmp") == std::string::npos, entry.path().c_str());
+    // Full at optimizer.pt, model.pt already written (issue 12): the three files stay one set, the previous epoch's.
+    qputenv("WILDOCC_FAIL_WRITES", "optimizer.pt");
+    WILDOCC_EXPECT_DATA_ERROR(train_offocc(o, quiet), "No space left on device");
+    qunsetenv("WILDOCC_FAIL_WRITES");
+    QVERIFY(test::read_bytes(o.out / "model.pt") == model_before && test::read_bytes(o.out / "checkpoint.json") == meta_before);
+    for (const auto& entry : fs::directory_iterator(o.out)) {
+      const std::string name = entry.path().filename().string();
+      QVERIFY2(name.find(".tmp") == std::string::npos && name.find(".next") == std::string::npos, entry.path().c_str());
+    }
     // Resume continues from the saved epoch.
     QCOMPARE(train_offocc(o, quiet).epochs.size(), size_t(9));
+    // Stopped between the commit and the renames: checkpoint.json vouches for model.pt.next, which the
+    // resumed run moves into place; a model.pt changed behind checkpoint.json's back is refused.
+    const auto meta9 = nlohmann::json::parse(test::read_bytes(o.out / "checkpoint.json"));
+    const fs::path pending = pending_checkpoint_file(o.out, "model.pt");
+    fs::rename(o.out / "model.pt", pending);
+    test::write_bytes(o.out / "model.pt", model_before);
+    QCOMPARE(committed_checkpoint_file(o.out, "model.pt", meta9), pending);
+    QCOMPARE(infer_offocc(o.out, DataSource{sequence_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
+    o.config.epochs = 10;
+    QCOMPARE(train_offocc(o, quiet).epochs.size(), size_t(10));
+    QVERIFY(!fs::exists(pending));
+    test::write_bytes(o.out / "model.pt", model_before);
+    WILDOCC_EXPECT_DATA_ERROR(infer_offocc(o.out, DataSource{sequence_, std::nullopt, std::nullopt}, out, quiet, 2),
+                              "is not the file checkpoint.json records");
   }
 
   void runs_a_torchscript_model_exported_by_python() {

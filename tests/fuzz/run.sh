@@ -7,6 +7,8 @@
 #   tests/fuzz/run.sh --smoke SECONDS HARNESS     CTest's fuzz_* tests: findings stay in the build
 #   WILDOCC_FUZZ_KEEP_GOING=1 tests/fuzz/run.sh SECONDS   libFuzzer's fork mode: a finding is saved
 #                                                  and fuzzing goes on (to get past known findings)
+#   WILDOCC_FUZZ_RUNS=10000000 tests/fuzz/run.sh 3600   the long run: a harness stops at 10 M
+#                                                  executions or an hour, whichever comes first
 #
 # Build: $WILDOCC_FUZZ_BUILD if set, else build-asan/ (configured with
 # `cmake --preset fuzz` when it is not there yet); the harnesses are (re)built
@@ -56,7 +58,7 @@ export OMP_NUM_THREADS=1 TBB_NUM_THREADS=1
 work="${WILDOCC_FUZZ_WORK:-$build/fuzz-runs}"  # scratch copies of the corpora, logs, artifacts
 if [[ $smoke -eq 1 ]]; then findings_root="$work/findings"; else findings_root="$here/findings"; fi
 status=0
-printf '%-24s %12s %9s %8s %s\n' harness executions exec/s corpus findings
+printf '%-24s %12s %9s %8s %8s %s\n' harness executions exec/s seconds corpus findings
 for name in "${harnesses[@]}"; do
   exe="$build/tests/fuzz/$name"
   if [[ ! -x "$exe" ]]; then
@@ -74,6 +76,7 @@ for name in "${harnesses[@]}"; do
   started=$(date +%s)
   mode=()
   [[ "${WILDOCC_FUZZ_KEEP_GOING:-0}" == 1 ]] && mode=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
+  [[ -n "${WILDOCC_FUZZ_RUNS:-}" ]] && mode+=(-runs="$WILDOCC_FUZZ_RUNS")
   "$exe" "${mode[@]}" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout="$timeout_s" \
     -print_final_stats=1 -artifact_prefix="$run/artifacts/" "$run/corpus" >"$run/log.txt" 2>&1
   rc=$?
@@ -104,7 +107,7 @@ for name in "${harnesses[@]}"; do
   for d in /dev/shm/wildocc-fuzz-* "${TMPDIR:-/tmp}"/wildocc-fuzz-*; do
     [[ -d "$d" ]] && ! kill -0 "${d##*-}" 2>/dev/null && rm -rf "$d"
   done
-  printf '%-24s %12s %9s %8s %s\n' "$name" "${execs:-?}" "${rate:-?}" "$corpus_files" \
+  printf '%-24s %12s %9s %8s %8s %s\n' "$name" "${execs:-?}" "${rate:-?}" "$(( $(date +%s) - started ))" "$corpus_files" \
     "$([[ ${#found[@]} -eq 0 ]] && echo none || echo "${found[*]} -> $findings_root/$name/")"
 done
 exit $status
