@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/common/error.h"
+#include "core/common/folder_lock.h"
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 
@@ -70,6 +71,7 @@ size_t convert_folder(const fs::path& in, const fs::path& out, const OccupancyCo
     return total;
   }
   fs::create_directories(out);
+  const FolderLock lock = FolderLock::acquire(out, "wildocc convert");  // one writer per folder (issue 12)
   progress.begin("convert " + in.filename().string(), files.size());
   for (size_t n = 0; n < files.size(); ++n) {
     progress.check_cancelled();

@@ -16,7 +16,8 @@ struct OccupancyConversion {
 };
 
 // Returns the number of grids converted. A folder converts every file of the
-// input format into OUT (created), keeping the stems. Throws DataError on the
+// input format into OUT (created), keeping the stems, holding OUT's
+// FolderLock (FolderBusy when another writer has it). Throws DataError on the
 // first bad file, naming it; files converted before it stay written.
 size_t convert_occupancy(const std::filesystem::path& in, const std::filesystem::path& out,
                          const OccupancyConversion& conversion, const Ontology& ontology, Progress& progress);

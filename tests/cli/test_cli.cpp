@@ -127,6 +127,12 @@ class TestCli : public QObject {
     QCOMPARE(second.code, 1);
     QVERIFY2(second.output.contains("in use by wildocc generate (pid " + QString::number(first.processId()) + " on "),
              qPrintable(second.output));
+    // Nor may convert write into it (issue 12: it took no lock).
+    fs::create_directories(path("grids"));
+    write_npy(path("grids/000000.npy"), make_npy("<i8", {1, 4}, std::vector<int64_t>{1, 2, 3, 1}));
+    const Result convert = run({"convert", QString::fromStdString(path("grids").string()), out, "--from", "wildocc", "--to", "occ3d"});
+    QVERIFY2(convert.code == 1 && convert.output.contains("in use by wildocc generate"), qPrintable(convert.output));
+    QVERIFY(!fs::exists(fs::path(out.toStdString()) / "000000.npz"));
     // Killed while holding it: the stale lock is taken over and the run completes.
     ::kill(static_cast<pid_t>(first.processId()), SIGKILL);
     QVERIFY(first.waitForFinished(-1));
