@@ -73,10 +73,13 @@ void run_train(const TrainCli& o) {
   t.max_val_scans = o.max_val;
   TerminalProgress progress(!o.quiet);
   const TrainReport r = train_offocc(t, progress);
-  std::printf("epoch  loss     ce       lovasz   depth    distill  val IoU  val mIoU  seconds\n");
+  std::printf("epoch  loss     ce       lovasz   depth    distill  val loss  val IoU  val mIoU  seconds\n");
+  if (r.initial_val.scans > 0)  // the untrained model: what training improved on
+    std::printf("%5d  %7s  %7s  %7s  %7s  %7s  %7.4f   %6.2f   %6.2f   %7s\n", 0, "", "", "", "", "", r.initial_val.loss,
+                100 * r.initial_val.iou, 100 * r.initial_val.miou, "");
   for (const auto& e : r.epochs)
-    std::printf("%5d  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f  %6.2f   %6.2f   %7.1f\n", e.epoch, e.loss, e.ce, e.lovasz, e.depth,
-                e.distill, 100 * e.val_iou, 100 * e.val_miou, e.seconds);
+    std::printf("%5d  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f   %6.2f   %6.2f   %7.1f\n", e.epoch, e.loss, e.ce, e.lovasz,
+                e.depth, e.distill, e.val_loss, 100 * e.val_iou, 100 * e.val_miou, e.seconds);
   std::printf("checkpoint: %s (log.csv, curves.png)\n", r.checkpoint.c_str());
 }
 }  // namespace

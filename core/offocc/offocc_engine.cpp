@@ -208,29 +208,41 @@ void accumulate(ConfusionMatrix& cm, const torch::Tensor& labels, const torch::T
       if (c[a * 256 + b] && a != kIgnoreLabel) cm.add(static_cast<uint8_t>(a), static_cast<uint8_t>(b), static_cast<uint64_t>(c[a * 256 + b]));
 }
 
-std::pair<double, double> validate(OffoccModel& model, const OffoccDataset& data, const OffoccConfig& c, size_t max_scans,
-                                   torch::Device device, Progress& progress) {
+// Held-out scores as `wildocc eval` computes them, and the loss: the mean
+// unweighted cross-entropy per labelled voxel (the negative log-likelihood of
+// the truth), comparable across models and class-weight settings.
+HeldOutScores validate(OffoccModel& model, const OffoccDataset& data, const OffoccConfig& c, size_t max_scans,
+                       torch::Device device, Progress& progress) {
   torch::NoGradGuard no_grad;
   model->eval();
   ConfusionMatrix cm;
+  HeldOutScores scores;
   const size_t n = max_scans ? std::min(max_scans, data.size()) : data.size();
   const size_t step = std::max<size_t>(1, data.size() / std::max<size_t>(1, n));
   for (size_t i = 0; i < data.size(); i += step) {
     progress.check_cancelled();
     const auto samples = load(data, {i}, c.temporal);
     const Batch b = collate(samples, c, device);
-    accumulate(cm, b.labels, model->forward(b.input).logits.argmax(1));
+    const auto logits = model->forward(b.input).logits;
+    scores.loss += torch::nn::functional::cross_entropy(
+                       logits, b.labels, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnoreLabel))
+                       .item<double>();
+    accumulate(cm, b.labels, logits.argmax(1));
+    ++scores.scans;
   }
   model->train();
-  return {cm.geometry_iou(), cm.miou(Ontology::default_ontology().evaluated_ids())};  // as wildocc eval
+  scores.loss /= std::max<size_t>(1, scores.scans);
+  scores.iou = cm.geometry_iou();
+  scores.miou = cm.miou(Ontology::default_ontology().evaluated_ids());  // as wildocc eval
+  return scores;
 }
 
 void write_log(const fs::path& out, const std::vector<EpochLog>& epochs) {
-  std::string csv = "epoch,loss,ce,lovasz,depth,distill,val_iou,val_miou,seconds\n";
+  std::string csv = "epoch,loss,ce,lovasz,depth,distill,val_iou,val_miou,seconds,val_loss\n";
   for (const auto& e : epochs)
     csv += std::to_string(e.epoch) + "," + std::to_string(e.loss) + "," + std::to_string(e.ce) + "," + std::to_string(e.lovasz) +
            "," + std::to_string(e.depth) + "," + std::to_string(e.distill) + "," + std::to_string(e.val_iou) + "," +
-           std::to_string(e.val_miou) + "," + std::to_string(e.seconds) + "\n";
+           std::to_string(e.val_miou) + "," + std::to_string(e.seconds) + "," + std::to_string(e.val_loss) + "\n";
   write_file_atomically(out / "log.csv", csv);
   // The curves: training loss (left axis, red) and val IoU / mIoU (0–100, blue / green).
   const int w = 640, h = 360, m = 40;
@@ -261,8 +273,8 @@ std::vector<EpochLog> read_log(const fs::path& file) {
     std::vector<double> v;
     std::stringstream fields(line);
     for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
-    if (v.size() != 9) continue;
-    epochs.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
+    if (v.size() != 9 && v.size() != 10) continue;  // 9: written before val_loss
+    epochs.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v.size() > 9 ? v[9] : 0.0});
   }
   return epochs;
 }
@@ -323,6 +335,8 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     best = previous.best_miou;
     report.epochs = read_log(o.out / "log.csv");  // the curves keep the earlier epochs
   }
+  // The untrained model's held-out scores: what training must improve on.
+  if (val_set && first_epoch == 0) report.initial_val = validate(model, *val_set, c, o.max_val_scans, device, progress);
   std::mt19937 rng(o.seed);
   for (int epoch = first_epoch; epoch < c.epochs; ++epoch) {
     const auto start = Clock::now();
@@ -376,7 +390,10 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     }
     progress.end();
     for (double* v : {&log.loss, &log.ce, &log.lovasz, &log.depth, &log.distill}) *v /= std::max<size_t>(1, batches);
-    if (val_set) std::tie(log.val_iou, log.val_miou) = validate(model, *val_set, c, o.max_val_scans, device, progress);
+    if (val_set) {
+      const HeldOutScores v = validate(model, *val_set, c, o.max_val_scans, device, progress);
+      std::tie(log.val_loss, log.val_iou, log.val_miou) = std::tuple(v.loss, v.iou, v.miou);
+    }
     log.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     report.epochs.push_back(log);
     best = std::max(best, log.val_miou);
@@ -396,6 +413,15 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   }
   report.checkpoint = o.out;
   return report;
+}
+
+HeldOutScores score_offocc(const fs::path& checkpoint, const std::vector<DataSource>& data, Progress& progress,
+                           size_t max_scans, int threads) {
+  use_threads(threads);
+  const torch::Device device = pick_device();
+  Loaded l = load_checkpoint(checkpoint, device);
+  const OffoccDataset set(data, l.config, grid_of(data));
+  return validate(l.model, set, l.config, max_scans, device, progress);
 }
 
 InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, const fs::path& out, Progress& progress,

@@ -42,9 +42,18 @@ struct EpochLog {
   double loss = 0, ce = 0, lovasz = 0, depth = 0, distill = 0;
   double val_iou = 0, val_miou = 0;
   double seconds = 0;
+  double val_loss = 0;  // held-out cross-entropy (HeldOutScores::loss)
+};
+
+// A model on data it was not trained on: `wildocc eval`'s geometry IoU and
+// mIoU, and the mean unweighted cross-entropy per labelled voxel.
+struct HeldOutScores {
+  double loss = 0, iou = 0, miou = 0;
+  size_t scans = 0;
 };
 
 struct TrainReport {
+  HeldOutScores initial_val;  // the untrained model on the val set (scans 0: no val set, or resumed)
   std::vector<EpochLog> epochs;
   std::filesystem::path checkpoint;
 };
@@ -65,6 +74,11 @@ InferReport infer_offocc(const std::filesystem::path& checkpoint, const DataSour
 // OUT/NNNNNN.npy, the ground truth's format; shared by both inference paths.
 void write_prediction(const std::filesystem::path& out, const OffoccDataset& data, size_t item, const GridSpec& grid,
                       const uint8_t* labels);
+
+// A checkpoint's held-out scores on `data` (labelled sources; every
+// max_scans-th scan when max_scans > 0).
+HeldOutScores score_offocc(const std::filesystem::path& checkpoint, const std::vector<DataSource>& data, Progress& progress,
+                           size_t max_scans = 0, int threads = 0);
 
 // One scan's prediction, for the studio.
 OccupancyGrid predict_scan(const std::filesystem::path& checkpoint, const std::filesystem::path& sequence, size_t scan,

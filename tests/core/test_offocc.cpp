@@ -26,10 +26,38 @@
 using namespace wildocc;
 namespace fs = std::filesystem;
 
+// Held-out loss below 0.55 of the untrained model's. Seen on the unseen world
+// of training_lowers_the_loss_and_writes_a_checkpoint: trained 0.35 of it
+// (1.118 → 0.387), the same network with its head zeroed 0.78 (0.876, its
+// LiDAR skip alone); 0.55 sits between them (their geometric mean is 0.52).
+bool learned_on_held_out(const HeldOutScores& model, const HeldOutScores& untrained) {
+  return model.loss < 0.55 * untrained.loss;
+}
+
+// A copy of checkpoint DIR with the prediction head's parameters zeroed: a
+// network that learns nothing past its LiDAR skip.
+fs::path with_zeroed_head(const fs::path& dir, const OffoccConfig& config) {
+  OffoccModel model(config, Modality::Lidar);
+  torch::load(model, committed_checkpoint_file(dir, "model.pt", nlohmann::json::parse(test::read_bytes(dir / "checkpoint.json"))).string());
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& item : model->named_parameters())
+      if (item.key().rfind("head.", 0) == 0) item.value().zero_();
+  }
+  const fs::path copy = dir.string() + "-head-zeroed";
+  fs::create_directories(copy);
+  torch::save(model, (copy / "model.pt").string());
+  auto meta = nlohmann::json::parse(test::read_bytes(dir / "checkpoint.json"));
+  meta.erase("digests");
+  test::write_bytes(copy / "checkpoint.json", meta.dump());
+  return copy;
+}
+
 class TestOffocc : public QObject {
   Q_OBJECT
   QTemporaryDir tmp_;
   fs::path sequence_, labels_;
+  fs::path unseen_, unseen_labels_;  // another world (another seed): held-out data
 
   OffoccConfig small_config() const {
     OffoccConfig c = OffoccConfig::tiny();
@@ -48,6 +76,9 @@ class TestOffocc : public QObject {
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
     generate_ground_truth(Sequence::open(sequence_), labels_, gt, quiet);
+    unseen_ = test::synthesize_plot(fs::path(tmp_.path().toStdString()) / "unseen", 6, 240, 150, 17);
+    unseen_labels_ = fs::path(tmp_.path().toStdString()) / "unseen-generated";
+    generate_ground_truth(Sequence::open(unseen_), unseen_labels_, gt, quiet);
   }
 
   // --train ROOT@pt_train.lst:OUT: one source per sequence of the split, its
@@ -205,6 +236,9 @@ class TestOffocc : public QObject {
     QCOMPARE(occupied_mask(torch::zeros({1, 4, 4, 4}, torch::kLong), 2).sum().item<int64_t>(), int64_t(0));
   }
 
+  // Trained on one world, scored on another it never saw (issue 13): the
+  // held-out loss falls by a margin that the same network with its head
+  // zeroed misses, so the check fails for a model that does not learn.
   void training_lowers_the_loss_and_writes_a_checkpoint() {
     TrainOptions o;
     o.config = small_config();
@@ -213,16 +247,25 @@ class TestOffocc : public QObject {
     o.config.lr = 3e-3;
     o.modality = 0;
     o.train = {DataSource{sequence_, labels_, std::nullopt}};
-    o.val = o.train;
+    o.val = {DataSource{unseen_, unseen_labels_, std::nullopt}};
     o.out = fs::path(tmp_.path().toStdString()) / "ckpt";
     o.threads = 2;
     SilentProgress quiet;
     const TrainReport r = train_offocc(o, quiet);
     QCOMPARE(r.epochs.size(), size_t(8));
+    QCOMPARE(r.initial_val.scans, size_t(6));
     qInfo("training loss %.3f -> %.3f", r.epochs.front().loss, r.epochs.back().loss);
     // Eight passes over six scans: the loss falls clearly (seen: ×0.82 after six epochs, ×0.88 after four).
     QVERIFY2(r.epochs.back().loss < 0.9 * r.epochs.front().loss,
              qPrintable(QString("%1 → %2").arg(r.epochs.front().loss).arg(r.epochs.back().loss)));
+    const HeldOutScores trained = score_offocc(o.out, o.val, quiet, 0, 2);
+    QCOMPARE(trained.loss, r.epochs.back().val_loss);
+    const HeldOutScores zeroed = score_offocc(with_zeroed_head(o.out, o.config), o.val, quiet, 0, 2);
+    qInfo("held-out loss: untrained %.4f, trained %.4f, head zeroed %.4f; IoU %.2f / %.2f / %.2f, mIoU %.2f / %.2f / %.2f",
+          r.initial_val.loss, trained.loss, zeroed.loss, 100 * r.initial_val.iou, 100 * trained.iou, 100 * zeroed.iou,
+          100 * r.initial_val.miou, 100 * trained.miou, 100 * zeroed.miou);
+    QVERIFY2(learned_on_held_out(trained, r.initial_val), "the trained model did not improve on held-out data");
+    QVERIFY2(!learned_on_held_out(zeroed, r.initial_val), "the check passes a model whose head is zeroed");
     for (const char* file : {"model.pt", "optimizer.pt", "checkpoint.json", "log.csv", "curves.png"}) QVERIFY(fs::exists(o.out / file));
     // The checkpoint predicts in the ground truth's format.
     const fs::path out = fs::path(tmp_.path().toStdString()) / "pred";

@@ -54,9 +54,10 @@ std::string read_bytes(const fs::path& file) {
   return s.str();
 }
 
-fs::path synthesize_plot(const fs::path& root, int scans, int image_width, int image_height) {
+fs::path synthesize_plot(const fs::path& root, int scans, int image_width, int image_height, std::optional<unsigned> seed) {
   synth::SynthConfig config = synth::SynthConfig::preset("plot");
   config.scans = scans;
+  if (seed) config.seed = *seed;
   config.lidar.columns = 1024;
   config.image_every = image_width > 0 ? 1 : 0;
   if (image_width > 0) {

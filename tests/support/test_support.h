@@ -4,6 +4,7 @@
 #include <QtTest/QtTest>
 #include <QProcess>
 #include <filesystem>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,7 +22,9 @@ void write_bytes(const std::filesystem::path& file, const std::string& bytes);
 std::string read_bytes(const std::filesystem::path& file);
 // A small synthetic sequence (the "plot" preset, 1024 columns) in root/00000;
 // images of the given size, none when width is 0. Returns the sequence folder.
-std::filesystem::path synthesize_plot(const std::filesystem::path& root, int scans, int image_width = 0, int image_height = 0);
+// `seed`: another world (the preset's seed when not given).
+std::filesystem::path synthesize_plot(const std::filesystem::path& root, int scans, int image_width = 0, int image_height = 0,
+                                      std::optional<unsigned> seed = std::nullopt);
 // A stand-in of the release (synth --layout release): `sequences` sequences of
 // `scans` scans at 1024 columns under out/Rellis-3D, extrinsics under
 // out/Rellis_3D. Returns out/Rellis-3D.
