@@ -12,6 +12,7 @@
 #include "core/offocc/offocc_engine.h"
 #include "core/offocc/torchscript_model.h"
 #include "core/metrics/evaluate.h"
+#include "core/metrics/seed_spread.h"
 #include "core/ontology/ontology.h"
 #endif
 
@@ -81,6 +82,104 @@ void run_train(const TrainCli& o) {
     std::printf("%5d  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f   %6.2f   %6.2f   %7.1f\n", e.epoch, e.loss, e.ce, e.lovasz,
                 e.depth, e.distill, e.val_loss, 100 * e.val_iou, 100 * e.val_miou, e.seconds);
   std::printf("checkpoint: %s (log.csv, curves.png)\n", r.checkpoint.c_str());
+}
+
+struct AblationRow {
+  std::string name;
+  std::vector<double> iou, miou;  // per seed
+};
+
+std::pair<double, double> score_folder(const DataSource& val, const std::filesystem::path& pred, Progress& progress) {
+  EvalOptions options;
+  options.grid = GridSpec::paper_default();
+  const EvalResult e = evaluate_folders(*val.labels, pred, options, Ontology::default_ontology(), progress);
+  return {e.matrix.geometry_iou(), e.matrix.miou(Ontology::default_ontology().evaluated_ids())};
+}
+
+// The trivial baselines: the LiDAR copy (grass, and with labels learned from
+// the training data) for the LiDAR rows, the ego-frame prior for the camera's.
+std::vector<AblationRow> baseline_rows(const TrainCli& a, const DataSource& val, Progress& progress) {
+  const GridSpec grid = GridSpec::paper_default();
+  const std::filesystem::path out = a.out;
+  const LidarCopyRule rule = learn_lidar_copy_rule(sources(a.train), grid, a.max_train, 8, progress);
+  std::vector<AblationRow> rows;
+  for (const LidarCopyRule* r : {static_cast<const LidarCopyRule*>(nullptr), &rule}) {
+    const std::filesystem::path pred = out / (r ? "copy_learned_pred" : "copy_grass_pred");
+    write_lidar_copy(val, r, grid, pred, progress);
+    const auto [iou, miou] = score_folder(val, pred, progress);
+    rows.push_back({r ? "LiDAR copy (learned labels)" : "LiDAR copy (grass)", {iou}, {miou}});
+  }
+  write_ego_prior(val, learn_ego_prior(sources(a.train), grid, a.max_train, progress), grid, out / "prior_pred");
+  const auto [iou, miou] = score_folder(val, out / "prior_pred", progress);
+  rows.push_back({"ego prior (no sensor)", {iou}, {miou}});
+  return rows;
+}
+
+void print_ablation(const std::vector<AblationRow>& rows, const std::string& config, int seeds) {
+  std::printf("\n%-32s %16s %16s   %s\n", ("ablation (" + config + ", " + std::to_string(seeds) + " seed" + (seeds > 1 ? "s" : "") + ")").c_str(),
+              "IoU", "mIoU", "per seed IoU / mIoU");
+  for (const AblationRow& r : rows) {
+    std::string per_seed;
+    for (size_t n = 0; r.iou.size() > 1 && n < r.iou.size(); ++n) {
+      char one[32];
+      std::snprintf(one, sizeof one, " %.2f/%.2f", 100 * r.iou[n], 100 * r.miou[n]);
+      per_seed += one;
+    }
+    std::printf("%-32s %16s %16s  %s\n", r.name.c_str(), format_spread(seed_spread(r.iou), 100).c_str(),
+                format_spread(seed_spread(r.miou), 100).c_str(), per_seed.c_str());
+  }
+  // Which differences are larger than the seeds' scatter: each model row against the learned copy, and the two ablations.
+  const auto compare = [&](const AblationRow& x, const AblationRow& y) {
+    for (const auto& [what, xs, ys] : {std::tuple("IoU", x.iou, y.iou), std::tuple("mIoU", x.miou, y.miou)}) {
+      const SeedSpread sx = seed_spread(xs), sy = seed_spread(ys);
+      std::printf("  %s vs %s: %s %+.2f (%s)\n", x.name.c_str(), y.name.c_str(), what, 100 * (sx.mean - sy.mean),
+                  exceeds_spread(sx, sy) ? "exceeds the spread" : "within the spread");
+    }
+  };
+  // rows: 0 copy (grass), 1 copy (learned), 2 ego prior, 3 L t, 4 L nt, 5 C t + d, 6 C t.
+  std::printf("\n");
+  compare(rows[3], rows[1]);
+  compare(rows[4], rows[1]);
+  compare(rows[5], rows[2]);
+  compare(rows[6], rows[2]);
+  compare(rows[3], rows[4]);
+  compare(rows[5], rows[6]);
+}
+
+void run_ablate(const TrainCli& a, int seeds) {
+  const std::filesystem::path out = a.out;
+  struct Setting {
+    const char* name;
+    const char* modality;
+    bool temporal, distill;
+  };
+  const Setting settings[] = {{"L, temporal", "lidar", true, false}, {"L, no temporal", "lidar", false, false},
+                              {"C, temporal + distillation", "camera", true, true}, {"C, temporal, no distillation", "camera", true, false}};
+  const DataSource val = DataSource::parse(a.val.front());
+  TerminalProgress progress(!a.quiet);
+  std::vector<AblationRow> rows = baseline_rows(a, val, progress);
+  for (const Setting& s : settings) {
+    AblationRow row{s.name, {}, {}};
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const std::string suffix = seeds > 1 ? "_s" + std::to_string(seed) : "";
+      TrainCli t = a;
+      t.modality = s.modality;
+      t.no_temporal = !s.temporal;
+      t.no_distill = !s.distill;
+      t.seed = static_cast<unsigned>(seed);
+      t.out = (out / std::string(s.name).substr(0, 1)).string() + (s.temporal ? "_t" : "_nt") + (s.distill ? "_d" : "") + suffix;
+      if (s.distill) t.teacher = (out / "L_t").string() + suffix;
+      t.quiet = true;
+      run_train(t);
+      const std::filesystem::path pred = t.out + "_pred";
+      infer_offocc(t.out, val, pred, progress, a.threads);
+      const auto [iou, miou] = score_folder(val, pred, progress);
+      row.iou.push_back(iou);
+      row.miou.push_back(miou);
+    }
+    rows.push_back(std::move(row));
+  }
+  print_ablation(rows, a.config, seeds);
 }
 }  // namespace
 #endif
@@ -160,13 +259,15 @@ void add_offocc(CLI::App& app) {
       "baseline", "Write a trivial baseline's predictions: empty, the per-height most frequent class, or the LiDAR copy");
   baseline->add_option("KIND", b->kind,
                        "empty; height (per layer the training labels' most frequent class); lidar (occupied wherever the "
-                       "input's sweeps hit: grass, or with --train the most frequent training label per height and intensity bin)")
+                       "input's sweeps hit: grass, or with --train the most frequent training label per height and intensity bin); "
+                       "prior (no sensor, what a camera-only model must beat: one ego-frame grid of the training labels' "
+                       "occupancy frequency, thresholded for the best training IoU)")
       ->required()
-      ->check(CLI::IsMember({"empty", "height", "lidar"}));
+      ->check(CLI::IsMember({"empty", "height", "lidar", "prior"}));
   baseline->add_option("SEQ", b->sequence, "sequence or dataset root to predict, either [@split]")->required();
-  baseline->add_option("--train", b->train, "training labels for 'height' (needed) and 'lidar' (optional): SEQ:LABELS (repeatable)");
+  baseline->add_option("--train", b->train, "training labels for 'height' and 'prior' (needed) and 'lidar' (optional): SEQ:LABELS (repeatable)");
   baseline->add_option("--out", b->out, "folder for NNNNNN.npy predictions")->required();
-  baseline->add_option("--max-train-scans", b->max_train, "lidar: training scans the rule is learned from, spread evenly (0: all)");
+  baseline->add_option("--max-train-scans", b->max_train, "lidar, prior: training scans learned from, spread evenly (0: all)");
   baseline->add_option("--intensity-bins", b->intensity_bins, "lidar: intensity bins of the rule (quantiles)")->check(CLI::Range(1, 64));
   baseline->add_flag("--quiet", b->quiet, "no progress bar");
   baseline->callback([b] {
@@ -180,62 +281,41 @@ void add_offocc(CLI::App& app) {
     }
     if (b->kind == "lidar" && !b->train.empty())
       rule = learn_lidar_copy_rule(sources(b->train), grid, b->max_train, b->intensity_bins, progress);
+    std::optional<EgoPrior> prior;
+    if (b->kind == "prior") {
+      if (b->train.empty()) throw Error("baseline prior needs --train SEQ:LABELS");
+      prior = learn_ego_prior(sources(b->train), grid, b->max_train, progress);
+      std::printf("ego prior: occupied where the training labels are at least %.3f of the time (training IoU %.2f)\n",
+                  prior->threshold, 100 * prior->train_iou);
+    }
     const std::string name = b->kind == "lidar" ? (rule ? "LiDAR copy (learned labels)" : "LiDAR copy (grass)") : b->kind;
     for (const DataSource& source : DataSource::parse_all(b->sequence)) {
       const std::filesystem::path out = output_for(source, b->out);
-      const size_t n = b->kind == "lidar" ? write_lidar_copy(source, rule ? &*rule : nullptr, grid, out, progress)
-                                          : write_baseline(source, layers, grid, out);
+      const size_t n = b->kind == "lidar"   ? write_lidar_copy(source, rule ? &*rule : nullptr, grid, out, progress)
+                       : b->kind == "prior" ? write_ego_prior(source, *prior, grid, out)
+                                            : write_baseline(source, layers, grid, out);
       std::printf("%zu scans of the %s baseline written to %s\n", n, name.c_str(), out.c_str());
     }
   });
 
   // The paper's ablation rows on one command: temporal alignment on/off
-  // (LiDAR) and distillation on/off (camera, from the first LiDAR model).
+  // (LiDAR) and distillation on/off (camera, from the LiDAR model of the same
+  // seed), each trained with seeds 1..N and shown as mean ± sample std, below
+  // the strongest trivial baseline of the LiDAR input (the copy).
   auto a = std::make_shared<TrainCli>();
-  auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal on/off, distillation on/off), score them on the eval data, print the table");
+  auto seeds = std::make_shared<int>(1);
+  auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal on/off, distillation on/off) over seeds, score them on the eval data, print the table");
   ablate->add_option("--train", a->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
   ablate->add_option("--val", a->val, "evaluation data: SEQ:LABELS (one)")->required()->expected(1);
   ablate->add_option("--config", a->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
   ablate->add_option("--out", a->out, "folder for the checkpoints and predictions")->required();
+  ablate->add_option("--seeds", *seeds, "train every row with seeds 1..N (the table: mean ± sample std)")->check(CLI::Range(1, 20));
   ablate->add_option("--epochs", a->epochs, "override the config's epochs");
   ablate->add_option("--max-train-scans", a->max_train, "scans per epoch (0: all)");
   ablate->add_option("--max-val-scans", a->max_val, "validation scans during training (0: all)");
   ablate->add_option("--threads", a->threads, "torch threads (0: all cores)");
   ablate->add_flag("--quiet", a->quiet, "no progress bar");
-  ablate->callback([a] {
-    const std::filesystem::path out = a->out;
-    struct Row {
-      const char* name;
-      const char* modality;
-      bool temporal, distill;
-    };
-    const Row rows[] = {{"L, temporal", "lidar", true, false}, {"L, no temporal", "lidar", false, false},
-                        {"C, temporal + distillation", "camera", true, true}, {"C, temporal, no distillation", "camera", true, false}};
-    const DataSource val = DataSource::parse(a->val.front());
-    TerminalProgress progress(!a->quiet);
-    std::vector<std::string> lines;
-    for (const Row& r : rows) {
-      TrainCli t = *a;
-      t.modality = r.modality;
-      t.no_temporal = !r.temporal;
-      t.no_distill = !r.distill;
-      t.out = (out / std::string(r.name).substr(0, 1)).string() + (r.temporal ? "_t" : "_nt") + (r.distill ? "_d" : "");
-      if (r.distill) t.teacher = (out / "L_t").string();
-      t.quiet = true;
-      run_train(t);
-      const std::filesystem::path pred = t.out + "_pred";
-      infer_offocc(t.out, val, pred, progress, a->threads);
-      EvalOptions options;
-      options.grid = GridSpec::paper_default();
-      const EvalResult e = evaluate_folders(*val.labels, pred, options, Ontology::default_ontology(), progress);
-      char line[160];
-      std::snprintf(line, sizeof line, "%-32s %8.2f %8.2f", r.name, 100 * e.matrix.geometry_iou(),
-                    100 * e.matrix.miou(Ontology::default_ontology().evaluated_ids()));
-      lines.push_back(line);
-    }
-    std::printf("\n%-32s %8s %8s\n", "ablation (tiny)", "IoU", "mIoU");
-    for (const auto& l : lines) std::printf("%s\n", l.c_str());
-  });
+  ablate->callback([a, seeds] { run_ablate(*a, *seeds); });
 #else
   for (const char* name : {"train", "infer", "baseline", "ablate"})
     app.add_subcommand(name, "OFFOcc (this build has no LibTorch: install libtorch-dev and rebuild)")->callback([] {

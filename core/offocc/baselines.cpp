@@ -1,6 +1,7 @@
 #include "core/offocc/baselines.h"
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <map>
 
@@ -50,6 +51,20 @@ uint8_t grass_id() {
   return grass->id;
 }
 
+// The same grid for every scan of `source`.
+size_t write_fixed_grid(const DataSource& source, const OccupancyGrid& g, const GridSpec& grid, const fs::path& out) {
+  DataSource unlabelled = source;
+  unlabelled.labels.reset();
+  const OffoccDataset data = lidar_only_dataset({unlabelled}, grid);
+  fs::create_directories(out);
+  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
+  for (size_t i = 0; i < data.size(); ++i) {
+    const Sequence& seq = data.sequence_of(i);
+    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid, seq.ontology());
+  }
+  return data.size();
+}
+
 }  // namespace
 
 std::vector<uint8_t> per_height_majority(const std::vector<DataSource>& train, const GridSpec& grid) {
@@ -74,19 +89,74 @@ std::vector<uint8_t> per_height_majority(const std::vector<DataSource>& train, c
 }
 
 size_t write_baseline(const DataSource& source, const std::vector<uint8_t>& layers, const GridSpec& grid, const fs::path& out) {
-  DataSource unlabelled = source;
-  unlabelled.labels.reset();
-  const OffoccDataset data = lidar_only_dataset({unlabelled}, grid);
   OccupancyGrid g(grid.dims);
   if (!layers.empty())
     for (size_t v = 0; v < g.size(); ++v) g.labels()[v] = layers[static_cast<size_t>(grid.unravel(v)[2])];
-  fs::create_directories(out);
-  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
-  for (size_t i = 0; i < data.size(); ++i) {
-    const Sequence& seq = data.sequence_of(i);
-    write_occupancy(out / (layout::frame_name(seq.frame(data.scan_of(i))) + ".npy"), g, OccupancyFormat::WildOcc, grid, seq.ontology());
+  return write_fixed_grid(source, g, grid, out);
+}
+
+EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& grid, size_t max_scans, Progress& progress) {
+  for (const auto& source : train)
+    if (!source.labels) throw Error(source.sequence.string() + ": the ego prior needs a labels folder (SEQ:LABELS)");
+  const OffoccDataset data = lidar_only_dataset(train, grid);
+  const std::vector<size_t> scans = spread(data.size(), max_scans);
+  const size_t voxels = static_cast<size_t>(grid.voxel_count());
+  size_t classes = 1;
+  for (const auto& c : Ontology::default_ontology().occupancy_classes()) classes = std::max<size_t>(classes, c.id + 1u);
+  std::vector<uint32_t> occupied(voxels, 0), per_class(voxels * classes, 0);
+  size_t labelled_scans = 0;
+  progress.begin("learning the ego-frame prior", scans.size());
+  for (size_t n = 0; n < scans.size(); ++n) {
+    progress.check_cancelled();
+    const std::vector<uint8_t> labels = data.labels_of(scans[n]);
+    for (size_t v = 0; v < voxels; ++v)
+      if (labels[v] != kEmpty && labels[v] != kIgnore && labels[v] < classes) {
+        ++occupied[v];
+        ++per_class[v * classes + labels[v]];
+      }
+    ++labelled_scans;
+    progress.advance(n + 1);
   }
-  return data.size();
+  progress.end();
+  // Training IoU of "occupied where the count reaches t": one histogram of the counts gives every t.
+  std::vector<uint64_t> voxels_with(labelled_scans + 1, 0), hits_with(labelled_scans + 1, 0);
+  uint64_t all_hits = 0;
+  for (size_t v = 0; v < voxels; ++v) {
+    ++voxels_with[occupied[v]];
+    hits_with[occupied[v]] += occupied[v];
+    all_hits += occupied[v];
+  }
+  EgoPrior prior;
+  size_t best_count = labelled_scans + 1;
+  for (int step = 1; step < 64; ++step) {
+    const auto count = static_cast<size_t>(std::ceil(step / 64.0 * static_cast<double>(labelled_scans)));
+    uint64_t tp = 0, predicted = 0;
+    for (size_t c = std::max<size_t>(count, 1); c <= labelled_scans; ++c) {
+      tp += hits_with[c];
+      predicted += voxels_with[c];
+    }
+    const uint64_t fp = predicted * labelled_scans - tp, fn = all_hits - tp;
+    const double iou = tp + fp + fn > 0 ? static_cast<double>(tp) / static_cast<double>(tp + fp + fn) : 0.0;
+    if (iou > prior.train_iou) {
+      prior.train_iou = iou;
+      prior.threshold = step / 64.0;
+      best_count = std::max<size_t>(count, 1);
+    }
+  }
+  prior.labels.assign(voxels, kEmpty);
+  for (size_t v = 0; v < voxels; ++v) {
+    if (occupied[v] < best_count) continue;
+    const uint32_t* c = &per_class[v * classes];
+    prior.labels[v] = static_cast<uint8_t>(std::max_element(c, c + classes) - c);
+  }
+  return prior;
+}
+
+size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid, const fs::path& out) {
+  if (prior.labels.size() != static_cast<size_t>(grid.voxel_count())) throw Error("the ego prior was learned on another grid");
+  OccupancyGrid g(grid.dims);
+  std::copy(prior.labels.begin(), prior.labels.end(), g.labels().begin());
+  return write_fixed_grid(source, g, grid, out);
 }
 
 

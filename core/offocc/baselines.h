@@ -40,4 +40,18 @@ LidarCopyRule learn_lidar_copy_rule(const std::vector<DataSource>& train, const 
 size_t write_lidar_copy(const DataSource& source, const LidarCopyRule* rule, const GridSpec& grid,
                         const std::filesystem::path& out, Progress& progress);
 
+// The strongest trivial baseline without the LiDAR (what a camera-only model
+// must beat): one fixed grid in the ego frame, learned from the training
+// labels. Voxel v is occupied when the training scans have it occupied at
+// least `threshold` of the time — the threshold of the best training IoU, of
+// 1/64 … 63/64 — and takes the occupied label most frequent there.
+struct EgoPrior {
+  std::vector<uint8_t> labels;  // grid.voxel_count(), C order
+  double threshold = 0, train_iou = 0;
+};
+EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& grid, size_t max_scans, Progress& progress);
+// Writes the prior as OUT/NNNNNN.npy for every scan of `source`.
+size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid,
+                       const std::filesystem::path& out);
+
 }  // namespace wildocc

@@ -10,8 +10,9 @@
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
-#include "core/offocc/checkpoint_set.h"
+#include "core/metrics/evaluate.h"
 #include "core/offocc/baselines.h"
+#include "core/offocc/checkpoint_set.h"
 #include "core/offocc/dataset.h"
 #include "core/offocc/model/losses.h"
 #include "core/offocc/model/offocc_model.h"
@@ -239,6 +240,50 @@ class TestOffocc : public QObject {
   // Trained on one world, scored on another it never saw (issue 13): the
   // held-out loss falls by a margin that the same network with its head
   // zeroed misses, so the check fails for a model that does not learn.
+  // The ego prior (camera-only trivial baseline): its training IoU is what
+  // wildocc eval scores its grid at on the training labels, no threshold of
+  // another 1/64 step scores higher, and each occupied voxel takes the label
+  // most frequent there.
+  void the_ego_prior_is_the_best_fixed_grid_of_the_training_labels() {
+    const GridSpec grid = GridSpec::paper_default();
+    const DataSource train{sequence_, labels_, std::nullopt};
+    SilentProgress quiet;
+    const EgoPrior prior = learn_ego_prior({train}, grid, 0, quiet);
+    QVERIFY(prior.threshold > 0 && prior.threshold < 1);
+    const fs::path out = fs::path(tmp_.path().toStdString()) / "prior";
+    QCOMPARE(write_ego_prior(train, prior, grid, out), size_t(6));
+    EvalOptions options;
+    options.grid = grid;
+    const double scored = evaluate_folders(labels_, out, options, Ontology::default_ontology(), quiet).matrix.geometry_iou();
+    qInfo("ego prior: threshold %.3f, training IoU %.2f (eval %.2f)", prior.threshold, 100 * prior.train_iou, 100 * scored);
+    QVERIFY(scored > 0.05);
+    QVERIFY2(std::abs(scored - prior.train_iou) < 1e-9, qPrintable(QString("%1 vs %2").arg(scored).arg(prior.train_iou)));
+    // Brute force over the six scans' labels.
+    const OffoccDataset data({train}, small_config(), grid);
+    std::vector<std::vector<uint8_t>> labels;
+    for (size_t i = 0; i < data.size(); ++i) labels.push_back(data.labels_of(i));
+    const auto iou_at = [&](double threshold) {
+      uint64_t tp = 0, fp = 0, fn = 0;
+      for (size_t v = 0; v < labels[0].size(); ++v) {
+        size_t occupied = 0;
+        for (const auto& l : labels) occupied += l[v] != kEmpty;
+        const bool predicted = occupied > 0 && occupied >= threshold * labels.size();
+        tp += predicted ? occupied : 0;
+        fp += predicted ? labels.size() - occupied : 0;
+        fn += predicted ? 0 : occupied;
+      }
+      return double(tp) / double(tp + fp + fn);
+    };
+    for (int step = 1; step < 64; ++step) QVERIFY(iou_at(step / 64.0) <= prior.train_iou + 1e-12);
+    for (size_t v = 0; v < prior.labels.size(); v += 97) {
+      std::map<uint8_t, int> count;
+      for (const auto& l : labels)
+        if (l[v] != kEmpty) ++count[l[v]];
+      if (prior.labels[v] == kEmpty) continue;
+      for (const auto& [label, n] : count) QVERIFY(n <= count[prior.labels[v]]);
+    }
+  }
+
   void training_lowers_the_loss_and_writes_a_checkpoint() {
     TrainOptions o;
     o.config = small_config();
