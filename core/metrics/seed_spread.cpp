@@ -19,7 +19,7 @@ SeedSpread seed_spread(const std::vector<double>& values) {
 }
 
 bool exceeds_spread(const SeedSpread& a, const SeedSpread& b) {
-  return std::abs(a.mean - b.mean) > a.spread + b.spread;
+  return std::abs(a.mean - b.mean) > a.spread + b.spread + 1e-9;  // equal rows (a 0 spread each) do not differ
 }
 
 std::string format_spread(const SeedSpread& s, double scale) {

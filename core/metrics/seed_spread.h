@@ -15,7 +15,8 @@ struct SeedSpread {
 SeedSpread seed_spread(const std::vector<double>& values);
 
 // |a.mean - b.mean| > a.spread + b.spread: the difference is larger than the
-// seeds' own scatter (a conservative test; with one seed each, any difference).
+// seeds' own scatter (a conservative test; with one seed each, any difference
+// beyond rounding).
 bool exceeds_spread(const SeedSpread& a, const SeedSpread& b);
 
 // "70.70 ± 2.70" (one value: "70.70"); values scaled by `scale`.
