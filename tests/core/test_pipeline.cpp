@@ -13,6 +13,7 @@
 #include "core/formats/occupancy_io.h"
 #include "core/metrics/confusion.h"
 #include "core/metrics/evaluate.h"
+#include "core/metrics/seed_spread.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate.h"
@@ -231,6 +232,18 @@ class TestPipeline : public QObject {
   void the_shipped_config_file_holds_the_defaults() {
     const GtConfig shipped = GtConfig::from_yaml_file(WILDOCC_RESOURCE_DIR "/configs/generate.yaml");
     QCOMPARE(shipped.to_json(), GtConfig{}.to_json());
+  }
+
+  // The tables' "mean ± spread" over seeds: the sample standard deviation.
+  void seed_rows_give_mean_and_sample_spread() {
+    const SeedSpread s = seed_spread({0.677, 0.715, 0.730});
+    QVERIFY(std::abs(s.mean - 0.707333) < 1e-6);
+    QVERIFY(std::abs(s.spread - 0.0273191) < 1e-6);  // numpy: std(ddof=1) 0.027319101986
+    QCOMPARE(format_spread(s, 100), std::string("70.73 ± 2.73"));
+    QCOMPARE(format_spread(seed_spread({0.5853}), 100), std::string("58.53"));
+    QVERIFY(exceeds_spread(s, seed_spread({0.5853})));
+    QVERIFY(!exceeds_spread(s, seed_spread({0.68, 0.70, 0.72})));
+    QVERIFY(!exceeds_spread(seed_spread({0.5853}), seed_spread({0.5853 + 1e-15})));
   }
 
   void metrics_follow_spec_section_5() {
