@@ -264,6 +264,31 @@ void write_log(const fs::path& out, const std::vector<EpochLog>& epochs) {
   write_file_atomically(out / "curves.png", std::string(png.begin(), png.end()));
 }
 
+// The LiDAR skip starts as the copy labelled by height (issue 13): the
+// per-layer offsets become ln P(label | hit or not, z layer), counted over
+// `scans` training scans spread evenly (add-one smoothed). With the skip's own
+// "occupied where hit" start, the untrained network predicts the learned
+// copy's labels rather than grass everywhere a sweep hit.
+void start_as_the_learned_copy(OffoccModel& model, const OffoccDataset& train, const OffoccConfig& c, size_t scans) {
+  const int64_t classes = c.num_classes, layers = c.grid[2];
+  std::vector<double> counts(static_cast<size_t>(2 * classes * layers), 1.0);
+  const size_t step = std::max<size_t>(1, train.size() / std::max<size_t>(1, scans));
+  for (size_t i = 0; i < train.size(); i += step) {
+    const std::vector<float> lidar = train.lidar_input(i);
+    const std::vector<uint8_t> labels = train.labels_of(i);
+    for (size_t v = 0; v < labels.size(); ++v) {
+      if (labels[v] >= classes) continue;  // ignore
+      const int64_t not_hit = lidar[v] > 0 ? 0 : 1, layer = static_cast<int64_t>(v) % layers;
+      counts[static_cast<size_t>((not_hit * classes + labels[v]) * layers + layer)] += 1;
+    }
+  }
+  auto prior = torch::tensor(std::vector<float>(counts.begin(), counts.end())).reshape({2, classes, 1, 1, layers});
+  prior = (prior / prior.sum(1, true)).log();
+  torch::NoGradGuard no_grad;
+  torch::Tensor* offsets = model->named_parameters(false).find("height_prior");
+  if (offsets) offsets->copy_(prior.to(offsets->device()));
+}
+
 std::vector<EpochLog> read_log(const fs::path& file) {
   std::vector<EpochLog> epochs;
   std::ifstream in(file);
@@ -307,6 +332,8 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const auto modality = static_cast<Modality>(o.modality);
   OffoccModel model(c, modality);
   model->to(device);
+  if (model->named_parameters(false).contains("height_prior"))  // teacher, --init, --resume: overwritten below
+    start_as_the_learned_copy(model, train_set, c, 50);
   std::optional<Loaded> teacher;
   if (o.teacher) {
     teacher = load_checkpoint(*o.teacher, device);
