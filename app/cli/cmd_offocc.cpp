@@ -43,7 +43,7 @@ struct TrainCli {
   std::optional<std::string> teacher, camera, init, labels_format;
   std::optional<int> resnet;
   std::optional<int> epochs, batch;
-  bool no_distill = false, no_temporal = false, no_lidar_skip = false, resume = false, quiet = false;
+  bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, resume = false, quiet = false;
   int threads = 0;
   unsigned seed = 1;
   std::optional<double> class_weight_power;
@@ -57,6 +57,7 @@ void run_train(const TrainCli& o) {
   if (o.batch) t.config.batch = *o.batch;
   if (o.no_temporal) t.config.temporal = false;
   if (o.no_lidar_skip) t.config.lidar_skip = false;
+  if (o.no_learned_copy_start) t.config.learned_copy_start = false;
   t.seed = o.seed;
   if (o.class_weight_power) t.config.class_weight_power = *o.class_weight_power;
   if (o.resnet) t.config.resnet_depth = *o.resnet;
@@ -204,6 +205,8 @@ void add_offocc(CLI::App& app) {
   train->add_flag("--no-distill", t->no_distill, "camera: no distillation (ablation)");
   train->add_flag("--no-temporal", t->no_temporal, "no spatio-temporal alignment (ablation)");
   train->add_flag("--no-lidar-skip", t->no_lidar_skip, "no full-resolution LiDAR path to the logits (ablation)");
+  train->add_flag("--no-learned-copy-start", t->no_learned_copy_start,
+                  "start the LiDAR skip's per-layer offsets at 0, not at the training labels' log-frequencies (ablation)");
   train->add_option("--seed", t->seed, "seed of the weights' initialisation and the scan order");
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));

@@ -332,7 +332,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const auto modality = static_cast<Modality>(o.modality);
   OffoccModel model(c, modality);
   model->to(device);
-  if (model->named_parameters(false).contains("height_prior"))  // teacher, --init, --resume: overwritten below
+  if (c.learned_copy_start && model->named_parameters(false).contains("height_prior"))  // teacher, --init, --resume: overwritten below
     start_as_the_learned_copy(model, train_set, c, 50);
   std::optional<Loaded> teacher;
   if (o.teacher) {

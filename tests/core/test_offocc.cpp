@@ -237,9 +237,6 @@ class TestOffocc : public QObject {
     QCOMPARE(occupied_mask(torch::zeros({1, 4, 4, 4}, torch::kLong), 2).sum().item<int64_t>(), int64_t(0));
   }
 
-  // Trained on one world, scored on another it never saw (issue 13): the
-  // held-out loss falls by a margin that the same network with its head
-  // zeroed misses, so the check fails for a model that does not learn.
   // The ego prior (camera-only trivial baseline): its training IoU is what
   // wildocc eval scores its grid at on the training labels, no threshold of
   // another 1/64 step scores higher, and each occupied voxel takes the label
@@ -284,12 +281,20 @@ class TestOffocc : public QObject {
     }
   }
 
+  // Trained on one world, scored on another it never saw (issue 13): the
+  // held-out loss falls by a margin that the same network with its head
+  // zeroed misses, so the check fails for a model that does not learn. The
+  // LiDAR skip starts at the plain copy here (learned_copy_start off): the
+  // learned-copy start is already near the loss 24 steps reach (untrained
+  // 0.1075, trained 0.1008, head zeroed 0.1038), too close to tell a learning
+  // network from a broken one; its own check follows.
   void training_lowers_the_loss_and_writes_a_checkpoint() {
     TrainOptions o;
     o.config = small_config();
     o.config.epochs = 8;
     o.config.temporal = false;
     o.config.lr = 3e-3;
+    o.config.learned_copy_start = false;
     o.modality = 0;
     o.train = {DataSource{sequence_, labels_, std::nullopt}};
     o.val = {DataSource{unseen_, unseen_labels_, std::nullopt}};
@@ -311,6 +316,18 @@ class TestOffocc : public QObject {
           100 * r.initial_val.miou, 100 * trained.miou, 100 * zeroed.miou);
     QVERIFY2(learned_on_held_out(trained, r.initial_val), "the trained model did not improve on held-out data");
     QVERIFY2(!learned_on_held_out(zeroed, r.initial_val), "the check passes a model whose head is zeroed");
+    {
+      // The default start: the untrained network is the copy labelled by height, far better on the unseen
+      // world than the plain copy start (seen: held-out loss 0.1075 against 1.118, mIoU 12.2 against 1.0).
+      TrainOptions learned = o;
+      learned.config.learned_copy_start = true;
+      learned.config.epochs = 0;
+      learned.out = o.out.string() + "-learned-start";
+      const HeldOutScores start = train_offocc(learned, quiet).initial_val;
+      qInfo("untrained, learned-copy start: held-out loss %.4f, mIoU %.2f", start.loss, 100 * start.miou);
+      QVERIFY(start.loss < 0.5 * r.initial_val.loss);
+      QVERIFY(start.miou > r.initial_val.miou + 0.05);
+    }
     for (const char* file : {"model.pt", "optimizer.pt", "checkpoint.json", "log.csv", "curves.png"}) QVERIFY(fs::exists(o.out / file));
     // The checkpoint predicts in the ground truth's format.
     const fs::path out = fs::path(tmp_.path().toStdString()) / "pred";
