@@ -286,7 +286,7 @@ void start_as_the_learned_copy(OffoccModel& model, const OffoccDataset& train, c
   prior = (prior / prior.sum(1, true)).log();
   torch::NoGradGuard no_grad;
   torch::Tensor* offsets = model->named_parameters(false).find("height_prior");
-  if (offsets) offsets->copy_(prior.to(offsets->device()));
+  offsets->copy_(prior.to(offsets->device()));  // the caller checked it exists
 }
 
 std::vector<EpochLog> read_log(const fs::path& file) {
@@ -332,7 +332,9 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const auto modality = static_cast<Modality>(o.modality);
   OffoccModel model(c, modality);
   model->to(device);
-  if (c.learned_copy_start && model->named_parameters(false).contains("height_prior"))  // teacher, --init, --resume: overwritten below
+  // Not on --resume: the saved weights replace it below (a teacher or --init may still overwrite it).
+  const bool resuming = o.resume && fs::exists(o.out / "checkpoint.json");
+  if (c.learned_copy_start && !resuming && model->named_parameters(false).contains("height_prior"))
     start_as_the_learned_copy(model, train_set, c, 50);
   std::optional<Loaded> teacher;
   if (o.teacher) {
@@ -352,7 +354,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   TrainReport report;
   int first_epoch = 0;
   double best = -1;
-  if (o.resume && fs::exists(o.out / "checkpoint.json")) {
+  if (resuming) {
     Loaded previous = load_checkpoint(o.out, device);
     copy_matching(*previous.model, *model);
     const fs::path optimizer_file = committed_checkpoint_file(o.out, "optimizer.pt", previous.meta);
