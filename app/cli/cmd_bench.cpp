@@ -1,10 +1,16 @@
 // `wildocc bench generate`: the pipeline's speed on the default synthetic
 // sequence — per-stage time and peak memory per window, amortized scans/s,
-// vote throughput. A benchmark: it prints figures and asserts nothing.
+// vote throughput. `wildocc bench accuracy`: the generated ground truth
+// against the synthetic truth over worlds × window lengths × settings, mean ±
+// spread. Benchmarks: they print figures and assert nothing.
 #include <cstdio>
+#include <sstream>
 
 #include "app/cli/commands.h"
+#include "core/common/atomic_file.h"
 #include "core/common/progress.h"
+#include "core/metrics/evaluate.h"
+#include "core/metrics/seed_spread.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
 #include "core/rellis/sequence.h"
@@ -51,6 +57,102 @@ void run_generate(const BenchOptions& o) {
   std::printf("amortized: %.2f scans/s (%.1f s for %zu scans)\n", r.scans_written / r.seconds, r.seconds, r.scans_written);
   std::printf("vote: %.2f M voxels/s (%zu voxels)\n", r.voxels_voted / r.vote_seconds / 1e6, r.voxels_voted);
 }
+
+struct AccuracyOptions {
+  std::filesystem::path work = "wildocc-accuracy";
+  int worlds = 3;
+  uint64_t first_seed = 101;
+  std::vector<int> windows{80, 200, 400};
+  double cell_ground = 0.15, cell_non_ground = 0.08;
+  std::optional<std::filesystem::path> table;
+};
+
+struct AccuracySetting {
+  std::string name;
+  GtConfig config;
+};
+
+std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
+  AccuracySetting paper{"c2f, depth 8 / 10 (paper preset)", GtConfig{}};
+  AccuracySetting single{"single, depth 10", GtConfig{}};
+  single.config.mode = ReconstructionMode::Single;
+  AccuracySetting by_size{"", GtConfig{}};
+  by_size.config.cell_ground = o.cell_ground;
+  by_size.config.cell_non_ground = o.cell_non_ground;
+  char name[96];
+  std::snprintf(name, sizeof name, "c2f, cell %.3g / %.3g m", o.cell_ground, o.cell_non_ground);
+  by_size.name = name;
+  return {paper, single, by_size};
+}
+
+// One world of `scans` scans (its observed mask over the same window), kept for reruns.
+std::filesystem::path accuracy_world(const AccuracyOptions& o, uint64_t seed, int scans, Progress& progress) {
+  const std::filesystem::path root = o.work / ("world-s" + std::to_string(seed) + "-n" + std::to_string(scans));
+  const std::filesystem::path sequence = root / "00000";
+  if (!std::filesystem::exists(sequence / "synth.yaml")) {
+    synth::SynthConfig config = synth::SynthConfig::preset("small");
+    config.seed = seed;
+    config.scans = scans;
+    config.window = scans;
+    config.image_every = 0;  // the pipeline reads no image
+    synth::synthesize(root, config, Ontology::default_ontology(), progress);
+  }
+  return sequence;
+}
+
+struct AccuracyCell {
+  std::vector<double> iou, miou, iou_observed, miou_observed, seconds;
+};
+
+void run_accuracy(const AccuracyOptions& o) {
+  const Ontology& ontology = Ontology::default_ontology();
+  TerminalProgress progress(true);
+  const std::vector<AccuracySetting> settings = accuracy_settings(o);
+  // cells[window][setting]
+  std::vector<std::vector<AccuracyCell>> cells(o.windows.size(), std::vector<AccuracyCell>(settings.size()));
+  for (int w = 0; w < o.worlds; ++w)
+    for (size_t n = 0; n < o.windows.size(); ++n) {
+      const uint64_t seed = o.first_seed + static_cast<uint64_t>(w);
+      const std::filesystem::path sequence = accuracy_world(o, seed, o.windows[n], progress);
+      const Sequence seq = Sequence::open(sequence);
+      for (size_t s = 0; s < settings.size(); ++s) {
+        GtConfig config = settings[s].config;
+        config.window = o.windows[n];
+        const std::filesystem::path out = sequence.parent_path() / ("gt-" + config.hash());
+        std::filesystem::remove_all(out);  // cold runs: the time is part of the table
+        const GenerateReport r = generate_ground_truth(seq, out, config, progress);
+        EvalOptions eval;
+        eval.grid = config.grid;
+        const EvalResult all = evaluate_folders(sequence / synth::kTruthDir, out, eval, ontology, progress);
+        eval.mask = "mask_lidar";
+        const EvalResult observed = evaluate_folders(sequence / synth::kTruthDir, out, eval, ontology, progress);
+        AccuracyCell& cell = cells[n][s];
+        cell.iou.push_back(all.matrix.geometry_iou());
+        cell.miou.push_back(all.matrix.miou(ontology.evaluated_ids()));
+        cell.iou_observed.push_back(observed.matrix.geometry_iou());
+        cell.miou_observed.push_back(observed.matrix.miou(ontology.evaluated_ids()));
+        cell.seconds.push_back(r.seconds);
+        std::printf("world seed %llu, %d scans, %s: IoU %.2f / mIoU %.2f, observed %.2f / %.2f, %.1f s\n",
+                    static_cast<unsigned long long>(seed), o.windows[n], settings[s].name.c_str(), 100 * cell.iou.back(),
+                    100 * cell.miou.back(), 100 * cell.iou_observed.back(), 100 * cell.miou_observed.back(), r.seconds);
+      }
+    }
+  std::ostringstream table;
+  table << "| window | setting | IoU, all voxels | mIoU, all | IoU, LiDAR-observed | mIoU, observed | seconds |\n"
+        << "|---|---|---|---|---|---|---|\n";
+  for (size_t n = 0; n < o.windows.size(); ++n)
+    for (size_t s = 0; s < settings.size(); ++s) {
+      const AccuracyCell& c = cells[n][s];
+      table << "| " << o.windows[n] << " scans | " << settings[s].name << " | " << format_spread(seed_spread(c.iou), 100)
+            << " | " << format_spread(seed_spread(c.miou), 100) << " | " << format_spread(seed_spread(c.iou_observed), 100)
+            << " | " << format_spread(seed_spread(c.miou_observed), 100) << " | " << format_spread(seed_spread(c.seconds))
+            << " |\n";
+    }
+  std::printf("\nground truth against the synthetic truth, %d worlds (seeds %llu..%llu), mean ± sample std, %%:\n%s",
+              o.worlds, static_cast<unsigned long long>(o.first_seed),
+              static_cast<unsigned long long>(o.first_seed + static_cast<uint64_t>(o.worlds) - 1), table.str().c_str());
+  if (o.table) write_file_atomically(*o.table, table.str());
+}
 }  // namespace
 
 void add_bench(CLI::App& app) {
@@ -64,6 +166,18 @@ void add_bench(CLI::App& app) {
   generate->add_option("--depth-ground", o->depth_ground, "Poisson depth of the ground mesh");
   generate->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the non-ground mesh");
   generate->callback([o] { run_generate(*o); });
+  auto a = std::make_shared<AccuracyOptions>();
+  auto* accuracy = bench->add_subcommand(
+      "accuracy", "Score the generated ground truth against the synthetic truth: worlds × window lengths × settings, mean ± spread");
+  accuracy->add_option("--work", a->work, "working folder (the worlds are kept for reruns)")->capture_default_str();
+  accuracy->add_option("--worlds", a->worlds, "synthetic worlds (seeds --first-seed, +1, ...)")->check(CLI::Range(1, 20))->capture_default_str();
+  accuracy->add_option("--first-seed", a->first_seed, "seed of the first world")->capture_default_str();
+  accuracy->add_option("--windows", a->windows, "window lengths in scans (one world of each length per seed)")
+      ->check(CLI::PositiveNumber)->delimiter(',')->capture_default_str();
+  accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
+  accuracy->add_option("--cell-non-ground", a->cell_non_ground, "its finest non-ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
+  accuracy->add_option("--table", a->table, "also write the table (markdown) to this file");
+  accuracy->callback([a] { run_accuracy(*a); });
 }
 
 }  // namespace wildocc::cli

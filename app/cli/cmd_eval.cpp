@@ -15,7 +15,7 @@ struct EvalCliOptions {
   std::string mask;
   std::optional<std::string> grid;
   std::optional<std::filesystem::path> ontology, json, csv, split;
-  bool quiet = false;
+  bool quiet = false, causes = false;
 };
 
 void run(const EvalCliOptions& o) {
@@ -25,6 +25,7 @@ void run(const EvalCliOptions& o) {
   options.mask = o.mask;
   if (o.split) options.split = *o.split;
   options.grid = grid_from(o.grid);
+  options.causes = o.causes;
   const Ontology& ontology = ontology_from(o.ontology);
   TerminalProgress progress(!o.quiet);
   const DatasetEvalResult result = evaluate_dataset(o.truth, o.prediction, options, ontology, progress);
@@ -46,6 +47,9 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--split", o->split, "score only the frames of a split list (e.g. ROOT/pt_test.lst)")->check(CLI::ExistingFile);
   cmd->add_option("--grid", o->grid, kGridHelp);
   cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);
+  cmd->add_flag("--causes", o->causes,
+                "attribute every wrong voxel to a cause (missing, unobservable, extra beside / away from a truth surface, "
+                "wrong class); the truth must be the synthetic world's (its mask_lidar)");
   cmd->add_option("--json", o->json, "also write the metrics and the confusion matrix as JSON");
   cmd->add_option("--csv", o->csv, "also write the metrics as CSV");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");

@@ -21,6 +21,7 @@ struct GenerateOptions {
   std::optional<std::string> mode, vote, trim, voxelize;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
+  std::optional<double> cell_ground, cell_non_ground, cell_single;
   bool save_intermediate = false, quiet = false, no_overwrite = false;
 };
 
@@ -36,6 +37,9 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.depth_ground) c.depth_ground = *o.depth_ground;
   if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground;
   if (o.depth_single) c.depth_single = *o.depth_single;
+  if (o.cell_ground) c.cell_ground = *o.cell_ground;
+  if (o.cell_non_ground) c.cell_non_ground = *o.cell_non_ground;
+  if (o.cell_single) c.cell_single = *o.cell_single;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
@@ -47,6 +51,8 @@ void print_windows(const GenerateReport& r) {
   for (const auto& w : r.windows) {
     std::printf("window %zu-%zu: %zu points (%zu raw), %zu ground / %zu non-ground, %zu faces, peak %.2f GB\n", w.first,
                 w.last - 1, w.points, w.raw_points, w.ground_points, w.non_ground_points, w.faces, w.peak_rss_gb);
+    for (const auto& [mesh, depth] : w.depths)
+      std::printf("  %-22s depth %d, finest cell %.3f m\n", mesh.c_str(), depth.first, depth.second);
     for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
   }
 }
@@ -115,8 +121,15 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--k", o->k, "neighbours in the vote (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--window", o->window, "scans reconstructed at once (default 400)")->check(CLI::PositiveNumber);
   cmd->add_option("--depth-ground", o->depth_ground, "Poisson depth of the coarse ground mesh (default 8)")->check(CLI::Range(4, 14));
-  cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (default 13)")->check(CLI::Range(4, 14));
+  cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (default 10)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-single", o->depth_single, "Poisson depth in single mode (default 10)")->check(CLI::Range(4, 14));
+  // Resolution by size: the depth follows the window's extent (docs/ground-truth-pipeline.md).
+  cmd->add_option("--cell-ground", o->cell_ground, "finest Poisson cell of the ground mesh, metres: the depth follows the extent (replaces --depth-ground)")
+      ->check(CLI::Range(0.001, 10.0));
+  cmd->add_option("--cell-non-ground", o->cell_non_ground, "finest Poisson cell of the non-ground mesh, metres (replaces --depth-non-ground)")
+      ->check(CLI::Range(0.001, 10.0));
+  cmd->add_option("--cell-single", o->cell_single, "finest Poisson cell in single mode, metres (replaces --depth-single)")
+      ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
   cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");

@@ -22,7 +22,7 @@ struct StudioOptions {
   QCommandLineOption labels_format{"labels-format", "read labels folders as wildocc, wildocc-v1 or nuscenes (default: the folder's grid.yaml, else wildocc)", "FORMAT"};
   QCommandLineOption sequence{"sequence", "sequence of a dataset root to open first (default: the first)", "NAME"};
   QCommandLineOption calib_root{"calib-root", "also look for calibration in DIR/<seq>/ (repeatable)", "DIR"};
-  QCommandLineOption layer{"layer", "voxel layer: truth, labels, difference, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER"};
+  QCommandLineOption layer{"layer", "voxel layer: truth, labels, difference, causes, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER"};
   QCommandLineOption compare{"compare", "show the truth in a second view beside the first, cameras linked"};
   QCommandLineOption compare_labels{"compare-labels", "show this labels folder in the second view instead of the truth", "DIR"};
   QCommandLineOption window_layer{"window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME"};
@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
     if (chosen == "truth") window.set_voxel_source(wildocc::VoxelSource::Truth);
     if (chosen == "labels") window.set_voxel_source(wildocc::VoxelSource::Labels);
     if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
+    if (chosen == "causes") window.set_voxel_source(wildocc::VoxelSource::Causes);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
     if (chosen == "edits") window.set_voxel_source(wildocc::VoxelSource::Edits);
     if (parser.isSet(predictions)) {

@@ -229,7 +229,9 @@ void MainWindow::show_layer(const LayerView& view, const VoxelLayer& layer) {
   if (layer.shows_kinds()) filter.visible = VoxelFilter{}.visible;  // the legend filters classes, not kinds
   scene_view_->set_voxel_filter(filter, false);
   const Palette palette =
-      layer.shows_kinds() ? difference_palette() : occupancy_palette(sequence()->ontology());
+      layer.shows_causes()  ? error_cause_palette()
+      : layer.shows_kinds() ? difference_palette()
+                            : occupancy_palette(sequence()->ontology());
   scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, session_->grid_spec(), palette);
 }
 

@@ -128,8 +128,8 @@ void MainWindow::on_edited(size_t scan) {
       grid_loaded_ = true;
       scene_view_->show_voxels(&grid_, session_->grid_spec(), occupancy_palette(sequence()->ontology()));
       update_legend();
-    } else if (source_ == VoxelSource::Edits ||
-               source_ == VoxelSource::PredictionDiff) {  // the diff's reference changed
+    } else if (source_ == VoxelSource::Edits || source_ == VoxelSource::Difference || source_ == VoxelSource::Causes ||
+               source_ == VoxelSource::PredictionDiff) {  // the diff's labels (or reference) changed
       load_grid();
     }
   } catch (const std::exception& e) {

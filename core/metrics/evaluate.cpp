@@ -46,6 +46,9 @@ std::map<std::string, fs::path> grid_files(const fs::path& dir, const std::optio
   return files;
 }
 
+// The truth's "the LiDAR saw this voxel" mask (core/synth/truth.h).
+constexpr const char* kObservedMask = "mask_lidar";
+
 std::string percent(double v) {
   if (std::isnan(v)) return "   -  ";
   char buf[16];
@@ -104,6 +107,13 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
     const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), o.grid, ontology);
     const std::vector<uint8_t>* mask = nullptr;
     if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
+    if (o.causes) {
+      const std::vector<uint8_t>* observed = truth.mask(kObservedMask);
+      if (!observed)
+        throw DataError(truth_file, std::string("has no ") + kObservedMask +
+                                        ": --causes needs the synthetic world's truth (SEQ/wildocc_truth/)");
+      result.causes.add(truth, pred, *observed, mask);
+    }
     const uint64_t before = result.matrix.total();
     result.matrix.add(truth, pred, mask);
     result.voxels += result.matrix.total() - before;
@@ -176,6 +186,7 @@ DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pr
     if (split) stems = stems_of(split->at(name));
     EvalResult r = evaluate_pair(folder, preds.at(name), o, stems, ontology, progress);
     result.overall.matrix.merge(r.matrix);
+    result.overall.causes.merge(r.causes);
     result.overall.scans += r.scans;
     result.overall.voxels += r.voxels;
     result.sequences.emplace_back(name, std::move(r));
@@ -238,7 +249,8 @@ std::string eval_csv(const EvalResult& r, const Ontology& ontology) {
 namespace wildocc {
 
 std::string format_dataset_eval_table(const DatasetEvalResult& r, const Ontology& ontology) {
-  if (!r.per_sequence()) return format_eval_table(r.overall, ontology);
+  const std::string causes = r.overall.causes.empty() ? "" : format_error_cause_table(r.overall.causes, ontology);
+  if (!r.per_sequence()) return format_eval_table(r.overall, ontology) + causes;
   std::ostringstream out;
   out << "sequence   scans        voxels  geometry IoU    mIoU\n";
   for (const auto& [name, s] : r.sequences) {
@@ -248,12 +260,13 @@ std::string format_dataset_eval_table(const DatasetEvalResult& r, const Ontology
                   percent(s.matrix.miou(ontology.evaluated_ids())).c_str());
     out << line;
   }
-  out << "\noverall: " << format_eval_table(r.overall, ontology);
+  out << "\noverall: " << format_eval_table(r.overall, ontology) << causes;
   return out.str();
 }
 
 std::string dataset_eval_json(const DatasetEvalResult& r, const Ontology& ontology) {
   nlohmann::json json = nlohmann::json::parse(eval_json(r.overall, ontology));
+  if (!r.overall.causes.empty()) json["causes"] = nlohmann::json::parse(error_cause_json(r.overall.causes, ontology));
   if (r.per_sequence()) {
     nlohmann::json sequences = nlohmann::json::object();
     for (const auto& [name, s] : r.sequences) sequences[name] = nlohmann::json::parse(eval_json(s, ontology));

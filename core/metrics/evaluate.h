@@ -10,6 +10,7 @@
 
 #include "core/formats/occupancy_io.h"
 #include "core/metrics/confusion.h"
+#include "core/metrics/error_causes.h"
 
 namespace wildocc {
 
@@ -23,16 +24,21 @@ struct EvalOptions {
   // are scored. Empty: every paired file.
   std::filesystem::path split;
   GridSpec grid;
+  // Attribute every wrong voxel to a cause (error_causes.h); needs the
+  // truth's mask_lidar, which the synthetic world's truth carries.
+  bool causes = false;
 };
 
 struct EvalResult {
   ConfusionMatrix matrix;
+  ErrorCauseTable causes;  // filled with EvalOptions::causes
   size_t scans = 0;
   uint64_t voxels = 0;
 };
 
 // Throws DataError for a missing folder, a prediction without truth (or the
-// reverse), a grid of the wrong size, or a requested mask the truth lacks.
+// reverse), a grid of the wrong size, or a requested mask the truth lacks
+// (mask_lidar for the causes).
 EvalResult evaluate_folders(const std::filesystem::path& truth, const std::filesystem::path& prediction,
                             const EvalOptions& options, const Ontology& ontology, Progress& progress);
 

@@ -110,21 +110,22 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const GtConfig& c,
       }
     return part;
   };
-  auto run = [&](int want, int depth, double distance, const std::string& name) {
+  auto run = [&](int want, int depth, double cell, double distance, const std::string& name) {
     auto [points, origins] = split(want);
-    PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap};
+    PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell};
     SurfaceResult r = reconstruct_surface(points, origins, s, name);
+    report.depths[name] = {r.depth, r.cell};
     report.seconds["normals"] += r.seconds_normals;
     report.seconds["poisson_" + name] += r.seconds_poisson;
     report.seconds["trim"] += r.seconds_trim;
     if (!intermediate.empty()) write_mesh(intermediate / (name + "_mesh.ply"), r.mesh);
     return std::move(r.mesh);
   };
-  if (c.mode == ReconstructionMode::Single) return run(-1, c.depth_single, c.trim_distance_non_ground, "scene");
+  if (c.mode == ReconstructionMode::Single) return run(-1, c.depth_single, c.cell_single, c.trim_distance_non_ground, "scene");
   if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
-  TriangleMesh mesh = run(1, c.depth_ground, c.trim_distance_ground, "ground");
+  TriangleMesh mesh = run(1, c.depth_ground, c.cell_ground, c.trim_distance_ground, "ground");
   if (report.non_ground_points >= 50) {
-    TriangleMesh fine = run(0, c.depth_non_ground, c.trim_distance_non_ground, "non_ground");
+    TriangleMesh fine = run(0, c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, "non_ground");
     const auto offset = static_cast<uint32_t>(mesh.vertices.size());
     mesh.vertices.insert(mesh.vertices.end(), fine.vertices.begin(), fine.vertices.end());
     for (auto f : fine.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});

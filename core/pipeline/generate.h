@@ -30,6 +30,7 @@ struct WindowReport {
   size_t faces = 0;
   size_t scans_written = 0;
   std::map<std::string, double> seconds;  // per stage
+  std::map<std::string, std::pair<int, double>> depths;  // per mesh: Poisson depth, finest cell (m)
   double peak_rss_gb = 0;
 };
 

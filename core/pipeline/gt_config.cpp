@@ -43,6 +43,9 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("depth_ground", c.depth_ground);
     get("depth_non_ground", c.depth_non_ground);
     get("depth_single", c.depth_single);
+    get("cell_ground", c.cell_ground);
+    get("cell_non_ground", c.cell_non_ground);
+    get("cell_single", c.cell_single);
     get("trim", c.trim);
     get("trim_distance_ground", c.trim_distance_ground);
     get("trim_distance_non_ground", c.trim_distance_non_ground);
@@ -74,6 +77,8 @@ void GtConfig::check() const {
   require(trim == "distance" || trim == "density" || trim == "both" || trim == "none", "trim must be distance, density, both or none");
   for (double d : {trim_distance_ground, trim_distance_non_ground, crop_margin, memory_cap_gb})
     require(std::isfinite(d) && d >= 0, "trim distances, crop_margin and memory_cap_gb must be finite and not negative");
+  for (double cell : {cell_ground, cell_non_ground, cell_single})
+    require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
   require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
 }
 
@@ -97,6 +102,9 @@ std::string GtConfig::to_json() const {
                       {"vote", vote_name(vote)},
                       {"k", k},
                       {"grid", grid.to_yaml()}};
+  if (cell_ground > 0) j["cell_ground"] = cell_ground;
+  if (cell_non_ground > 0) j["cell_non_ground"] = cell_non_ground;
+  if (cell_single > 0) j["cell_single"] = cell_single;
   return j.dump(2);
 }
 

@@ -29,6 +29,11 @@ struct GtConfig {
   // non-ground depth 10 scored as depth 13 at a third of the time; density + distance
   // trimming beat either rule alone. The paper's 13 stays a setting.
   int depth_ground = 8, depth_non_ground = 10, depth_single = 10;
+  // > 0: resolution by size (issue 14): each mesh's depth is chosen from its
+  // points' extent so that its finest octree cell is at most this many metres;
+  // 0: the depth above. (Only written to the JSON when set, so the hash of a
+  // depth-only config stays what it was.)
+  double cell_ground = 0, cell_non_ground = 0, cell_single = 0;
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;

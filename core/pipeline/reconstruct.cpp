@@ -102,15 +102,39 @@ double available_memory_bytes() {
   return 8e9;
 }
 
+namespace {
+double largest_extent(const std::vector<Eigen::Vector3f>& points) {
+  if (points.empty()) return 0;
+  Eigen::Vector3f lo = points.front(), hi = points.front();
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return static_cast<double>((hi - lo).maxCoeff());
+}
+}  // namespace
+
+int depth_for_cell(const std::vector<Eigen::Vector3f>& points, double cell) {
+  if (!(cell > 0)) throw Error("the finest Poisson cell must be positive");
+  const double cells = kPoissonScale * largest_extent(points) / cell;
+  return std::clamp(static_cast<int>(std::ceil(std::log2(std::max(cells, 2.0)))), 1, 16);
+}
+
+double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth) {
+  return kPoissonScale * largest_extent(points) / std::ldexp(1.0, depth);
+}
+
 SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
                                   const PoissonSettings& s, const std::string& what) {
   if (points.size() < 50)
     throw Error(what + ": only " + std::to_string(points.size()) + " points, too few for a surface (need 50)");
   SurfaceResult result;
   result.input_points = points.size();
-  result.estimated_bytes = estimated_poisson_bytes(points.size(), s.depth);
+  result.depth = s.finest_cell > 0 ? depth_for_cell(points, s.finest_cell) : s.depth;
+  result.cell = cell_of_depth(points, result.depth);
+  result.estimated_bytes = estimated_poisson_bytes(points.size(), result.depth);
   if (s.memory_cap_bytes > 0 && result.estimated_bytes > s.memory_cap_bytes)
-    throw Error(what + ": Poisson at depth " + std::to_string(s.depth) + " on " + std::to_string(points.size()) +
+    throw Error(what + ": Poisson at depth " + std::to_string(result.depth) + " on " + std::to_string(points.size()) +
                 " points needs an estimated " + gigabytes(result.estimated_bytes) + ", above the memory cap of " +
                 gigabytes(s.memory_cap_bytes) + "; lower the depth, thin more, shorten the window or raise --memory-cap-gb");
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
@@ -127,7 +151,7 @@ SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, co
   // Not a structured binding: clang 14 cannot capture one in the lambdas below.
   auto poisson = [&] {
     const QuietStdout quiet;
-    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(s.depth));
+    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(result.depth), 0, kPoissonScale);
   }();
   auto& mesh = std::get<0>(poisson);
   auto& densities = std::get<1>(poisson);

@@ -17,14 +17,26 @@ struct PoissonSettings {
   double trim_distance = 0.15;
   double density_quantile = 0.10;
   double memory_cap_bytes = 0;    // refuse above this estimate; 0: no cap
+  // > 0: the depth is chosen from the points' extent so that the octree's
+  // finest cell is at most this many metres (depth_for_cell); 0: `depth`.
+  double finest_cell = 0;
 };
 
 struct SurfaceResult {
   TriangleMesh mesh;  // world frame
+  int depth = 0;      // the Poisson depth used
+  double cell = 0;    // its finest octree cell, metres
   size_t input_points = 0, faces_untrimmed = 0;
   double seconds_normals = 0, seconds_poisson = 0, seconds_trim = 0;
   double estimated_bytes = 0;
 };
+
+// Open3D's Poisson fits the points' bounding box, scaled by 1.1, into a cube
+// of side 2^depth finest cells. The smallest depth (1–16) whose cell is at
+// most `cell` metres, and the cell a depth gives.
+inline constexpr double kPoissonScale = 1.1;
+int depth_for_cell(const std::vector<Eigen::Vector3f>& points, double cell);
+double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth);
 
 // Estimated peak memory of a Poisson run, from MEASURED.md's Open3D figures
 // (0.18 KB a point at depth 8, 0.9 KB at 10, 4.4 KB at 13).

@@ -1,4 +1,7 @@
 // The wildocc CLI as a user runs it: help, exit codes, and clear errors.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QtTest/QtTest>
 
 #include <signal.h>
@@ -84,6 +87,28 @@ class TestCli : public QObject {
     QCOMPARE(r.code, 0);
     QVERIFY(r.output.contains("geometry IoU") && r.output.contains("mIoU"));
     QVERIFY(fs::exists(path("eval.json")));
+
+    // --causes: every wrong voxel of the confusion matrix gets exactly one cause.
+    r = run({"eval", "-q", "--causes", "--gt", out + "/00000/wildocc_truth", "--pred", generated, "--json",
+             QString::fromStdString(path("causes.json").string())});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.output.contains("wrong voxels by cause") && r.output.contains("unobservable"));
+    QFile json_file(QString::fromStdString(path("causes.json").string()));
+    QVERIFY(json_file.open(QIODevice::ReadOnly));
+    const QJsonObject json = QJsonDocument::fromJson(json_file.readAll()).object();
+    const QJsonArray confusion = json["confusion"].toArray();
+    double off_diagonal = 0, by_cause = 0;
+    for (int t = 0; t < confusion.size(); ++t)
+      for (int p = 0; p < confusion[t].toArray().size(); ++p)
+        if (t != p) off_diagonal += confusion[t].toArray()[p].toDouble();
+    for (const QJsonValue v : json["causes"].toObject()["by_cause"].toObject()) by_cause += v.toDouble();
+    QVERIFY(off_diagonal > 0);
+    QCOMPARE(json["causes"].toObject()["wrong_voxels"].toDouble(), off_diagonal);
+    QCOMPARE(by_cause, off_diagonal);
+    // Generated grids carry no mask_lidar: the causes need the synthetic truth.
+    r = run({"eval", "-q", "--causes", "--gt", generated, "--pred", generated});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.output.contains("has no mask_lidar"), qPrintable(r.output));
   }
 
   // A refusal is one "error: FILE: PROBLEM" line: no PCL parser chatter, no
@@ -120,8 +145,13 @@ class TestCli : public QObject {
     first.setProcessChannelMode(QProcess::MergedChannels);
     first.start(qEnvironmentVariable("WILDOCC_CLI"), generate);
     QVERIFY(first.waitForStarted(-1));
-    // Frozen while it holds the lock, so it cannot finish before the second starts.
-    while (!FolderLock::holder_of(out.toStdString())) QVERIFY(!first.waitForFinished(5));
+    // Frozen while it holds the lock, so it cannot finish before the second starts;
+    // not before it has written its name into the lock (under load that takes a while).
+    const auto named = [&] {
+      const auto holder = FolderLock::holder_of(out.toStdString());
+      return holder && holder->pid == first.processId();
+    };
+    while (!named()) QVERIFY(!first.waitForFinished(5));
     ::kill(static_cast<pid_t>(first.processId()), SIGSTOP);
     const Result second = run(generate);
     QCOMPARE(second.code, 1);

@@ -201,6 +201,34 @@ class TestPipeline : public QObject {
     QVERIFY(refused);
   }
 
+  // Resolution by size: the depth is the smallest whose finest cell is at
+  // most the asked size over the points' extent, and the mesh is built at it.
+  void poisson_depth_follows_the_extent_for_a_cell_size() {
+    std::vector<Eigen::Vector3f> line;
+    for (int n = 0; n <= 100; ++n) line.emplace_back(float(n), 0.f, 0.f);  // 100 m
+    QCOMPARE(depth_for_cell(line, 0.15), 10);  // 110 m / 2^10 = 0.107 m; 2^9: 0.215 m
+    QVERIFY(cell_of_depth(line, 10) <= 0.15 && cell_of_depth(line, 9) > 0.15);
+    line.resize(21);                            // 20 m: the same cell needs fewer levels
+    QCOMPARE(depth_for_cell(line, 0.15), 8);
+    QVERIFY_EXCEPTION_THROWN(depth_for_cell(line, 0), Error);
+    std::vector<Eigen::Vector3f> points, origins;
+    plane_and_ball(points, origins);
+    PoissonSettings s;
+    s.finest_cell = 0.01;  // 3.3 m / 2^9: 0.0064 m (the default depth 8 gives 0.013 m)
+    const SurfaceResult r = reconstruct_surface(points, origins, s, "test");
+    QCOMPARE(r.depth, 9);
+    QVERIFY(r.cell <= 0.01);
+    // A depth-only config keeps its hash; a cell size is a new config.
+    GtConfig c;
+    const std::string before = c.hash();
+    c.cell_ground = 0.15;
+    QVERIFY(c.hash() != before);
+    c.cell_ground = 0;
+    QCOMPARE(c.hash(), before);
+    c.cell_non_ground = -1;
+    QVERIFY_EXCEPTION_THROWN(c.check(), Error);
+  }
+
   // One world-frame reconstruction per window agrees with reconstructing the
   // same points in the scan's own frame: measured occupancy IoU 0.877 (depth 8,
   // 6 scans); Poisson's octree is not invariant to the frame, so not 1.

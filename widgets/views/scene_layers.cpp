@@ -43,6 +43,18 @@ Palette difference_palette() {
   return palette;
 }
 
+Palette error_cause_palette() {
+  Palette palette;
+  palette.fill({128, 128, 128});
+  palette[1] = {230, 40, 40};    // missing
+  palette[2] = {170, 90, 220};   // unobservable
+  palette[3] = {40, 210, 220};   // extra beside a truth surface
+  palette[4] = {40, 80, 240};    // extra away from any
+  palette[5] = {245, 205, 30};   // wrong class
+  palette[6] = {150, 150, 150};  // right
+  return palette;
+}
+
 struct SceneLayers::Impl {
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkPolyData> cloud;

@@ -22,6 +22,9 @@ using Palette = std::array<Rgb, 256>;
 Palette occupancy_palette(const Ontology& ontology);
 // same grey, missing red, extra blue, other class yellow (core/metrics/grid_diff.h)
 Palette difference_palette();
+// right grey, missing red, unobservable violet, extra beside cyan, extra away
+// blue, wrong class yellow (core/metrics/error_causes.h)
+Palette error_cause_palette();
 
 class SceneLayers {
  public:

@@ -4,6 +4,7 @@
 
 #include "app/studio/label_editor.h"
 #include "app/studio/session/studio_session.h"
+#include "core/metrics/error_causes.h"
 #include "core/metrics/grid_diff.h"
 #include "core/ontology/ontology.h"
 
@@ -85,6 +86,41 @@ class DifferenceVoxels : public VoxelLayer {
   }
 };
 
+// Where each kind of error of the generated labels lives (eval --causes).
+class CauseVoxels : public VoxelLayer {
+ public:
+  VoxelSource source() const override { return VoxelSource::Causes; }
+  QString id() const override { return "causes"; }
+  QString name() const override {
+    return tr("Voxels: error &causes, labels against truth (missing red, unobservable violet, extra cyan beside / "
+              "blue away, wrong class yellow)");
+  }
+  QKeySequence key() const override { return QKeySequence(Qt::SHIFT | Qt::Key_D); }
+  bool shows_kinds() const override { return true; }
+  bool shows_causes() const override { return true; }
+  LayerView build(const LayerInputs& in) const override {
+    const auto truth = in.session.read_grid(VoxelSource::Truth);
+    const auto labels = in.session.read_grid(VoxelSource::Labels);
+    if (!truth || !labels) return {{}, tr("the error causes need both the synthetic truth and a labels folder"), {}};
+    const std::vector<uint8_t>* observed = truth->mask("mask_lidar");
+    if (!observed) return {{}, tr("the truth has no mask_lidar (the synthetic world's truth has): no causes"), {}};
+    OccupancyGrid causes(truth->dims());
+    causes.labels() = error_cause_grid(*truth, *labels, *observed);
+    std::array<size_t, kErrorCauseCount> count{};
+    for (uint8_t c : causes.labels()) ++count[c];
+    LayerView view{std::move(causes), {}, {}};
+    view.status = tr("labels against truth: %1 right, %2 missing, %3 unobservable, %4 extra beside, %5 extra away, "
+                     "%6 wrong class")
+                      .arg(count[static_cast<int>(ErrorCause::kRight)])
+                      .arg(count[static_cast<int>(ErrorCause::kMissing)])
+                      .arg(count[static_cast<int>(ErrorCause::kUnobservable)])
+                      .arg(count[static_cast<int>(ErrorCause::kExtraBeside)])
+                      .arg(count[static_cast<int>(ErrorCause::kExtraAway)])
+                      .arg(count[static_cast<int>(ErrorCause::kWrongClass)]);
+    return view;
+  }
+};
+
 class EditVoxels : public VoxelLayer {
  public:
   VoxelSource source() const override { return VoxelSource::Edits; }
@@ -159,6 +195,7 @@ const std::vector<std::unique_ptr<VoxelLayer>>& voxel_layers() {
     all.push_back(std::make_unique<TruthVoxels>());
     all.push_back(std::make_unique<LabelVoxels>());
     all.push_back(std::make_unique<DifferenceVoxels>());
+    all.push_back(std::make_unique<CauseVoxels>());
     all.push_back(std::make_unique<NoVoxels>());
     all.push_back(std::make_unique<EditVoxels>());
     all.push_back(std::make_unique<PredictionVoxels>());

@@ -24,7 +24,9 @@ class StudioSession;
 // Prediction: OFFOcc's grid of the scan; PredictionDiff: it against the ground
 // truth (the labels folder, else the synthetic truth): true positive, false
 // negative, false positive, wrong class.
-enum class VoxelSource { None, Labels, Truth, Difference, Edits, Prediction, PredictionDiff };
+// Causes: the labels' wrong voxels by cause (core/metrics/error_causes.h),
+// with the synthetic truth.
+enum class VoxelSource { None, Labels, Truth, Difference, Edits, Prediction, PredictionDiff, Causes };
 
 // What a layer may read when it builds.
 struct LayerInputs {
@@ -50,6 +52,8 @@ class VoxelLayer {
   virtual QKeySequence key() const = 0;
   // true: labels are kinds of a difference (the difference palette, no class filter).
   virtual bool shows_kinds() const { return false; }
+  // true (with shows_kinds): the kinds are error causes (their palette).
+  virtual bool shows_causes() const { return false; }
   // Throws DataError / std::exception on unreadable input; the caller reports it.
   virtual LayerView build(const LayerInputs& in) const = 0;
 };
