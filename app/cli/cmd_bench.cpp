@@ -63,6 +63,7 @@ struct AccuracyOptions {
   int worlds = 3;
   uint64_t first_seed = 101;
   std::vector<int> windows{80, 200, 400};
+  std::vector<std::string> settings{"paper", "single", "size"};
   double cell_ground = 0.15, cell_non_ground = 0.08;
   std::optional<std::filesystem::path> table;
 };
@@ -82,7 +83,10 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   char name[96];
   std::snprintf(name, sizeof name, "c2f, cell %.3g / %.3g m", o.cell_ground, o.cell_non_ground);
   by_size.name = name;
-  return {paper, single, by_size};
+  std::vector<AccuracySetting> chosen;
+  for (const std::string& name : o.settings)
+    chosen.push_back(name == "paper" ? paper : name == "single" ? single : by_size);
+  return chosen;
 }
 
 // One world of `scans` scans (its observed mask over the same window), kept for reruns.
@@ -135,6 +139,7 @@ void run_accuracy(const AccuracyOptions& o) {
         std::printf("world seed %llu, %d scans, %s: IoU %.2f / mIoU %.2f, observed %.2f / %.2f, %.1f s\n",
                     static_cast<unsigned long long>(seed), o.windows[n], settings[s].name.c_str(), 100 * cell.iou.back(),
                     100 * cell.miou.back(), 100 * cell.iou_observed.back(), 100 * cell.miou_observed.back(), r.seconds);
+        std::fflush(stdout);  // beside the progress bar on stderr
       }
     }
   std::ostringstream table;
@@ -174,6 +179,8 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--first-seed", a->first_seed, "seed of the first world")->capture_default_str();
   accuracy->add_option("--windows", a->windows, "window lengths in scans (one world of each length per seed)")
       ->check(CLI::PositiveNumber)->delimiter(',')->capture_default_str();
+  accuracy->add_option("--settings", a->settings, "rows: paper (c2f, depths 8 / 10), single (depth 10), size (c2f by cell size)")
+      ->check(CLI::IsMember({"paper", "single", "size"}))->delimiter(',')->capture_default_str();
   accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--cell-non-ground", a->cell_non_ground, "its finest non-ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--table", a->table, "also write the table (markdown) to this file");
