@@ -10,6 +10,9 @@ normal_k: 50                # neighbours for normals (k = 20 leaves 21 % of grou
 depth_ground: 8             # paper: 8
 depth_non_ground: 10        # paper: 13; depth 10 scored the same against the truth at a third of the time
 depth_single: 10            # SurroundOcc's baseline: 10–11
+cell_ground: 0              # > 0: finest Poisson cell (m); the depth follows the window's extent instead of depth_ground
+cell_non_ground: 0          # the same for the non-ground mesh (replaces depth_non_ground)
+cell_single: 0              # and for single mode (replaces depth_single)
 trim: both                  # distance | density | both | none (both scored best against the truth)
 trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
 trim_distance_non_ground: 0.15

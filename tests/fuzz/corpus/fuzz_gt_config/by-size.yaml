@@ -1,0 +1,3 @@
+mode: c2f
+cell_ground: 0.2
+cell_non_ground: 0.1
