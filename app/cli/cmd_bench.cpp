@@ -128,7 +128,7 @@ void run_accuracy(const AccuracyOptions& o) {
         EvalOptions eval;
         eval.grid = config.grid;
         const EvalResult all = evaluate_folders(sequence / synth::kTruthDir, out, eval, ontology, progress);
-        eval.mask = "mask_lidar";
+        eval.mask = kObservedMask;
         const EvalResult observed = evaluate_folders(sequence / synth::kTruthDir, out, eval, ontology, progress);
         AccuracyCell& cell = cells[n][s];
         cell.iou.push_back(all.matrix.geometry_iou());

@@ -23,6 +23,8 @@ enum class ErrorCause : uint8_t {
   kRight = 6,        // both occupied, same class (not an error; the studio draws it grey)
 };
 inline constexpr int kErrorCauseCount = 7;
+// The truth's "the LiDAR saw this voxel" mask the causes need (core/synth/truth.h writes it).
+inline constexpr const char* kObservedMask = "mask_lidar";
 const char* error_cause_name(ErrorCause cause);  // "missing", "unobservable", ...
 
 // One cause per voxel (kNone where both are empty), C order like the grids. `observed` is the truth's

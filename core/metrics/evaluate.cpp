@@ -46,9 +46,6 @@ std::map<std::string, fs::path> grid_files(const fs::path& dir, const std::optio
   return files;
 }
 
-// The truth's "the LiDAR saw this voxel" mask (core/synth/truth.h).
-constexpr const char* kObservedMask = "mask_lidar";
-
 std::string percent(double v) {
   if (std::isnan(v)) return "   -  ";
   char buf[16];
