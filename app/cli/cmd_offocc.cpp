@@ -1,6 +1,8 @@
 // wildocc train / infer / baseline: OFFOcc (paper §IV) on LibTorch.
 #include <cstdio>
+#include <functional>
 #include <optional>
+#include <set>
 
 #include "app/cli/commands.h"
 #include "core/formats/occupancy_convert.h"
@@ -43,7 +45,8 @@ struct TrainCli {
   std::optional<std::string> teacher, camera, init, labels_format;
   std::optional<int> resnet;
   std::optional<int> epochs, batch;
-  bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, resume = false, quiet = false;
+  bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, no_ego_prior = false;
+  bool resume = false, quiet = false;
   int threads = 0;
   unsigned seed = 1;
   std::optional<double> class_weight_power;
@@ -58,6 +61,7 @@ void run_train(const TrainCli& o) {
   if (o.no_temporal) t.config.temporal = false;
   if (o.no_lidar_skip) t.config.lidar_skip = false;
   if (o.no_learned_copy_start) t.config.learned_copy_start = false;
+  if (o.no_ego_prior) t.config.camera_ego_prior = false;
   t.seed = o.seed;
   if (o.class_weight_power) t.config.class_weight_power = *o.class_weight_power;
   if (o.resnet) t.config.resnet_depth = *o.resnet;
@@ -86,7 +90,7 @@ void run_train(const TrainCli& o) {
 }
 
 struct AblationRow {
-  std::string name;
+  std::string key, name;
   std::vector<double> iou, miou;  // per seed
 };
 
@@ -108,12 +112,54 @@ std::vector<AblationRow> baseline_rows(const TrainCli& a, const DataSource& val,
     const std::filesystem::path pred = out / (r ? "copy_learned_pred" : "copy_grass_pred");
     write_lidar_copy(val, r, grid, pred, progress);
     const auto [iou, miou] = score_folder(val, pred, progress);
-    rows.push_back({r ? "LiDAR copy (learned labels)" : "LiDAR copy (grass)", {iou}, {miou}});
+    rows.push_back({r ? "copy_learned" : "copy_grass", r ? "LiDAR copy (learned labels)" : "LiDAR copy (grass)", {iou}, {miou}});
   }
   write_ego_prior(val, learn_ego_prior(sources(a.train), grid, a.max_train, progress), grid, out / "prior_pred");
   const auto [iou, miou] = score_folder(val, out / "prior_pred", progress);
-  rows.push_back({"ego prior (no sensor)", {iou}, {miou}});
+  rows.push_back({"prior", "ego prior (no sensor)", {iou}, {miou}});
   return rows;
+}
+
+// The ablation's models, in training order: a row's teacher and camera
+// weights come from rows above it, trained with the same seed.
+struct AblationSetting {
+  const char* key;
+  const char* name;
+  const char* modality;
+  bool temporal = true, distill = false, ego_prior = true;
+  const char* teacher = nullptr;  // key of the LiDAR row (distillation, or fusion's LiDAR weights)
+  const char* camera = nullptr;   // key of the camera row (fusion)
+};
+const AblationSetting kAblationSettings[] = {
+    {"L_t", "L, temporal", "lidar"},
+    {"L_nt", "L, no temporal", "lidar", false},
+    {"C_td", "C, temporal + distillation", "camera", true, true, true, "L_t"},
+    {"C_t", "C, temporal, no distillation", "camera", true, false},
+    {"C_td_np", "C, t + d, no ego-prior start", "camera", true, true, false, "L_t"},
+    {"M", "M, from L and C (t + d)", "fusion", true, false, true, "L_t", "C_td"},
+};
+
+const AblationSetting* ablation_setting(const std::string& key) {
+  for (const AblationSetting& s : kAblationSettings)
+    if (key == s.key) return &s;
+  return nullptr;
+}
+
+// The requested rows and the rows they need, in training order.
+std::vector<const AblationSetting*> ablation_plan(const std::vector<std::string>& keys) {
+  std::set<std::string> wanted;
+  std::function<void(const std::string&)> want = [&](const std::string& key) {
+    const AblationSetting* s = ablation_setting(key);
+    if (!s) throw Error("unknown ablation row '" + key + "'");
+    wanted.insert(key);
+    if (s->teacher) want(s->teacher);
+    if (s->camera) want(s->camera);
+  };
+  for (const std::string& key : keys) want(key);
+  std::vector<const AblationSetting*> plan;
+  for (const AblationSetting& s : kAblationSettings)
+    if (wanted.count(s.key)) plan.push_back(&s);
+  return plan;
 }
 
 void print_ablation(const std::vector<AblationRow>& rows, const std::string& config, int seeds) {
@@ -129,47 +175,51 @@ void print_ablation(const std::vector<AblationRow>& rows, const std::string& con
     std::printf("%-32s %16s %16s  %s\n", r.name.c_str(), format_spread(seed_spread(r.iou), 100).c_str(),
                 format_spread(seed_spread(r.miou), 100).c_str(), per_seed.c_str());
   }
-  // Which differences are larger than the seeds' scatter: each model row against the learned copy, and the two ablations.
-  const auto compare = [&](const AblationRow& x, const AblationRow& y) {
-    for (const auto& [what, xs, ys] : {std::tuple("IoU", x.iou, y.iou), std::tuple("mIoU", x.miou, y.miou)}) {
+  // Which differences are larger than the seeds' scatter: each model against
+  // its trivial baseline, and each ablation against the row it changes.
+  const auto row = [&](const std::string& key) -> const AblationRow* {
+    for (const AblationRow& r : rows)
+      if (r.key == key) return &r;
+    return nullptr;
+  };
+  const auto compare = [&](const std::string& xkey, const std::string& ykey) {
+    const AblationRow *x = row(xkey), *y = row(ykey);
+    if (!x || !y) return;
+    for (const auto& [what, xs, ys] : {std::tuple("IoU", x->iou, y->iou), std::tuple("mIoU", x->miou, y->miou)}) {
       const SeedSpread sx = seed_spread(xs), sy = seed_spread(ys);
-      std::printf("  %s vs %s: %s %+.2f (%s)\n", x.name.c_str(), y.name.c_str(), what, 100 * (sx.mean - sy.mean),
+      std::printf("  %s vs %s: %s %+.2f (%s)\n", x->name.c_str(), y->name.c_str(), what, 100 * (sx.mean - sy.mean),
                   exceeds_spread(sx, sy) ? "exceeds the spread" : "within the spread");
     }
   };
-  // rows: 0 copy (grass), 1 copy (learned), 2 ego prior, 3 L t, 4 L nt, 5 C t + d, 6 C t.
   std::printf("\n");
-  compare(rows[3], rows[1]);
-  compare(rows[4], rows[1]);
-  compare(rows[5], rows[2]);
-  compare(rows[6], rows[2]);
-  compare(rows[3], rows[4]);
-  compare(rows[5], rows[6]);
+  for (const char* key : {"L_t", "L_nt"}) compare(key, "copy_learned");
+  for (const char* key : {"C_td", "C_t", "C_td_np"}) compare(key, "prior");
+  compare("L_t", "L_nt");
+  compare("C_td", "C_t");
+  compare("C_td", "C_td_np");
+  compare("M", "L_t");
 }
 
-void run_ablate(const TrainCli& a, int seeds) {
+void run_ablate(const TrainCli& a, int seeds, const std::vector<std::string>& keys) {
   const std::filesystem::path out = a.out;
-  struct Setting {
-    const char* name;
-    const char* modality;
-    bool temporal, distill;
-  };
-  const Setting settings[] = {{"L, temporal", "lidar", true, false}, {"L, no temporal", "lidar", false, false},
-                              {"C, temporal + distillation", "camera", true, true}, {"C, temporal, no distillation", "camera", true, false}};
+  const std::vector<const AblationSetting*> plan = ablation_plan(keys);
   const DataSource val = DataSource::parse(a.val.front());
   TerminalProgress progress(!a.quiet);
   std::vector<AblationRow> rows = baseline_rows(a, val, progress);
-  for (const Setting& s : settings) {
-    AblationRow row{s.name, {}, {}};
+  const auto folder = [&](const char* key, const std::string& suffix) { return (out / key).string() + suffix; };
+  for (const AblationSetting* s : plan) {
+    AblationRow row{s->key, s->name, {}, {}};
     for (int seed = 1; seed <= seeds; ++seed) {
       const std::string suffix = seeds > 1 ? "_s" + std::to_string(seed) : "";
       TrainCli t = a;
-      t.modality = s.modality;
-      t.no_temporal = !s.temporal;
-      t.no_distill = !s.distill;
+      t.modality = s->modality;
+      t.no_temporal = !s->temporal;
+      t.no_distill = !s->distill;
+      t.no_ego_prior = !s->ego_prior;
       t.seed = static_cast<unsigned>(seed);
-      t.out = (out / std::string(s.name).substr(0, 1)).string() + (s.temporal ? "_t" : "_nt") + (s.distill ? "_d" : "") + suffix;
-      if (s.distill) t.teacher = (out / "L_t").string() + suffix;
+      t.out = folder(s->key, suffix);
+      if (s->teacher) t.teacher = folder(s->teacher, suffix);
+      if (s->camera) t.camera = folder(s->camera, suffix);
       t.quiet = true;
       run_train(t);
       const std::filesystem::path pred = t.out + "_pred";
@@ -207,6 +257,7 @@ void add_offocc(CLI::App& app) {
   train->add_flag("--no-lidar-skip", t->no_lidar_skip, "no full-resolution LiDAR path to the logits (ablation)");
   train->add_flag("--no-learned-copy-start", t->no_learned_copy_start,
                   "start the LiDAR skip's per-layer offsets at 0, not at the training labels' log-frequencies (ablation)");
+  train->add_flag("--no-ego-prior", t->no_ego_prior, "camera: no per-voxel offsets started at the ego prior (ablation)");
   train->add_option("--seed", t->seed, "seed of the weights' initialisation and the scan order");
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));
@@ -302,12 +353,14 @@ void add_offocc(CLI::App& app) {
   });
 
   // The paper's ablation rows on one command: temporal alignment on/off
-  // (LiDAR) and distillation on/off (camera, from the LiDAR model of the same
-  // seed), each trained with seeds 1..N and shown as mean ± sample std, below
-  // the strongest trivial baseline of the LiDAR input (the copy).
+  // (LiDAR), distillation and the ego-prior start on/off (camera, from the
+  // LiDAR model of the same seed) and the fusion, each trained with seeds 1..N
+  // and shown as mean ± sample std, below the strongest trivial baselines of
+  // each input (the LiDAR copy, the ego prior).
   auto a = std::make_shared<TrainCli>();
   auto seeds = std::make_shared<int>(1);
-  auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal on/off, distillation on/off) over seeds, score them on the eval data, print the table");
+  auto rows = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"L_t", "L_nt", "C_td", "C_t", "C_td_np", "M"});
+  auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal, distillation, ego-prior start, fusion) over seeds, score them on the eval data, print the table");
   ablate->add_option("--train", a->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
   ablate->add_option("--val", a->val, "evaluation data: SEQ:LABELS (one)")->required()->expected(1);
   ablate->add_option("--config", a->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
@@ -318,7 +371,11 @@ void add_offocc(CLI::App& app) {
   ablate->add_option("--max-val-scans", a->max_val, "validation scans during training (0: all)");
   ablate->add_option("--threads", a->threads, "torch threads (0: all cores)");
   ablate->add_flag("--quiet", a->quiet, "no progress bar");
-  ablate->callback([a, seeds] { run_ablate(*a, *seeds); });
+  ablate->add_option("--rows", *rows, "rows to train (and the rows they need): L_t L_nt C_td C_t C_td_np M")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"L_t", "L_nt", "C_td", "C_t", "C_td_np", "M"}))
+      ->capture_default_str();
+  ablate->callback([a, seeds, rows] { run_ablate(*a, *seeds, *rows); });
 #else
   for (const char* name : {"train", "infer", "baseline", "ablate"})
     app.add_subcommand(name, "OFFOcc (this build has no LibTorch: install libtorch-dev and rebuild)")->callback([] {

@@ -145,11 +145,30 @@ EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& g
   }
   prior.labels.assign(voxels, kEmpty);
   for (size_t v = 0; v < voxels; ++v) {
+    per_class[v * classes + kEmpty] = static_cast<uint32_t>(labelled_scans) - occupied[v];
     if (occupied[v] < best_count) continue;
-    const uint32_t* c = &per_class[v * classes];
-    prior.labels[v] = static_cast<uint8_t>(std::max_element(c, c + classes) - c);
+    const uint32_t* c = &per_class[v * classes + 1];
+    prior.labels[v] = static_cast<uint8_t>(std::max_element(c, c + classes - 1) - c + 1);
   }
+  prior.class_counts = std::move(per_class);
+  prior.classes = classes;
+  prior.scans = labelled_scans;
   return prior;
+}
+
+std::vector<float> ego_prior_logits(const EgoPrior& prior, int classes) {
+  const size_t k = static_cast<size_t>(classes), voxels = prior.labels.size();
+  // Half a scan of every class in every voxel, so no offset is -infinity.
+  const double smoothing = 0.5, total = static_cast<double>(prior.scans) + smoothing * static_cast<double>(prior.classes);
+  const float floor = static_cast<float>(std::log(smoothing / total));
+  const double t = std::clamp(prior.threshold, 1.0 / 64, 63.0 / 64);
+  const auto empty_shift = static_cast<float>(std::log(t / (1 - t)));
+  std::vector<float> logits(k * voxels, floor);
+  for (size_t c = 0; c < std::min(k, prior.classes); ++c)
+    for (size_t v = 0; v < voxels; ++v)
+      logits[c * voxels + v] = static_cast<float>(std::log((prior.class_counts[v * prior.classes + c] + smoothing) / total));
+  for (size_t v = 0; v < voxels; ++v) logits[kEmpty * voxels + v] += empty_shift;
+  return logits;
 }
 
 size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid, const fs::path& out) {

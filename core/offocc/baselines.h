@@ -48,8 +48,17 @@ size_t write_lidar_copy(const DataSource& source, const LidarCopyRule* rule, con
 struct EgoPrior {
   std::vector<uint8_t> labels;  // grid.voxel_count(), C order
   double threshold = 0, train_iou = 0;
+  // Per voxel and class, the training scans that had it (class 0: empty or
+  // ignored), voxel-major; the camera model starts from them.
+  std::vector<uint32_t> class_counts;
+  size_t classes = 0, scans = 0;
 };
 EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& grid, size_t max_scans, Progress& progress);
+// The prior as logit offsets [classes][voxels] (class-major, the layout of a
+// [1, K, X, Y, Z] tensor): smoothed log-frequencies, with "empty" lowered by
+// the threshold's odds so that a voxel of one occupied class wins where the
+// prior marks it occupied. Classes past `classes` get the floor.
+std::vector<float> ego_prior_logits(const EgoPrior& prior, int classes);
 // Writes the prior as OUT/NNNNNN.npy for every scan of `source`.
 size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid,
                        const std::filesystem::path& out);

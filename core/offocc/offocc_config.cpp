@@ -41,7 +41,7 @@ OffoccConfig OffoccConfig::named(const std::string& name) {
 #define WILDOCC_OFFOCC_FIELDS(X)                                                                                  \
   X(name) X(grid) X(volume_stride) X(num_classes) X(resnet_depth) X(resnet_width) X(image_height) X(image_width) \
   X(fpn_channels) X(context_channels) X(depth_min) X(depth_max) X(depth_step) X(sweeps) X(voxel_channels)       \
-  X(lidar_skip) X(learned_copy_start)                                                                           \
+  X(lidar_skip) X(learned_copy_start) X(camera_ego_prior)                                                       \
   X(temporal) X(temporal_frames) X(temporal_spacing) X(lambda_distill) X(depth_weight) X(lovasz_weight) X(lr)   \
   X(class_weight_power)   \
   X(weight_decay) X(epochs) X(batch)
@@ -87,7 +87,8 @@ void check_sizes(const OffoccConfig& c) {
 OffoccConfig OffoccConfig::from_json(const std::string& text) {
   const auto j = nlohmann::json::parse(text);
   OffoccConfig c;
-  c.lidar_skip = false;  // checkpoints from before the skip have no such field, nor its weights
+  c.lidar_skip = false;        // checkpoints from before the skip have no such field, nor its weights
+  c.camera_ego_prior = false;  // nor those from before the camera's prior
 #define X(f) \
   if (j.contains(#f)) j.at(#f).get_to(c.f);
   WILDOCC_OFFOCC_FIELDS(X)

@@ -24,6 +24,7 @@ struct OffoccConfig {
   int voxel_channels = 16;                // C of both volumes
   bool lidar_skip = true;                 // full-resolution LiDAR path to the logits (docs/offocc.md)
   bool learned_copy_start = true;         // its per-layer offsets start at the training labels' log-frequencies
+  bool camera_ego_prior = true;           // camera model: per-voxel logit offsets that start as the ego prior (docs/offocc.md)
   // Spatio-temporal alignment
   bool temporal = true;
   int temporal_frames = 3;                // k previous frames

@@ -24,6 +24,7 @@
 #include "core/formats/occupancy_io.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/metrics/confusion.h"
+#include "core/offocc/baselines.h"
 #include "core/offocc/checkpoint_set.h"
 #include "core/ontology/ontology.h"
 #include "core/offocc/model/losses.h"
@@ -289,6 +290,18 @@ void start_as_the_learned_copy(OffoccModel& model, const OffoccDataset& train, c
   offsets->copy_(prior.to(offsets->device()));  // the caller checked it exists
 }
 
+// The camera model's per-voxel offsets start as the ego prior learned from
+// (at most `scans` of) the training labels: `wildocc baseline prior`'s grid.
+void start_as_the_ego_prior(OffoccModel& model, const std::vector<DataSource>& train, const GridSpec& grid,
+                            const OffoccConfig& c, size_t scans, Progress& progress) {
+  const EgoPrior prior = learn_ego_prior(train, grid, scans, progress);
+  const std::vector<float> logits = ego_prior_logits(prior, c.num_classes);
+  torch::NoGradGuard no_grad;
+  torch::Tensor* offsets = model->named_parameters(false).find("ego_prior");  // the caller checked it exists
+  if (offsets->numel() != static_cast<int64_t>(logits.size())) throw Error("the ego prior was learned on another grid than the model's");
+  offsets->copy_(torch::tensor(logits).reshape(offsets->sizes()).to(offsets->device()));
+}
+
 std::vector<EpochLog> read_log(const fs::path& file) {
   std::vector<EpochLog> epochs;
   std::ifstream in(file);
@@ -336,6 +349,12 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const bool resuming = o.resume && fs::exists(o.out / "checkpoint.json");
   if (c.learned_copy_start && !resuming && model->named_parameters(false).contains("height_prior"))
     start_as_the_learned_copy(model, train_set, c, 50);
+  if (c.camera_ego_prior && !resuming && model->named_parameters(false).contains("ego_prior"))
+    start_as_the_ego_prior(model, o.train, grid, c, 50, progress);
+  // The fusion takes the camera's weights first and the LiDAR's last, so the
+  // names both have (the head) come from the LiDAR model: the camera's head
+  // is a correction to its ego prior, which the fusion has not.
+  if (o.camera && modality == Modality::Fusion) copy_matching(*load_checkpoint(*o.camera, device).model, *model);
   std::optional<Loaded> teacher;
   if (o.teacher) {
     teacher = load_checkpoint(*o.teacher, device);
@@ -344,7 +363,6 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     teacher->model->eval();
     for (auto& p : teacher->model->parameters()) p.set_requires_grad(false);
   }
-  if (o.camera && modality == Modality::Fusion) copy_matching(*load_checkpoint(*o.camera, device).model, *model);
   if (o.init && copy_matching(*load_checkpoint(*o.init, device).model, *model) == 0)
     throw DataError(*o.init, "no parameter of this checkpoint matches the model (name and shape)");
   const bool distill = modality == Modality::Camera && o.distill && teacher;

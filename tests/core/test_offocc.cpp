@@ -281,6 +281,49 @@ class TestOffocc : public QObject {
     }
   }
 
+  // The camera model's start (issue 13: it learned to predict all empty):
+  // untrained, its logits are the ego prior's offsets, so it predicts the
+  // prior's grid whatever the image shows.
+  void an_untrained_camera_model_predicts_the_ego_prior() {
+    const GridSpec grid = GridSpec::paper_default();
+    const DataSource train{sequence_, labels_, std::nullopt};
+    SilentProgress quiet;
+    const EgoPrior prior = learn_ego_prior({train}, grid, 0, quiet);
+    TrainOptions o;
+    o.config = small_config();
+    // One step at lr 0 writes the checkpoint of the model as it starts
+    // (AdamW's decay is lr-scaled too, so nothing moves).
+    o.config.epochs = 1;
+    o.config.lr = 0;
+    o.max_train_scans = 1;
+    o.config.temporal = false;
+    o.modality = 1;
+    o.distill = false;
+    o.train = {train};
+    o.out = fs::path(tmp_.path().toStdString()) / "camera-start";
+    o.threads = 2;
+    train_offocc(o, quiet);
+    const fs::path out = fs::path(tmp_.path().toStdString()) / "camera-start-pred";
+    QCOMPARE(infer_offocc(o.out, DataSource{unseen_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
+    for (const char* scan : {"000000.npy", "000004.npy"}) {
+      const OccupancyGrid predicted = read_occupancy(out / scan, OccupancyFormat::WildOcc, grid, Ontology::default_ontology());
+      size_t occupied = 0, same_occupied = 0, same = 0;
+      for (size_t v = 0; v < predicted.size(); ++v) {
+        same += predicted.labels()[v] == prior.labels[v];
+        if (prior.labels[v] == kEmpty) continue;
+        ++occupied;
+        same_occupied += predicted.labels()[v] == prior.labels[v];
+      }
+      qInfo("%s: %zu of the prior's %zu occupied voxels, %zu of %zu voxels alike", scan, same_occupied, occupied, same,
+            predicted.size());
+      QVERIFY(occupied > 1000);
+      // Not every one: "empty" and a voxel's classes are weighed by smoothed
+      // counts, the prior by a count threshold; the two differ where classes share a voxel.
+      QVERIFY(same_occupied > 0.95 * double(occupied));
+      QVERIFY(same > 0.99 * double(predicted.size()));
+    }
+  }
+
   // Trained on one world, scored on another it never saw (issue 13): the
   // held-out loss falls by a margin that the same network with its head
   // zeroed misses, so the check fails for a model that does not learn. The

@@ -196,6 +196,19 @@ OffoccModelImpl::OffoccModelImpl(const OffoccConfig& config, Modality modality) 
     // logit offset per class and z layer, one for hit voxels and one for the rest.
     height_prior = register_parameter("height_prior", torch::zeros({2, config.num_classes, 1, 1, config.grid[2]}));
   }
+  // A camera sees no free space and no absolute position in the grid, and at
+  // 60 training steps it learned to predict almost all empty (2.98 geometry
+  // IoU against 26.29 for the fixed ego-frame prior, docs/offocc.md). So its
+  // logits get a per-voxel offset that the trainer starts at the ego prior,
+  // and the head's last layer starts at zero: the untrained camera model is
+  // the prior, and what it learns from the image is a correction to it.
+  if (modality == Modality::Camera && config.camera_ego_prior) {
+    ego_prior = register_parameter("ego_prior", torch::zeros({1, config.num_classes, config.grid[0], config.grid[1], config.grid[2]}));
+    torch::NoGradGuard no_grad;
+    auto* last = head[head->size() - 1]->as<nn::Conv3d>();
+    last->weight.zero_();
+    last->bias.zero_();
+  }
 }
 
 torch::Tensor OffoccModelImpl::lidar_volume(const ModelInput& input, torch::Tensor& full_resolution) {
@@ -247,6 +260,7 @@ ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
     out.logits = out.logits + lidar_skip->forward(torch::cat({lidar, lidar_full_resolution}, 1)) + hit * height_prior[0] +
                  (1 - hit) * height_prior[1];
   }
+  if (ego_prior.defined()) out.logits = out.logits + ego_prior;
   return out;
 }
 

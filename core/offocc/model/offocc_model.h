@@ -132,6 +132,7 @@ class OffoccModelImpl : public torch::nn::Module {
   torch::nn::Sequential head{nullptr};
   torch::nn::Conv3d lidar_skip{nullptr};  // full-resolution LiDAR features → logits (docs/offocc.md)
   torch::Tensor height_prior;             // [2, K, 1, 1, Z]: per-layer logit offsets, hit / not hit
+  torch::Tensor ego_prior;                // [1, K, X, Y, Z]: the camera model's per-voxel logit offsets
 };
 TORCH_MODULE(OffoccModel);
 
