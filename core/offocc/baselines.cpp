@@ -161,14 +161,16 @@ std::vector<float> ego_prior_logits(const EgoPrior& prior, int classes) {
   // Half a scan of every class in every voxel, so no offset is -infinity.
   const double smoothing = 0.5, total = static_cast<double>(prior.scans) + smoothing * static_cast<double>(prior.classes);
   const float floor = static_cast<float>(std::log(smoothing / total));
-  const double t = std::clamp(prior.threshold, 1.0 / 64, 63.0 / 64);
-  const auto empty_shift = static_cast<float>(std::log(t / (1 - t)));
   std::vector<float> logits(k * voxels, floor);
   for (size_t c = 0; c < std::min(k, prior.classes); ++c)
     for (size_t v = 0; v < voxels; ++v)
       logits[c * voxels + v] = static_cast<float>(std::log((prior.class_counts[v * prior.classes + c] + smoothing) / total));
-  for (size_t v = 0; v < voxels; ++v) logits[kEmpty * voxels + v] += empty_shift;
   return logits;
+}
+
+double ego_prior_empty_bias(const EgoPrior& prior) {
+  const double t = std::clamp(prior.threshold, 1.0 / 64, 63.0 / 64);
+  return std::log(t / (1 - t));
 }
 
 size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid, const fs::path& out) {

@@ -228,7 +228,7 @@ HeldOutScores validate(OffoccModel& model, const OffoccDataset& data, const Offo
     scores.loss += torch::nn::functional::cross_entropy(
                        logits, b.labels, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnoreLabel))
                        .item<double>();
-    accumulate(cm, b.labels, logits.argmax(1));
+    accumulate(cm, b.labels, model->labels(logits));
     ++scores.scans;
   }
   model->train();
@@ -291,7 +291,8 @@ void start_as_the_learned_copy(OffoccModel& model, const OffoccDataset& train, c
 }
 
 // The camera model's per-voxel offsets start as the ego prior learned from
-// (at most `scans` of) the training labels: `wildocc baseline prior`'s grid.
+// (at most `scans` of) the training labels, and its decision bias as the
+// prior's threshold: the untrained model predicts `wildocc baseline prior`'s grid.
 void start_as_the_ego_prior(OffoccModel& model, const std::vector<DataSource>& train, const GridSpec& grid,
                             const OffoccConfig& c, size_t scans, Progress& progress) {
   const EgoPrior prior = learn_ego_prior(train, grid, scans, progress);
@@ -300,6 +301,10 @@ void start_as_the_ego_prior(OffoccModel& model, const std::vector<DataSource>& t
   torch::Tensor* offsets = model->named_parameters(false).find("ego_prior");  // the caller checked it exists
   if (offsets->numel() != static_cast<int64_t>(logits.size())) throw Error("the ego prior was learned on another grid than the model's");
   offsets->copy_(torch::tensor(logits).reshape(offsets->sizes()).to(offsets->device()));
+  torch::Tensor* bias = model->named_buffers(false).find("decision_bias");
+  if (!bias) throw Error("this camera model has no decision bias");
+  bias->zero_();
+  (*bias)[0][kEmpty].fill_(ego_prior_empty_bias(prior));
 }
 
 std::vector<EpochLog> read_log(const fs::path& file) {
@@ -491,7 +496,7 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
     progress.check_cancelled();
     const Batch b = collate(load(data, {i}, l.config.temporal), l.config, device);
     const auto start = Clock::now();
-    const auto prediction = l.model->forward(b.input).logits.argmax(1).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+    const auto prediction = l.model->labels(l.model->forward(b.input).logits).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
     ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     write_prediction(out, data, i, grid, prediction.data_ptr<uint8_t>());
     ++r.scans;
@@ -526,7 +531,7 @@ OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence,
     if (data.scan_of(i) == scan) item = i;
   if (item == data.size()) throw Error("scan " + std::to_string(scan) + " has no image to predict from");
   const Batch b = collate(load(data, {item}, l.config.temporal), l.config, device);
-  const auto prediction = l.model->forward(b.input).logits.argmax(1).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+  const auto prediction = l.model->labels(l.model->forward(b.input).logits).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
   OccupancyGrid g(grid.dims);
   std::copy(prediction.data_ptr<uint8_t>(), prediction.data_ptr<uint8_t>() + g.size(), g.labels().begin());
   return g;

@@ -204,6 +204,12 @@ OffoccModelImpl::OffoccModelImpl(const OffoccConfig& config, Modality modality) 
   // the prior, and what it learns from the image is a correction to it.
   if (modality == Modality::Camera && config.camera_ego_prior) {
     ego_prior = register_parameter("ego_prior", torch::zeros({1, config.num_classes, config.grid[0], config.grid[1], config.grid[2]}));
+    // The losses train calibrated probabilities, and where the camera cannot
+    // tell, a voxel occupied a quarter of the time is "empty" by the argmax:
+    // trained with the prior's threshold inside its logits, the model learned
+    // it away (geometry IoU 24.4 and 21.9 on seeds 1 and 2 against the prior's
+    // 26.29). So the threshold is a decision bias, outside the losses.
+    decision_bias = register_buffer("decision_bias", torch::zeros({1, config.num_classes, 1, 1, 1}));
     torch::NoGradGuard no_grad;
     auto* last = head[head->size() - 1]->as<nn::Conv3d>();
     last->weight.zero_();
@@ -262,6 +268,10 @@ ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
   }
   if (ego_prior.defined()) out.logits = out.logits + ego_prior;
   return out;
+}
+
+torch::Tensor OffoccModelImpl::labels(const torch::Tensor& logits) const {
+  return (decision_bias.defined() ? logits + decision_bias : logits).argmax(1);
 }
 
 }  // namespace wildocc

@@ -117,6 +117,9 @@ class OffoccModelImpl : public torch::nn::Module {
  public:
   OffoccModelImpl(const OffoccConfig& config, Modality modality);
   ModelOutput forward(const ModelInput& input);
+  // Per-voxel labels [B, X, Y, Z] of forward's logits: their argmax after the
+  // decision bias (the camera model's; none elsewhere).
+  torch::Tensor labels(const torch::Tensor& logits) const;
   Modality modality() const { return modality_; }
   // The branch modules, for loading a teacher or a stage's weights.
   LidarBranch lidar_branch{nullptr};
@@ -133,6 +136,7 @@ class OffoccModelImpl : public torch::nn::Module {
   torch::nn::Conv3d lidar_skip{nullptr};  // full-resolution LiDAR features → logits (docs/offocc.md)
   torch::Tensor height_prior;             // [2, K, 1, 1, Z]: per-layer logit offsets, hit / not hit
   torch::Tensor ego_prior;                // [1, K, X, Y, Z]: the camera model's per-voxel logit offsets
+  torch::Tensor decision_bias;            // [1, K, 1, 1, 1]: added to the logits before the argmax, not in the losses
 };
 TORCH_MODULE(OffoccModel);
 
