@@ -186,6 +186,27 @@ class TestCli : public QObject {
       QVERIFY2(entry.path().filename().string().find(".tmp-") == std::string::npos, entry.path().c_str());
   }
 
+  // `ablate --rows M` trains M and the rows it starts from (L_t, C_td), no
+  // other, and prints M against L beside the baselines.
+  void ablate_trains_the_rows_asked_for_and_the_rows_they_need() {
+    const QString world = QString::fromStdString(path("ablworld").string());
+    QCOMPARE(run({"synth", "-q", "--out", world, "--scans", "4", "--columns", "512", "--image-size", "160x96"}).code, 0);
+    const QString seq = world + "/00000", gt = QString::fromStdString(path("ablgt").string());
+    QCOMPARE(run({"generate", "-q", seq, "--out", gt, "--depth-ground", "6", "--depth-non-ground", "7"}).code, 0);
+    const fs::path out = path("abl");
+    const Result r = run({"ablate", "--config", "tiny", "--train", seq + ":" + gt, "--val", seq + ":" + gt, "--epochs", "1",
+                          "--max-train-scans", "1", "--max-val-scans", "1", "--threads", "2", "--quiet", "--rows", "M",
+                          "--out", QString::fromStdString(out.string())});
+    QVERIFY2(r.code == 0, qPrintable(r.output));
+    for (const char* trained : {"L_t", "C_td", "M"}) QVERIFY2(fs::exists(out / trained / "checkpoint.json"), trained);
+    for (const char* skipped : {"L_nt", "C_t", "C_td_np"}) QVERIFY2(!fs::exists(out / skipped), skipped);
+    QVERIFY2(r.output.contains("ego prior (no sensor)") && r.output.contains("M, from L and C (t + d) vs L, temporal: mIoU"),
+             qPrintable(r.output));
+    const Result bad = run({"ablate", "--train", seq + ":" + gt, "--val", seq + ":" + gt, "--rows", "L_t,Q",
+                            "--out", QString::fromStdString(path("abl-bad").string())});
+    QVERIFY2(bad.code != 0 && bad.output.contains("Q") && !fs::exists(path("abl-bad")), qPrintable(bad.output));
+  }
+
   void generate_rejects_a_scan_without_a_pose() {
     test::write_small_sequence(path("nopose"), 3);
     test::write_bytes(path("nopose") / "poses.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 0\n");
