@@ -118,6 +118,7 @@ EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& g
     progress.advance(n + 1);
   }
   progress.end();
+  if (labelled_scans == 0) throw Error("the ego prior found no labelled scan to learn from");
   // Training IoU of "occupied where the count reaches t": one histogram of the counts gives every t.
   std::vector<uint64_t> voxels_with(labelled_scans + 1, 0), hits_with(labelled_scans + 1, 0);
   uint64_t all_hits = 0;
@@ -153,6 +154,7 @@ EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& g
   prior.class_counts = std::move(per_class);
   prior.classes = classes;
   prior.scans = labelled_scans;
+  prior.min_count = best_count;
   return prior;
 }
 
@@ -169,8 +171,12 @@ std::vector<float> ego_prior_logits(const EgoPrior& prior, int classes) {
 }
 
 double ego_prior_empty_bias(const EgoPrior& prior) {
-  const double t = std::clamp(prior.threshold, 1.0 / 64, 63.0 / 64);
-  return std::log(t / (1 - t));
+  // With ½ scan of smoothing, a voxel seen n times as one class has the odds
+  // (n + ½) / (S − n + ½) against empty: the bias is the odds at n = min_count − ½,
+  // between the least count the prior marks occupied and the one below it.
+  // (No voxel reached any count: min_count is S + 1, capped so the odds stay finite.)
+  const double s = static_cast<double>(prior.scans), n = std::min(static_cast<double>(prior.min_count), s + 0.5);
+  return std::log(n / (s - n + 1));
 }
 
 size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid, const fs::path& out) {

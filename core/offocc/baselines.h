@@ -52,15 +52,16 @@ struct EgoPrior {
   // ignored), voxel-major; the camera model starts from them.
   std::vector<uint32_t> class_counts;
   size_t classes = 0, scans = 0;
+  size_t min_count = 0;  // the least count of occupied scans that the prior marks occupied (the threshold's)
 };
 EgoPrior learn_ego_prior(const std::vector<DataSource>& train, const GridSpec& grid, size_t max_scans, Progress& progress);
 // The prior as logit offsets [classes][voxels] (class-major, the layout of a
 // [1, K, X, Y, Z] tensor): smoothed log-frequencies, so their softmax is each
 // voxel's class frequency. Classes past `classes` get the floor.
 std::vector<float> ego_prior_logits(const EgoPrior& prior, int classes);
-// The prior's threshold t as a decision bias on "empty": ln(t / (1 − t)), so
-// that the argmax of log-frequencies plus it marks occupied where P(occupied)
-// ≥ t, as the prior does (t clamped to 1/64 … 63/64).
+// The prior's threshold as a decision bias on "empty": the argmax of
+// ego_prior_logits with it marks a voxel of one class occupied exactly where
+// the prior does (voxels of several classes lean to empty).
 double ego_prior_empty_bias(const EgoPrior& prior);
 // Writes the prior as OUT/NNNNNN.npy for every scan of `source`.
 size_t write_ego_prior(const DataSource& source, const EgoPrior& prior, const GridSpec& grid,

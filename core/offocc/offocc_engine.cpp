@@ -324,8 +324,24 @@ std::vector<EpochLog> read_log(const fs::path& file) {
 
 }  // namespace
 
+// A resumed run keeps the architecture it was saved with: the optimizer's
+// state is per parameter, so a model built with another set cannot take it
+// (a run from before the camera's prior, resumed by a build that defaults it on).
+OffoccConfig with_the_saved_architecture(OffoccConfig c, const fs::path& out) {
+  const fs::path meta = out / "checkpoint.json";
+  try {
+    const OffoccConfig saved = OffoccConfig::from_json(nlohmann::json::parse(read_file(meta)).at("config").dump());
+    c.lidar_skip = saved.lidar_skip;
+    c.camera_ego_prior = saved.camera_ego_prior;
+  } catch (const std::exception& e) {
+    throw DataError(meta, e.what());
+  }
+  return c;
+}
+
 TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
-  const OffoccConfig& c = o.config;
+  const bool resuming = o.resume && fs::exists(o.out / "checkpoint.json");
+  const OffoccConfig c = resuming ? with_the_saved_architecture(o.config, o.out) : o.config;
   keep_large_allocations_on_the_heap();
   torch::manual_seed(o.seed);
   use_threads(o.threads);
@@ -351,7 +367,6 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   OffoccModel model(c, modality);
   model->to(device);
   // Not on --resume: the saved weights replace it below (a teacher or --init may still overwrite it).
-  const bool resuming = o.resume && fs::exists(o.out / "checkpoint.json");
   if (c.learned_copy_start && !resuming && model->named_parameters(false).contains("height_prior"))
     start_as_the_learned_copy(model, train_set, c, 50);
   if (c.camera_ego_prior && !resuming && model->named_parameters(false).contains("ego_prior"))

@@ -307,21 +307,33 @@ class TestOffocc : public QObject {
     QCOMPARE(infer_offocc(o.out, DataSource{unseen_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
     for (const char* scan : {"000000.npy", "000004.npy"}) {
       const OccupancyGrid predicted = read_occupancy(out / scan, OccupancyFormat::WildOcc, grid, Ontology::default_ontology());
-      size_t occupied = 0, same_occupied = 0, same = 0;
+      size_t occupied = 0, same_occupied = 0, predicted_occupied = 0, predicted_where_the_prior_is = 0;
       for (size_t v = 0; v < predicted.size(); ++v) {
-        same += predicted.labels()[v] == prior.labels[v];
-        if (prior.labels[v] == kEmpty) continue;
-        ++occupied;
-        same_occupied += predicted.labels()[v] == prior.labels[v];
+        const bool p = predicted.labels()[v] != kEmpty, q = prior.labels[v] != kEmpty;
+        predicted_occupied += p;
+        predicted_where_the_prior_is += p && q;
+        occupied += q;
+        same_occupied += q && predicted.labels()[v] == prior.labels[v];
       }
-      qInfo("%s: %zu of the prior's %zu occupied voxels, %zu of %zu voxels alike", scan, same_occupied, occupied, same,
-            predicted.size());
+      qInfo("%s: %zu of the prior's %zu occupied voxels alike; %zu predicted occupied, %zu of them where the prior is",
+            scan, same_occupied, occupied, predicted_occupied, predicted_where_the_prior_is);
       QVERIFY(occupied > 1000);
-      // Not every one: "empty" and a voxel's classes are weighed by smoothed
-      // counts, the prior by a count threshold; the two differ where classes share a voxel.
+      // Not every one: a voxel whose scans saw several classes leans to empty
+      // (the argmax weighs each class against empty, the prior their sum).
       QVERIFY(same_occupied > 0.95 * double(occupied));
-      QVERIFY(same > 0.99 * double(predicted.size()));
+      QVERIFY(predicted_where_the_prior_is > 0.99 * double(predicted_occupied));
     }
+    // A camera run from before the prior, resumed by this build (whose default
+    // has it): it goes on with the architecture it was saved with.
+    TrainOptions old = o;
+    old.config.camera_ego_prior = false;
+    old.out = fs::path(tmp_.path().toStdString()) / "camera-without-prior";
+    train_offocc(old, quiet);
+    old.config.camera_ego_prior = true;
+    old.config.epochs = 2;
+    old.resume = true;
+    QCOMPARE(train_offocc(old, quiet).epochs.size(), size_t(2));
+    QVERIFY(!nlohmann::json::parse(test::read_bytes(old.out / "checkpoint.json"))["config"]["camera_ego_prior"].get<bool>());
   }
 
   // Trained on one world, scored on another it never saw (issue 13): the
