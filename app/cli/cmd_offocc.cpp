@@ -359,7 +359,8 @@ void add_offocc(CLI::App& app) {
   // each input (the LiDAR copy, the ego prior).
   auto a = std::make_shared<TrainCli>();
   auto seeds = std::make_shared<int>(1);
-  auto rows = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"L_t", "L_nt", "C_td", "C_t", "C_td_np", "M"});
+  auto rows = std::make_shared<std::vector<std::string>>();
+  for (const AblationSetting& s : kAblationSettings) rows->push_back(s.key);
   auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal, distillation, ego-prior start, fusion) over seeds, score them on the eval data, print the table");
   ablate->add_option("--train", a->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
   ablate->add_option("--val", a->val, "evaluation data: SEQ:LABELS (one)")->required()->expected(1);
@@ -373,7 +374,7 @@ void add_offocc(CLI::App& app) {
   ablate->add_flag("--quiet", a->quiet, "no progress bar");
   ablate->add_option("--rows", *rows, "rows to train (and the rows they need): L_t L_nt C_td C_t C_td_np M")
       ->delimiter(',')
-      ->check(CLI::IsMember({"L_t", "L_nt", "C_td", "C_t", "C_td_np", "M"}))
+      ->check(CLI::IsMember(*rows))
       ->capture_default_str();
   ablate->callback([a, seeds, rows] { run_ablate(*a, *seeds, *rows); });
 #else

@@ -307,6 +307,26 @@ void start_as_the_ego_prior(OffoccModel& model, const std::vector<DataSource>& t
   (*bias)[0][kEmpty].fill_(ego_prior_empty_bias(prior));
 }
 
+// A resumed run keeps the architecture it was saved with: the optimizer's
+// state is per parameter, so a model built with another set cannot take it
+// (a run from before the camera's prior, resumed by a build that defaults it on).
+OffoccConfig with_the_saved_architecture(OffoccConfig c, const fs::path& out) {
+  const fs::path meta = out / "checkpoint.json";
+  try {
+    const OffoccConfig saved = OffoccConfig::from_json(nlohmann::json::parse(read_file(meta)).at("config").dump());
+    c.lidar_skip = saved.lidar_skip;
+    c.camera_ego_prior = saved.camera_ego_prior;
+  } catch (const std::exception& e) {
+    throw DataError(meta, e.what());
+  }
+  return c;
+}
+
+// One scan's labels [X, Y, Z] as bytes on the CPU, for writing.
+torch::Tensor predicted_labels(OffoccModel& model, const Batch& b) {
+  return model->labels(model->forward(b.input).logits).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+}
+
 std::vector<EpochLog> read_log(const fs::path& file) {
   std::vector<EpochLog> epochs;
   std::ifstream in(file);
@@ -323,21 +343,6 @@ std::vector<EpochLog> read_log(const fs::path& file) {
 }
 
 }  // namespace
-
-// A resumed run keeps the architecture it was saved with: the optimizer's
-// state is per parameter, so a model built with another set cannot take it
-// (a run from before the camera's prior, resumed by a build that defaults it on).
-OffoccConfig with_the_saved_architecture(OffoccConfig c, const fs::path& out) {
-  const fs::path meta = out / "checkpoint.json";
-  try {
-    const OffoccConfig saved = OffoccConfig::from_json(nlohmann::json::parse(read_file(meta)).at("config").dump());
-    c.lidar_skip = saved.lidar_skip;
-    c.camera_ego_prior = saved.camera_ego_prior;
-  } catch (const std::exception& e) {
-    throw DataError(meta, e.what());
-  }
-  return c;
-}
 
 TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const bool resuming = o.resume && fs::exists(o.out / "checkpoint.json");
@@ -511,7 +516,7 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
     progress.check_cancelled();
     const Batch b = collate(load(data, {i}, l.config.temporal), l.config, device);
     const auto start = Clock::now();
-    const auto prediction = l.model->labels(l.model->forward(b.input).logits).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+    const auto prediction = predicted_labels(l.model, b);
     ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     write_prediction(out, data, i, grid, prediction.data_ptr<uint8_t>());
     ++r.scans;
@@ -546,7 +551,7 @@ OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence,
     if (data.scan_of(i) == scan) item = i;
   if (item == data.size()) throw Error("scan " + std::to_string(scan) + " has no image to predict from");
   const Batch b = collate(load(data, {item}, l.config.temporal), l.config, device);
-  const auto prediction = l.model->labels(l.model->forward(b.input).logits).squeeze(0).to(torch::kCPU).to(torch::kByte).contiguous();
+  const auto prediction = predicted_labels(l.model, b);
   OccupancyGrid g(grid.dims);
   std::copy(prediction.data_ptr<uint8_t>(), prediction.data_ptr<uint8_t>() + g.size(), g.labels().begin());
   return g;
