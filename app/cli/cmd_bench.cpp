@@ -64,7 +64,7 @@ struct AccuracyOptions {
   uint64_t first_seed = 101;
   std::vector<int> windows{80, 200, 400};
   std::vector<std::string> settings{"paper", "single", "size"};
-  double cell_ground = 0.15, cell_non_ground = 0.08;
+  double cell_ground = 0.15, cell_non_ground = 0.08, tile = 0;
   std::optional<std::filesystem::path> table;
 };
 
@@ -80,8 +80,10 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   AccuracySetting by_size{"", GtConfig{}};
   by_size.config.cell_ground = o.cell_ground;
   by_size.config.cell_non_ground = o.cell_non_ground;
+  by_size.config.tile = o.tile;
   char name[96];
-  std::snprintf(name, sizeof name, "c2f, cell %.3g / %.3g m", o.cell_ground, o.cell_non_ground);
+  std::snprintf(name, sizeof name, o.tile > 0 ? "c2f, cell %.3g / %.3g m, tiles %.3g m" : "c2f, cell %.3g / %.3g m", o.cell_ground,
+                o.cell_non_ground, o.tile);
   by_size.name = name;
   std::vector<AccuracySetting> chosen;
   for (const std::string& name : o.settings)
@@ -183,6 +185,7 @@ void add_bench(CLI::App& app) {
       ->check(CLI::IsMember({"paper", "single", "size"}))->delimiter(',')->capture_default_str();
   accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--cell-non-ground", a->cell_non_ground, "its finest non-ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
+  accuracy->add_option("--tile", a->tile, "the by-size setting in XY tiles of this side, metres (0: one mesh each)")->check(CLI::Range(0.0, 100000.0))->capture_default_str();
   accuracy->add_option("--table", a->table, "also write the table (markdown) to this file");
   accuracy->callback([a] { run_accuracy(*a); });
 }

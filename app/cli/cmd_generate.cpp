@@ -21,7 +21,7 @@ struct GenerateOptions {
   std::optional<std::string> mode, vote, trim, voxelize;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
-  std::optional<double> cell_ground, cell_non_ground, cell_single;
+  std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin;
   bool save_intermediate = false, quiet = false, no_overwrite = false;
 };
 
@@ -40,6 +40,8 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.cell_ground) c.cell_ground = *o.cell_ground;
   if (o.cell_non_ground) c.cell_non_ground = *o.cell_non_ground;
   if (o.cell_single) c.cell_single = *o.cell_single;
+  if (o.tile) c.tile = *o.tile;
+  if (o.tile_margin) c.tile_margin = *o.tile_margin;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
@@ -51,8 +53,12 @@ void print_windows(const GenerateReport& r) {
   for (const auto& w : r.windows) {
     std::printf("window %zu-%zu: %zu points (%zu raw), %zu ground / %zu non-ground, %zu faces, peak %.2f GB\n", w.first,
                 w.last - 1, w.points, w.raw_points, w.ground_points, w.non_ground_points, w.faces, w.peak_rss_gb);
-    for (const auto& [mesh, depth] : w.depths)
-      std::printf("  %-22s depth %d, finest cell %.3f m\n", mesh.c_str(), depth.first, depth.second);
+    for (const auto& [mesh, depth] : w.depths) {
+      const auto tiles = w.tiles.find(mesh);
+      const size_t count = tiles == w.tiles.end() ? 1 : tiles->second;
+      std::printf("  %-22s depth %d, finest cell %.3f m%s\n", mesh.c_str(), depth.first, depth.second,
+                  count > 1 ? (" (deepest of " + std::to_string(count) + " tiles)").c_str() : "");
+    }
     for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
   }
 }
@@ -130,6 +136,10 @@ void add_generate(CLI::App& app) {
       ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--cell-single", o->cell_single, "finest Poisson cell in single mode, metres (replaces --depth-single)")
       ->check(CLI::Range(0.001, 10.0));
+  cmd->add_option("--tile", o->tile, "reconstruct each mesh in square XY tiles of this side, metres (default: one mesh)")
+      ->check(CLI::Range(1.0, 100000.0));
+  cmd->add_option("--tile-margin", o->tile_margin, "points of the neighbouring tiles each tile sees, metres (default 3)")
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
   cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");

@@ -112,8 +112,9 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const GtConfig& c,
   };
   auto run = [&](int want, int depth, double cell, double distance, const std::string& name) {
     auto [points, origins] = split(want);
-    PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell};
-    SurfaceResult r = reconstruct_surface(points, origins, s, name);
+    PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell, c.tile, c.tile_margin};
+    SurfaceResult r = reconstruct_tiled(points, origins, s, name);
+    report.tiles[name] = r.tiles;
     report.depths[name] = {r.depth, r.cell};
     report.seconds["normals"] += r.seconds_normals;
     report.seconds["poisson_" + name] += r.seconds_poisson;

@@ -34,6 +34,10 @@ struct GtConfig {
   // 0: the depth above. (Only written to the JSON when set, so the hash of a
   // depth-only config stays what it was.)
   double cell_ground = 0, cell_non_ground = 0, cell_single = 0;
+  // > 0: every mesh is reconstructed in square XY tiles of this side (metres),
+  // each with `tile_margin` metres of its neighbours' points (reconstruct.h);
+  // 0: one reconstruction per mesh. (In the JSON only when set.)
+  double tile = 0, tile_margin = 3.0;
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <fcntl.h>
 #include <unistd.h>
 #include <cstdio>
@@ -83,6 +84,12 @@ TriangleMesh filtered_mesh(const open3d::geometry::TriangleMesh& mesh, const std
   }
   return out;
 }
+
+Eigen::Vector3d face_centroid(const open3d::geometry::TriangleMesh& mesh, size_t f) {
+  const Eigen::Vector3i& tri = mesh.triangles_[f];
+  return (mesh.vertices_[static_cast<size_t>(tri[0])] + mesh.vertices_[static_cast<size_t>(tri[1])] +
+          mesh.vertices_[static_cast<size_t>(tri[2])]) / 3.0;
+}
 }  // namespace
 
 double estimated_poisson_bytes(size_t points, int depth) {
@@ -124,64 +131,202 @@ double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth) {
   return kPoissonScale * largest_extent(points) / std::ldexp(1.0, depth);
 }
 
-SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
-                                  const PoissonSettings& s, const std::string& what) {
-  if (points.size() < 50)
-    throw Error(what + ": only " + std::to_string(points.size()) + " points, too few for a surface (need 50)");
-  SurfaceResult result;
-  result.input_points = points.size();
-  result.depth = s.finest_cell > 0 ? depth_for_cell(points, s.finest_cell) : s.depth;
-  result.cell = cell_of_depth(points, result.depth);
-  result.estimated_bytes = estimated_poisson_bytes(points.size(), result.depth);
-  if (s.memory_cap_bytes > 0 && result.estimated_bytes > s.memory_cap_bytes)
-    throw Error(what + ": Poisson at depth " + std::to_string(result.depth) + " on " + std::to_string(points.size()) +
-                " points needs an estimated " + gigabytes(result.estimated_bytes) + ", above the memory cap of " +
-                gigabytes(s.memory_cap_bytes) + "; lower the depth, thin more, shorten the window or raise --memory-cap-gb");
-  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+namespace {
+open3d::geometry::PointCloud oriented_cloud(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
+                                            int normal_k) {
   open3d::geometry::PointCloud cloud;
   cloud.points_.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) cloud.points_[i] = points[i].cast<double>();
-
-  auto t = Clock::now();
-  cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(s.normal_k), /*fast_normal_computation=*/true);
+  cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(normal_k), /*fast_normal_computation=*/true);
   orient_toward_sensors(cloud, origins);
-  result.seconds_normals = seconds_since(t);
+  return cloud;
+}
 
-  t = Clock::now();
-  // Not a structured binding: clang 14 cannot capture one in the lambdas below.
-  auto poisson = [&] {
-    const QuietStdout quiet;
-    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(result.depth), 0, kPoissonScale);
-  }();
-  auto& mesh = std::get<0>(poisson);
-  auto& densities = std::get<1>(poisson);
-  result.seconds_poisson = seconds_since(t);
-  result.faces_untrimmed = mesh->triangles_.size();
+void check_enough_points(size_t count, const std::string& what) {
+  if (count < 50) throw Error(what + ": only " + std::to_string(count) + " points, too few for a surface (need 50)");
+}
 
-  t = Clock::now();
-  std::vector<uint8_t> keep(mesh->triangles_.size(), 1);
-  if (s.trim == "density" || s.trim == "both") {
+void check_memory(const SurfaceResult& r, const PoissonSettings& s, size_t points, const std::string& what) {
+  if (s.memory_cap_bytes > 0 && r.estimated_bytes > s.memory_cap_bytes)
+    throw Error(what + ": Poisson at depth " + std::to_string(r.depth) + " on " + std::to_string(points) + " points needs an estimated " +
+                gigabytes(r.estimated_bytes) + ", above the memory cap of " + gigabytes(s.memory_cap_bytes) +
+                "; lower the depth, thin more, shorten the window, tile it or raise --memory-cap-gb");
+}
+
+// Which faces survive the density quantile and the distance to the input points.
+std::vector<uint8_t> faces_to_keep(const open3d::geometry::TriangleMesh& mesh, const std::vector<double>& densities,
+                                   const std::vector<Eigen::Vector3f>& points, const PoissonSettings& s) {
+  std::vector<uint8_t> keep(mesh.triangles_.size(), 1);
+  if ((s.trim == "density" || s.trim == "both") && !densities.empty()) {
     std::vector<double> sorted = densities;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(s.density_quantile * (sorted.size() - 1)),
-                     sorted.end());
-    const double threshold = sorted[static_cast<size_t>(s.density_quantile * (sorted.size() - 1))];
+    const auto nth = static_cast<size_t>(s.density_quantile * static_cast<double>(sorted.size() - 1));
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(nth), sorted.end());
+    const double threshold = sorted[nth];
     for (size_t f = 0; f < keep.size(); ++f)
       for (int c = 0; c < 3; ++c)
-        if (densities[static_cast<size_t>(mesh->triangles_[f][c])] < threshold) keep[f] = 0;
+        if (densities[static_cast<size_t>(mesh.triangles_[f][c])] < threshold) keep[f] = 0;
   }
   if (s.trim == "distance" || s.trim == "both") {
     const PointIndex index(points);
     const float limit = static_cast<float>(s.trim_distance * s.trim_distance);
     tbb::parallel_for(size_t{0}, keep.size(), [&](size_t f) {
-      if (!keep[f]) return;
-      const Eigen::Vector3i& tri = mesh->triangles_[f];
-      const Eigen::Vector3d centroid = (mesh->vertices_[static_cast<size_t>(tri[0])] + mesh->vertices_[static_cast<size_t>(tri[1])] +
-                                        mesh->vertices_[static_cast<size_t>(tri[2])]) / 3.0;
-      if (index.nearest_squared_distance(centroid.cast<float>()) > limit) keep[f] = 0;
+      if (keep[f] && index.nearest_squared_distance(face_centroid(mesh, f).cast<float>()) > limit) keep[f] = 0;
     });
   }
-  result.mesh = filtered_mesh(*mesh, keep);
+  return keep;
+}
+
+// Poisson over `cloud` (points with oriented normals; `points` are the same
+// in float for the distance trim), then trimming; faces outside `inside` dropped.
+SurfaceResult poisson_trimmed(const open3d::geometry::PointCloud& cloud, const std::vector<Eigen::Vector3f>& points, int depth,
+                              const PoissonSettings& s, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+  SurfaceResult result;
+  result.input_points = points.size();
+  result.depth = depth;
+  result.cell = cell_of_depth(points, depth);
+  auto t = Clock::now();
+  // Not a structured binding: clang 14 cannot capture one in the lambdas below.
+  auto poisson = [&] {
+    const QuietStdout quiet;
+    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(depth), 0, kPoissonScale);
+  }();
+  const auto& mesh = *std::get<0>(poisson);
+  result.seconds_poisson = seconds_since(t);
+  result.faces_untrimmed = mesh.triangles_.size();
+
+  t = Clock::now();
+  std::vector<uint8_t> keep = faces_to_keep(mesh, std::get<1>(poisson), points, s);
+  if (inside)
+    for (size_t f = 0; f < keep.size(); ++f)
+      if (keep[f] && !inside(face_centroid(mesh, f))) keep[f] = 0;
+  result.mesh = filtered_mesh(mesh, keep);
   result.seconds_trim = seconds_since(t);
+  return result;
+}
+
+int chosen_depth(const std::vector<Eigen::Vector3f>& points, const PoissonSettings& s) {
+  return s.finest_cell > 0 ? depth_for_cell(points, s.finest_cell) : s.depth;
+}
+
+// One square XY tile: its own half-open core and the points within the margin around it.
+struct Tile {
+  double x0, y0, x1, y1;
+  std::vector<size_t> members;
+  bool in_core(const Eigen::Vector3d& p) const { return p.x() >= x0 && p.x() < x1 && p.y() >= y0 && p.y() < y1; }
+};
+
+std::vector<Tile> cut_into_tiles(const std::vector<Eigen::Vector3f>& points, double side, double margin) {
+  Eigen::Vector2d lo(points.front().x(), points.front().y()), hi = lo;
+  for (const auto& p : points) {
+    lo = lo.cwiseMin(Eigen::Vector2d(p.x(), p.y()));
+    hi = hi.cwiseMax(Eigen::Vector2d(p.x(), p.y()));
+  }
+  const auto count = [&](int axis) { return std::max(1, static_cast<int>(std::ceil((hi[axis] - lo[axis]) / side))); };
+  const int nx = count(0), ny = count(1);
+  std::vector<Tile> tiles;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      // The last row and column reach past the extent, so every point has a core.
+      const double x0 = i == 0 ? -HUGE_VAL : lo.x() + side * i, x1 = i == nx - 1 ? HUGE_VAL : lo.x() + side * (i + 1);
+      const double y0 = j == 0 ? -HUGE_VAL : lo.y() + side * j, y1 = j == ny - 1 ? HUGE_VAL : lo.y() + side * (j + 1);
+      tiles.push_back({x0, y0, x1, y1, {}});
+    }
+  for (size_t n = 0; n < points.size(); ++n) {
+    const double x = points[n].x(), y = points[n].y();
+    const int i0 = std::clamp(static_cast<int>(std::floor((x - margin - lo.x()) / side)), 0, nx - 1);
+    const int i1 = std::clamp(static_cast<int>(std::floor((x + margin - lo.x()) / side)), 0, nx - 1);
+    const int j0 = std::clamp(static_cast<int>(std::floor((y - margin - lo.y()) / side)), 0, ny - 1);
+    const int j1 = std::clamp(static_cast<int>(std::floor((y + margin - lo.y()) / side)), 0, ny - 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) tiles[static_cast<size_t>(j * nx + i)].members.push_back(n);
+  }
+  return tiles;
+}
+
+void append_mesh(TriangleMesh& into, const TriangleMesh& part) {
+  const auto offset = static_cast<uint32_t>(into.vertices.size());
+  into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
+  for (const auto& f : part.faces) into.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+}
+}  // namespace
+
+SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
+                                  const PoissonSettings& s, const std::string& what) {
+  check_enough_points(points.size(), what);
+  SurfaceResult estimate;
+  estimate.depth = chosen_depth(points, s);
+  estimate.estimated_bytes = estimated_poisson_bytes(points.size(), estimate.depth);
+  check_memory(estimate, s, points.size(), what);
+  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+  const auto t = Clock::now();
+  const open3d::geometry::PointCloud cloud = oriented_cloud(points, origins, s.normal_k);
+  const double seconds_normals = seconds_since(t);
+  SurfaceResult result = poisson_trimmed(cloud, points, estimate.depth, s, {});
+  result.seconds_normals = seconds_normals;
+  result.estimated_bytes = estimate.estimated_bytes;
+  return result;
+}
+
+SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
+                                const PoissonSettings& s, const std::string& what) {
+  if (!(s.tile > 0)) return reconstruct_surface(points, origins, s, what);
+  check_enough_points(points.size(), what);
+  if (!(s.tile_margin >= 0)) throw Error(what + ": the tile margin must not be negative");
+  std::vector<Tile> tiles = cut_into_tiles(points, s.tile, s.tile_margin);
+  std::vector<std::vector<Eigen::Vector3f>> tile_points(tiles.size());
+  SurfaceResult result;
+  result.input_points = points.size();
+  for (size_t n = 0; n < tiles.size(); ++n) {
+    for (size_t i : tiles[n].members) tile_points[n].push_back(points[i]);
+    if (tile_points[n].size() < 50) continue;
+    SurfaceResult estimate;
+    estimate.depth = chosen_depth(tile_points[n], s);
+    estimate.estimated_bytes = estimated_poisson_bytes(tile_points[n].size(), estimate.depth);
+    check_memory(estimate, s, tile_points[n].size(), what + " (a tile)");
+    result.estimated_bytes = std::max(result.estimated_bytes, estimate.estimated_bytes);
+  }
+  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+  const auto t = Clock::now();
+  const open3d::geometry::PointCloud all = oriented_cloud(points, origins, s.normal_k);
+  result.seconds_normals = seconds_since(t);
+
+  std::vector<SurfaceResult> parts(tiles.size());
+  // One tile after another: Open3D's PoissonRecon keeps its thread pool in
+  // globals (ThreadPool::Init / Terminate per call), so two calls at once
+  // would tear it down under each other; each call uses every core itself.
+  for (size_t n = 0; n < tiles.size(); ++n) {
+    if (tile_points[n].size() < 50) continue;
+    open3d::geometry::PointCloud cloud;
+    for (size_t i : tiles[n].members) {
+      cloud.points_.push_back(all.points_[i]);
+      cloud.normals_.push_back(all.normals_[i]);
+    }
+    const Tile& tile = tiles[n];
+    parts[n] = poisson_trimmed(cloud, tile_points[n], chosen_depth(tile_points[n], s), s,
+                               [&tile](const Eigen::Vector3d& p) { return tile.in_core(p); });
+  }
+
+  // In tile order, so the mesh is the same whatever the thread count.
+  double poisson = 0, trim = 0;
+  result.tiles = 0;
+  for (size_t n = 0; n < tiles.size(); ++n) {
+    if (tile_points[n].size() < 50) {
+      for (size_t i : tiles[n].members)
+        if (tiles[n].in_core(all.points_[i])) ++result.points_in_empty_tiles;
+      continue;
+    }
+    ++result.tiles;
+    append_mesh(result.mesh, parts[n].mesh);
+    result.faces_untrimmed += parts[n].faces_untrimmed;
+    if (parts[n].depth > result.depth) {
+      result.depth = parts[n].depth;
+      result.cell = parts[n].cell;
+    }
+    poisson += parts[n].seconds_poisson;
+    trim += parts[n].seconds_trim;
+  }
+  result.seconds_poisson = poisson;
+  result.seconds_trim = trim;
   return result;
 }
 

@@ -20,6 +20,12 @@ struct PoissonSettings {
   // > 0: the depth is chosen from the points' extent so that the octree's
   // finest cell is at most this many metres (depth_for_cell); 0: `depth`.
   double finest_cell = 0;
+  // > 0: the points are cut into square XY tiles of this side (metres), each
+  // reconstructed on its own with `tile_margin` metres of its neighbours'
+  // points around it and keeping the faces whose centroid lies in the tile;
+  // the tiles run in parallel. 0: one reconstruction over all the points.
+  double tile = 0;
+  double tile_margin = 3.0;
 };
 
 struct SurfaceResult {
@@ -29,6 +35,8 @@ struct SurfaceResult {
   size_t input_points = 0, faces_untrimmed = 0;
   double seconds_normals = 0, seconds_poisson = 0, seconds_trim = 0;
   double estimated_bytes = 0;
+  size_t tiles = 1;              // reconstructions run (tiled: tiles holding enough points)
+  size_t points_in_empty_tiles = 0;  // tiled: points of tiles too sparse for a surface
 };
 
 // Open3D's Poisson fits the points' bounding box, scaled by 1.1, into a cube
@@ -46,6 +54,11 @@ double estimated_poisson_bytes(size_t points, int depth);
 // when there are too few points or the memory estimate exceeds the cap.
 SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
                                   const PoissonSettings& settings, const std::string& what);
+
+// The same, cut into tiles when `settings.tile` > 0 (one reconstruction when
+// the points fit in one tile). Normals are estimated once over all the points.
+SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
+                                const PoissonSettings& settings, const std::string& what);
 
 // Memory available to this process now (MemAvailable), bytes.
 double available_memory_bytes();

@@ -13,6 +13,8 @@ depth_single: 10            # SurroundOcc's baseline: 10–11
 cell_ground: 0              # > 0: finest Poisson cell (m); the depth follows the window's extent instead of depth_ground
 cell_non_ground: 0          # the same for the non-ground mesh (replaces depth_non_ground)
 cell_single: 0              # and for single mode (replaces depth_single)
+tile: 0                     # > 0: reconstruct each mesh in square XY tiles of this side (m); 0: one mesh
+tile_margin: 3.0            # each tile also takes its neighbours' points this far around it (m)
 trim: both                  # distance | density | both | none (both scored best against the truth)
 trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
 trim_distance_non_ground: 0.15

@@ -44,6 +44,15 @@ double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
 }
 
 // Points on the plane z = 0 (3 × 3 m) and on a sphere of radius 0.5 m at (0, 0, 0.8), seen from above.
+double surface_area(const TriangleMesh& mesh) {
+  double area = 0;
+  for (const auto& f : mesh.faces) {
+    const auto at = [&](uint32_t v) { return Eigen::Vector3d(mesh.vertices[v][0], mesh.vertices[v][1], mesh.vertices[v][2]); };
+    area += 0.5 * (at(f[1]) - at(f[0])).cross(at(f[2]) - at(f[0])).norm();
+  }
+  return area;
+}
+
 void plane_and_ball(std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& origins) {
   for (float x = -1.5f; x <= 1.5f; x += 0.03f)
     for (float y = -1.5f; y <= 1.5f; y += 0.03f) {
@@ -255,6 +264,48 @@ class TestPipeline : public QObject {
     const double agreement = iou(from_window, from_scan);
     qInfo("occupancy IoU, window reconstruction vs per-scan reconstruction: %.4f", agreement);
     QVERIFY(agreement > 0.85);
+  }
+
+  // Tiles (issue 14): the window's points cut into XY tiles, each with a
+  // margin of its neighbours' points, give the surface one mesh gives at the
+  // same finest cell — every face kept by exactly one tile, none lost at the seams.
+  void tiled_reconstruction_covers_what_one_mesh_covers() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = fast_config();
+    const AggregatedCloud cloud = aggregate_window(seq, 0, seq.size(), c, quiet_);
+    std::vector<Eigen::Vector3f> origins;
+    for (size_t i = 0; i < cloud.size(); ++i) origins.push_back(cloud.sensor_origin(i));
+    PoissonSettings s{8, c.normal_k, "distance", 0.15, 0.1, 0};
+    s.finest_cell = 0.2;
+    const SurfaceResult whole = reconstruct_tiled(cloud.points, origins, s, "whole");  // tile 0: one mesh
+    QCOMPARE(whole.tiles, size_t(1));
+    s.tile = 12;
+    s.tile_margin = 3;
+    const SurfaceResult tiled = reconstruct_tiled(cloud.points, origins, s, "tiled");
+    qInfo("%zu tiles, depth %d (cell %.3f m) against one mesh at depth %d (cell %.3f m); %zu / %zu faces", tiled.tiles,
+          tiled.depth, tiled.cell, whole.depth, whole.cell, tiled.mesh.faces.size(), whole.mesh.faces.size());
+    QVERIFY(tiled.tiles >= 4);
+    QVERIFY(tiled.depth < whole.depth);  // a tile needs fewer levels for the same cell
+    QVERIFY(tiled.cell <= 0.2);
+    QCOMPARE(tiled.points_in_empty_tiles, size_t(0));
+    std::vector<uint8_t> from_whole, from_tiles;
+    const Eigen::Isometry3d world_from_ego = seq.poses()[3] * c.grid.sensor_to_ego.inverse();
+    voxelize_mesh(MeshIndex(whole.mesh), world_from_ego.inverse(), c.grid, VoxelizeMode::Faces, from_whole);
+    voxelize_mesh(MeshIndex(tiled.mesh), world_from_ego.inverse(), c.grid, VoxelizeMode::Faces, from_tiles);
+    const double agreement = iou(from_whole, from_tiles);
+    qInfo("occupancy IoU, tiled vs one mesh: %.4f", agreement);
+    QVERIFY(agreement > 0.85);
+    // No face is kept by two tiles: the tiled surface has the one mesh's area,
+    // not the margins' overlap on top (every face kept gives 1.5x here).
+    const double area_ratio = surface_area(tiled.mesh) / surface_area(whole.mesh);
+    qInfo("surface area, tiled / one mesh: %.3f", area_ratio);
+    QVERIFY(area_ratio > 0.9 && area_ratio < 1.1);
+    GtConfig t;
+    const std::string before = t.hash();
+    t.tile = 40;
+    QVERIFY(t.hash() != before);
+    t.tile = 0.5;
+    QVERIFY_EXCEPTION_THROWN(t.check(), Error);
   }
 
   void the_shipped_config_file_holds_the_defaults() {
