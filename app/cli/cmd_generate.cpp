@@ -18,7 +18,7 @@ struct GenerateOptions {
   std::vector<std::filesystem::path> calib_roots;
   std::optional<std::filesystem::path> config, ontology;
   std::optional<std::string> grid;
-  std::optional<std::string> mode, vote, trim, voxelize;
+  std::optional<std::string> mode, vote, trim, voxelize, occupy_points;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin;
@@ -42,6 +42,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.cell_single) c.cell_single = *o.cell_single;
   if (o.tile) c.tile = *o.tile;
   if (o.tile_margin) c.tile_margin = *o.tile_margin;
+  if (o.occupy_points) c.occupy_points = *o.occupy_points;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
@@ -140,6 +141,8 @@ void add_generate(CLI::App& app) {
       ->check(CLI::Range(1.0, 100000.0));
   cmd->add_option("--tile-margin", o->tile_margin, "points of the neighbouring tiles each tile sees, metres (default 3)")
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--occupy-points", o->occupy_points, "also occupy the voxels holding a window point: none, non_ground or all (default none)")
+      ->check(CLI::IsMember({"none", "non_ground", "all"}));
   cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
   cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");

@@ -134,6 +134,15 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const GtConfig& c,
   return mesh;
 }
 
+// The window's points whose voxels are occupied whatever the mesh (occupy_points).
+std::vector<Eigen::Vector3f> points_that_occupy(const AggregatedCloud& cloud, const std::string& which) {
+  std::vector<Eigen::Vector3f> chosen;
+  if (which == "none") return chosen;
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (which == "all" || !cloud.ground[i]) chosen.push_back(cloud.points[i]);
+  return chosen;
+}
+
 void save_aggregate(const AggregatedCloud& cloud, const Ontology& ontology, const fs::path& file) {
   PointCloud pc;
   for (size_t i = 0; i < cloud.size(); ++i) {
@@ -267,6 +276,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
 
     const MeshIndex mesh(reconstruct_window(cloud, c, cap, w, intermediate));
     w.faces = mesh.mesh().faces.size();
+    const PointTileIndex occupying(points_that_occupy(cloud, c.occupy_points));
     t = Clock::now();
     const LabelledPoints labelled(cloud, seq.ontology());
     w.seconds["vote_index"] = since(t);
@@ -281,6 +291,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       t = Clock::now();
       std::vector<uint8_t> occupied;
       voxelize_mesh(mesh, world_from_ego.inverse(), c.grid, c.voxelize, occupied);
+      occupying.mark_voxels(world_from_ego.inverse(), c.grid, occupied);
       w.seconds["voxelize"] += since(t);
       t = Clock::now();
       const VoteResult vote = vote_labels(labelled, occupied, world_from_ego, c.grid, c.vote, c.k);

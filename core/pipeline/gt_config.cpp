@@ -48,6 +48,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("cell_single", c.cell_single);
     get("tile", c.tile);
     get("tile_margin", c.tile_margin);
+    get("occupy_points", c.occupy_points);
     get("trim", c.trim);
     get("trim_distance_ground", c.trim_distance_ground);
     get("trim_distance_non_ground", c.trim_distance_non_ground);
@@ -83,6 +84,8 @@ void GtConfig::check() const {
     require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
   require(std::isfinite(tile) && (tile == 0 || tile >= 1), "tile must be 0 (no tiles) or at least 1 m");
   require(std::isfinite(tile_margin) && tile_margin >= 0 && tile_margin <= 100, "tile_margin must be 0–100 m");
+  require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
+          "occupy_points must be none, non_ground or all");
   require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
 }
 
@@ -109,6 +112,7 @@ std::string GtConfig::to_json() const {
   if (cell_ground > 0) j["cell_ground"] = cell_ground;
   if (cell_non_ground > 0) j["cell_non_ground"] = cell_non_ground;
   if (cell_single > 0) j["cell_single"] = cell_single;
+  if (occupy_points != "none") j["occupy_points"] = occupy_points;
   if (tile > 0) {
     j["tile"] = tile;
     j["tile_margin"] = tile_margin;

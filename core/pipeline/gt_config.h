@@ -38,6 +38,9 @@ struct GtConfig {
   // each with `tile_margin` metres of its neighbours' points (reconstruct.h);
   // 0: one reconstruction per mesh. (In the JSON only when set.)
   double tile = 0, tile_margin = 3.0;
+  // Voxels holding a point of the window (none | non_ground | all) are
+  // occupied besides those the mesh touches. (In the JSON only when not none.)
+  std::string occupy_points = "none";
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;

@@ -188,7 +188,12 @@ SurfaceResult poisson_trimmed(const open3d::geometry::PointCloud& cloud, const s
   // Not a structured binding: clang 14 cannot capture one in the lambdas below.
   auto poisson = [&] {
     const QuietStdout quiet;
-    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(depth), 0, kPoissonScale);
+    // One thread: with Open3D's default (every core) the mesh changes from run
+    // to run (6 of 30 grids of a 30-scan window differed; one thread: 0), and
+    // it was 2x slower with the other core busy. Quiet 2-core VM, same window:
+    // ground 1.8-2.1 s vs 1.5-1.7 s, non-ground 5.5-5.7 s vs 5.2-5.3 s.
+    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(depth), 0, kPoissonScale,
+                                                                      /*linear_fit=*/false, /*n_threads=*/1);
   }();
   const auto& mesh = *std::get<0>(poisson);
   result.seconds_poisson = seconds_since(t);

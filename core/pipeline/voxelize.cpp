@@ -57,6 +57,45 @@ std::vector<uint32_t> MeshIndex::faces_in(const Eigen::Vector2d& lo_in, const Ei
   return faces;
 }
 
+PointTileIndex::PointTileIndex(const std::vector<Eigen::Vector3f>& world_points) {
+  if (world_points.empty()) return;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = Eigen::Vector2d::Constant(-1e18);
+  for (const auto& p : world_points) {
+    lo = lo.cwiseMin(p.head<2>().cast<double>());
+    hi = hi.cwiseMax(p.head<2>().cast<double>());
+  }
+  origin_ = lo;
+  nx_ = static_cast<int>((hi.x() - lo.x()) / tile_) + 1;
+  ny_ = static_cast<int>((hi.y() - lo.y()) / tile_) + 1;
+  const auto tile_of = [&](const Eigen::Vector3f& p) {
+    const int tx = std::clamp(static_cast<int>((p.x() - origin_.x()) / tile_), 0, nx_ - 1);
+    const int ty = std::clamp(static_cast<int>((p.y() - origin_.y()) / tile_), 0, ny_ - 1);
+    return static_cast<size_t>(ty) * static_cast<size_t>(nx_) + static_cast<size_t>(tx);
+  };
+  // Counting sort by tile: stable, so the order is the input's within a tile.
+  tile_begin_.assign(static_cast<size_t>(nx_) * static_cast<size_t>(ny_) + 1, 0);
+  for (const auto& p : world_points) ++tile_begin_[tile_of(p) + 1];
+  for (size_t t = 1; t < tile_begin_.size(); ++t) tile_begin_[t] += tile_begin_[t - 1];
+  points_.resize(world_points.size());
+  std::vector<size_t> next(tile_begin_.begin(), tile_begin_.end() - 1);
+  for (const auto& p : world_points) points_[next[tile_of(p)]++] = p;
+}
+
+void PointTileIndex::mark_voxels(const Eigen::Isometry3d& ego_from_world, const GridSpec& g, std::vector<uint8_t>& occupied) const {
+  if (points_.empty()) return;
+  const auto [lo, hi] = grid_footprint(ego_from_world, g);
+  const int x0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / tile_)));
+  const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - origin_.x()) / tile_)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / tile_)));
+  const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() - origin_.y()) / tile_)));
+  if (x0 > x1 || y0 > y1) return;
+  tbb::parallel_for(y0, y1 + 1, [&](int ty) {
+    const size_t row = static_cast<size_t>(ty) * static_cast<size_t>(nx_);
+    for (size_t n = tile_begin_[row + static_cast<size_t>(x0)]; n < tile_begin_[row + static_cast<size_t>(x1) + 1]; ++n)
+      if (const auto v = g.voxel_of(ego_from_world * points_[n].cast<double>())) mark(occupied, g.linear_index((*v)[0], (*v)[1], (*v)[2]));
+  });
+}
+
 bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& h, const Eigen::Vector3d& a_in,
                            const Eigen::Vector3d& b_in, const Eigen::Vector3d& c_in) {
   const Eigen::Vector3d v[3] = {a_in - centre, b_in - centre, c_in - centre};
@@ -114,6 +153,15 @@ void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_wor
       first[s] = std::max(0, static_cast<int>(std::floor((lo3[axis] - g.min[axis]) / g.voxel_size)));
       last[s] = std::min(g.dims[s] - 1, static_cast<int>(std::floor((hi3[axis] - g.min[axis]) / g.voxel_size)));
       if (first[s] > last[s]) return;
+    }
+    // A face inside one voxel's bounds overlaps it: most faces of a fine mesh
+    // are smaller than a voxel, and this skips their 13-axis test.
+    if (first == last) {
+      const Eigen::Vector3d c = g.center(first[0], first[1], first[2]);
+      if (((lo3 - c).array() >= -half.array()).all() && ((hi3 - c).array() <= half.array()).all()) {
+        mark(occupied, g.linear_index(first[0], first[1], first[2]));
+        return;
+      }
     }
     for (int i = first[0]; i <= last[0]; ++i)
       for (int j = first[1]; j <= last[1]; ++j)

@@ -30,6 +30,23 @@ class MeshIndex {
   std::vector<std::vector<uint32_t>> tiles_;
 };
 
+// Points bucketed by the 4 m xy tile they lie in, so a scan touches only the
+// points near its grid.
+class PointTileIndex {
+ public:
+  explicit PointTileIndex(const std::vector<Eigen::Vector3f>& world_points);
+  size_t size() const { return points_.size(); }
+  // Sets occupied[v] = 1 for every voxel holding one of the points.
+  void mark_voxels(const Eigen::Isometry3d& ego_from_world, const GridSpec& grid, std::vector<uint8_t>& occupied) const;
+
+ private:
+  double tile_ = 4.0;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  int nx_ = 0, ny_ = 0;
+  std::vector<Eigen::Vector3f> points_;  // sorted by tile
+  std::vector<size_t> tile_begin_;       // nx·ny + 1 offsets into points_
+};
+
 // Exact overlap of a triangle with an axis-aligned box (separating axes:
 // box normals, triangle normal, 9 edge cross products).
 bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, const Eigen::Vector3d& a,

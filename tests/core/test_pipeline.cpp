@@ -2,6 +2,7 @@
 // synthetic truth, with the bad inputs of the issue.
 #include <QtTest/QtTest>
 #include <cmath>
+#include <set>
 
 #include <signal.h>
 #include <unistd.h>
@@ -94,6 +95,36 @@ class TestPipeline : public QObject {
  private slots:
   void initTestCase() {
     seq_ = test::synthesize_plot(path("world"), 6);
+  }
+
+  // occupy_points: the voxels holding a window point, found through 4 m
+  // tiles, in a grid placed anywhere in the world; points outside it ignored.
+  void points_occupy_the_voxels_they_lie_in() {
+    const GridSpec g = GridSpec::from_range({-10, -10, -3, 10, 10, 3}, 0.2);
+    const Eigen::Isometry3d world_from_ego = Eigen::Translation3d(100, 50, 1) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+    std::vector<Eigen::Vector3f> world;
+    std::set<size_t> expected;
+    for (int n = 0; n < 5000; ++n) {
+      // A spiral out past the grid's corners (|x|, |y| up to 14 m).
+      const Eigen::Vector3d ego(0.0028 * n * std::cos(0.01 * n), 0.0028 * n * std::sin(0.01 * n), -2.5 + 0.001 * n);
+      world.push_back((world_from_ego * ego).cast<float>());
+      if (auto v = g.voxel_of((world_from_ego.inverse() * world.back().cast<double>()))) expected.insert(g.linear_index((*v)[0], (*v)[1], (*v)[2]));
+    }
+    const PointTileIndex index(world);
+    std::vector<uint8_t> occupied(g.voxel_count(), 0);
+    index.mark_voxels(world_from_ego.inverse(), g, occupied);
+    std::set<size_t> marked;
+    for (size_t v = 0; v < occupied.size(); ++v)
+      if (occupied[v]) marked.insert(v);
+    QVERIFY(expected.size() > 1000 && expected.size() < world.size());  // some points lie outside the grid
+    qInfo("%zu voxels expected, %zu marked", expected.size(), marked.size());
+    QCOMPARE(marked, expected);
+    GtConfig c;
+    const std::string before = c.hash();
+    c.occupy_points = "non_ground";
+    QVERIFY(c.hash() != before);
+    c.occupy_points = "ground";
+    QVERIFY_EXCEPTION_THROWN(c.check(), Error);
   }
 
   void triangle_box_overlap_is_exact() {
