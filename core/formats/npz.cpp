@@ -2,6 +2,8 @@
 
 #include <zip.h>
 
+#include <ctime>
+
 #include <algorithm>
 #include <memory>
 
@@ -63,6 +65,18 @@ std::map<std::string, NpyArray> read_npz(const fs::path& file) {
   return arrays;
 }
 
+namespace {
+// 1980-01-01 00:00 local time (the zip format's first date, stored in local
+// time), whatever the time zone.
+time_t fixed_member_time() {
+  std::tm first{};
+  first.tm_year = 80;
+  first.tm_mday = 1;
+  first.tm_isdst = 0;
+  return std::mktime(&first);
+}
+}  // namespace
+
 void write_npz(const fs::path& file, const std::map<std::string, NpyArray>& arrays) {
   write_file_atomically(file, [&](const fs::path& tmp) {
     int error = 0;
@@ -81,6 +95,9 @@ void write_npz(const fs::path& file, const std::map<std::string, NpyArray>& arra
         throw DataError(file, "cannot add member " + name);
       }
       zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), ZIP_CM_DEFLATE, 6);
+      // A fixed member time, so the same arrays give the same bytes: libzip
+      // stamps a buffer with the time of writing otherwise.
+      zip_file_set_mtime(archive, static_cast<zip_uint64_t>(index), fixed_member_time(), 0);
     }
     if (zip_close(archive) != 0) {
       std::string message = zip_strerror(archive);

@@ -2,12 +2,15 @@
 // synthetic truth, with the bad inputs of the issue.
 #include <QtTest/QtTest>
 #include <cmath>
+#include <thread>
+#include <tbb/global_control.h>
 #include <set>
 
 #include <signal.h>
 #include <unistd.h>
 
 
+#include "core/common/atomic_file.h"
 #include "core/common/folder_lock.h"
 #include "core/common/progress.h"
 #include "core/formats/npz.h"
@@ -375,6 +378,32 @@ class TestPipeline : public QObject {
     ConfusionMatrix ignored;
     ignored.add(t, p);
     QCOMPARE(ignored.total(), uint64_t(1));  // the ignored voxel is dropped
+  }
+
+  // Same inputs and config, byte-identical outputs whatever the thread count
+  // (Poisson on one thread: with Open3D's default every core, the meshes —
+  // and so the grids — changed from run to run).
+  void generate_writes_the_same_bytes_on_one_thread_and_on_all() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = fast_config();
+    c.occupy_points = "non_ground";
+    const auto run = [&](int threads, const fs::path& out) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+      generate_ground_truth(seq, out, c, quiet_);
+    };
+    run(1, path("threads1"));
+    const int all = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
+    run(all, path("threads_all"));
+    run(all, path("threads_all_again"));
+    size_t compared = 0;
+    for (uint32_t frame = 0; frame < seq.size(); ++frame)
+      for (const std::string& name : {layout::frame_name(frame) + ".npy", layout::frame_name(frame) + "_vote.npz"}) {
+        const std::string one = read_file(path("threads1") / name);
+        QVERIFY2(one == read_file(path("threads_all") / name), name.c_str());
+        QVERIFY2(one == read_file(path("threads_all_again") / name), name.c_str());
+        ++compared;
+      }
+    QCOMPARE(compared, 2 * seq.size());
   }
 
   void generate_is_resumable_and_scores_well_against_the_truth() {
