@@ -14,7 +14,7 @@
 namespace wildocc {
 
 std::string mode_name(ReconstructionMode m) { return m == ReconstructionMode::CoarseToFine ? "c2f" : "single"; }
-std::string vote_name(VoteMode v) { return v == VoteMode::Knn ? "knn" : "nearest"; }
+std::string vote_name(VoteMode v) { return v == VoteMode::Knn ? "knn" : v == VoteMode::Nearest ? "nearest" : "in_voxel"; }
 ReconstructionMode parse_mode(const std::string& n) {
   if (n == "c2f") return ReconstructionMode::CoarseToFine;
   if (n == "single") return ReconstructionMode::Single;
@@ -23,7 +23,8 @@ ReconstructionMode parse_mode(const std::string& n) {
 VoteMode parse_vote(const std::string& n) {
   if (n == "knn") return VoteMode::Knn;
   if (n == "nearest") return VoteMode::Nearest;
-  throw Error("unknown vote '" + n + "' (knn, nearest)");
+  if (n == "in_voxel") return VoteMode::InVoxel;
+  throw Error("unknown vote '" + n + "' (knn, nearest, in_voxel)");
 }
 
 GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {

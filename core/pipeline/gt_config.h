@@ -13,7 +13,10 @@ namespace wildocc {
 class Ontology;
 
 enum class ReconstructionMode { CoarseToFine, Single };
-enum class VoteMode { Knn, Nearest };
+// Knn: the majority of the k nearest labelled points; Nearest: the nearest
+// one's class (SurroundOcc); InVoxel: the majority of those of the k nearest
+// that lie inside the voxel when at least kInVoxelMinimum do, else Knn.
+enum class VoteMode { Knn, Nearest, InVoxel };
 enum class VoxelizeMode { Faces, Vertices };
 
 struct GtConfig {

@@ -1,10 +1,12 @@
 #include "core/pipeline/reconstruct.h"
 
-#include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
 #include <open3d/utility/Logging.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <chrono>
@@ -132,12 +134,44 @@ double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth) {
 }
 
 namespace {
+// The normal of the plane through each point's k nearest neighbours (the
+// smallest eigenvector of their covariance), unoriented. Ours, not Open3D's
+// EstimateNormals: the same fit through nanoflann (MEASURED.md: 1.7x Open3D's
+// KDTreeFlann on k-NN) took 6.7 s against 8.3 s for the 1.4 M points of a
+// 200-scan window, k = 50, 2 cores, with the same accuracy against the truth
+// (91.04 / 78.83 against 91.04 / 78.82).
+std::vector<Eigen::Vector3d> plane_normals(const std::vector<Eigen::Vector3f>& points, size_t k) {
+  std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
+  const PointIndex index(points);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 1024), [&](const tbb::blocked_range<size_t>& range) {
+    std::vector<uint32_t> idx(k);
+    std::vector<float> d2(k);
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      const size_t found = index.knn(points[i], k, idx.data(), d2.data());
+      if (found < 3) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (size_t m = 0; m < found; ++m) mean += points[idx[m]].cast<double>();
+      mean /= static_cast<double>(found);
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      for (size_t m = 0; m < found; ++m) {
+        const Eigen::Vector3d d = points[idx[m]].cast<double>() - mean;
+        covariance += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+      solver.computeDirect(covariance);
+      const Eigen::Vector3d normal = solver.eigenvectors().col(0);
+      if (normal.allFinite() && normal.squaredNorm() > 0.5) normals[i] = normal.normalized();
+    }
+  });
+  return normals;
+}
+
 open3d::geometry::PointCloud oriented_cloud(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
                                             int normal_k) {
   open3d::geometry::PointCloud cloud;
   cloud.points_.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) cloud.points_[i] = points[i].cast<double>();
-  cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(normal_k), /*fast_normal_computation=*/true);
+  cloud.normals_ = plane_normals(points, static_cast<size_t>(normal_k));
   orient_toward_sensors(cloud, origins);
   return cloud;
 }

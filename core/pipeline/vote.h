@@ -31,6 +31,9 @@ class LabelledPoints {
   std::unique_ptr<PointIndex> index_;
 };
 
+// VoteMode::InVoxel votes among the points inside the voxel when at least this many are.
+inline constexpr size_t kInVoxelMinimum = 3;
+
 struct VoteResult {
   std::vector<uint32_t> voxels;  // linear indices, ascending (C order)
   std::vector<uint8_t> labels;

@@ -196,6 +196,43 @@ class TestPipeline : public QObject {
     QCOMPARE(int(tie.labels[0]), 3);
   }
 
+  // in_voxel: the points inside the voxel decide when there are at least
+  // kInVoxelMinimum of them; denser neighbours outside do not outvote them.
+  void in_voxel_vote_lets_the_points_inside_the_voxel_decide() {
+    AggregatedCloud cloud;
+    cloud.first_scan = 0;
+    cloud.last_scan = 1;
+    cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
+    auto add = [&](float x, uint16_t raw) {
+      cloud.points.emplace_back(x, 0.1f, 0.1f);
+      cloud.labels.push_back(raw);
+      cloud.scan.push_back(0);
+      cloud.ground.push_back(raw == 3);
+    };
+    // Voxel x in [0, 0.2]: grass (3) inside at 0.17–0.19, bush (19) outside at 0.21–0.24.
+    for (float x : {0.17f, 0.18f, 0.19f}) add(x, 3);
+    for (float x : {0.21f, 0.22f, 0.23f, 0.24f}) add(x, 19);
+    const GridSpec g = small_grid();
+    std::vector<uint8_t> occupied(g.voxel_count(), 0);
+    occupied[g.linear_index(10, 10, 5)] = 1;
+    {
+      const LabelledPoints labelled(cloud, ontology());
+      QCOMPARE(int(vote_labels(labelled, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::Knn, 7).labels[0]), 3);  // bush 4:3
+      const VoteResult in_voxel = vote_labels(labelled, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::InVoxel, 7);
+      QCOMPARE(int(in_voxel.labels[0]), 1);  // grass, all three inside
+      QCOMPARE(in_voxel.confidence[0], 1.0f);
+      QVERIFY(std::abs(in_voxel.nearest_distance[0] - 0.07f) < 1e-5f);
+    }
+    // Two inside are too few: the plain vote over all seven.
+    cloud.points.erase(cloud.points.begin());
+    cloud.labels.erase(cloud.labels.begin());
+    cloud.scan.pop_back();
+    cloud.ground.erase(cloud.ground.begin());
+    const LabelledPoints fewer(cloud, ontology());
+    QCOMPARE(int(vote_labels(fewer, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::InVoxel, 6).labels[0]), 3);
+    QCOMPARE(vote_name(parse_vote("in_voxel")), std::string("in_voxel"));
+  }
+
   void aggregation_drops_dynamic_classes_the_robot_and_duplicates() {
     const fs::path root = path("agg");
     SequenceWriter writer(root);
