@@ -74,10 +74,13 @@ struct AccuracySetting {
 };
 
 std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
-  AccuracySetting paper{"c2f, depth 8 / 10 (paper preset)", GtConfig{}};
-  AccuracySetting single{"single, depth 10", GtConfig{}};
+  // The paper's pipeline as published: no point occupies a voxel by itself.
+  GtConfig published;
+  published.occupy_points = "none";
+  AccuracySetting paper{"c2f, depth 8 / 10 (paper preset)", published};
+  AccuracySetting single{"single, depth 10", published};
   single.config.mode = ReconstructionMode::Single;
-  AccuracySetting by_size{"", GtConfig{}};
+  AccuracySetting by_size{"", published};
   by_size.config.cell_ground = o.cell_ground;
   by_size.config.cell_non_ground = o.cell_non_ground;
   by_size.config.tile = o.tile;
@@ -86,8 +89,15 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
                 o.cell_non_ground, o.tile);
   by_size.name = name;
   std::vector<AccuracySetting> chosen;
-  for (const std::string& name : o.settings)
-    chosen.push_back(name == "paper" ? paper : name == "single" ? single : by_size);
+  for (const std::string& name : o.settings) {
+    const std::string base = name.substr(0, name.find('+'));
+    AccuracySetting row = base == "paper" ? paper : base == "single" ? single : by_size;
+    if (name.ends_with("+points")) {  // the window's points occupy their voxels too
+      row.config.occupy_points = "all";
+      row.name += ", + points";
+    }
+    chosen.push_back(row);
+  }
   return chosen;
 }
 
@@ -181,8 +191,12 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--first-seed", a->first_seed, "seed of the first world")->capture_default_str();
   accuracy->add_option("--windows", a->windows, "window lengths in scans (one world of each length per seed)")
       ->check(CLI::PositiveNumber)->delimiter(',')->capture_default_str();
-  accuracy->add_option("--settings", a->settings, "rows: paper (c2f, depths 8 / 10), single (depth 10), size (c2f by cell size)")
-      ->check(CLI::IsMember({"paper", "single", "size"}))->delimiter(',')->capture_default_str();
+  accuracy->add_option("--settings", a->settings,
+                       "rows: paper (c2f, depths 8 / 10), single (depth 10), size (c2f by cell size); NAME+points: the same with "
+                       "the window's points occupying their voxels")
+      ->check(CLI::IsMember({"paper", "single", "size", "paper+points", "single+points", "size+points"}))
+      ->delimiter(',')
+      ->capture_default_str();
   accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--cell-non-ground", a->cell_non_ground, "its finest non-ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--tile", a->tile, "the by-size setting in XY tiles of this side, metres (0: one mesh each)")->check(CLI::Range(0.0, 100000.0))->capture_default_str();
