@@ -17,6 +17,7 @@ struct SynthOptions {
   uint64_t seed = 1;
   std::string sequence = "00000";
   int columns = 2048;
+  double close_pairs = 0;
   std::string image_size = "480x300";
   int image_every = 1;
   bool no_truth = false;
@@ -41,6 +42,7 @@ void run(const SynthOptions& o) {
     throw Error("--image-size must look like 480x300");
   config.image_every = o.image_every;
   config.window = o.window;
+  config.scene.close_pairs_per_100m = o.close_pairs;
   config.write_truth = !o.no_truth;
   config.grid = grid_from(o.grid);
   TerminalProgress progress(!o.quiet);
@@ -71,6 +73,9 @@ void add_synth(CLI::App& app) {
   cmd->add_option("--size", o->size, "plot (20 scans), small (200), trail (2000, ~400 m)")
       ->check(CLI::IsMember({"plot", "small", "trail"}))->capture_default_str();
   cmd->add_option("--scans", o->scans, "number of scans (overrides --size)")->check(CLI::PositiveNumber);
+  cmd->add_option("--close-pairs", o->close_pairs, "bushes 0.2-0.6 m from a barrier or a thin trunk, pairs per 100 m of trail (the paper's Fig. 2 case)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "random seed; the same seed writes the same files")->capture_default_str();
   cmd->add_option("--sequence", o->sequence, "sequence folder name")->capture_default_str();
   cmd->add_option("--columns", o->columns, "LiDAR columns per revolution")->check(CLI::IsMember({512, 1024, 2048}))->capture_default_str();

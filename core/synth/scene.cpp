@@ -249,7 +249,45 @@ class SceneBuilder {
     }
   }
 
+  // A bush whose surface is `gap` from the partner's, on the side away from the trail.
+  void add_bush_beside(const Eigen::Vector2d& partner, double partner_reach, const Eigen::Vector2d& away, double gap) {
+    const Eigen::Vector3d r(rng_.uniform(0.5, 0.8), rng_.uniform(0.5, 0.8), rng_.uniform(0.4, 0.7));
+    const double yaw = std::atan2(away.y(), away.x());
+    const Eigen::Vector2d c = partner + away * (partner_reach + gap + r.x());
+    const double ground = scene_.terrain_.height(c.x(), c.y());
+    add({raw::kBush, Shape::Ellipsoid, {c.x(), c.y(), ground + 0.6 * r.z()}, r, yaw, rng_.uniform(4.0, 7.0), {72, 108, 48}}, c,
+        std::max(r.x(), r.y()));
+  }
+
+  void place_close_pairs() {
+    const int pairs = static_cast<int>(std::round(config_.close_pairs_per_100m * config_.trail_length / 100.0));
+    for (int n = 0; n < pairs; ++n) {
+      const double x = (n + 0.5) * config_.trail_length / pairs, side = rng_.chance(0.5) ? 1 : -1;
+      const double yaw = std::atan(scene_.trail_slope(x)), gap = rng_.uniform(0.2, 0.6);
+      const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), away = side * Eigen::Vector2d(-along.y(), along.x());
+      const Eigen::Vector2d c = Eigen::Vector2d(x, scene_.trail_y(x)) + away * (config_.trail_width * 0.5 + rng_.uniform(1.5, 4.0));
+      if (!is_free(c, 2.6)) continue;
+      if (n % 2 == 0) {  // a barrier, the bush behind it
+        const Eigen::Vector3d half(1.0, 0.3, 0.4);
+        add({raw::kBarrier, Shape::Box, {c.x(), c.y(), ground_under(c, 1.0, 0.3) + half.z() - 0.05}, half, yaw, 0, {186, 184, 172}}, c, 0);
+        add_bush_beside(c, half.y(), away, gap);
+      } else {           // a thin trunk with its crown, the bush beside it
+        const double trunk_r = rng_.uniform(0.1, 0.15), trunk_h = rng_.uniform(2.0, 3.0), ground = ground_under(c, trunk_r, trunk_r);
+        add({raw::kTree, Shape::Cylinder, {c.x(), c.y(), ground + trunk_h / 2 - 0.15}, {trunk_r, trunk_r, trunk_h / 2 + 0.15}, 0, 0,
+             {88, 66, 46}},
+            c, 0);
+        const double crown_r = rng_.uniform(1.0, 1.5), crown_rz = rng_.uniform(0.8, 1.2);
+        add({raw::kTree, Shape::Ellipsoid, {c.x(), c.y(), ground + trunk_h + 0.6 * crown_rz}, {crown_r, crown_r, crown_rz}, 0,
+             rng_.uniform(1.5, 3.0), {46, 96, 38}},
+            c, 0);
+        add_bush_beside(c, trunk_r, away, gap);
+      }
+      footprints_.emplace_back(c, 2.6);
+    }
+  }
+
   void place_objects() {
+    place_close_pairs();  // first, while there is room; with none asked for it draws nothing
     place_barriers();
     place_fences();
     place_poles();

@@ -33,6 +33,9 @@ struct SceneConfig {
   double barrier_spacing = 25;  // metres between barriers along the trail
   int poles = 6;
   int fences = 3;
+  // The paper's Fig. 2 case: a bush 0.2–0.6 m from a barrier or a tree trunk,
+  // this many pairs per 100 m of trail (placed first; 0 leaves a world as it was).
+  double close_pairs_per_100m = 0;
 };
 
 enum class Shape { Box, Cylinder, Ellipsoid };

@@ -44,6 +44,7 @@ std::string describe(const SynthConfig& c, const SynthReport& r) {
       << "\n  boundary_label_noise: " << c.lidar.boundary_noise << "\n  boundary_width_m: " << c.lidar.boundary_width
       << "\n  random_label_noise: " << c.lidar.random_noise << "\ncamera:\n  width: " << c.image_width
       << "\n  height: " << c.image_height << "\n  every: " << c.image_every << "\nwindow: " << c.window << "\n";
+  if (c.scene.close_pairs_per_100m > 0) out << "close_pairs_per_100m: " << c.scene.close_pairs_per_100m << "\n";
   return out.str();
 }
 

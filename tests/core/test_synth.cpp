@@ -111,6 +111,37 @@ class TestSynth : public QObject {
         QCOMPARE(int((*truth.mask("mask_lidar"))[spec.linear_index((*v)[0], (*v)[1], (*v)[2])]), 1);
   }
 
+  // --close-pairs: bushes 0.2-0.6 m from a barrier or a thin trunk (the
+  // paper's Fig. 2 case); none asked for leaves the world as it was.
+  void close_pairs_put_a_bush_within_a_hand_of_a_barrier_or_a_trunk() {
+    SceneConfig sc;
+    sc.seed = 3;
+    sc.trail_length = 100;
+    const Scene plain = Scene::generate(sc);
+    QCOMPARE(Scene::generate(sc).objects().size(), plain.objects().size());
+    sc.close_pairs_per_100m = 10;
+    const Scene paired = Scene::generate(sc);
+    const auto close_bushes = [](const Scene& scene) {
+      int close = 0;
+      for (const SceneObject& bush : scene.objects()) {
+        if (bush.raw_class != raw::kBush) continue;
+        for (const SceneObject& partner : scene.objects()) {
+          const bool barrier = partner.raw_class == raw::kBarrier, trunk = partner.raw_class == raw::kTree && partner.shape == Shape::Cylinder;
+          if (!barrier && !trunk) continue;
+          const double gap = (bush.center - partner.center).head<2>().norm() - (barrier ? partner.half.y() : partner.half.x()) - bush.half.x();
+          if (gap >= 0.2 - 1e-9 && gap <= 0.6 + 1e-9) {
+            ++close;
+            break;
+          }
+        }
+      }
+      return close;
+    };
+    const int before = close_bushes(plain), after = close_bushes(paired);
+    qInfo("bushes 0.2-0.6 m from a barrier or a trunk: %d without close pairs, %d with 10 asked for", before, after);
+    QVERIFY(after >= before + 7);
+  }
+
   void camera_sees_objects_where_the_calibration_projects_them() {
     SceneConfig sc;
     sc.seed = 1;
