@@ -141,7 +141,7 @@ void add_generate(CLI::App& app) {
       ->check(CLI::Range(1.0, 100000.0));
   cmd->add_option("--tile-margin", o->tile_margin, "points of the neighbouring tiles each tile sees, metres (default 3)")
       ->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--occupy-points", o->occupy_points, "also occupy the voxels holding a window point: none, non_ground or all (default none)")
+  cmd->add_option("--occupy-points", o->occupy_points, "also occupy the voxels holding a window point: none (the paper), non_ground or all (default all)")
       ->check(CLI::IsMember({"none", "non_ground", "all"}));
   cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");

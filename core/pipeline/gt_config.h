@@ -42,8 +42,10 @@ struct GtConfig {
   // 0: one reconstruction per mesh. (In the JSON only when set.)
   double tile = 0, tile_margin = 3.0;
   // Voxels holding a point of the window (none | non_ground | all) are
-  // occupied besides those the mesh touches. (In the JSON only when not none.)
-  std::string occupy_points = "none";
+  // occupied besides those the mesh touches: `all` closed most holes against
+  // the synthetic truth (+3.9 IoU at 80 scans, +4.6 at 400, docs/ground-truth-
+  // pipeline.md); `none` is the paper's pipeline. (In the JSON when not none.)
+  std::string occupy_points = "all";
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;

@@ -15,7 +15,7 @@ cell_non_ground: 0          # the same for the non-ground mesh (replaces depth_n
 cell_single: 0              # and for single mode (replaces depth_single)
 tile: 0                     # > 0: reconstruct each mesh in square XY tiles of this side (m); 0: one mesh
 tile_margin: 3.0            # each tile also takes its neighbours' points this far around it (m)
-occupy_points: none         # none | non_ground | all: voxels holding a window point are occupied besides the mesh's
+occupy_points: all          # none (the paper) | non_ground | all: voxels holding a window point are occupied besides the mesh's
 trim: both                  # distance | density | both | none (both scored best against the truth)
 trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
 trim_distance_non_ground: 0.15
