@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <unordered_set>
 
 #include "core/common/error.h"
 #include "core/common/progress.h"
@@ -72,6 +73,11 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
     auto& out = per_scan[i - first];
     raw[i - first] = scan.points.size();
     out.reserve(scan.points.size());
+    // A scan's later point in a cell its earlier point holds is never the
+    // window's first there: dropping it now leaves the thinning below as it
+    // was and sorts fewer points.
+    std::unordered_set<uint64_t> cells_of_scan;
+    cells_of_scan.reserve(scan.points.size());
     for (size_t p = 0; p < scan.points.size(); ++p) {
       const auto& q = scan.points[p];
       if (std::abs(q.x) <= config.self_box[0] && std::abs(q.y) <= config.self_box[1] && std::abs(q.z) <= config.self_box[2])
@@ -83,7 +89,9 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
       if ((w.array() < lo_f.array()).any() || (w.array() > hi_f.array()).any()) continue;
       const bool ground = std::find(ground_ids.begin(), ground_ids.end(), label) != ground_ids.end();
       const double thin = ground ? config.thin_ground : config.thin_non_ground;
-      out.push_back({cell_key(w, thin, ground), 0, w, label, q.intensity, static_cast<uint32_t>(i), ground});
+      const uint64_t cell = cell_key(w, thin, ground);
+      if (!cells_of_scan.insert(cell).second) continue;
+      out.push_back({cell, 0, w, label, q.intensity, static_cast<uint32_t>(i), ground});
     }
     std::lock_guard lock(progress_mutex);
     progress.advance(++done);
