@@ -109,8 +109,9 @@ class CauseVoxels : public VoxelLayer {
     std::array<size_t, kErrorCauseCount> count{};
     for (uint8_t c : causes.labels()) ++count[c];
     LayerView view{std::move(causes), {}, {}};
-    view.status = tr("labels against truth: %1 right, %2 missing, %3 unobservable, %4 extra beside, %5 extra away, "
-                     "%6 wrong class")
+    // The colours in the line too: the class legend beside does not name them.
+    view.status = tr("labels against truth: %1 right (grey), %2 missing (red), %3 unobservable (violet), %4 extra beside "
+                     "(cyan), %5 extra away (blue), %6 wrong class (yellow)")
                       .arg(count[static_cast<int>(ErrorCause::kRight)])
                       .arg(count[static_cast<int>(ErrorCause::kMissing)])
                       .arg(count[static_cast<int>(ErrorCause::kUnobservable)])
