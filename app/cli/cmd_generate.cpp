@@ -123,7 +123,7 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--config", o->config, "pipeline YAML (resources/configs/generate.yaml)")->check(CLI::ExistingFile);
   cmd->add_option("--mode", o->mode, "c2f: coarse ground + fine non-ground Poisson; single: one whole-scene Poisson")
       ->check(CLI::IsMember({"c2f", "single"}));
-  cmd->add_option("--vote", o->vote, "knn: majority of the k nearest labelled points; nearest: the nearest one")
+  cmd->add_option("--vote", o->vote, "knn: majority of the k nearest labelled points; nearest: the nearest one; in_voxel: those of the k inside the voxel when 3 or more are")
       ->check(CLI::IsMember({"knn", "nearest", "in_voxel"}));
   cmd->add_option("--k", o->k, "neighbours in the vote (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--window", o->window, "scans reconstructed at once (default 400)")->check(CLI::PositiveNumber);
