@@ -313,13 +313,15 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
   if (!(s.tile_margin >= 0)) throw Error(what + ": the tile margin must not be negative");
   std::vector<Tile> tiles = cut_into_tiles(points, s.tile, s.tile_margin);
   std::vector<std::vector<Eigen::Vector3f>> tile_points(tiles.size());
+  std::vector<int> tile_depth(tiles.size(), 0);
   SurfaceResult result;
   result.input_points = points.size();
   for (size_t n = 0; n < tiles.size(); ++n) {
     for (size_t i : tiles[n].members) tile_points[n].push_back(points[i]);
     if (tile_points[n].size() < 50) continue;
+    tile_depth[n] = chosen_depth(tile_points[n], s);
     SurfaceResult estimate;
-    estimate.depth = chosen_depth(tile_points[n], s);
+    estimate.depth = tile_depth[n];
     estimate.estimated_bytes = estimated_poisson_bytes(tile_points[n].size(), estimate.depth);
     check_memory(estimate, s, tile_points[n].size(), what + " (a tile)");
     result.estimated_bytes = std::max(result.estimated_bytes, estimate.estimated_bytes);
@@ -341,7 +343,7 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
       cloud.normals_.push_back(all.normals_[i]);
     }
     const Tile& tile = tiles[n];
-    parts[n] = poisson_trimmed(cloud, tile_points[n], chosen_depth(tile_points[n], s), s,
+    parts[n] = poisson_trimmed(cloud, tile_points[n], tile_depth[n], s,
                                [&tile](const Eigen::Vector3d& p) { return tile.in_core(p); });
   }
 

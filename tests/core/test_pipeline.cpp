@@ -38,6 +38,21 @@ namespace fs = std::filesystem;
 namespace {
 GridSpec small_grid() { return GridSpec::from_range({-2, -2, -1, 2, 2, 1}, 0.2); }
 
+// Labelled points at (x, 0.1, 0.1), all seen from one scan at the origin.
+AggregatedCloud cloud_along_x(std::initializer_list<std::pair<float, uint16_t>> points) {
+  AggregatedCloud cloud;
+  cloud.first_scan = 0;
+  cloud.last_scan = 1;
+  cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
+  for (const auto& [x, raw] : points) {
+    cloud.points.emplace_back(x, 0.1f, 0.1f);
+    cloud.labels.push_back(raw);
+    cloud.scan.push_back(0);
+    cloud.ground.push_back(0);
+  }
+  return cloud;
+}
+
 double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
   size_t both = 0, either = 0;
   for (size_t v = 0; v < a.size(); ++v) {
@@ -162,24 +177,9 @@ class TestPipeline : public QObject {
   }
 
   void vote_takes_the_majority_and_breaks_ties_by_the_nearest_point() {
-    AggregatedCloud cloud;
-    cloud.first_scan = 0;
-    cloud.last_scan = 1;
-    cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
-    auto add = [&](float x, uint16_t raw) {
-      cloud.points.emplace_back(x, 0.1f, 0.1f);
-      cloud.labels.push_back(raw);
-      cloud.scan.push_back(0);
-      cloud.ground.push_back(0);
-    };
-    // Around voxel centre (0.1, 0.1, 0.1): one bush (19) nearest, then 3 trees (4), 2 grass (3).
-    add(0.11f, 19);
-    add(0.15f, 4);
-    add(0.16f, 4);
-    add(0.17f, 4);
-    add(0.18f, 3);
-    add(0.19f, 3);
-    add(0.12f, 0);  // void: never votes
+    // Around voxel centre (0.1, 0.1, 0.1): one bush (19) nearest, then 3 trees (4), 2 grass (3);
+    // the void point (0) never votes.
+    const AggregatedCloud cloud = cloud_along_x({{0.11f, 19}, {0.15f, 4}, {0.16f, 4}, {0.17f, 4}, {0.18f, 3}, {0.19f, 3}, {0.12f, 0}});
     const LabelledPoints labelled(cloud, ontology());
     QCOMPARE(labelled.size(), size_t(6));
     const GridSpec g = small_grid();
@@ -199,19 +199,8 @@ class TestPipeline : public QObject {
   // in_voxel: the points inside the voxel decide when there are at least
   // kInVoxelMinimum of them; denser neighbours outside do not outvote them.
   void in_voxel_vote_lets_the_points_inside_the_voxel_decide() {
-    AggregatedCloud cloud;
-    cloud.first_scan = 0;
-    cloud.last_scan = 1;
-    cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
-    auto add = [&](float x, uint16_t raw) {
-      cloud.points.emplace_back(x, 0.1f, 0.1f);
-      cloud.labels.push_back(raw);
-      cloud.scan.push_back(0);
-      cloud.ground.push_back(raw == 3);
-    };
     // Voxel x in [0, 0.2]: grass (3) inside at 0.17–0.19, bush (19) outside at 0.21–0.24.
-    for (float x : {0.17f, 0.18f, 0.19f}) add(x, 3);
-    for (float x : {0.21f, 0.22f, 0.23f, 0.24f}) add(x, 19);
+    const AggregatedCloud cloud = cloud_along_x({{0.17f, 3}, {0.18f, 3}, {0.19f, 3}, {0.21f, 19}, {0.22f, 19}, {0.23f, 19}, {0.24f, 19}});
     const GridSpec g = small_grid();
     std::vector<uint8_t> occupied(g.voxel_count(), 0);
     occupied[g.linear_index(10, 10, 5)] = 1;
@@ -223,12 +212,8 @@ class TestPipeline : public QObject {
       QCOMPARE(in_voxel.confidence[0], 1.0f);
       QVERIFY(std::abs(in_voxel.nearest_distance[0] - 0.07f) < 1e-5f);
     }
-    // Two inside are too few: the plain vote over all seven.
-    cloud.points.erase(cloud.points.begin());
-    cloud.labels.erase(cloud.labels.begin());
-    cloud.scan.pop_back();
-    cloud.ground.erase(cloud.ground.begin());
-    const LabelledPoints fewer(cloud, ontology());
+    // Two inside are too few: the plain vote over all six.
+    const LabelledPoints fewer(cloud_along_x({{0.18f, 3}, {0.19f, 3}, {0.21f, 19}, {0.22f, 19}, {0.23f, 19}, {0.24f, 19}}), ontology());
     QCOMPARE(int(vote_labels(fewer, occupied, Eigen::Isometry3d::Identity(), g, VoteMode::InVoxel, 6).labels[0]), 3);
     QCOMPARE(vote_name(parse_vote("in_voxel")), std::string("in_voxel"));
   }
