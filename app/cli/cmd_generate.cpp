@@ -1,11 +1,15 @@
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 
 #include "app/cli/commands.h"
+#include "core/common/error.h"
 #include "core/common/progress.h"
 #include "core/grid/grid_spec.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
 #include "core/pipeline/generate_dataset.h"
+#include "core/pipeline/generate_shard.h"
 #include "core/rellis/dataset.h"
 #include "core/rellis/sequence.h"
 
@@ -23,6 +27,11 @@ struct GenerateOptions {
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin;
   bool save_intermediate = false, quiet = false, no_overwrite = false;
+  std::optional<std::string> shard;
+  std::optional<std::filesystem::path> merge;
+  bool plan = false;
+  std::optional<size_t> shards;  // --plan: how many parts to cut the run into
+  std::string command;           // this run's command line, less --shard (for --merge's redo list)
 };
 
 GtConfig make_config(const GenerateOptions& o) {
@@ -90,10 +99,70 @@ void print_dataset(const DatasetGenerateReport& r) {
               written / std::max(r.seconds, 1e-9));
 }
 
+void print_plan(const RunPlan& plan) {
+  std::printf("%-10s %-13s %6s %12s %9s %8s %6s\n", "sequence", "window", "scans", "raw points", "est. s", "est. GB", "part");
+  for (const auto& w : plan.windows)
+    std::printf("%-10s %6zu-%-6zu %6zu %12.0f %9.1f %8.2f %6zu\n", w.sequence.empty() ? "-" : w.sequence.c_str(), w.first,
+                w.last - 1, w.frames.size(), w.raw_points, w.seconds, w.memory_gb, w.shard);
+  double longest = 0;
+  for (size_t s = 0; s < plan.shards; ++s) longest = std::max(longest, plan.shard_seconds(s));
+  std::printf("%zu windows, %.0f s in all on one machine; %zu parts: the longest %.0f s; peak memory per part %.2f GB\n",
+              plan.windows.size(), plan.seconds(), plan.shards, longest, plan.peak_memory_gb());
+  std::printf("projected wall time (one part per node, parts as balanced as the windows allow):\n");
+  for (size_t nodes : {size_t{1}, size_t{10}, size_t{100}}) {
+    std::vector<double> load(nodes, 0.0);
+    std::vector<double> costs;
+    for (const auto& w : plan.windows) costs.push_back(w.seconds);
+    std::sort(costs.begin(), costs.end(), std::greater<>());
+    for (double cost : costs) *std::min_element(load.begin(), load.end()) += cost;
+    std::printf("  %4zu nodes: %8.0f s (%.2f h)\n", nodes, *std::max_element(load.begin(), load.end()),
+                *std::max_element(load.begin(), load.end()) / 3600);
+  }
+}
+
+void run_merge(const std::filesystem::path& out) {
+  const MergeReport r = merge_shards(out);
+  std::printf("%zu of %zu parts recorded; %zu of %zu windows complete, %zu of %zu scans done\n", r.parts_found, r.shards,
+              r.windows_complete, r.windows, r.scans_done, r.scans);
+  if (r.complete()) {
+    std::printf("merged: %s/manifest.json written\n", out.string().c_str());
+    return;
+  }
+  for (const auto& m : r.missing) std::printf("missing: %s\n", m.c_str());
+  for (const auto& c : r.redo_commands) std::printf("redo: %s\n", c.c_str());
+  throw wildocc::Error(std::to_string(r.windows - r.windows_complete) + " windows are not complete; run the commands above, then --merge again");
+}
+
+void run_shard(const GenerateOptions& o, const GtConfig& config, const DatasetSelection& d, const Ontology& ontology, Shard shard) {
+  TerminalProgress progress(!o.quiet);
+  const OnConfigChange on_change = o.no_overwrite ? OnConfigChange::Refuse : OnConfigChange::Rewrite;
+  const ShardReport r = generate_shard(d, o.out, config, ontology, shard, progress, on_change, o.command);
+  GenerateReport g;
+  g.windows = r.windows;
+  print_windows(g);
+  std::printf("part %zu of %zu: %zu windows, %zu scans written, %zu skipped, %.1f s\n", shard.index, shard.count,
+              r.windows_planned, r.scans_written, r.scans_skipped, r.seconds);
+}
+
 void run(const GenerateOptions& o) {
+  if (o.merge) {
+    if (!o.input.empty()) throw wildocc::Error("--merge OUT takes no INPUT: the parts under OUT/parts record it");
+    run_merge(*o.merge);
+    return;
+  }
+  if (o.input.empty() || o.out.empty()) throw wildocc::Error("generate needs INPUT and --out (or --merge OUT)");
   const GtConfig config = make_config(o);
   const DatasetSelection d = select_dataset(o.input, {o.calib_roots});
   const Ontology& ontology = ontology_from(o.ontology);
+  std::optional<Shard> shard = o.shard ? parse_shard(*o.shard) : shard_from_environment();
+  if (o.plan) {
+    print_plan(plan_run(d, config, ontology, o.shards.value_or(shard ? shard->count : 1)));
+    return;
+  }
+  if (shard) {
+    run_shard(o, config, d, ontology, *shard);
+    return;
+  }
   TerminalProgress progress(!o.quiet);
   const OnConfigChange on_change = o.no_overwrite ? OnConfigChange::Refuse : OnConfigChange::Rewrite;
   if (d.whole_root) {
@@ -113,11 +182,38 @@ void run(const GenerateOptions& o) {
 }
 }  // namespace
 
-void add_generate(CLI::App& app) {
+// This run's command line less any --shard, quoted for a shell: the redo
+// command --merge prints for a part that did not finish.
+std::string command_without_shard(int argc, char** argv) {
+  std::string command;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--shard") {
+      ++i;
+      continue;
+    }
+    if (arg.rfind("--shard=", 0) == 0) continue;
+    const bool plain = arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789@%+=:,./_-") == std::string::npos;
+    std::string quoted = "'";
+    for (char ch : arg) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    command += (command.empty() ? "" : " ") + (plain && !arg.empty() ? arg : quoted + "'");
+  }
+  return command;
+}
+
+void add_generate(CLI::App& app, int argc, char** argv) {
   auto o = std::make_shared<GenerateOptions>();
+  o->command = command_without_shard(argc, argv);
   auto* cmd = app.add_subcommand("generate", "Generate occupancy ground truth for every scan of a sequence (WildOcc pipeline)");
-  cmd->add_option("INPUT", o->input, "sequence folder or dataset root, either [@split] (e.g. Rellis-3D@pt_test.lst)")->required();
-  cmd->add_option("--out", o->out, "output folder (one NNNNNN.npy per scan; OUT/<seq>/ for a dataset root)")->required();
+  cmd->add_option("INPUT", o->input, "sequence folder or dataset root, either [@split] (e.g. Rellis-3D@pt_test.lst)");
+  cmd->add_option("--out", o->out, "output folder (one NNNNNN.npy per scan; OUT/<seq>/ for a dataset root)");
+  cmd->add_option("--shard", o->shard,
+                  "do part I of N of the run's windows (default: SLURM_ARRAY_TASK_ID of SLURM_ARRAY_TASK_COUNT when set)");
+  cmd->add_flag("--plan", o->plan, "print the windows, their scans, estimated time and memory and their parts; generate nothing");
+  cmd->add_option("--shards", o->shards, "--plan: cut the run into this many parts (default: --shard's N, else 1)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--merge", o->merge, "check that every part of a sharded run into OUT is done and write its manifests")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--calib-root", o->calib_roots, "also look for calibration in DIR/<seq>/ (repeatable)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--config", o->config, "pipeline YAML (resources/configs/generate.yaml)")->check(CLI::ExistingFile);

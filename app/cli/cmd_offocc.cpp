@@ -262,7 +262,6 @@ void add_offocc(CLI::App& app) {
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));
   train->add_flag("--resume", t->resume, "continue from the checkpoint in --out");
-  train->add_option("--threads", t->threads, "torch threads (0: all cores)");
   train->add_option("--max-train-scans", t->max_train, "scans per epoch (0: all)");
   train->add_option("--max-val-scans", t->max_val, "validation scans (0: all)");
   train->add_flag("--quiet", t->quiet, "no progress bar");
@@ -281,7 +280,6 @@ void add_offocc(CLI::App& app) {
   infer->add_option("--format", i->format, "write the predictions as wildocc or wildocc-v1 (the published labels' layout)")
       ->check(CLI::IsMember({"wildocc", "wildocc-v1"}))->capture_default_str();
   infer->add_flag("--torchscript", i->torchscript, "CKPT is a TorchScript model (docs/offocc.md: the contract)");
-  infer->add_option("--threads", i->threads, "torch threads (0: all cores)");
   infer->add_flag("--quiet", i->quiet, "no progress bar");
   infer->callback([i] {
     TerminalProgress progress(!i->quiet);
@@ -370,7 +368,6 @@ void add_offocc(CLI::App& app) {
   ablate->add_option("--epochs", a->epochs, "override the config's epochs");
   ablate->add_option("--max-train-scans", a->max_train, "scans per epoch (0: all)");
   ablate->add_option("--max-val-scans", a->max_val, "validation scans during training (0: all)");
-  ablate->add_option("--threads", a->threads, "torch threads (0: all cores)");
   ablate->add_flag("--quiet", a->quiet, "no progress bar");
   ablate->add_option("--rows", *rows, "rows to train (and the rows they need): L_t L_nt C_td C_t C_td_np M")
       ->delimiter(',')

@@ -13,7 +13,7 @@ namespace cli {
 void add_synth(CLI::App& app);
 void add_info(CLI::App& app);
 void add_convert(CLI::App& app);
-void add_generate(CLI::App& app);
+void add_generate(CLI::App& app, int argc, char** argv);  // argv: the command line a part records
 void add_eval(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_offocc(CLI::App& app);  // train, infer, baseline

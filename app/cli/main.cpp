@@ -4,6 +4,7 @@
 #include "app/cli/commands.h"
 #include "core/common/error.h"
 #include "core/common/progress.h"
+#include "core/common/thread_budget.h"
 #include "core/grid/grid_spec.h"
 #include "core/ontology/ontology.h"
 
@@ -25,10 +26,17 @@ const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontolo
 int main(int argc, char** argv) {
   CLI::App app{"wildocc — build, inspect and convert 3D semantic occupancy ground truth of off-road scenes"};
   app.require_subcommand(1);
+  // One thread budget for every stage (core/common/thread_budget.h); given
+  // before or after the subcommand's name (the subcommands fall through to it).
+  int threads = 0;
+  app.add_option("--threads", threads, "threads for every parallel stage (default: SLURM_CPUS_PER_TASK, else all cores)")
+      ->check(CLI::Range(1, 4096));
+  app.fallthrough();
+  app.parse_complete_callback([&threads] { wildocc::apply_thread_budget(wildocc::resolve_thread_budget(threads)); });
   wildocc::cli::add_synth(app);
   wildocc::cli::add_info(app);
   wildocc::cli::add_convert(app);
-  wildocc::cli::add_generate(app);
+  wildocc::cli::add_generate(app, argc, argv);
   wildocc::cli::add_eval(app);
   wildocc::cli::add_bench(app);
   wildocc::cli::add_offocc(app);

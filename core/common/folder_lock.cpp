@@ -107,15 +107,16 @@ FolderBusy::FolderBusy(const fs::path& folder, LockHolder holder)
     : DataError(folder, "in use by " + holder.describe() + "; wait for it to finish, or use another folder"),
       holder_(std::move(holder)) {}
 
-fs::path FolderLock::lock_file(const fs::path& dir) { return dir / ".wildocc" / "lock"; }
+fs::path FolderLock::lock_file(const fs::path& dir, const std::string& name) { return dir / ".wildocc" / name; }
 
-std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std::string& program, LockHolder* holder) {
-  const std::string key = key_of(dir);
+std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std::string& program, LockHolder* holder,
+                                                  LockMode mode, const std::string& name) {
+  const std::string key = key_of(dir) + "/" + name;
   std::lock_guard guard(registry_mutex);
   if (auto held = registry()[key].lock()) return FolderLock(held);
-  const fs::path file = lock_file(dir);
+  const fs::path file = lock_file(dir, name);
   const int fd = open_lock_file(dir, file);
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd, (mode == LockMode::Shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int error = errno;
     const LockHolder other = parse_holder(read_descriptor(fd));
     ::close(fd);
@@ -131,17 +132,17 @@ std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std
   return FolderLock(held);
 }
 
-FolderLock FolderLock::acquire(const fs::path& dir, const std::string& program) {
+FolderLock FolderLock::acquire(const fs::path& dir, const std::string& program, LockMode mode, const std::string& name) {
   LockHolder holder;
-  std::optional<FolderLock> lock = try_acquire(dir, program, &holder);
+  std::optional<FolderLock> lock = try_acquire(dir, program, &holder, mode, name);
   if (!lock) throw FolderBusy(dir, holder);
   return std::move(*lock);
 }
 
-std::optional<LockHolder> FolderLock::holder_of(const fs::path& dir) {
+std::optional<LockHolder> FolderLock::holder_of(const fs::path& dir, const std::string& name) {
   // flock locks belong to open files, not processes: a lock this process
   // holds through another descriptor blocks this look just as another's does.
-  const int fd = ::open(lock_file(dir).c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(lock_file(dir, name).c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   std::optional<LockHolder> holder;
   if (::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) holder = parse_holder(read_descriptor(fd));

@@ -7,6 +7,10 @@
 // the holder (pid, host, program, since when) for the refusal message.
 // Within one process the lock is shared: the studio holding a labels folder
 // may run the pipeline into it.
+// Shared mode: the parts of a sharded `wildocc generate` (each writes only its
+// own windows' files) hold the folder together, and still keep out a whole run
+// or the studio, which take it exclusively. A named lock (DIR/.wildocc/NAME)
+// keeps two copies of one part from running at once.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -32,17 +36,21 @@ class FolderBusy : public DataError {
   LockHolder holder_;
 };
 
+enum class LockMode { Exclusive, Shared };
+
 class FolderLock {
  public:
   // Takes DIR's lock (creating DIR/.wildocc); throws FolderBusy naming the
   // holder, or DataError when the lock file cannot be made.
-  static FolderLock acquire(const std::filesystem::path& dir, const std::string& program);
+  static FolderLock acquire(const std::filesystem::path& dir, const std::string& program,
+                            LockMode mode = LockMode::Exclusive, const std::string& name = "lock");
   // The same, but returns nullopt (and the holder) instead of throwing FolderBusy.
   static std::optional<FolderLock> try_acquire(const std::filesystem::path& dir, const std::string& program,
-                                               LockHolder* holder = nullptr);
+                                               LockHolder* holder = nullptr, LockMode mode = LockMode::Exclusive,
+                                               const std::string& name = "lock");
   // Who holds DIR now, if anyone (this process included).
-  static std::optional<LockHolder> holder_of(const std::filesystem::path& dir);
-  static std::filesystem::path lock_file(const std::filesystem::path& dir);
+  static std::optional<LockHolder> holder_of(const std::filesystem::path& dir, const std::string& name = "lock");
+  static std::filesystem::path lock_file(const std::filesystem::path& dir, const std::string& name = "lock");
 
   FolderLock(FolderLock&&) noexcept = default;
   FolderLock& operator=(FolderLock&&) noexcept = default;

@@ -1,6 +1,7 @@
 // Torch first: Qt's keywords (none here) and torch's do not mix (MEASURED.md).
 #include <torch/torch.h>
 
+#include "core/common/thread_budget.h"
 #include "core/offocc/offocc_engine.h"
 
 #include <tbb/parallel_for.h>
@@ -54,9 +55,9 @@ namespace {
 // Torch's CPU tensors here are 1–30 MB; glibc serves those by mmap, and on
 // this kind of VM every fresh page faults at ~10 µs: a training step spent
 // 40 % of its time in the kernel. Keeping them on the reused heap removes it.
-// LibTorch's default is the physical cores (1 on a 2-vCPU VM): use them all.
+// LibTorch's default is the physical cores (1 on a 2-vCPU VM): use the budget (all cores unless --threads or Slurm say otherwise).
 void use_threads(int threads) {
-  torch::set_num_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  torch::set_num_threads(threads > 0 ? threads : thread_budget());
 }
 
 void keep_large_allocations_on_the_heap() {

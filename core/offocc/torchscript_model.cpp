@@ -1,6 +1,7 @@
 #include <ATen/Parallel.h>
 #include <torch/script.h>
 
+#include "core/common/thread_budget.h"
 #include "core/offocc/torchscript_model.h"
 
 #include <chrono>
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 
 InferReport infer_torchscript(const fs::path& model_file, const DataSource& source, const fs::path& out, Progress& progress,
                               int threads) {
-  at::set_num_threads(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  at::set_num_threads(threads > 0 ? threads : thread_budget());
   OffoccConfig config;
   config.temporal = false;
   const fs::path meta = fs::path(model_file).replace_extension(".json");

@@ -16,6 +16,7 @@
 #include "core/formats/npz.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
+#include "core/pipeline/generate_manifest.h"
 #include "core/pipeline/reconstruct.h"
 #include "core/pipeline/scan_record.h"
 #include "core/pipeline/voxelize.h"
@@ -29,7 +30,6 @@ namespace fs = std::filesystem;
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-constexpr const char* kVersion = "0.1.0";
 
 fs::path label_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + ".npy"); }
 
@@ -72,13 +72,15 @@ struct ScanPlan {
 };
 
 ScanPlan plan_scans(const Sequence& seq, const fs::path& out, const std::string& hash, std::pair<size_t, size_t> range,
-                    const std::optional<std::set<uint32_t>>& frames, OnConfigChange on_change) {
+                    const std::optional<std::set<uint32_t>>& frames, OnConfigChange on_change,
+                    const std::function<bool(size_t)>& in_scope = {}) {
   ScanPlan plan;
   plan.todo.assign(seq.size(), false);
   std::string other_hash;
   for (size_t i = range.first; i < range.second; ++i) {
     const uint32_t frame = seq.frame(i);
     if (frames && !frames->count(frame)) continue;
+    if (in_scope && !in_scope(i)) continue;
     ++plan.selected;
     // A hand-edited scan (studio) is never overwritten, whatever the config.
     if (fs::exists(provenance_path(out, frame))) {
@@ -156,28 +158,32 @@ void save_aggregate(const AggregatedCloud& cloud, const Ontology& ontology, cons
   write_point_cloud(file, pc);
 }
 
-nlohmann::json to_json(const WindowReport& w) {
-  return {{"first_scan", w.first}, {"last_scan", w.last}, {"raw_points", w.raw_points}, {"points", w.points},
-          {"ground_points", w.ground_points}, {"non_ground_points", w.non_ground_points}, {"faces", w.faces},
-          {"scans_written", w.scans_written}, {"seconds", w.seconds}, {"peak_rss_gb", w.peak_rss_gb}};
-}
-
 void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq, const GenerateReport& r,
                     std::map<size_t, nlohmann::json> windows_by_first) {
-  for (const auto& w : r.windows) {
-    nlohmann::json entry = to_json(w);
-    entry["config_hash"] = c.hash();
-    windows_by_first[w.first] = entry;
-  }
-  nlohmann::json windows = nlohmann::json::array();
-  for (auto& [first, w] : windows_by_first) windows.push_back(std::move(w));
-  const nlohmann::json manifest = {{"tool", "wildocc generate"}, {"version", kVersion}, {"sequence", seq.root().string()},
-                                   {"config_hash", c.hash()}, {"config", nlohmann::json::parse(c.to_json())},
-                                   {"scans_written", r.scans_written}, {"scans_skipped", r.scans_skipped}, {"scans_kept_edited", r.scans_kept_edited},
-                                   {"seconds", r.seconds}, {"windows", windows}};
-  write_file_atomically(out / "manifest.json", manifest.dump(2));
+  for (const auto& w : r.windows) windows_by_first[w.first] = window_entry(w, c.hash());
+  write_sequence_manifest(out, nlohmann::json::parse(c.to_json()), c.hash(), seq.root(),
+                          {r.scans_written, r.scans_skipped, r.scans_kept_edited, r.seconds}, windows_by_first);
 }
 }  // namespace
+
+nlohmann::json window_entry(const WindowReport& w, const std::string& config_hash) {
+  return {{"first_scan", w.first}, {"last_scan", w.last}, {"raw_points", w.raw_points}, {"points", w.points},
+          {"ground_points", w.ground_points}, {"non_ground_points", w.non_ground_points}, {"faces", w.faces},
+          {"scans_written", w.scans_written}, {"seconds", w.seconds}, {"peak_rss_gb", w.peak_rss_gb},
+          {"config_hash", config_hash}};
+}
+
+void write_sequence_manifest(const fs::path& out, const nlohmann::json& config, const std::string& config_hash,
+                             const fs::path& sequence_root, const SequenceTotals& totals,
+                             const std::map<size_t, nlohmann::json>& windows_by_first) {
+  nlohmann::json windows = nlohmann::json::array();
+  for (const auto& [first, w] : windows_by_first) windows.push_back(w);
+  const nlohmann::json manifest = {{"tool", "wildocc generate"}, {"version", kGenerateVersion}, {"sequence", sequence_root.string()},
+                                   {"config_hash", config_hash}, {"config", config},
+                                   {"scans_written", totals.scans_written}, {"scans_skipped", totals.scans_skipped},
+                                   {"scans_kept_edited", totals.scans_kept_edited}, {"seconds", totals.seconds}, {"windows", windows}};
+  write_file_atomically(out / "manifest.json", manifest.dump(2));
+}
 
 void refuse_other_config(const Sequence& seq, const fs::path& out, const GtConfig& c,
                          const std::optional<std::set<uint32_t>>& frames) {
@@ -229,12 +235,24 @@ double peak_rss_gb() {
 GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress,
                                      std::optional<size_t> only_window_of, const std::optional<std::set<uint32_t>>& frames,
                                      OnConfigChange on_change) {
+  GenerateScope scope;
+  scope.only_window_of = only_window_of;
+  scope.frames = frames;
+  scope.on_change = on_change;
+  return generate_ground_truth(seq, out, c, progress, scope);
+}
+
+GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, const GtConfig& c, Progress& progress,
+                                     const GenerateScope& scope) {
+  const auto& only_window_of = scope.only_window_of;
+  const auto& frames = scope.frames;
   if (seq.size() == 0) throw DataError(seq.root(), "the sequence has no scans");
   if (!seq.has_labels()) throw DataError(seq.root(), "the sequence has no labels to vote with");
   c.check();
   const auto start = Clock::now();
   fs::create_directories(out);
-  const FolderLock lock = FolderLock::acquire(out, "wildocc generate");
+  const FolderLock lock =
+      FolderLock::acquire(out, "wildocc generate", scope.part ? LockMode::Shared : LockMode::Exclusive);
   record_labels_folder(out, OccupancyFormat::WildOcc, c.grid);
   const std::string hash = c.hash();
   std::pair<size_t, size_t> range{0, seq.size()};
@@ -243,7 +261,9 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     range.first = *only_window_of / window * window;
     range.second = std::min(seq.size(), range.first + window);
   }
-  const ScanPlan plan = plan_scans(seq, out, hash, range, frames, on_change);
+  const size_t window_size = static_cast<size_t>(c.window);
+  const auto in_scope = [&](size_t scan) { return !scope.windows || scope.windows->count(scan / window_size * window_size); };
+  const ScanPlan plan = plan_scans(seq, out, hash, range, frames, scope.on_change, in_scope);
   const auto recorded_windows = previous_windows(out);
   const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
   GenerateReport report;
@@ -252,6 +272,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   for (size_t first = 0; first < seq.size(); first += static_cast<size_t>(c.window)) {
     const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
     if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
+    if (!in_scope(first)) continue;
     std::vector<size_t> todo;
     size_t selected = 0;
     for (size_t i = first; i < last; ++i) {
@@ -311,10 +332,11 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     report.scans_written += w.scans_written;
     report.windows.push_back(w);
     report.seconds = since(start);
-    write_manifest(out, c, seq, report, recorded_windows);
+    if (scope.on_window) scope.on_window(w);
+    if (!scope.part) write_manifest(out, c, seq, report, recorded_windows);
   }
   report.seconds = since(start);
-  write_manifest(out, c, seq, report, recorded_windows);
+  if (!scope.part) write_manifest(out, c, seq, report, recorded_windows);
   return report;
 }
 

@@ -11,6 +11,7 @@
 // with OnConfigChange::Refuse, the run stops before any work. The manifest
 // lists every window written so far with the config hash that wrote it.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -54,6 +55,21 @@ GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesy
                                      Progress& progress, std::optional<size_t> only_window_of = std::nullopt,
                                      const std::optional<std::set<uint32_t>>& frames = std::nullopt,
                                      OnConfigChange on_change = OnConfigChange::Rewrite);
+
+// What a run covers, for the parts of a sharded run (generate_shard.h).
+struct GenerateScope {
+  std::optional<size_t> only_window_of;
+  std::optional<std::set<uint32_t>> frames;
+  std::optional<std::set<size_t>> windows;  // first scans of the windows to do; the others are left as they are
+  OnConfigChange on_change = OnConfigChange::Rewrite;
+  // A part of a sharded run: holds OUT shared (its siblings write other
+  // windows of the same folder at the same time), leaves OUT/manifest.json to
+  // `generate --merge`, and hands each finished window to on_window.
+  bool part = false;
+  std::function<void(const WindowReport&)> on_window;
+};
+GenerateReport generate_ground_truth(const Sequence& sequence, const std::filesystem::path& out, const GtConfig& config,
+                                     Progress& progress, const GenerateScope& scope);
 
 // Throws the DataError that OnConfigChange::Refuse stops a run with when a
 // selected scan of OUT holds another config's output; a dataset root checks

@@ -1,0 +1,191 @@
+// Sharded generation (generate_shard.h): the parts of a run write the bytes one
+// whole run writes, whatever their order and thread count; --merge says what
+// is missing and how to redo it; the plan is balanced and the same every time.
+#include <QtTest/QtTest>
+#include <tbb/global_control.h>
+
+#include <cstdlib>
+#include <thread>
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.h"
+#include "core/common/progress.h"
+#include "core/common/thread_budget.h"
+#include "core/ontology/ontology.h"
+#include "core/pipeline/generate.h"
+#include "core/pipeline/generate_shard.h"
+#include "core/rellis/dataset.h"
+#include "core/rellis/sequence.h"
+#include "tests/support/test_support.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+namespace {
+// Every file a run leaves for its users, by name (manifests hold timings, the lock and parts are bookkeeping).
+std::map<std::string, std::string> label_files(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name != "manifest.json") files[name] = test::read_bytes(entry.path());
+  }
+  return files;
+}
+
+void set_env(const char* name, const char* value) {
+  if (value)
+    ::setenv(name, value, 1);
+  else
+    ::unsetenv(name);
+}
+}  // namespace
+
+class TestSharding : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  SilentProgress quiet_;
+  fs::path seq_;
+  fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
+  const Ontology& ontology() { return Ontology::default_ontology(); }
+  // Three windows of four scans; what is written matters here, not how good it is.
+  GtConfig config() {
+    GtConfig c;
+    c.window = 4;
+    c.depth_ground = 6;
+    c.depth_non_ground = 6;
+    return c;
+  }
+  DatasetSelection selection() { return select_dataset(seq_.string()); }
+
+ private slots:
+  void initTestCase() { seq_ = test::synthesize_plot(path("world"), 12); }
+
+  void shards_write_the_bytes_of_one_whole_run() {
+    const GtConfig c = config();
+    {
+      const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      generate_ground_truth(Sequence::open(seq_, ontology()), path("whole"), c, quiet_);
+    }
+    const DatasetSelection d = selection();
+    // Out of order, each on another thread count.
+    for (const auto& [index, threads] : {std::pair<size_t, size_t>{2, 2}, {0, 1}, {1, 2}}) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      const ShardReport r = generate_shard(d, path("sharded"), c, ontology(), Shard{index, 3}, quiet_,
+                                           OnConfigChange::Rewrite, "wildocc generate world --out sharded");
+      QCOMPARE(r.windows_planned, size_t{1});
+      QCOMPARE(r.scans_written, size_t{4});
+    }
+    const MergeReport merged = merge_shards(path("sharded"));
+    QVERIFY(merged.complete());
+    QCOMPARE(merged.scans_done, size_t{12});
+    const auto whole = label_files(path("whole")), sharded = label_files(path("sharded"));
+    QCOMPARE(whole.size(), size_t{2 * 12 + 1});  // NNNNNN.npy, NNNNNN_vote.npz, grid.yaml
+    QVERIFY(whole == sharded);
+    const auto manifest = nlohmann::json::parse(test::read_bytes(path("sharded") / "manifest.json"));
+    QCOMPARE(manifest.at("windows").size(), size_t{3});
+    QCOMPARE(manifest.at("config_hash").get<std::string>(), c.hash());
+    QCOMPARE(manifest.at("scans_written").get<size_t>(), size_t{12});
+  }
+
+  void merge_lists_what_is_missing_and_the_commands_that_redo_it() {
+    const DatasetSelection d = selection();
+    generate_shard(d, path("half"), config(), ontology(), Shard{0, 2}, quiet_, OnConfigChange::Rewrite,
+                   "wildocc generate world --out half");
+    const MergeReport r = merge_shards(path("half"));
+    QVERIFY(!r.complete());
+    QCOMPARE(r.parts_found, size_t{1});
+    QCOMPARE(r.windows, size_t{3});
+    QVERIFY(r.windows_complete >= 1 && r.windows_complete < 3);
+    QCOMPARE(r.missing.size(), r.windows - r.windows_complete);
+    QVERIFY2(r.missing.front().find("never started") != std::string::npos, r.missing.front().c_str());
+    QCOMPARE(r.redo_commands, std::vector<std::string>{"wildocc generate world --out half --shard 1/2"});
+    QVERIFY(!fs::exists(path("half") / "manifest.json"));  // nothing claims a complete run
+    // A scan lost after its part finished is missing again, and named.
+    generate_shard(d, path("half"), config(), ontology(), Shard{1, 2}, quiet_, OnConfigChange::Rewrite, "x");
+    QVERIFY(merge_shards(path("half")).complete());
+    fs::remove(path("half") / "000005.npy");
+    const MergeReport lost = merge_shards(path("half"));
+    QVERIFY(!lost.complete());
+    QCOMPARE(lost.scans_done, size_t{11});
+    QVERIFY2(lost.missing.front().find("window 4-7") != std::string::npos, lost.missing.front().c_str());
+    QVERIFY2(lost.missing.front().find("finished") != std::string::npos, lost.missing.front().c_str());
+  }
+
+  void parts_of_another_run_are_refused() {
+    const DatasetSelection d = selection();
+    generate_shard(d, path("mixed"), config(), ontology(), Shard{0, 2}, quiet_, OnConfigChange::Rewrite, "a");
+    GtConfig other = config();
+    other.k = 7;
+    generate_shard(d, path("mixed"), other, ontology(), Shard{1, 3}, quiet_, OnConfigChange::Rewrite, "b");
+    WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("mixed")), "another run");
+    fs::create_directories(path("empty"));
+    WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("empty")), "no parts");
+  }
+
+  void the_plan_is_balanced_and_the_same_every_time() {
+    GtConfig c = config();
+    c.window = 2;  // six windows
+    const RunPlan plan = plan_run(selection(), c, ontology(), 4);
+    QCOMPARE(plan.windows.size(), size_t{6});
+    std::vector<size_t> per_shard(4, 0);
+    for (const auto& w : plan.windows) {
+      QVERIFY(w.shard < 4);
+      ++per_shard[w.shard];
+      QCOMPARE(w.frames.size(), size_t{2});
+      QCOMPARE(w.raw_points, 2.0 * 1024 * 64);  // 1024 columns x 64 beams, from the files' sizes
+      QVERIFY(w.seconds > 0 && w.memory_gb > 0);
+    }
+    QCOMPARE(per_shard, (std::vector<size_t>{2, 2, 1, 1}));
+    double longest = 0, shortest = 1e9;
+    for (size_t s = 0; s < 4; ++s) {
+      longest = std::max(longest, plan.shard_seconds(s));
+      shortest = std::min(shortest, plan.shard_seconds(s));
+    }
+    QVERIFY(longest - shortest <= plan.windows.front().seconds + 1e-9);
+    const RunPlan again = plan_run(selection(), c, ontology(), 4);
+    for (size_t w = 0; w < plan.windows.size(); ++w) QCOMPARE(again.windows[w].shard, plan.windows[w].shard);
+    // A split leaves out the windows with no scan of it.
+    test::write_bytes(path("world") / "pt_two.lst", "00000/os1_cloud_node_kitti_bin/000003.bin 00000/os1_cloud_node_semantickitti_label_id/000003.label\n");
+    const RunPlan split = plan_run(select_dataset(path("world").string() + "@pt_two.lst"), c, ontology(), 2);
+    QCOMPARE(split.windows.size(), size_t{1});
+    QCOMPARE(split.windows.front().first, size_t{2});
+    QCOMPARE(split.windows.front().frames, std::vector<uint32_t>{3});
+  }
+
+  void shard_text_and_the_slurm_environment() {
+    QCOMPARE(parse_shard("2/4").index, size_t{2});
+    QCOMPARE(parse_shard("2/4").name(), std::string("part-0002-of-0004"));
+    for (const char* bad : {"4/4", "1", "a/4", "1/0", "-1/4", "1/4x", ""}) QVERIFY_EXCEPTION_THROWN(parse_shard(bad), Error);
+    set_env("SLURM_ARRAY_TASK_ID", nullptr);
+    QVERIFY(!shard_from_environment());
+    set_env("SLURM_ARRAY_TASK_ID", "5");
+    set_env("SLURM_ARRAY_TASK_COUNT", "4");
+    set_env("SLURM_ARRAY_TASK_MIN", "3");
+    const auto shard = shard_from_environment();
+    QVERIFY(shard && shard->index == 2 && shard->count == 4);
+    set_env("SLURM_ARRAY_TASK_ID", "9");
+    QVERIFY_EXCEPTION_THROWN(shard_from_environment(), Error);
+    set_env("SLURM_ARRAY_TASK_ID", nullptr);
+    set_env("SLURM_ARRAY_TASK_COUNT", nullptr);
+    set_env("SLURM_ARRAY_TASK_MIN", nullptr);
+  }
+
+  void the_thread_budget_follows_the_flag_then_slurm_then_the_cores() {
+    set_env("SLURM_CPUS_PER_TASK", "3");
+    QCOMPARE(resolve_thread_budget(5), 5);
+    QCOMPARE(resolve_thread_budget(), 3);
+    set_env("SLURM_CPUS_PER_TASK", "lots");
+    QVERIFY_EXCEPTION_THROWN(resolve_thread_budget(), Error);
+    set_env("SLURM_CPUS_PER_TASK", nullptr);
+    QCOMPARE(resolve_thread_budget(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    apply_thread_budget(1);
+    QCOMPARE(thread_budget(), 1);
+    QCOMPARE(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism), size_t{1});
+    apply_thread_budget(2);
+    QCOMPARE(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism), size_t{2});
+    QVERIFY_EXCEPTION_THROWN(apply_thread_budget(0), Error);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestSharding)
+#include "test_sharding.moc"
