@@ -108,14 +108,14 @@ void print_plan(const RunPlan& plan) {
   for (size_t s = 0; s < plan.shards; ++s) longest = std::max(longest, plan.shard_seconds(s));
   std::printf("%zu windows, %.0f s in all on one machine; %zu parts: the longest %.0f s; peak memory per part %.2f GB\n",
               plan.windows.size(), plan.seconds(), plan.shards, longest, plan.peak_memory_gb());
-  std::printf("projected wall time (one part per node, parts as balanced as the windows allow):\n");
+  std::printf("projected wall time, one part per machine like the one the cost model was measured on (2 cores):\n");
   for (size_t nodes : {size_t{1}, size_t{10}, size_t{100}}) {
     std::vector<double> load(nodes, 0.0);
     std::vector<double> costs;
     for (const auto& w : plan.windows) costs.push_back(w.seconds);
     std::sort(costs.begin(), costs.end(), std::greater<>());
     for (double cost : costs) *std::min_element(load.begin(), load.end()) += cost;
-    std::printf("  %4zu nodes: %8.0f s (%.2f h)\n", nodes, *std::max_element(load.begin(), load.end()),
+    std::printf("  %4zu machines: %8.0f s (%.2f h)\n", nodes, *std::max_element(load.begin(), load.end()),
                 *std::max_element(load.begin(), load.end()) / 3600);
   }
 }

@@ -10,6 +10,7 @@
 #include "core/common/progress.h"
 
 #ifdef WILDOCC_HAVE_TORCH
+#include "core/offocc/distributed.h"
 #include "core/offocc/baselines.h"
 #include "core/offocc/offocc_engine.h"
 #include "core/offocc/torchscript_model.h"
@@ -77,8 +78,15 @@ void run_train(const TrainCli& o) {
   t.threads = o.threads;
   t.max_train_scans = o.max_train;
   t.max_val_scans = o.max_val;
-  TerminalProgress progress(!o.quiet);
+  // In a multi-process run only rank 0 draws progress and the table.
+  const bool lead = distributed_rank() == 0;
+  TerminalProgress progress(!o.quiet && lead);
   const TrainReport r = train_offocc(t, progress);
+  if (r.world > 1) {
+    std::printf("rank %d of %d parameter checksum %016llx\n", r.rank, r.world, static_cast<unsigned long long>(r.parameter_checksum));
+    std::fflush(stdout);
+    if (!lead) return;
+  }
   std::printf("epoch  loss     ce       lovasz   depth    distill  val loss  val IoU  val mIoU  seconds\n");
   if (r.initial_val.scans > 0)  // the untrained model: what training improved on
     std::printf("%5d  %7s  %7s  %7s  %7s  %7s  %7.4f   %6.2f   %6.2f   %7s\n", 0, "", "", "", "", "", r.initial_val.loss,

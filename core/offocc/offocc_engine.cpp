@@ -2,6 +2,7 @@
 #include <torch/torch.h>
 
 #include "core/common/thread_budget.h"
+#include "core/offocc/distributed_training.h"
 #include "core/offocc/offocc_engine.h"
 
 #include <tbb/parallel_for.h>
@@ -346,6 +347,11 @@ std::vector<EpochLog> read_log(const fs::path& file) {
 }  // namespace
 
 TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
+  // First, so a rank that cannot reach the others fails before loading any data.
+  const auto setup = distributed_from_environment();
+  std::optional<TrainingGroup> group;
+  if (setup) group.emplace(*setup);
+  const bool lead = !group || group->rank() == 0;  // validates, writes the checkpoint and the log
   const bool resuming = o.resume && fs::exists(o.out / "checkpoint.json");
   const OffoccConfig c = resuming ? with_the_saved_architecture(o.config, o.out) : o.config;
   keep_large_allocations_on_the_heap();
@@ -356,7 +362,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const OffoccDataset train_set(o.train, c, grid);
   std::optional<OffoccDataset> val_set;
   if (!o.val.empty()) val_set.emplace(o.val, c, grid);
-  fs::create_directories(o.out);
+  if (lead) fs::create_directories(o.out);
 
   // Class weights (1 / ln(1.02 + frequency))^power: empty air dominates the
   // voxels; power 1 is the usual weighting, smaller powers soften it
@@ -394,8 +400,15 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   const bool distill = modality == Modality::Camera && o.distill && teacher;
   if (modality == Modality::Camera && o.distill && !teacher) throw Error("camera training with distillation needs --teacher LIDAR_CKPT");
 
+  if (group) {  // every rank starts from rank 0's weights
+    group->broadcast(model->parameters());
+    group->broadcast(model->buffers());
+  }
   torch::optim::AdamW optimizer(model->parameters(), torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
   TrainReport report;
+  report.rank = group ? group->rank() : 0;
+  report.world = group ? group->size() : 1;
+  const size_t ranks = static_cast<size_t>(report.world), rank = static_cast<size_t>(report.rank);
   int first_epoch = 0;
   double best = -1;
   if (resuming) {
@@ -409,7 +422,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     report.epochs = read_log(o.out / "log.csv");  // the curves keep the earlier epochs
   }
   // The untrained model's held-out scores: what training must improve on.
-  if (val_set && first_epoch == 0) report.initial_val = validate(model, *val_set, c, o.max_val_scans, device, progress);
+  if (lead && val_set && first_epoch == 0) report.initial_val = validate(model, *val_set, c, o.max_val_scans, device, progress);
   std::mt19937 rng(o.seed);
   for (int epoch = first_epoch; epoch < c.epochs; ++epoch) {
     const auto start = Clock::now();
@@ -417,7 +430,8 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
     if (o.max_train_scans && order.size() > o.max_train_scans) order.resize(o.max_train_scans);
-    const size_t batches = (order.size() + c.batch - 1) / c.batch;
+    const size_t step = c.batch * ranks;  // scans per optimiser step, over all ranks
+    const size_t batches = (order.size() + step - 1) / step;
     EpochLog log;
     log.epoch = epoch + 1;
     model->train();
@@ -431,7 +445,16 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     progress.begin(label, batches);
     for (size_t n = 0; n < batches; ++n) {
       progress.check_cancelled();
-      const std::vector<size_t> items(order.begin() + n * c.batch, order.begin() + std::min(order.size(), (n + 1) * c.batch));
+      // This rank's slice of the step's scans; the last step may leave a rank none.
+      const size_t begin = std::min(order.size(), n * step + rank * c.batch);
+      const std::vector<size_t> items(order.begin() + begin, order.begin() + std::min(order.size(), begin + c.batch));
+      if (items.empty()) {
+        optimizer.zero_grad();
+        group->average_gradients(model->parameters(), false);
+        optimizer.step();
+        progress.advance(n + 1);
+        continue;
+      }
       const Batch b = collate(load(train_set, items, c.temporal), c, device);
       const ModelOutput out = model->forward(b.input);
       const auto ce = torch::nn::functional::cross_entropy(
@@ -455,6 +478,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
       }
       optimizer.zero_grad();
       loss.backward();
+      if (group) group->average_gradients(model->parameters(), true);
       optimizer.step();
       log.loss += loss.item<double>();
       log.ce += ce.item<double>();
@@ -462,7 +486,19 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
       progress.advance(n + 1);
     }
     progress.end();
-    for (double* v : {&log.loss, &log.ce, &log.lovasz, &log.depth, &log.distill}) *v /= std::max<size_t>(1, batches);
+    // The log shows the mean over every rank's steps (each rank's slice a step).
+    double* const terms[] = {&log.loss, &log.ce, &log.lovasz, &log.depth, &log.distill};
+    std::vector<double> sums;
+    for (double* term : terms) sums.push_back(*term);
+    size_t steps_with_scans = 0;
+    for (size_t n = 0; n < batches; ++n) steps_with_scans += n * step + rank * c.batch < order.size();
+    sums.push_back(static_cast<double>(steps_with_scans));
+    if (group) group->sum(sums);
+    for (size_t i = 0; i < std::size(terms); ++i) *terms[i] = sums[i] / std::max(1.0, sums.back());
+    if (!lead) {
+      report.epochs.push_back(log);
+      continue;
+    }
     if (val_set) {
       const HeldOutScores v = validate(model, *val_set, c, o.max_val_scans, device, progress);
       std::tie(log.val_loss, log.val_iou, log.val_miou) = std::tuple(v.loss, v.iou, v.miou);
@@ -485,6 +521,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     write_log(o.out, report.epochs);
   }
   report.checkpoint = o.out;
+  report.parameter_checksum = parameter_checksum(model->parameters());
   return report;
 }
 

@@ -56,7 +56,15 @@ struct TrainReport {
   HeldOutScores initial_val;  // the untrained model on the val set (scans 0: no val set, or resumed)
   std::vector<EpochLog> epochs;
   std::filesystem::path checkpoint;
+  int rank = 0, world = 1;           // this process in a multi-process run (distributed.h)
+  uint64_t parameter_checksum = 0;   // of the final weights: equal on every rank
 };
+
+// Under RANK / WORLD_SIZE (or srun's SLURM_PROCID / SLURM_NTASKS) with
+// MASTER_ADDR / MASTER_PORT, the processes form one Gloo group: each takes its
+// slice of every batch of config.batch scans per rank (the scan order is the
+// same on all), the gradients are averaged, and only rank 0 validates, writes
+// the checkpoint and the log. N ranks of batch B step like one process of N·B.
 
 TrainReport train_offocc(const TrainOptions& options, Progress& progress);
 
