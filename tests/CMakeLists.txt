@@ -48,6 +48,14 @@ add_dependencies(test_release wildocc)
 # Sharded generation on a single-node Slurm cluster started inside the test
 # (tests/cluster/slurm_cluster.sh): as root, with slurm-wlm and munge installed.
 add_test(NAME test_slurm_generate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_generate.sh $<TARGET_FILE:wildocc>)
+if(TARGET wildocc_offocc)  # two ranks of `wildocc train` under srun
+  add_test(NAME test_slurm_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_train.sh $<TARGET_FILE:wildocc>)
+endif()
+# One cluster at a time: both register the same node name.
+set_tests_properties(test_slurm_generate PROPERTIES RESOURCE_LOCK slurm)
+if(TARGET wildocc_offocc)
+  set_tests_properties(test_slurm_train PROPERTIES RESOURCE_LOCK slurm)
+endif()
 add_dependencies(test_cli wildocc)
 if(TARGET wildocc_offocc)
   wildocc_add_test(test_offocc core/test_offocc.cpp wildocc_offocc wildocc_offocc_model)

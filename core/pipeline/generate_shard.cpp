@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -22,18 +23,22 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-// The cost model, fitted to two windows measured on the 2-core VM with the
+// The cost model, fitted to windows measured on the 2-core VM with the
 // default config (paper depths, occupy_points all), points counted from the
-// scan files as the plan counts them:
-//   400 scans x 131,072 points (synthetic world seed 101): 51.4 s, peak RSS 0.87 GB
-//   10 scans x 32,768 points (512 columns): 5.5 s, 0.31 GB
-// A window costs a fixed part (Poisson's octree at a set depth), a part per
-// point (aggregation, normals), and a part per written scan (its grid).
-constexpr double kSecondsPerWindow = 4.83;
+// scan files as the plan counts them (docs/cluster.md, "The plan's estimates"):
+//   scans x points per scan      seconds   peak RSS
+//   10 x 32,768 (512 columns)       5.5     0.31 GB
+//   100 x 131,072                  28-49    0.58 GB   (four windows of world seed 101)
+//   400 x 131,072                  51.4     0.87 GB
+// Poisson at a set depth costs about the same for any window past a few
+// million points (its octree is bounded by the depth, not by the points), so
+// small windows cost more per scan; every scan's own grid costs a little.
+constexpr double kSecondsPerWindow = 3.0;
 constexpr double kSecondsPerScan = 0.05;
-constexpr double kSecondsPerRawPoint = 0.507e-6;
-constexpr double kBaseMemoryGb = 0.306;
-constexpr double kMemoryGbPerRawPoint = 1.075e-8;
+constexpr double kPoissonSeconds = 33.0;          // at the default depths, once past...
+constexpr double kPoissonSaturationPoints = 5e6;  // ...this many points
+constexpr double kBaseMemoryGb = 0.31;
+constexpr double kMemoryGbAt13M = 0.28;  // above the base, growing as the square root of the points
 constexpr size_t kBytesPerRawPoint = 16;  // KITTI .bin: x, y, z, intensity as float32
 
 std::optional<size_t> env_number(const char* name) {
@@ -141,9 +146,12 @@ std::optional<Shard> shard_from_environment() {
 }
 
 double estimated_window_seconds(double raw_points, size_t scans) {
-  return kSecondsPerWindow + raw_points * kSecondsPerRawPoint + static_cast<double>(scans) * kSecondsPerScan;
+  return kSecondsPerWindow + static_cast<double>(scans) * kSecondsPerScan +
+         kPoissonSeconds * std::min(1.0, raw_points / kPoissonSaturationPoints);
 }
-double estimated_window_memory_gb(double raw_points) { return kBaseMemoryGb + raw_points * kMemoryGbPerRawPoint; }
+double estimated_window_memory_gb(double raw_points) {
+  return kBaseMemoryGb + kMemoryGbAt13M * std::sqrt(std::max(0.0, raw_points) / 13.1e6);
+}
 
 double RunPlan::seconds() const {
   double total = 0;
