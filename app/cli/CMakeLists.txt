@@ -1,7 +1,19 @@
 find_package(CLI11 REQUIRED)
-add_executable(wildocc main.cpp cmd_synth.cpp cmd_info.cpp cmd_convert.cpp cmd_generate.cpp cmd_eval.cpp cmd_bench.cpp cmd_offocc.cpp)
-target_link_libraries(wildocc PRIVATE wildocc_core CLI11::CLI11)
+# What both executables share: the scaffolding (--threads, errors) and --grid / --ontology.
+add_library(wildocc_cli_common STATIC cli_app.cpp cli_app.h cli_common.cpp commands.h)
+target_link_libraries(wildocc_cli_common PUBLIC wildocc_core CLI11::CLI11)
+target_compile_options(wildocc_cli_common PRIVATE -Wall -Wextra)
+
+# wildocc: every subcommand but OFFOcc's, which it hands to wildocc-offocc (offocc_commands.h).
+add_executable(wildocc main.cpp cmd_synth.cpp cmd_info.cpp cmd_convert.cpp cmd_generate.cpp cmd_eval.cpp cmd_bench.cpp)
+target_link_libraries(wildocc PRIVATE wildocc_cli_common)
 target_compile_options(wildocc PRIVATE -Wall -Wextra)
+# Only the shared libraries a symbol is taken from: PCL and VTK list dozens more.
+target_link_options(wildocc PRIVATE -Wl,--as-needed)
+
 if(TARGET wildocc_offocc)
-  target_link_libraries(wildocc PRIVATE wildocc_offocc)
+  add_executable(wildocc-offocc main_offocc.cpp cmd_offocc.cpp)
+  target_link_libraries(wildocc-offocc PRIVATE wildocc_cli_common wildocc_offocc)
+  target_compile_options(wildocc-offocc PRIVATE -Wall -Wextra)
+  add_dependencies(wildocc wildocc-offocc)  # `wildocc train` needs its helper built beside it
 endif()

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "app/cli/commands.h"
+#include "app/cli/offocc_commands.h"
 #include "core/formats/occupancy_convert.h"
 #include "core/common/error.h"
 #include "core/common/progress.h"
@@ -246,7 +247,7 @@ void run_ablate(const TrainCli& a, int seeds, const std::vector<std::string>& ke
 void add_offocc(CLI::App& app) {
 #ifdef WILDOCC_HAVE_TORCH
   auto t = std::make_shared<TrainCli>();
-  auto* train = app.add_subcommand("train", "Train OFFOcc (LiDAR, camera with distillation, or fusion) on generated ground truth");
+  auto* train = app.add_subcommand("train", offocc_description("train"));
   train->add_option("--labels-format", t->labels_format, "read the labels folders as wildocc or wildocc-v1 (default: their grid.yaml)")
       ->check(CLI::IsMember({"wildocc", "wildocc-v1"}));
   train->add_option("--train", t->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
@@ -281,7 +282,7 @@ void add_offocc(CLI::App& app) {
     bool torchscript = false, quiet = false;
   };
   auto i = std::make_shared<InferCli>();
-  auto* infer = app.add_subcommand("infer", "Predict occupancy with a checkpoint (or a TorchScript model) into the ground-truth format");
+  auto* infer = app.add_subcommand("infer", offocc_description("infer"));
   infer->add_option("CKPT", i->checkpoint, "checkpoint folder, or MODEL.pt with --torchscript")->required();
   infer->add_option("SEQ", i->sequence, "sequence folder or dataset root, either [@split] (a root writes OUT/<seq>/)")->required();
   infer->add_option("--out", i->out, "folder for NNNNNN.npy predictions")->required();
@@ -315,8 +316,7 @@ void add_offocc(CLI::App& app) {
     bool quiet = false;
   };
   auto b = std::make_shared<BaselineCli>();
-  auto* baseline = app.add_subcommand(
-      "baseline", "Write a trivial baseline's predictions: empty, the per-height most frequent class, or the LiDAR copy");
+  auto* baseline = app.add_subcommand("baseline", offocc_description("baseline"));
   baseline->add_option("KIND", b->kind,
                        "empty; height (per layer the training labels' most frequent class); lidar (occupied wherever the "
                        "input's sweeps hit: grass, or with --train the most frequent training label per height and intensity bin); "
@@ -367,7 +367,7 @@ void add_offocc(CLI::App& app) {
   auto seeds = std::make_shared<int>(1);
   auto rows = std::make_shared<std::vector<std::string>>();
   for (const AblationSetting& s : kAblationSettings) rows->push_back(s.key);
-  auto* ablate = app.add_subcommand("ablate", "Train the ablation rows (temporal, distillation, ego-prior start, fusion) over seeds, score them on the eval data, print the table");
+  auto* ablate = app.add_subcommand("ablate", offocc_description("ablate"));
   ablate->add_option("--train", a->train, "training data: SEQ|ROOT[@split]:LABELS, e.g. Rellis-3D@pt_train.lst:generated (repeatable)")->required();
   ablate->add_option("--val", a->val, "evaluation data: SEQ:LABELS (one)")->required()->expected(1);
   ablate->add_option("--config", a->config, "paper or tiny")->check(CLI::IsMember({"paper", "tiny"}));
@@ -382,11 +382,6 @@ void add_offocc(CLI::App& app) {
       ->check(CLI::IsMember(*rows))
       ->capture_default_str();
   ablate->callback([a, seeds, rows] { run_ablate(*a, *seeds, *rows); });
-#else
-  for (const char* name : {"train", "infer", "baseline", "ablate"})
-    app.add_subcommand(name, "OFFOcc (this build has no LibTorch: install libtorch-dev and rebuild)")->callback([] {
-      throw Error("this wildocc was built without LibTorch: install libtorch-dev and rebuild");
-    });
 #endif
 }
 

@@ -1,56 +1,75 @@
-// wildocc: the command line of WildOcc Studio. Thin: parses options and calls core.
+// wildocc: the command line of WildOcc Studio. Thin: parses options and calls
+// core. The OFFOcc subcommands run in the wildocc-offocc helper beside this
+// executable (offocc_commands.h), so no other subcommand loads LibTorch.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
 
+#include "app/cli/cli_app.h"
 #include "app/cli/commands.h"
-#include "core/common/error.h"
-#include "core/common/progress.h"
-#include "core/common/thread_budget.h"
-#include "core/grid/grid_spec.h"
-#include "core/ontology/ontology.h"
+#include "app/cli/offocc_commands.h"
 
-namespace wildocc::cli {
+namespace {
+namespace fs = std::filesystem;
 
-GridSpec grid_from(const std::optional<std::string>& grid) {
-  return grid ? GridSpec::from_name_or_file(*grid) : GridSpec::paper_default();
+// The subcommand argv names: the first word that is neither an option nor
+// the value of the one global option that takes one.
+std::optional<std::string> subcommand_of(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--threads") {
+      ++i;
+      continue;
+    }
+    if (!arg.empty() && arg[0] == '-') continue;
+    return arg;
+  }
+  return std::nullopt;
 }
 
-const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontology_file) {
-  static std::optional<Ontology> loaded;
-  if (!ontology_file) return Ontology::default_ontology();
-  loaded = Ontology::load(*ontology_file);
-  return *loaded;
+fs::path offocc_helper() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return (ec ? fs::path(".") : self.parent_path()) / "wildocc-offocc";
 }
 
-}  // namespace wildocc::cli
-
-int main(int argc, char** argv) {
-  CLI::App app{"wildocc — build, inspect and convert 3D semantic occupancy ground truth of off-road scenes"};
-  app.require_subcommand(1);
-  // One thread budget for every stage (core/common/thread_budget.h); given
-  // before or after the subcommand's name (the subcommands fall through to it).
-  int threads = 0;
-  app.add_option("--threads", threads, "threads for every parallel stage (default: SLURM_CPUS_PER_TASK, else all cores)")
-      ->check(CLI::Range(1, 4096));
-  app.fallthrough();
-  app.parse_complete_callback([&threads] { wildocc::apply_thread_budget(wildocc::resolve_thread_budget(threads)); });
-  wildocc::cli::add_synth(app);
-  wildocc::cli::add_info(app);
-  wildocc::cli::add_convert(app);
-  wildocc::cli::add_generate(app, argc, argv);
-  wildocc::cli::add_eval(app);
-  wildocc::cli::add_bench(app);
-  wildocc::cli::add_offocc(app);
-  wildocc::install_interrupt_handler();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const wildocc::Cancelled&) {
-    std::fprintf(stderr, "\ncancelled\n");
-    return 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+// Replaces this process with the helper, same arguments; returns only when
+// it cannot (a build without LibTorch has no helper).
+int run_offocc_helper(int argc, char** argv) {
+  const fs::path helper = offocc_helper();
+  if (!fs::exists(helper)) {
+    std::fprintf(stderr, "error: %s needs LibTorch: %s is not there (install libtorch-dev and rebuild)\n", argv[argc > 0 ? 1 : 0],
+                 helper.c_str());
     return 1;
   }
-  return 0;
+  std::string program = helper.string();
+  argv[0] = program.data();
+  ::execv(program.c_str(), argv);
+  std::fprintf(stderr, "error: cannot run %s: %s\n", program.c_str(), std::strerror(errno));
+  return 1;
+}
+
+// Listed in `wildocc --help`; never run here (main hands them over first).
+void add_offocc_listing(CLI::App& app) {
+  for (const auto& c : wildocc::cli::kOffoccCommands) app.add_subcommand(c.name, c.description)->allow_extras();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (const auto name = subcommand_of(argc, argv); name && wildocc::cli::is_offocc_command(name->c_str()))
+    return run_offocc_helper(argc, argv);
+  return wildocc::cli::run_cli(argc, argv, [&](CLI::App& app) {
+    wildocc::cli::add_synth(app);
+    wildocc::cli::add_info(app);
+    wildocc::cli::add_convert(app);
+    wildocc::cli::add_generate(app, argc, argv);
+    wildocc::cli::add_eval(app);
+    wildocc::cli::add_bench(app);
+    add_offocc_listing(app);
+  });
 }
