@@ -7,7 +7,8 @@ find_package(nlohmann_json REQUIRED)
 # does not ship; pkg-config finds the library without it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# The synthetic camera's JPEGs: libjpeg-turbo itself (camera_render.cpp says why not imgcodecs).
+find_package(JPEG REQUIRED)
 # PCL's config pulls in VTK, whose config needs MPI::MPI_C (see MEASURED.md).
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
@@ -25,9 +26,9 @@ target_include_directories(wildocc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(wildocc_core PRIVATE -Wall -Wextra)
 target_link_libraries(wildocc_core
   PUBLIC Eigen3::Eigen wildocc_resources
-  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP ${OpenCV_LIBS} ${PCL_LIBRARIES}
+  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP JPEG::JPEG ${PCL_LIBRARIES}
           Open3D::Open3D nanoflann::nanoflann)
-target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 add_subdirectory(offocc)
 set(WILDOCC_HAVE_TORCH ${WILDOCC_HAVE_TORCH} PARENT_SCOPE)
