@@ -25,6 +25,22 @@ class TestCli : public QObject {
  private slots:
   void initTestCase() { QVERIFY2(!qEnvironmentVariable("WILDOCC_CLI").isEmpty(), "WILDOCC_CLI is not set"); }
 
+  // Start-up: wildocc itself loads neither LibTorch (its OFFOcc subcommands
+  // run in the wildocc-offocc helper) nor OpenCV's imgcodecs (README, Start-up).
+  void the_cli_loads_neither_libtorch_nor_imgcodecs() {
+    QProcess readelf;
+    readelf.start("readelf", {"--dynamic", qEnvironmentVariable("WILDOCC_CLI")});
+    QVERIFY2(readelf.waitForFinished(-1) && readelf.exitCode() == 0, "readelf (binutils) failed");
+    const QString needed = QString::fromUtf8(readelf.readAllStandardOutput());
+    QVERIFY2(needed.contains("(NEEDED)"), qPrintable(needed));
+    for (const char* heavy : {"libtorch", "libc10", "libopencv"})
+      QVERIFY2(!needed.contains(heavy), qPrintable(QString("wildocc links ") + heavy + ":\n" + needed));
+    const Result help = run({"--help"});
+    QVERIFY2(help.code == 0 && help.output.contains("train") && help.output.contains("ablate"), qPrintable(help.output));
+    const Result train_help = run({"--threads", "1", "train", "--help"});  // handed to the helper, global option first
+    QVERIFY2(train_help.code == 0 && train_help.output.contains("Usage: wildocc train"), qPrintable(train_help.output));
+  }
+
   void every_subcommand_has_help() {
     for (const char* cmd : {"synth", "info", "convert"}) {
       const Result r = run({cmd, "--help"});
