@@ -57,6 +57,7 @@ if(TARGET wildocc_offocc)
   set_tests_properties(test_slurm_train PROPERTIES RESOURCE_LOCK slurm)
 endif()
 add_dependencies(test_cli wildocc)
+target_compile_definitions(test_cli PRIVATE WILDOCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the numpy reference scorer
 if(TARGET wildocc_offocc)
   wildocc_add_test(test_offocc core/test_offocc.cpp wildocc_offocc wildocc_offocc_model)
 endif()

@@ -25,6 +25,33 @@ class TestCli : public QObject {
  private slots:
   void initTestCase() { QVERIFY2(!qEnvironmentVariable("WILDOCC_CLI").isEmpty(), "WILDOCC_CLI is not set"); }
 
+  // `wildocc eval` and the numpy reference scorer (tests/bench/eval_numpy.py,
+  // SPEC §6) give the same geometry IoU and mIoU on the same folders.
+  void eval_agrees_with_the_numpy_reference() {
+    const std::string python = test::python_with_numpy();
+    if (python.empty()) QFAIL("python3 with numpy is missing (packaging/debian-packages.txt lists python3-numpy)");
+    const QString world = QString::fromStdString(path("evalworld").string());
+    QCOMPARE(run({"synth", "-q", "--out", world, "--scans", "3", "--columns", "512", "--image-every", "0", "--no-truth"}).code, 0);
+    const QString a = QString::fromStdString(path("eval-a").string()), b = QString::fromStdString(path("eval-b").string());
+    QCOMPARE(run({"generate", "-q", world + "/00000", "--out", a, "--depth-ground", "6", "--depth-non-ground", "7"}).code, 0);
+    QCOMPARE(run({"generate", "-q", world + "/00000", "--out", b, "--depth-ground", "6", "--depth-non-ground", "6", "--k", "3"}).code, 0);
+    const fs::path json = path("eval-ab.json");
+    QCOMPARE(run({"eval", "-q", "--gt", a, "--pred", b, "--json", QString::fromStdString(json.string())}).code, 0);
+    const QJsonObject ours = QJsonDocument::fromJson(QByteArray::fromStdString(test::read_bytes(json))).object();
+    QProcess reference;
+    reference.start(QString::fromStdString(python),
+                    {QString::fromStdString((fs::path(WILDOCC_SOURCE_DIR) / "tests/bench/eval_numpy.py").string()), a, b});
+    QVERIFY(reference.waitForFinished(-1));
+    const QStringList words = QString::fromUtf8(reference.readAllStandardOutput()).split(' ', Qt::SkipEmptyParts);
+    QVERIFY2(reference.exitCode() == 0 && words.size() == 6, qPrintable(reference.readAllStandardError()));
+    QCOMPARE(words[1].toInt(), 3);
+    const double geometry = ours["geometry_iou"].toDouble() * 100, miou = ours["miou"].toDouble() * 100;
+    qInfo("wildocc eval %.4f / %.4f, numpy %s / %s", geometry, miou, qPrintable(words[3]), qPrintable(words[5]));
+    QVERIFY(geometry > 50 && geometry < 100);  // the two configs differ: the check is not of identical folders
+    QVERIFY(std::abs(geometry - words[3].toDouble()) < 1e-3);
+    QVERIFY(std::abs(miou - words[5].toDouble()) < 1e-3);
+  }
+
   // Start-up: wildocc itself loads neither LibTorch (its OFFOcc subcommands
   // run in the wildocc-offocc helper) nor OpenCV's imgcodecs (README, Start-up).
   void the_cli_loads_neither_libtorch_nor_imgcodecs() {
