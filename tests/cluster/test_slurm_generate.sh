@@ -10,17 +10,8 @@
 #   tests/cluster/test_slurm_generate.sh WILDOCC_BINARY
 # Needs root (slurmd runs the jobs as root here) and slurm-wlm + munge.
 set -euo pipefail
-wildocc="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-work="$(mktemp -d /tmp/wildocc-slurm-test.XXXXXX)"
-cluster="$work/cluster"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-cleanup() {
-  "$here/slurm_cluster.sh" stop "$cluster" || true
-  if [[ "${WILDOCC_KEEP_TEST_DIR:-0}" != 1 ]]; then rm -rf "$work"; fi
-}
-trap cleanup EXIT
+# shellcheck source=tests/cluster/test_setup.sh
+source "$(dirname "${BASH_SOURCE[0]}")/test_setup.sh" "$1" slurm
 
 "$here/slurm_cluster.sh" start "$cluster"
 # shellcheck disable=SC1091

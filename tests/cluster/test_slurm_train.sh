@@ -7,17 +7,8 @@
 #   tests/cluster/test_slurm_train.sh WILDOCC_BINARY
 # Needs root (slurmd runs the jobs as root here) and slurm-wlm + munge.
 set -euo pipefail
-wildocc="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-work="$(mktemp -d /tmp/wildocc-train-test.XXXXXX)"
-cluster="$work/cluster"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-cleanup() {
-  "$here/slurm_cluster.sh" stop "$cluster" || true
-  if [[ "${WILDOCC_KEEP_TEST_DIR:-0}" != 1 ]]; then rm -rf "$work"; fi
-}
-trap cleanup EXIT
+# shellcheck source=tests/cluster/test_setup.sh
+source "$(dirname "${BASH_SOURCE[0]}")/test_setup.sh" "$1" train
 cd "$work"
 
 "$wildocc" synth --quiet --out world --scans 8 --columns 512 --image-size 160x96 > /dev/null 2>&1
