@@ -49,6 +49,86 @@ VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const 
           out.voxels.push_back(voxel);
         }
       }
+  out.voxel_faces = out.face_count();
+  return out;
+}
+
+namespace {
+// The faces of one direction in one slice of the box, as a mask over the
+// slice's two in-plane axes (u outer, v inner): the label, or -1 for none.
+struct SliceMask {
+  int normal, u, v;  // axes
+  int nu, nv;
+  std::vector<int> cells;
+  int& at(int x, int y) { return cells[static_cast<size_t>(x) * nv + y]; }
+};
+
+// The widest run along v from (x, y), then as many rows along u as match it.
+std::pair<int, int> grow_rectangle(SliceMask& mask, int x, int y) {
+  const int label = mask.at(x, y);
+  int h = 1;
+  while (y + h < mask.nv && mask.at(x, y + h) == label) ++h;
+  int w = 1;
+  for (; x + w < mask.nu; ++w) {
+    bool row_matches = true;
+    for (int n = 0; n < h && row_matches; ++n) row_matches = mask.at(x + w, y + n) == label;
+    if (!row_matches) break;
+  }
+  for (int a = 0; a < w; ++a)
+    for (int n = 0; n < h; ++n) mask.at(x + a, y + n) = -1;
+  return {w, h};
+}
+}  // namespace
+
+VoxelFaces merged_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter,
+                        const VoxelIndex& lo, const VoxelIndex& hi) {
+  VoxelFaces out;
+  auto shown = [&](const VoxelIndex& p) {
+    return grid.contains(p[0], p[1], p[2]) && filter.shows(grid.at(p[0], p[1], p[2]), p[0], p[1], p[2]);
+  };
+  for (const FaceDef& f : kFaces) {
+    const VoxelIndex step{f.di, f.dj, f.dk};
+    SliceMask mask;
+    mask.normal = f.di ? 0 : f.dj ? 1 : 2;
+    mask.u = mask.normal == 0 ? 1 : 0;
+    mask.v = mask.normal == 2 ? 1 : 2;
+    mask.nu = hi[mask.u] - lo[mask.u];
+    mask.nv = hi[mask.v] - lo[mask.v];
+    if (mask.nu <= 0 || mask.nv <= 0) continue;
+    mask.cells.assign(static_cast<size_t>(mask.nu) * mask.nv, -1);
+    for (int t = lo[mask.normal]; t < hi[mask.normal]; ++t) {
+      auto voxel_at = [&](int x, int y) {
+        VoxelIndex p;
+        p[mask.normal] = t;
+        p[mask.u] = lo[mask.u] + x;
+        p[mask.v] = lo[mask.v] + y;
+        return p;
+      };
+      for (int x = 0; x < mask.nu; ++x)
+        for (int y = 0; y < mask.nv; ++y) {
+          const VoxelIndex p = voxel_at(x, y);
+          const VoxelIndex n{p[0] + step[0], p[1] + step[1], p[2] + step[2]};
+          mask.at(x, y) = shown(p) && !shown(n) ? grid.at(p[0], p[1], p[2]) : -1;
+        }
+      for (int x = 0; x < mask.nu; ++x)
+        for (int y = 0; y < mask.nv; ++y) {
+          const int label = mask.at(x, y);
+          if (label < 0) continue;
+          const auto [w, h] = grow_rectangle(mask, x, y);
+          const VoxelIndex p = voxel_at(x, y);
+          Eigen::Vector3d size(1, 1, 1);
+          size[mask.u] = w;
+          size[mask.v] = h;
+          for (const auto& c : f.corners) {
+            const Eigen::Vector3d corner(p[0] + c[0] * size[0], p[1] + c[1] * size[1], p[2] + c[2] * size[2]);
+            out.corners.push_back((spec.min + spec.voxel_size * corner).cast<float>());
+          }
+          out.labels.push_back(static_cast<uint8_t>(label));
+          out.voxels.push_back(static_cast<uint32_t>(spec.linear_index(p[0], p[1], p[2])));
+          out.voxel_faces += static_cast<size_t>(w) * h;
+        }
+    }
+  }
   return out;
 }
 
@@ -56,7 +136,7 @@ void ChunkedFaces::clear() {
   grid_ = {};
   chunk_dims_ = {0, 0, 0};
   chunks_.clear();
-  faces_ = 0;
+  faces_ = voxel_faces_ = 0;
 }
 
 void ChunkedFaces::reset(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter) {
@@ -90,10 +170,14 @@ void ChunkedFaces::rebuild(const std::vector<size_t>& chunks) {
   // depend on the schedule. A full reset of a dense grid halves on 2 cores.
   tbb::parallel_for(size_t(0), chunks.size(), [&](size_t n) {
     const auto [lo, hi] = chunk_box(chunks[n]);
-    chunks_[chunks[n]] = exposed_faces(grid_, spec_, filter_, lo, hi);
+    chunks_[chunks[n]] = merging_ == FaceMerging::Greedy ? merged_faces(grid_, spec_, filter_, lo, hi)
+                                                         : exposed_faces(grid_, spec_, filter_, lo, hi);
   });
-  faces_ = 0;
-  for (const VoxelFaces& f : chunks_) faces_ += f.face_count();
+  faces_ = voxel_faces_ = 0;
+  for (const VoxelFaces& f : chunks_) {
+    faces_ += f.face_count();
+    voxel_faces_ += f.voxel_faces;
+  }
 }
 
 ChunkedFaces::Update ChunkedFaces::update(const OccupancyGrid& grid) {

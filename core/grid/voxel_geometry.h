@@ -34,10 +34,12 @@ struct VoxelFilter {
   bool clips() const { return box_min != VoxelIndex{0, 0, 0} || box_max[0] < (1 << 30) || box_max[1] < (1 << 30) || box_max[2] < (1 << 30); }
 };
 
+// Quads: one per exposed voxel face, or (merged_faces) rectangles of them.
 struct VoxelFaces {
-  std::vector<Eigen::Vector3f> corners;  // 4 per face, counter-clockwise seen from outside (ego frame)
-  std::vector<uint8_t> labels;           // one per face
-  std::vector<uint32_t> voxels;          // linear index of the voxel each face belongs to
+  std::vector<Eigen::Vector3f> corners;  // 4 per quad, counter-clockwise seen from outside (ego frame)
+  std::vector<uint8_t> labels;           // one per quad
+  std::vector<uint32_t> voxels;          // linear index of the voxel at each quad's first corner
+  size_t voxel_faces = 0;                // exposed voxel faces the quads cover
   size_t face_count() const { return labels.size(); }
 };
 
@@ -48,6 +50,15 @@ VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const 
 VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter,
                          const VoxelIndex& lo, const VoxelIndex& hi);
 
+// The same exposed faces merged into as few quads as a greedy sweep finds:
+// per direction and slice, rectangles of faces of one label (greedy meshing).
+// They cover exactly the faces of exposed_faces for the voxels in [lo, hi),
+// never a face outside the box, so chunks of a grid can be merged apart.
+VoxelFaces merged_faces(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter,
+                        const VoxelIndex& lo, const VoxelIndex& hi);
+
+enum class FaceMerging { PerVoxel, Greedy };
+
 // A grid's exposed faces kept per chunk (blocks of chunk³ voxels), so an edit
 // rebuilds only the chunks whose faces it can change: those holding a changed
 // voxel and, for a voxel on a chunk's border, the chunk across that border
@@ -55,7 +66,8 @@ VoxelFaces exposed_faces(const OccupancyGrid& grid, const GridSpec& spec, const 
 // find what changed; spec and filter stay those of the last reset.
 class ChunkedFaces {
  public:
-  explicit ChunkedFaces(int chunk = 16) : chunk_(chunk) {}
+  explicit ChunkedFaces(int chunk = 16, FaceMerging merging = FaceMerging::PerVoxel)
+      : chunk_(chunk), merging_(merging) {}
   int chunk_size() const { return chunk_; }
   // Rebuilds every chunk.
   void reset(const OccupancyGrid& grid, const GridSpec& spec, const VoxelFilter& filter);
@@ -74,7 +86,8 @@ class ChunkedFaces {
   size_t chunk_of(int i, int j, int k) const;
   // The chunk's voxel box [lo, hi).
   std::pair<VoxelIndex, VoxelIndex> chunk_box(size_t c) const;
-  size_t face_count() const { return faces_; }
+  size_t face_count() const { return faces_; }  // quads
+  size_t voxel_face_count() const { return voxel_faces_; }
   const OccupancyGrid& grid() const { return grid_; }
   const GridSpec& spec() const { return spec_; }
   const VoxelFilter& filter() const { return filter_; }
@@ -82,12 +95,13 @@ class ChunkedFaces {
  private:
   void rebuild(const std::vector<size_t>& chunks);
   int chunk_;
+  FaceMerging merging_;
   OccupancyGrid grid_;
   GridSpec spec_;
   VoxelFilter filter_;
   VoxelIndex chunk_dims_{0, 0, 0};
   std::vector<VoxelFaces> chunks_;
-  size_t faces_ = 0;
+  size_t faces_ = 0, voxel_faces_ = 0;
 };
 
 struct VoxelHit {

@@ -7,6 +7,7 @@
 #include <QElapsedTimer>
 #include <QTest>
 #include <cstdio>
+#include <cmath>
 #include <random>
 
 #include "core/formats/occupancy_io.h"
@@ -25,6 +26,38 @@ static double frame_ms(SceneView& view, int frames) {
   timer.start();
   for (int f = 0; f < frames; ++f) view.render_frame();
   return static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
+}
+
+// About 200 k voxels of what a volumetric label of an off-road scene holds:
+// solid rolling ground (its top in patches of three classes, "other" below),
+// trunks and ellipsoid crowns, bushes. Worst case for merging is the random grid.
+static OccupancyGrid dense_terrain(const GridSpec& spec) {
+  OccupancyGrid grid(spec.dims);
+  const int ni = spec.dims[0], nj = spec.dims[1], nk = spec.dims[2];
+  auto ground = [](int i, int j) { return static_cast<int>(17 + 3 * std::sin(i / 9.0) + 2 * std::cos(j / 7.0)); };
+  for (int i = 0; i < ni; ++i)
+    for (int j = 0; j < nj; ++j) {
+      const int top = std::min(nk - 1, ground(i, j));
+      const double patch = std::sin(i / 11.0) * std::cos(j / 13.0);
+      const uint8_t surface = patch > 0.2 ? 1 : patch < -0.3 ? 6 : 7;
+      for (int k = 0; k < top; ++k) grid.set(i, j, k, 8);
+      grid.set(i, j, top, surface);
+    }
+  std::mt19937 rng(11);
+  for (int n = 0; n < 45; ++n) {
+    const int ci = static_cast<int>(rng() % ni), cj = static_cast<int>(rng() % nj);
+    const bool tree = n % 3 != 0;
+    const int base = ground(ci, cj), r = tree ? 4 + static_cast<int>(rng() % 3) : 2 + static_cast<int>(rng() % 2);
+    const int ck = base + (tree ? 10 : r);
+    if (tree)
+      for (int k = base; k < ck && k < nk; ++k) grid.set(ci, cj, k, 2);
+    for (int i = ci - r; i <= ci + r; ++i)
+      for (int j = cj - r; j <= cj + r; ++j)
+        for (int k = ck - r; k <= ck + r; ++k)
+          if (grid.contains(i, j, k) && (i - ci) * (i - ci) + (j - cj) * (j - cj) + 2 * (k - ck) * (k - ck) <= r * r)
+            grid.set(i, j, k, tree ? 2 : 3);
+  }
+  return grid;
 }
 
 int main(int argc, char** argv) {
@@ -47,18 +80,39 @@ int main(int argc, char** argv) {
   view.show_scan(seq.load_scan(scan_index), spec, ontology);
   view.show_voxels(&truth, spec, occupancy_palette(ontology));
   view.set_points_visible(false);
-  std::printf("truth grid: %zu occupied voxels, %zu exposed faces: %.1f ms a frame (%.1f fps) at 1280x800\n",
-              truth.occupied_count(), view.voxel_face_count(), frame_ms(view, 10), 1000 / frame_ms(view, 10));
+  std::printf("truth grid: %zu occupied voxels, %zu exposed faces in %zu quads: %.1f ms a frame at 1280x800\n",
+              truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10));
   view.set_points_visible(true);
   std::printf("  with the scan's %zu points: %.1f ms a frame\n", view.point_count(), frame_ms(view, 10));
+
+  // A dense grid with a scene's structure: the truth made solid below its
+  // surface (each column filled up to its highest voxel with that voxel's
+  // class), as volumetric occupancy datasets label the ground.
+  OccupancyGrid solid = truth;
+  for (int i = 0; i < spec.dims[0]; ++i)
+    for (int j = 0; j < spec.dims[1]; ++j)
+      for (int k = spec.dims[2] - 1; k >= 0; --k)
+        if (solid.at(i, j, k) != kEmpty && solid.at(i, j, k) != kIgnore) {
+          for (int below = k - 1; below >= 0; --below)
+            if (solid.at(i, j, below) == kEmpty) solid.set(i, j, below, solid.at(i, j, below + 1));
+          break;
+        }
+  view.set_points_visible(false);
+  view.show_voxels(&solid, spec, occupancy_palette(ontology));
+  std::printf("the truth made solid below its surface: %zu voxels, %zu faces in %zu quads: %.1f ms a frame\n",
+              solid.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 5));
+
+  const OccupancyGrid terrain = dense_terrain(spec);
+  view.show_voxels(&terrain, spec, occupancy_palette(ontology));
+  std::printf("a dense off-road volume (solid terrain, patches, crowns): %zu voxels, %zu faces in %zu quads: %.1f ms a frame\n",
+              terrain.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 5));
 
   OccupancyGrid dense(spec.dims);
   std::mt19937 rng(7);
   for (auto& l : dense.labels()) l = rng() % 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
   view.show_voxels(&dense, spec, occupancy_palette(ontology));
-  view.set_points_visible(false);
-  std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces: %.1f ms a frame\n", dense.occupied_count(),
-              view.voxel_face_count(), frame_ms(view, 3));
+  std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces in %zu quads: %.1f ms a frame\n",
+              dense.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 3));
   view.set_interacting(true);
   std::printf("  while the camera moves (its coarse stand-in, %zu faces): %.1f ms a frame\n", view.layers().light_face_count(),
               frame_ms(view, 10));

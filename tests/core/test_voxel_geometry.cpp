@@ -31,6 +31,35 @@ std::vector<Face> face_set(const std::vector<const VoxelFaces*>& parts) {
   return out;
 }
 
+// A quad cut back into the voxel faces it covers: (voxel, outward direction
+// as axis·2 + positive, label). The quad's corner winding gives the direction,
+// so a flipped quad shows as a wrong direction.
+using UnitFace = std::tuple<uint32_t, int, uint8_t>;
+std::vector<UnitFace> unit_faces(const std::vector<const VoxelFaces*>& parts, const GridSpec& g) {
+  std::vector<UnitFace> out;
+  for (const VoxelFaces* faces : parts)
+    for (size_t f = 0; f < faces->face_count(); ++f) {
+      const Eigen::Vector3f* c = &faces->corners[4 * f];
+      const Eigen::Vector3f normal = (c[1] - c[0]).cross(c[2] - c[0]);
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (std::abs(normal[a]) > std::abs(normal[axis])) axis = a;
+      Eigen::Vector3f lo = c[0], hi = c[0];
+      for (int n = 1; n < 4; ++n) lo = lo.cwiseMin(c[n]), hi = hi.cwiseMax(c[n]);
+      const auto [i0, j0, k0] = g.unravel(faces->voxels[f]);
+      VoxelIndex extent;
+      for (int a = 0; a < 3; ++a)
+        extent[a] = a == axis ? 1 : static_cast<int>(std::lround((hi[a] - lo[a]) / g.voxel_size));
+      for (int i = 0; i < extent[0]; ++i)
+        for (int j = 0; j < extent[1]; ++j)
+          for (int k = 0; k < extent[2]; ++k)
+            out.emplace_back(static_cast<uint32_t>(g.linear_index(i0 + i, j0 + j, k0 + k)),
+                             2 * axis + (normal[axis] > 0), faces->labels[f]);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<Face> chunk_faces(const ChunkedFaces& chunks) {
   std::vector<const VoxelFaces*> parts;
   for (size_t c = 0; c < chunks.chunk_count(); ++c) parts.push_back(&chunks.chunk(c));
@@ -194,14 +223,17 @@ class TestVoxelGeometry : public QObject {
       std::mt19937 rng(11 + filter_index++);
       OccupancyGrid occ(g.dims);
       for (auto& l : occ.labels()) l = rng() % 5 < 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
-      ChunkedFaces chunks(8);
+      ChunkedFaces chunks(8), merged(8, FaceMerging::Greedy);
       chunks.reset(occ, g, filter);
+      merged.reset(occ, g, filter);
       QCOMPARE(chunks.chunk_dims(), (VoxelIndex{5, 4, 3}));
       const VoxelFaces initial = exposed_faces(occ, g, filter);
       QVERIFY(chunk_faces(chunks) == face_set({&initial}));
       for (int round = 0; round < 60; ++round) {
         random_edits(occ, chunks.chunk_size(), rng);
         const ChunkedFaces::Update update = chunks.update(occ);
+        const ChunkedFaces::Update merged_update = merged.update(occ);
+        QVERIFY(merged_update.rebuilt == update.rebuilt);
         QVERIFY(std::includes(update.rebuilt.begin(), update.rebuilt.end(), update.changed.begin(),
                               update.changed.end()));
         QVERIFY(chunks.grid() == occ);
@@ -211,7 +243,54 @@ class TestVoxelGeometry : public QObject {
           QFAIL(qPrintable(QString("filter %1, round %2: chunk faces differ from a full rebuild")
                                .arg(filter_index - 1)
                                .arg(round)));
+        std::vector<const VoxelFaces*> merged_chunks;
+        for (size_t c = 0; c < merged.chunk_count(); ++c) merged_chunks.push_back(&merged.chunk(c));
+        QCOMPARE(merged.voxel_face_count(), full.face_count());
+        if (unit_faces(merged_chunks, g) != unit_faces({&full}, g))
+          QFAIL(qPrintable(QString("filter %1, round %2: merged chunks differ from a full rebuild")
+                               .arg(filter_index - 1)
+                               .arg(round)));
       }
+    }
+  }
+
+  // Greedy meshing: the merged quads cover the per-voxel faces exactly, once
+  // each, facing the same way; a solid block of one label is six quads.
+  void merged_quads_cover_exactly_the_exposed_faces() {
+    const GridSpec g = GridSpec::from_range({0, -2.8, -2, 7.4, 3.0, 2.2}, 0.2);  // 37×29×21
+    OccupancyGrid block(g.dims);
+    for (int i = 2; i < 9; ++i)
+      for (int j = 3; j < 7; ++j)
+        for (int k = 1; k < 6; ++k) block.set(i, j, k, 4);
+    const VoxelFaces six = merged_faces(block, g, {}, {0, 0, 0}, g.dims);
+    QCOMPARE(six.face_count(), size_t(6));
+    QCOMPARE(six.voxel_faces, exposed_faces(block, g, {}).face_count());
+    block.set(5, 4, 5, 2);  // another label on the top: the top splits, the sides it touches too
+    QVERIFY(merged_faces(block, g, {}, {0, 0, 0}, g.dims).face_count() > 6);
+
+    VoxelFilter hidden_class;
+    hidden_class.visible[3] = false;
+    VoxelFilter box;
+    box.box_min = {3, 7, 2};
+    box.box_max = {30, 20, 15};
+    box.k_max = 12;
+    std::mt19937 rng(21);
+    for (const VoxelFilter& filter : {VoxelFilter{}, hidden_class, box}) {
+      OccupancyGrid occ(g.dims);
+      // Runs of one label along j and k, so merging has work to do.
+      for (int i = 0; i < g.dims[0]; ++i)
+        for (int j = 0; j < g.dims[1]; ++j)
+          for (int k = 0; k < g.dims[2]; ++k)
+            occ.set(i, j, k, (i * 7 + j / 5 + k / 4 + static_cast<int>(rng() % 9 == 0)) % 5 < 2 ? 0 : 1 + (j / 6 + k / 5) % 4);
+      const VoxelFaces per_voxel = exposed_faces(occ, g, filter);
+      const VoxelFaces merged = merged_faces(occ, g, filter, {0, 0, 0}, g.dims);
+      QVERIFY(merged.face_count() < per_voxel.face_count() / 2);
+      QCOMPARE(merged.voxel_faces, per_voxel.face_count());
+      QVERIFY(unit_faces({&merged}, g) == unit_faces({&per_voxel}, g));
+      // Merged in two halves: each half's quads stay inside it.
+      const VoxelFaces left = merged_faces(occ, g, filter, {0, 0, 0}, {16, 29, 21});
+      const VoxelFaces right = merged_faces(occ, g, filter, {16, 0, 0}, {37, 29, 21});
+      QVERIFY(unit_faces({&left, &right}, g) == unit_faces({&per_voxel}, g));
     }
   }
 

@@ -72,8 +72,10 @@ struct SceneLayers::Impl {
   size_t coarse_faces = 0, focus_faces = 0;
   bool interacting = false, voxels_on = true, stroking = false;
   // The faces by chunk; the polydata above are filled from them when drawn.
-  ChunkedFaces fine{kChunk};
-  ChunkedFaces coarse{kChunk / 2};  // of the factor-2 stand-in: its chunk c covers fine chunk c
+  // Merged into rectangles (greedy meshing): fewer quads for llvmpipe to
+  // transform and set up; a flat ground of 8×8 voxel faces is one quad.
+  ChunkedFaces fine{kChunk, FaceMerging::Greedy};
+  ChunkedFaces coarse{kChunk / 2, FaceMerging::Greedy};  // of the factor-2 stand-in: its chunk c covers fine chunk c
   Palette palette{};
   std::vector<uint8_t> focus;  // per fine chunk: changed by the current stroke
   bool fine_stale = false, coarse_stale = true;
@@ -92,7 +94,7 @@ struct SceneLayers::Impl {
   std::vector<Eigen::Vector3f> ego;
   const Ontology* ontology = nullptr;
   CloudColoring coloring = CloudColoring::Class;
-  size_t faces = 0;
+  size_t faces = 0, quads = 0;
 };
 
 SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
@@ -107,6 +109,10 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->voxel_mapper->SetColorModeToDirectScalars();
   impl_->voxel_mapper->SetScalarModeToUseCellData();
   impl_->voxel_actor->SetMapper(impl_->voxel_mapper);
+  // Exposed faces close every shown region (a hidden or outside neighbour
+  // exposes its face), so culling back faces drops nothing visible; it halved
+  // the random 200 k-voxel grid's frame under llvmpipe (612 → 361 ms).
+  impl_->voxel_actor->GetProperty()->BackfaceCullingOn();
   impl_->renderer->AddActor(impl_->voxel_actor);
   impl_->coarse_mapper->SetInputData(impl_->coarse_voxels);
   impl_->coarse_mapper->SetColorModeToDirectScalars();
@@ -400,7 +406,8 @@ void SceneLayers::set_voxels(const OccupancyGrid* grid, const GridSpec& spec, co
       }
     }
   }
-  m.faces = m.fine.face_count();
+  m.faces = m.fine.voxel_face_count();
+  m.quads = m.fine.face_count();
   apply_voxel_visibility();
 }
 
@@ -409,7 +416,9 @@ void SceneLayers::rebuild_focus() {
   std::vector<size_t> chunks;
   for (size_t c = 0; c < m.focus.size(); ++c)
     if (m.focus[c]) chunks.push_back(c);
-  m.focus_faces = fill_faces(m.focus_voxels, m.fine, chunks, m.palette);
+  fill_faces(m.focus_voxels, m.fine, chunks, m.palette);
+  m.focus_faces = 0;
+  for (size_t c : chunks) m.focus_faces += m.fine.chunk(c).voxel_faces;
 }
 
 namespace {
@@ -439,7 +448,8 @@ void SceneLayers::refresh_coarse() {
     m.coarse.reset(stand_in.grid, stand_in.spec, VoxelFilter{});
   else
     m.coarse.update(stand_in.grid);
-  m.coarse_faces = fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
+  fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
+  m.coarse_faces = m.coarse.voxel_face_count();
 }
 
 void SceneLayers::leave_out_of_stand_in(const std::vector<size_t>& chunks) {
@@ -448,7 +458,8 @@ void SceneLayers::leave_out_of_stand_in(const std::vector<size_t>& chunks) {
   OccupancyGrid stand_in = m.coarse.grid();
   clear_blocks(stand_in, m.fine, chunks);
   m.coarse.update(stand_in);
-  m.coarse_faces = fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
+  fill_faces(m.coarse_voxels, m.coarse, all_chunks(m.coarse), m.palette);
+  m.coarse_faces = m.coarse.voxel_face_count();
 }
 
 void SceneLayers::set_interacting(bool interacting) {
@@ -506,6 +517,7 @@ void SceneLayers::set_voxels_visible(bool visible) {
 bool SceneLayers::voxels_visible() const { return impl_->voxels_on; }
 size_t SceneLayers::point_count() const { return impl_->scan.points.size(); }
 size_t SceneLayers::voxel_face_count() const { return impl_->faces; }
+size_t SceneLayers::voxel_quad_count() const { return impl_->quads; }
 size_t SceneLayers::light_face_count() const { return impl_->coarse_faces; }
 
 void SceneLayers::reset_camera() {

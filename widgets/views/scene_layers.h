@@ -53,8 +53,9 @@ class SceneLayers {
   void set_ego_from_world(const Eigen::Isometry3d& ego_from_world);
   void set_points_visible(bool visible);
   void set_voxels_visible(bool visible);
-  // While the camera moves, a grid of more than kLightFaces exposed faces is
-  // drawn as its factor-2 coarse stand-in (core/grid/grid_lod.h).
+  // While the camera moves, a grid drawn with more than kLightFaces quads
+  // (merged faces: what a frame costs) is drawn as its factor-2 coarse
+  // stand-in (core/grid/grid_lod.h).
   static constexpr size_t kLightFaces = 100'000;
   // Faces are kept in chunks of kChunk³ voxels (ChunkedFaces). 8 beat 16 on a
   // dense grid: a stroke's chunks at full resolution are 7 k faces, not 31 k.
@@ -77,7 +78,8 @@ class SceneLayers {
   bool voxels_visible() const;
   void reset_camera();
   size_t point_count() const;
-  size_t voxel_face_count() const;
+  size_t voxel_face_count() const;  // exposed voxel faces shown
+  size_t voxel_quad_count() const;  // the quads drawn for them (merged)
 
  private:
   void rebuild_colors();

@@ -153,6 +153,7 @@ void SceneView::reset_camera() {
 
 size_t SceneView::point_count() const { return impl_->layers.point_count(); }
 size_t SceneView::voxel_face_count() const { return impl_->layers.voxel_face_count(); }
+size_t SceneView::voxel_quad_count() const { return impl_->layers.voxel_quad_count(); }
 
 void SceneView::render() { impl_->window->Render(); }
 

@@ -45,6 +45,7 @@ class SceneView : public QWidget {
   void reset_camera();
   size_t point_count() const;
   size_t voxel_face_count() const;
+  size_t voxel_quad_count() const;
   // The first shown voxel under a widget position, if any.
   std::optional<VoxelHit> pick(const QPoint& position) const;
   // Renders now and returns the frame (screenshots and tests).
