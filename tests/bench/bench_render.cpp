@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
     grid = read_occupancy(synth::truth_path(seq.root(), seq.frame(i)), OccupancyFormat::Occ3D, spec, ontology);
     view.show_scan(seq.load_scan(i), spec, ontology);
     view.show_voxels(&grid, spec, occupancy_palette(ontology));
+    view.render_frame();  // the one render the view schedules for the changes
   }
   std::printf("switch scans (read scan + truth grid, rebuild layers, render): %.1f ms each\n",
               static_cast<double>(timer.nsecsElapsed()) / 1e6 / switches);

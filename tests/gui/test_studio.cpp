@@ -246,6 +246,24 @@ class TestStudio : public QObject {
     QVERIFY(window.scene_view()->point_count() > 10000);
   }
 
+  // A switch changes points, guides, window layers and voxels; the 3D view
+  // draws them in one frame, not one frame per change.
+  void a_scan_switch_draws_the_3d_view_once() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QVERIFY(!window.open_labels(labels_, false));
+    window.set_window_layer(1, true);
+    QApplication::processEvents();
+    for (int scan : {1, 2, 3, 0}) {
+      const size_t before = window.scene_view()->render_count();
+      window.show_scan(scan);
+      QApplication::processEvents();
+      QCOMPARE(window.scene_view()->render_count() - before, size_t(1));
+    }
+  }
+
   void reports_a_bad_sequence_without_crashing() {
     MainWindow window;
     const auto error = window.open_sequence(tmp_.path() + "/no-such-sequence", false);

@@ -20,6 +20,7 @@
 #include <QTimer>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <utility>
 
 #include "core/grid/grid_spec.h"
 
@@ -36,6 +37,8 @@ struct SceneView::Impl {
   QPoint press;
   bool tool = false, tool_drag = false;
   bool alt_press = false;  // the left press that may become an Alt+click held Alt
+  bool render_pending = false;
+  size_t renders = 0;
   class Outline* outline = nullptr;
 };
 
@@ -72,7 +75,11 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   vtkInteractorObserver* style = impl_->window->GetInteractor()->GetInteractorStyle();
   style->AddObserver(vtkCommand::StartInteractionEvent, this, &SceneView::begin_interaction);
   style->AddObserver(vtkCommand::EndInteractionEvent, this, &SceneView::end_interaction);
+  impl_->layers.renderer()->AddObserver(vtkCommand::EndEvent, this, &SceneView::count_render);
 }
+
+void SceneView::count_render() { ++impl_->renders; }
+size_t SceneView::render_count() const { return impl_->renders; }
 
 void SceneView::set_interacting(bool interacting) {
   impl_->layers.set_interacting(interacting);
@@ -155,7 +162,17 @@ size_t SceneView::point_count() const { return impl_->layers.point_count(); }
 size_t SceneView::voxel_face_count() const { return impl_->layers.voxel_face_count(); }
 size_t SceneView::voxel_quad_count() const { return impl_->layers.voxel_quad_count(); }
 
-void SceneView::render() { impl_->window->Render(); }
+void SceneView::render() {
+  if (std::exchange(impl_->render_pending, true)) return;
+  QTimer::singleShot(0, this, [this] {
+    if (impl_->render_pending) render_now();
+  });
+}
+
+void SceneView::render_now() {
+  impl_->render_pending = false;
+  impl_->window->Render();
+}
 
 void SceneView::render_linked() {
   for (SceneView* other : impl_->linked) {
@@ -308,7 +325,7 @@ void SceneView::set_outline(const std::vector<QPoint>& polygon) {
 }
 
 QImage SceneView::grab_frame() {
-  render();
+  render_now();
   vtkNew<vtkWindowToImageFilter> capture;
   capture->SetInput(impl_->window);
   capture->SetInputBufferTypeToRGB();

@@ -50,8 +50,14 @@ class SceneView : public QWidget {
   std::optional<VoxelHit> pick(const QPoint& position) const;
   // Renders now and returns the frame (screenshots and tests).
   QImage grab_frame();
-  // Renders now (benchmarks).
-  void render_frame() { render(); }
+  // Renders now (benchmarks, a brush dab's frame). Every other change
+  // schedules one render for the next turn of the event loop, so a scan
+  // switch that changes points, guides, window layers and voxels draws once.
+  void render_frame() { render_now(); }
+  // Frames its renderer has drawn, by any path (ours, the interactor's, Qt's paint).
+  size_t render_count() const;
+  // Schedules that one render (after changing its layers() directly).
+  void request_render() { render(); }
   // The lighter grid while the camera moves (SceneLayers::set_interacting),
   // here and in linked views; the interactor switches it around each move.
   void set_interacting(bool interacting);
@@ -91,7 +97,9 @@ class SceneView : public QWidget {
   void begin_interaction();
   bool route_to_tool(QEvent* event);
   void end_interaction();
-  void render();
+  void count_render();
+  void render();  // scheduled
+  void render_now();
   void render_linked();
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -82,7 +82,7 @@ QString update_window_layers(SceneView& view, const Sequence& sequence, const Gr
   const Eigen::Isometry3d world_from_ego = sequence.poses()[scan] * spec.sensor_to_ego.inverse();
   layers.set_ego_from_world(world_from_ego.inverse());
   for (size_t l = 0; l < 4; ++l) layers.set_world_visible(kinds[l], shown[l]);
-  view.render_frame();
+  view.request_render();
   return problem;
 }
 
