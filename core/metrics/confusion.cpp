@@ -21,6 +21,13 @@ void ConfusionMatrix::add(const OccupancyGrid& truth, const OccupancyGrid& predi
   }
 }
 
+void ConfusionMatrix::unmerge(const ConfusionMatrix& other) {
+  for (size_t n = 0; n < cm_.size(); ++n) {
+    if (other.cm_[n] > cm_[n]) throw Error("confusion matrix: taking back counts that were never added");
+    cm_[n] -= other.cm_[n];
+  }
+}
+
 uint64_t ConfusionMatrix::total() const { return std::accumulate(cm_.begin(), cm_.end(), uint64_t{0}); }
 
 double ConfusionMatrix::geometry_iou() const {

@@ -23,6 +23,8 @@ class ConfusionMatrix {
   void merge(const ConfusionMatrix& other) {
     for (size_t n = 0; n < cm_.size(); ++n) cm_[n] += other.cm_[n];
   }
+  // Takes back a matrix merged before (running totals over replaced parts).
+  void unmerge(const ConfusionMatrix& other);
 
   double geometry_iou() const;
   double class_iou(uint8_t cls) const;  // NaN when the class is absent from truth and prediction

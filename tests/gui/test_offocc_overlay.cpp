@@ -11,6 +11,7 @@
 #include "app/studio/main_window.h"
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
+#include "core/metrics/confusion.h"
 #include "core/metrics/grid_diff.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
@@ -82,6 +83,25 @@ class TestOffoccOverlay : public QObject {
     QVERIFY(grass_faces > 0 && grass_faces < all_faces);
     window.iou_table()->cellClicked(1, 0);  // a second click clears it
     QCOMPARE(window.scene_view()->voxel_face_count(), all_faces);
+
+    // The run's column sums the scans run; a scan run again replaces its counts.
+    const OccupancyGrid truth1 = read_occupancy(synth::truth_path(sequence_.toStdString(), 1), OccupancyFormat::Occ3D,
+                                                spec, Ontology::default_ontology());
+    OccupancyGrid off1 = truth1;
+    for (size_t v = 0; v < off1.size(); v += 3) off1.labels()[v] = off1.labels()[v] == kEmpty ? 2 : kEmpty;
+    window.set_prediction(1, off1);
+    ConfusionMatrix expected;
+    expected.add(truth, prediction);
+    expected.add(truth1, off1);
+    QVERIFY(std::abs(window.prediction_iou(0, true) - 100 * expected.geometry_iou()) < 1e-9);
+    QVERIFY(std::abs(window.prediction_iou(3, true) - 100 * expected.class_iou(3)) < 1e-9);
+    QVERIFY(std::abs(window.prediction_iou(0, false) - 100 * both / either) < 1e-9);  // still scan 0's own
+    window.set_prediction(0, truth);
+    ConfusionMatrix replaced;
+    replaced.add(truth, truth);
+    replaced.add(truth1, off1);
+    QVERIFY(std::abs(window.prediction_iou(0, true) - 100 * replaced.geometry_iou()) < 1e-9);
+    QCOMPARE(window.prediction_iou(0, false), 100.0);
   }
 
   void runs_offocc_on_the_current_scan_in_the_background() {

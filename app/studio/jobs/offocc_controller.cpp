@@ -50,9 +50,15 @@ const OccupancyGrid* OffoccController::prediction(size_t scan) const {
 }
 
 void OffoccController::set_prediction(size_t scan, OccupancyGrid prediction) {
+  if (!run_total_) run_total_ = std::make_unique<ConfusionMatrix>();
+  if (const auto old = confusions_.find(scan); old != confusions_.end()) {
+    run_total_->unmerge(*old->second);
+    confusions_.erase(old);
+  }
   if (auto reference = session_.reference_grid(scan)) {
     auto cm = std::make_unique<ConfusionMatrix>();
     cm->add(*reference, prediction);
+    run_total_->merge(*cm);
     confusions_[scan] = std::move(cm);
   }
   predictions_[scan] = std::move(prediction);
@@ -100,16 +106,15 @@ bool OffoccController::run(QString* why) {
 }
 
 double OffoccController::iou(uint8_t cls, bool all_scans) const {
-  ConfusionMatrix sum;
-  for (const auto& [scan, cm] : confusions_) {
-    if (!all_scans && static_cast<int>(scan) != session_.current_scan()) continue;
-    for (int t = 0; t < 256; ++t)
-      for (int p = 0; p < 256; ++p)
-        if (const uint64_t n = cm->at(static_cast<uint8_t>(t), static_cast<uint8_t>(p)))
-          sum.add(static_cast<uint8_t>(t), static_cast<uint8_t>(p), n);
+  const ConfusionMatrix* counts = nullptr;
+  if (all_scans) {
+    counts = run_total_.get();
+  } else if (const auto it = confusions_.find(static_cast<size_t>(std::max(0, session_.current_scan())));
+             session_.current_scan() >= 0 && it != confusions_.end()) {
+    counts = it->second.get();
   }
-  if (sum.total() == 0) return std::nan("");
-  return 100 * (cls == 0 ? sum.geometry_iou() : sum.class_iou(cls));
+  if (!counts || counts->total() == 0) return std::nan("");
+  return 100 * (cls == 0 ? counts->geometry_iou() : counts->class_iou(cls));
 }
 
 void OffoccController::update_table() {
@@ -132,6 +137,7 @@ void OffoccController::set_highlight(uint8_t cls) {
 void OffoccController::clear() {
   predictions_.clear();
   confusions_.clear();
+  run_total_.reset();
   highlight_ = 0;
   update_table();
 }

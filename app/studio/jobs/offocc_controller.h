@@ -50,6 +50,9 @@ class OffoccController : public QObject {
   BackgroundJob& job_;
   std::map<size_t, OccupancyGrid> predictions_;
   std::map<size_t, std::unique_ptr<ConfusionMatrix>> confusions_;
+  // Their sum, kept as predictions come and go: the table's "all run" column
+  // reads it instead of summing every scan's 64 k counts 18 times a switch.
+  std::unique_ptr<ConfusionMatrix> run_total_;
   uint8_t highlight_ = 0;
   QTableWidget* table_ = nullptr;
 };
