@@ -24,6 +24,7 @@
 #include "app/studio/panels/class_panel.h"
 #include "app/studio/panels/review_panel.h"
 #include "app/studio/panels/sequence_panel.h"
+#include "app/studio/session/scan_cache.h"
 #include "app/studio/session/studio_session.h"
 #include "core/rellis/projection.h"
 #include "widgets/jobs/background_job.h"
@@ -57,6 +58,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   job_ = new BackgroundJob(this);
   editor_ = new LabelEditor(this);
   session_ = new StudioSession(*editor_, this);
+  scan_cache_ = std::make_unique<ScanCache>();
   session_->set_prompt([this](size_t scans) {
     const auto answer = QMessageBox::question(
         this, tr("Unsaved edits"), tr("%1 scans have unsaved label edits. Save them?").arg(scans),
@@ -289,18 +291,26 @@ void MainWindow::apply_legend_filter() {
   if (compare_) compare_view_->set_voxel_filter(legend_filter());
 }
 
-void MainWindow::update_overlay(const Scan& scan) {
+void MainWindow::update_overlay(const Scan& scan, const std::vector<ImagePoint>& projected) {
   std::vector<QPointF> points;
   std::vector<QColor> colors;
   // Without the camera's calibration there is nothing to project with (show_scan says why).
   if (overlay_ && sequence()->calibration().camera_ready()) {
-    for (const ImagePoint& p : project_scan(scan, sequence()->calibration())) {
+    points.reserve(projected.size());
+    colors.reserve(projected.size());
+    for (const ImagePoint& p : projected) {
       points.emplace_back(p.u, p.v);
       const RawClass* cls = scan.labelled ? sequence()->ontology().find_raw(scan.labels[p.source]) : nullptr;
       colors.push_back(cls ? QColor(cls->color[0], cls->color[1], cls->color[2]) : QColor(255, 255, 255));
     }
   }
   image_view()->set_overlay(std::move(points), std::move(colors));
+}
+
+void MainWindow::update_overlay() {
+  if (!session_->has_scan()) return;
+  const auto data = scan_cache_->get(static_cast<size_t>(current_scan()));
+  update_overlay(data->scan, data->projected);
 }
 
 void MainWindow::show_scan(int index) {
@@ -310,10 +320,13 @@ void MainWindow::show_scan(int index) {
   session_->set_current_scan(index);
   sequence_panel_->set_current(index);
   const auto i = static_cast<size_t>(index);
-  const auto image = seq->image_path(i);
-  image_view()->show_image(image ? QString::fromStdString(image->string()) : QString());
-  try {
-    const Scan scan = seq->load_scan(i);
+  const std::shared_ptr<const ScanData> data = scan_cache_->get(i);
+  // The neighbours, read while the user looks at this one.
+  if (i + 1 < seq->size()) scan_cache_->prefetch(i + 1);
+  if (i > 0) scan_cache_->prefetch(i - 1);
+  image_view()->show_image(data->image, data->image_path);
+  if (data->error.isEmpty()) {
+    const Scan& scan = data->scan;
     const auto guides = scan_guides(*seq, session_->grid_spec(), i, clip_panel_->clip_box());
     scene_view_->show_scan(scan, session_->grid_spec(), seq->ontology(), static_cast<uint32_t>(i));
     scene_view_->set_guides(guides);
@@ -322,7 +335,7 @@ void MainWindow::show_scan(int index) {
       compare_view_->set_guides(guides);
     }
     update_world_layers();
-    update_overlay(scan);
+    update_overlay(scan, data->projected);
     QString camera;
     if (!seq->calibration().camera_ready())
       camera = tr(" · camera overlay and frustum off: %1 (wildocc info lists where it was looked for)")
@@ -333,8 +346,8 @@ void MainWindow::show_scan(int index) {
                          .arg(scan.points.size())
                          .arg(scan.record_count)
                          .arg(camera));
-  } catch (const std::exception& e) {
-    status_->setText(QString::fromStdString(e.what()));
+  } else {
+    status_->setText(data->error);
   }
   load_grid();
   offocc_->update_table();

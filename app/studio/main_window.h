@@ -45,6 +45,8 @@ class ReviewPanel;
 class SceneView;
 class SequencePanel;
 class StudioSession;
+class ScanCache;
+struct ImagePoint;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -177,7 +179,8 @@ class MainWindow : public QMainWindow {
   void show_layer(const LayerView& view, const VoxelLayer& layer);
   void show_compare_grid();
   void update_legend();
-  void update_overlay(const Scan& scan);
+  void update_overlay(const Scan& scan, const std::vector<ImagePoint>& projected);
+  void update_overlay();  // the current scan's
   void apply_legend_filter();
   VoxelFilter legend_filter() const;
   void update_world_layers();
@@ -212,6 +215,7 @@ class MainWindow : public QMainWindow {
   std::optional<VoteSideFile> vote_;
   bool compare_ = false;
   bool overlay_ = true;
+  std::unique_ptr<ScanCache> scan_cache_;
   // The pipeline's window layers (--save-intermediate): the folder each view holds.
   std::optional<std::filesystem::path> world_folder_, compare_world_folder_;
 };

@@ -193,7 +193,7 @@ void MainWindow::declare_view_actions() {
       {"layers.camera_points", layers, tr("Points on the camera &image"), {key(Qt::Key_O)}, {}, {}, true},
       [this](bool on) {
         overlay_ = on;
-        show_scan(current_scan());
+        update_overlay();
       });
   overlay->setChecked(true);
   actions_->separator(layers);

@@ -14,6 +14,8 @@
 #include "app/studio/jobs/pipeline_controller.h"
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
+
+#include "app/studio/session/scan_cache.h"
 #include "app/studio/panels/class_panel.h"
 #include "app/studio/panels/review_panel.h"
 #include "app/studio/panels/sequence_panel.h"
@@ -148,6 +150,7 @@ std::optional<QString> MainWindow::open_single_sequence(const QString& folder, b
 }
 
 void MainWindow::after_sequence_opened(const QString& folder) {
+  scan_cache_->reset(*sequence());
   class_panel_->set_grid(session_->grid_spec());
   clip_panel_->set_grid(session_->grid_spec());
   review_panel_->set_folder(std::nullopt);

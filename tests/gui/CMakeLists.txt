@@ -65,4 +65,8 @@ set_tests_properties(test_studio_faults PROPERTIES LABELS gui)
 add_executable(test_scene_layers test_scene_layers.cpp)
 target_link_libraries(test_scene_layers PRIVATE wildocc_widgets wildocc_test_support Qt5::Test)
 add_test(NAME test_scene_layers COMMAND test_scene_layers)
+# The studio's scan cache and read-ahead (no display).
+add_executable(test_scan_cache test_scan_cache.cpp)
+target_link_libraries(test_scan_cache PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+add_test(NAME test_scan_cache COMMAND test_scan_cache)
 wildocc_lift_qtest_watchdog()

@@ -13,7 +13,11 @@ ImageView::ImageView(QWidget* parent) : QLabel(parent) {
 }
 
 void ImageView::show_image(const QString& path) {
-  pixmap_ = path.isEmpty() ? QPixmap() : QPixmap(path);
+  show_image(path.isEmpty() ? QImage() : QImage(path), path);
+}
+
+void ImageView::show_image(const QImage& image, const QString& path) {
+  pixmap_ = QPixmap::fromImage(image);
   if (pixmap_.isNull()) {
     setPixmap({});
     setText(path.isEmpty() ? tr("no image for this scan") : tr("cannot read %1").arg(path));

@@ -16,6 +16,9 @@ class ImageView : public QLabel {
   explicit ImageView(QWidget* parent = nullptr);
   // Empty path: shows "no image for this scan".
   void show_image(const QString& path);
+  // An image decoded already (off the GUI thread); a null one with a path is
+  // reported as unreadable.
+  void show_image(const QImage& image, const QString& path);
   // Pixel positions in the image's own pixels.
   void set_overlay(std::vector<QPointF> points, std::vector<QColor> colors);
   void set_overlay_opacity(double opacity);
