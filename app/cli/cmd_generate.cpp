@@ -22,7 +22,7 @@ struct GenerateOptions {
   std::vector<std::filesystem::path> calib_roots;
   std::optional<std::filesystem::path> config, ontology;
   std::optional<std::string> grid;
-  std::optional<std::string> mode, vote, trim, voxelize, occupy_points;
+  std::optional<std::string> mode, vote, trim, voxelize, occupy_points, normals;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin;
@@ -52,6 +52,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.tile) c.tile = *o.tile;
   if (o.tile_margin) c.tile_margin = *o.tile_margin;
   if (o.occupy_points) c.occupy_points = *o.occupy_points;
+  if (o.normals) c.normals = *o.normals;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
@@ -239,6 +240,8 @@ void add_generate(CLI::App& app, int argc, char** argv) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--occupy-points", o->occupy_points, "also occupy the voxels holding a window point: none (the paper), non_ground or all (default all)")
       ->check(CLI::IsMember({"none", "non_ground", "all"}));
+  cmd->add_option("--normals", o->normals, "normal estimation: knn (the window's nearest points) or range_image (each scan's beam and column neighbours; default knn)")
+      ->check(CLI::IsMember({"knn", "range_image"}));
   cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
   cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");

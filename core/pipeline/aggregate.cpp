@@ -39,6 +39,7 @@ struct Candidate {
   uint16_t label;
   float intensity;
   uint32_t scan;
+  uint32_t in_scan;  // index among the scan's returns
   bool ground;
 };
 
@@ -91,7 +92,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
       const double thin = ground ? config.thin_ground : config.thin_non_ground;
       const uint64_t cell = cell_key(w, thin, ground);
       if (!cells_of_scan.insert(cell).second) continue;
-      out.push_back({cell, 0, w, label, q.intensity, static_cast<uint32_t>(i), ground});
+      out.push_back({cell, 0, w, label, q.intensity, static_cast<uint32_t>(i), static_cast<uint32_t>(p), ground});
     }
     std::lock_guard lock(progress_mutex);
     progress.advance(++done);
@@ -125,6 +126,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
     cloud.labels.push_back(c.label);
     cloud.intensity.push_back(c.intensity);
     cloud.scan.push_back(c.scan);
+    cloud.point_in_scan.push_back(c.in_scan);
     cloud.ground.push_back(c.ground);
   }
   for (size_t i = first; i < last; ++i) cloud.sensor_origin_of_scan.push_back(seq.poses()[i].translation().cast<float>());

@@ -18,6 +18,7 @@ struct AggregatedCloud {
   std::vector<uint16_t> labels;         // raw ids
   std::vector<float> intensity;         // as read from the scan
   std::vector<uint32_t> scan;           // index of the scan each point was seen from
+  std::vector<uint32_t> point_in_scan;  // its index among that scan's returns (Scan::points)
   std::vector<uint8_t> ground;          // 1: ground class
   std::vector<Eigen::Vector3f> sensor_origin_of_scan;  // indexed by scan − first_scan
   size_t first_scan = 0, last_scan = 0;                // [first, last)

@@ -17,6 +17,7 @@
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate_manifest.h"
+#include "core/pipeline/range_normals.h"
 #include "core/pipeline/reconstruct.h"
 #include "core/pipeline/scan_record.h"
 #include "core/pipeline/voxelize.h"
@@ -101,21 +102,26 @@ ScanPlan plan_scans(const Sequence& seq, const fs::path& out, const std::string&
 }
 
 // Coarse ground + fine non-ground meshes, or one whole-scene mesh.
-TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const GtConfig& c, double cap, WindowReport& report,
-                                const fs::path& intermediate) {
+// `normals`: one per cloud point (range image), or empty (k-NN per mesh).
+TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+                                const GtConfig& c, double cap, WindowReport& report, const fs::path& intermediate) {
+  struct Part {
+    std::vector<Eigen::Vector3f> points, origins, normals;
+  };
   auto split = [&](int want) {
-    std::pair<std::vector<Eigen::Vector3f>, std::vector<Eigen::Vector3f>> part;
+    Part part;
     for (size_t i = 0; i < cloud.size(); ++i)
       if (want < 0 || cloud.ground[i] == want) {
-        part.first.push_back(cloud.points[i]);
-        part.second.push_back(cloud.sensor_origin(i));
+        part.points.push_back(cloud.points[i]);
+        part.origins.push_back(cloud.sensor_origin(i));
+        if (!normals.empty()) part.normals.push_back(normals[i]);
       }
     return part;
   };
   auto run = [&](int want, int depth, double cell, double distance, const std::string& name) {
-    auto [points, origins] = split(want);
+    const Part part = split(want);
     PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell, c.tile, c.tile_margin};
-    SurfaceResult r = reconstruct_tiled(points, origins, s, name);
+    SurfaceResult r = reconstruct_tiled(part.points, part.origins, s, name, normals.empty() ? nullptr : &part.normals);
     report.tiles[name] = r.tiles;
     report.depths[name] = {r.depth, r.cell};
     report.seconds["normals"] += r.seconds_normals;
@@ -295,7 +301,13 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     for (uint8_t g : cloud.ground) (g ? w.ground_points : w.non_ground_points)++;
     if (!intermediate.empty()) save_aggregate(cloud, seq.ontology(), intermediate / "aggregated.ply");
 
-    const MeshIndex mesh(reconstruct_window(cloud, c, cap, w, intermediate));
+    std::vector<Eigen::Vector3f> normals;
+    if (c.normals == "range_image") {
+      t = Clock::now();
+      normals = window_range_normals(seq, cloud);
+      w.seconds["normals"] = since(t);  // the k-NN fallback adds to it
+    }
+    const MeshIndex mesh(reconstruct_window(cloud, normals, c, cap, w, intermediate));
     w.faces = mesh.mesh().faces.size();
     const PointTileIndex occupying(points_that_occupy(cloud, c.occupy_points));
     t = Clock::now();

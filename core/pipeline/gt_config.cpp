@@ -41,6 +41,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("thin_non_ground", c.thin_non_ground);
     get("crop_margin", c.crop_margin);
     get("normal_k", c.normal_k);
+    get("normals", c.normals);
     get("depth_ground", c.depth_ground);
     get("depth_non_ground", c.depth_non_ground);
     get("depth_single", c.depth_single);
@@ -85,6 +86,7 @@ void GtConfig::check() const {
     require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
   require(std::isfinite(tile) && (tile == 0 || tile >= 1), "tile must be 0 (no tiles) or at least 1 m");
   require(std::isfinite(tile_margin) && tile_margin >= 0 && tile_margin <= 100, "tile_margin must be 0–100 m");
+  require(normals == "knn" || normals == "range_image", "normals must be knn or range_image");
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
           "occupy_points must be none, non_ground or all");
   require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
@@ -114,6 +116,7 @@ std::string GtConfig::to_json() const {
   if (cell_non_ground > 0) j["cell_non_ground"] = cell_non_ground;
   if (cell_single > 0) j["cell_single"] = cell_single;
   if (occupy_points != "none") j["occupy_points"] = occupy_points;
+  if (normals != "knn") j["normals"] = normals;
   if (tile > 0) {
     j["tile"] = tile;
     j["tile_margin"] = tile_margin;

@@ -28,6 +28,11 @@ struct GtConfig {
   double thin_non_ground = 0.04;
   double crop_margin = 2.0;               // beyond the window's grids, metres
   int normal_k = 50;                      // MEASURED.md: k = 20 leaves 21 % of ground normals > 30° off
+  // knn: the plane through each point's normal_k nearest window points;
+  // range_image: the plane through its neighbours in its own scan's range
+  // image (range_normals.h), k-NN only where that has none. (In the JSON
+  // only when not knn.)
+  std::string normals = "knn";
   // Depths and trimming chosen against the synthetic truth (docs/ground-truth-pipeline.md):
   // non-ground depth 10 scored as depth 13 at a third of the time; density + distance
   // trimming beat either rule alone. The paper's 13 stays a setting.

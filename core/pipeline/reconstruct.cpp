@@ -134,44 +134,25 @@ double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth) {
 }
 
 namespace {
-// The normal of the plane through each point's k nearest neighbours (the
-// smallest eigenvector of their covariance), unoriented. Ours, not Open3D's
-// EstimateNormals: the same fit through nanoflann (MEASURED.md: 1.7x Open3D's
-// KDTreeFlann on k-NN) took 6.7 s against 8.3 s for the 1.4 M points of a
-// 200-scan window, k = 50, 2 cores, with the same accuracy against the truth
-// (91.04 / 78.83 against 91.04 / 78.82).
-std::vector<Eigen::Vector3d> plane_normals(const std::vector<Eigen::Vector3f>& points, size_t k) {
-  std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
-  const PointIndex index(points);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 1024), [&](const tbb::blocked_range<size_t>& range) {
-    std::vector<uint32_t> idx(k);
-    std::vector<float> d2(k);
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      const size_t found = index.knn(points[i], k, idx.data(), d2.data());
-      if (found < 3) continue;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (size_t m = 0; m < found; ++m) mean += points[idx[m]].cast<double>();
-      mean /= static_cast<double>(found);
-      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-      for (size_t m = 0; m < found; ++m) {
-        const Eigen::Vector3d d = points[idx[m]].cast<double>() - mean;
-        covariance += d * d.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-      solver.computeDirect(covariance);
-      const Eigen::Vector3d normal = solver.eigenvectors().col(0);
-      if (normal.allFinite() && normal.squaredNorm() > 0.5) normals[i] = normal.normalized();
-    }
-  });
-  return normals;
-}
-
+// `given`: normals estimated before (range image), Zero where there is none;
+// only those points get the k-NN plane fit.
 open3d::geometry::PointCloud oriented_cloud(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
-                                            int normal_k) {
+                                            int normal_k, const std::vector<Eigen::Vector3f>* given) {
   open3d::geometry::PointCloud cloud;
   cloud.points_.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) cloud.points_[i] = points[i].cast<double>();
-  cloud.normals_ = plane_normals(points, static_cast<size_t>(normal_k));
+  if (!given) {
+    cloud.normals_ = plane_normals(points, static_cast<size_t>(normal_k));
+  } else {
+    if (given->size() != points.size()) throw Error("normals given for " + std::to_string(given->size()) + " of " + std::to_string(points.size()) + " points");
+    std::vector<size_t> missing;
+    for (size_t i = 0; i < points.size(); ++i)
+      if ((*given)[i].squaredNorm() < 0.5f) missing.push_back(i);
+    cloud.normals_ = missing.empty() ? std::vector<Eigen::Vector3d>(points.size())
+                                     : plane_normals(points, static_cast<size_t>(normal_k), &missing);
+    for (size_t i = 0; i < points.size(); ++i)
+      if ((*given)[i].squaredNorm() >= 0.5f) cloud.normals_[i] = (*given)[i].cast<double>();
+  }
   orient_toward_sensors(cloud, origins);
   return cloud;
 }
@@ -289,8 +270,44 @@ void append_mesh(TriangleMesh& into, const TriangleMesh& part) {
 }
 }  // namespace
 
+// The normal of the plane through each point's k nearest neighbours (the
+// smallest eigenvector of their covariance), unoriented. Ours, not Open3D's
+// EstimateNormals: the same fit through nanoflann (MEASURED.md: 1.7x Open3D's
+// KDTreeFlann on k-NN) took 6.7 s against 8.3 s for the 1.4 M points of a
+// 200-scan window, k = 50, 2 cores, with the same accuracy against the truth
+// (91.04 / 78.83 against 91.04 / 78.82).
+std::vector<Eigen::Vector3d> plane_normals(const std::vector<Eigen::Vector3f>& points, size_t k,
+                                           const std::vector<size_t>* only) {
+  std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
+  const PointIndex index(points);
+  const size_t count = only ? only->size() : points.size();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1024), [&](const tbb::blocked_range<size_t>& range) {
+    std::vector<uint32_t> idx(k);
+    std::vector<float> d2(k);
+    for (size_t n = range.begin(); n != range.end(); ++n) {
+      const size_t i = only ? (*only)[n] : n;
+      const size_t found = index.knn(points[i], k, idx.data(), d2.data());
+      if (found < 3) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (size_t m = 0; m < found; ++m) mean += points[idx[m]].cast<double>();
+      mean /= static_cast<double>(found);
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      for (size_t m = 0; m < found; ++m) {
+        const Eigen::Vector3d d = points[idx[m]].cast<double>() - mean;
+        covariance += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+      solver.computeDirect(covariance);
+      const Eigen::Vector3d normal = solver.eigenvectors().col(0);
+      if (normal.allFinite() && normal.squaredNorm() > 0.5) normals[i] = normal.normalized();
+    }
+  });
+  return normals;
+}
+
 SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
-                                  const PoissonSettings& s, const std::string& what) {
+                                  const PoissonSettings& s, const std::string& what,
+                                  const std::vector<Eigen::Vector3f>* normals) {
   check_enough_points(points.size(), what);
   SurfaceResult estimate;
   estimate.depth = chosen_depth(points, s);
@@ -298,7 +315,7 @@ SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, co
   check_memory(estimate, s, points.size(), what);
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   const auto t = Clock::now();
-  const open3d::geometry::PointCloud cloud = oriented_cloud(points, origins, s.normal_k);
+  const open3d::geometry::PointCloud cloud = oriented_cloud(points, origins, s.normal_k, normals);
   const double seconds_normals = seconds_since(t);
   SurfaceResult result = poisson_trimmed(cloud, points, estimate.depth, s, {});
   result.seconds_normals = seconds_normals;
@@ -307,8 +324,9 @@ SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, co
 }
 
 SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
-                                const PoissonSettings& s, const std::string& what) {
-  if (!(s.tile > 0)) return reconstruct_surface(points, origins, s, what);
+                                const PoissonSettings& s, const std::string& what,
+                                const std::vector<Eigen::Vector3f>* normals) {
+  if (!(s.tile > 0)) return reconstruct_surface(points, origins, s, what, normals);
   check_enough_points(points.size(), what);
   if (!(s.tile_margin >= 0)) throw Error(what + ": the tile margin must not be negative");
   std::vector<Tile> tiles = cut_into_tiles(points, s.tile, s.tile_margin);
@@ -328,7 +346,7 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
   }
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   const auto t = Clock::now();
-  const open3d::geometry::PointCloud all = oriented_cloud(points, origins, s.normal_k);
+  const open3d::geometry::PointCloud all = oriented_cloud(points, origins, s.normal_k, normals);
   result.seconds_normals = seconds_since(t);
 
   std::vector<SurfaceResult> parts(tiles.size());

@@ -50,15 +50,25 @@ double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth);
 // (0.18 KB a point at depth 8, 0.9 KB at 10, 4.4 KB at 13).
 double estimated_poisson_bytes(size_t points, int depth);
 
-// `origins[i]` is the sensor position point i was seen from. Throws Error
-// when there are too few points or the memory estimate exceeds the cap.
+// `origins[i]` is the sensor position point i was seen from. `normals`:
+// estimated before (GtConfig::normals = range_image), Zero where there is
+// none — those points, or all without it, get the k-NN plane fit. Throws
+// Error when there are too few points or the memory estimate exceeds the cap.
 SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
-                                  const PoissonSettings& settings, const std::string& what);
+                                  const PoissonSettings& settings, const std::string& what,
+                                  const std::vector<Eigen::Vector3f>* normals = nullptr);
 
 // The same, cut into tiles when `settings.tile` > 0 (one reconstruction when
 // the points fit in one tile). Normals are estimated once over all the points.
 SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
-                                const PoissonSettings& settings, const std::string& what);
+                                const PoissonSettings& settings, const std::string& what,
+                                const std::vector<Eigen::Vector3f>* normals = nullptr);
+
+// Unoriented normals of the plane through each point's k nearest points
+// (nanoflann), UnitZ where fewer than 3 are found; `only` restricts the fit
+// to those points (the others keep UnitZ).
+std::vector<Eigen::Vector3d> plane_normals(const std::vector<Eigen::Vector3f>& points, size_t k,
+                                           const std::vector<size_t>* only = nullptr);
 
 // Memory available to this process now (MemAvailable), bytes.
 double available_memory_bytes();

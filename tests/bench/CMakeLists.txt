@@ -1,6 +1,8 @@
 # Benchmarks: programs that print figures (not tests; no time limits).
 add_executable(bench_rellis_io bench_rellis_io.cpp)
 target_link_libraries(bench_rellis_io PRIVATE wildocc_core)
+add_executable(bench_normals bench_normals.cpp)
+target_link_libraries(bench_normals PRIVATE wildocc_core)
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 add_executable(bench_cloud_io bench_cloud_io.cpp)
