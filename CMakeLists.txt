@@ -21,6 +21,8 @@ option(WILDOCC_BUILD_TESTS "Build the tests" ON)
 # Sanitizers (WILDOCC_SANITIZE) and the libFuzzer harnesses (WILDOCC_BUILD_FUZZERS):
 # see cmake/Sanitizers.cmake and docs/reliability.md.
 include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/Version.cmake)
+include(GNUInstallDirs)
 
 add_subdirectory(resources)
 add_subdirectory(core)
@@ -28,6 +30,7 @@ if(WILDOCC_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+add_subdirectory(packaging)
 if(WILDOCC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

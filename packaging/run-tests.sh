@@ -13,4 +13,9 @@ rc=0
 if [ "${WILDOCC_SKIP_ASAN:-0}" != 1 ]; then
   "$top/packaging/run-asan-tests.sh" ci || rc=$?
 fi
+# The .deb packages built, installed into this machine and run from /usr/bin
+# (docs/packaging.md). Needs root (apt-get); WILDOCC_SKIP_PACKAGE=1 skips it.
+if [ "${WILDOCC_SKIP_PACKAGE:-0}" != 1 ]; then
+  "$top/packaging/test-installed-package.sh" "$top/build" || rc=$?
+fi
 exit $rc

@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED)
 # What both executables share: the scaffolding (--threads, errors) and --grid / --ontology.
 add_library(wildocc_cli_common STATIC cli_app.cpp cli_app.h cli_common.cpp commands.h)
-target_link_libraries(wildocc_cli_common PUBLIC wildocc_core CLI11::CLI11)
+target_link_libraries(wildocc_cli_common PUBLIC wildocc_core CLI11::CLI11 PRIVATE wildocc_version)
 target_compile_options(wildocc_cli_common PRIVATE -Wall -Wextra)
 
 # wildocc: every subcommand but OFFOcc's, which it hands to wildocc-offocc (offocc_commands.h).
@@ -16,4 +16,10 @@ if(TARGET wildocc_offocc)
   target_link_libraries(wildocc-offocc PRIVATE wildocc_cli_common wildocc_offocc)
   target_compile_options(wildocc-offocc PRIVATE -Wall -Wextra)
   add_dependencies(wildocc wildocc-offocc)  # `wildocc train` needs its helper built beside it
+endif()
+
+install(TARGETS wildocc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT wildocc)
+if(TARGET wildocc-offocc)
+  # Beside wildocc: the CLI runs it from its own folder (offocc_commands.h).
+  install(TARGETS wildocc-offocc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT offocc)
 endif()

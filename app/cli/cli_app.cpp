@@ -7,6 +7,7 @@
 #include "core/common/error.h"
 #include "core/common/progress.h"
 #include "core/common/thread_budget.h"
+#include "wildocc_version.h"
 
 namespace wildocc::cli {
 
@@ -14,6 +15,7 @@ int run_cli(int argc, char** argv, const std::function<void(CLI::App&)>& add_sub
   // Named "wildocc" in both executables: the helper's usage lines read as the user typed them.
   CLI::App app{"wildocc — build, inspect and convert 3D semantic occupancy ground truth of off-road scenes", "wildocc"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("wildocc ") + WILDOCC_VERSION_LINE);
   // One thread budget for every stage (core/common/thread_budget.h); given
   // before or after the subcommand's name (the subcommands fall through to it).
   int threads = 0;

@@ -2,6 +2,7 @@
 // for headless servers and screenshot tests. Thin: loads data through core,
 // draws through the widgets' scene layers.
 //   wildocc-render SEQ --scan N --layer truth|labels|none [--labels DIR] --out OUT.png
+#include "wildocc_version.h"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -81,7 +82,7 @@ int run(const RenderOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{"wildocc-render — render a scan's view with no X server (EGL + Mesa)"};
   RenderOptions o;
-  app.set_version_flag("--version", std::string("wildocc-render ") + WILDOCC_VERSION);
+  app.set_version_flag("--version", std::string("wildocc-render ") + WILDOCC_VERSION_LINE);
   app.add_option("SEQ", o.sequence, "sequence folder, or a dataset root with --sequence")->required();
   app.add_option("--sequence", o.sequence_name, "sequence of a dataset root (default: its first)");
   app.add_option("--labels-format", o.labels_format, "format of the labels folder (default: its grid.yaml, else wildocc)")

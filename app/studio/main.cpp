@@ -1,6 +1,11 @@
 // wildocc-studio: the GUI. `wildocc-studio [SEQ] [--scan N] [--screenshot OUT.png]`
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <array>
 #include <cstdio>
 #include <string_view>
@@ -11,6 +16,7 @@
 #include "core/rellis/sequence.h"
 #include "widgets/views/opengl_setup.h"
 #include "app/studio/screenshot.h"
+#include "wildocc_version.h"
 
 namespace {
 // Every option of the studio, declared once for both the GUI and the
@@ -34,7 +40,8 @@ struct StudioOptions {
     parser.setApplicationDescription("WildOcc Studio: inspect RELLIS-3D sequences and their occupancy ground truth");
     parser.addHelpOption();
     parser.addVersionOption();
-    parser.addPositionalArgument("INPUT", "sequence folder, or a dataset root (a folder of sequences), either [@split]");
+    parser.addPositionalArgument("INPUT", "sequence folder, or a dataset root (a folder of sequences), either [@split]; "
+                                          "or a labels folder's manifest.json (opens its sequence with those labels)");
     parser.addOptions({scan, screenshot, labels, labels_format, sequence, calib_root, layer, compare, compare_labels,
                        window_layer, clip, coloring, predictions});
   }
@@ -43,7 +50,7 @@ struct StudioOptions {
 void name_application() {
   QCoreApplication::setOrganizationName("WildOcc");
   QCoreApplication::setApplicationName("WildOcc Studio");
-  QCoreApplication::setApplicationVersion(WILDOCC_VERSION);
+  QCoreApplication::setApplicationVersion(WILDOCC_VERSION_LINE);
 }
 
 // --help and --version print and exit without a display: Qt's GUI
@@ -55,6 +62,48 @@ bool asks_for_help_or_version(int argc, char** argv) {
   }
   return false;
 }
+// A labels folder's manifest.json (a double-click in a file manager, the
+// desktop entry's %f): the sequence it was generated from, and the folder as
+// its labels. Empty sequence with `error` set when the file is not one.
+struct ManifestInput {
+  QString sequence, labels, error;
+};
+ManifestInput read_manifest_input(const QString& file) {
+  ManifestInput in;
+  QFile f(file);
+  if (!f.open(QIODevice::ReadOnly)) {
+    in.error = QString("%1: cannot read").arg(file);
+    return in;
+  }
+  QJsonParseError parse{};
+  const QJsonObject manifest = QJsonDocument::fromJson(f.readAll(), &parse).object();
+  if (parse.error != QJsonParseError::NoError || !manifest.value("tool").toString().startsWith("wildocc generate")) {
+    in.error = QString("%1: not the manifest of a labels folder written by wildocc generate").arg(file);
+    return in;
+  }
+  const QString sequence = manifest.value("sequence").toString();
+  if (sequence.isEmpty()) {
+    in.error = QString("%1: names no sequence (a dataset run's manifest: open the dataset root with --labels)").arg(file);
+    return in;
+  }
+  const QDir folder = QFileInfo(file).absoluteDir();
+  in.sequence = sequence;
+  // A relative path is as generate was given it: from where it ran, which is
+  // not known; tried from here, from the labels folder and from beside it.
+  if (QDir::isRelativePath(sequence)) {
+    QDir beside = folder;
+    beside.cdUp();
+    for (const QString& candidate : {QDir::current().absoluteFilePath(sequence), folder.absoluteFilePath(sequence),
+                                     beside.absoluteFilePath(sequence)})
+      if (QFileInfo(candidate).isDir()) {
+        in.sequence = candidate;
+        break;
+      }
+  }
+  in.labels = folder.absolutePath();
+  return in;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,14 +139,25 @@ int main(int argc, char** argv) {
   std::vector<std::filesystem::path> calib_roots;
   for (const QString& dir : parser.values(calib_root)) calib_roots.emplace_back(dir.toStdString());
   window.set_calibration_roots(calib_roots);
-  if (!args.isEmpty()) {
-    if (auto error = window.open_sequence(args.front(), !batch, parser.value(sequence))) {
+  QString input = args.isEmpty() ? QString() : args.front(), manifest_labels;
+  if (QFileInfo(input).isFile() && QFileInfo(input).fileName() == "manifest.json") {
+    const ManifestInput from = read_manifest_input(input);
+    if (!from.error.isEmpty()) {
+      std::fprintf(stderr, "error: %s\n", qPrintable(from.error));
+      return 1;
+    }
+    input = from.sequence;
+    manifest_labels = from.labels;
+  }
+  if (!input.isEmpty()) {
+    if (auto error = window.open_sequence(input, !batch, parser.value(sequence))) {
       std::fprintf(stderr, "error: %s\n", qPrintable(*error));
       if (batch) return 1;
     }
     if (parser.isSet(scan) || window.dataset_sequences().isEmpty()) window.show_scan(parser.value(scan).toInt());
-    if (parser.isSet(labels))
-      if (auto error = window.open_labels(parser.value(labels), !batch)) {
+    const QString labels_folder = parser.isSet(labels) ? parser.value(labels) : manifest_labels;
+    if (!labels_folder.isEmpty())
+      if (auto error = window.open_labels(labels_folder, !batch)) {
         std::fprintf(stderr, "error: %s\n", qPrintable(*error));
         if (batch) return 1;
       }

@@ -132,6 +132,7 @@ class MainWindow : public QMainWindow {
   void restore_settings();
   // Help › Shortcuts: every action with its keys.
   QString shortcuts_text() const;
+  QString about_text() const;  // Help › About: version and git revision
   // The status bar's message (what a failed operation said).
   QString status_text() const;
 

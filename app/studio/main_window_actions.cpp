@@ -15,6 +15,8 @@
 #include "app/studio/edit_tools.h"
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
+
+#include "wildocc_version.h"
 #include "app/studio/panels/clip_panel.h"
 #include "app/studio/panels/review_panel.h"
 #include "app/studio/session/studio_session.h"
@@ -38,6 +40,8 @@ void MainWindow::declare_actions() {
   actions_->add(
       {"help.shortcuts", tr("&Help"), tr("&Shortcuts"), {QKeySequence::HelpContents}, {}, "help-contents"},
       [this] { show_shortcuts(); });
+  actions_->add({"help.about", tr("&Help"), tr("&About WildOcc Studio"), {}, {}, "help-about"},
+                [this] { QMessageBox::about(this, tr("About WildOcc Studio"), about_text()); });
   actions_->build_menus(*menuBar());
   update_recent_menu();
 }
@@ -317,6 +321,12 @@ void MainWindow::update_recent_menu() {
     a->setShortcut(key(Qt::CTRL | Qt::ALT | (Qt::Key_1 + r)));
   }
   recent->setEnabled(!folders.isEmpty());
+}
+
+QString MainWindow::about_text() const {
+  return tr("<b>WildOcc Studio</b> %1<br>git revision %2<br><br>Build, inspect and correct 3D semantic occupancy "
+            "ground truth of off-road scenes (the WildOcc pipeline), and run OFFOcc against it.")
+      .arg(WILDOCC_VERSION, WILDOCC_GIT_REVISION);
 }
 
 }  // namespace wildocc

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Builds the .deb packages from the build tree, installs them with apt-get,
+# and runs the installed binaries from /usr/bin in an empty folder: synth →
+# generate → eval, wildocc-render to a PNG with no display, the studio's
+# screenshot under Xvfb, a labels folder's manifest opened by the studio;
+# then lintian (no errors) and the desktop files' validators. As root.
+#   packaging/test-installed-package.sh [BUILD_DIR]     (default build/)
+set -euo pipefail
+top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=$(cd "${1:-$top/build}" && pwd)
+rm -rf "$build/packages"
+(cd "$build" && cpack -G DEB >/dev/null)
+debs=("$build"/packages/*.deb)
+echo "packages: ${debs[*]##*/}"
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q --reinstall "${debs[@]}" >/dev/null
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+for bin in wildocc wildocc-offocc wildocc-render wildocc-studio; do
+  [[ "$(command -v $bin)" == /usr/bin/$bin ]] || { echo "FAIL: $bin is not installed in /usr/bin" >&2; exit 1; }
+done
+/usr/bin/wildocc --version
+/usr/bin/wildocc synth --out world --scans 6 --columns 1024 --image-size 160x96 -q 2>/dev/null || /usr/bin/wildocc synth --out world --scans 6 --columns 1024 --image-size 160x96
+/usr/bin/wildocc generate world/00000 --out labels --window 6 -q
+/usr/bin/wildocc eval --gt world/00000/wildocc_truth --pred labels -q | grep -E "geometry IoU|mIoU"
+/usr/bin/wildocc train --help >/dev/null  # the OFFOcc helper answers through the CLI
+env -u DISPLAY /usr/bin/wildocc-render world/00000 --scan 3 --layer labels --labels labels --out render.png
+[[ -s render.png ]] || { echo "FAIL: wildocc-render wrote no image" >&2; exit 1; }
+"$top/packaging/with-display.sh" /usr/bin/wildocc-studio world/00000 --scan 2 --labels labels --screenshot studio.png
+"$top/packaging/with-display.sh" /usr/bin/wildocc-studio labels/manifest.json --scan 2 --screenshot from-manifest.png
+ls -la ./*.png
+# Nothing of the build or source tree was read: the run worked from /usr alone.
+man -w wildocc-generate >/dev/null && man -w wildocc-studio >/dev/null
+bash -c 'source /usr/share/bash-completion/completions/wildocc && COMP_WORDS=(wildocc gene) COMP_CWORD=1 && _wildocc && [[ "${COMPREPLY[*]}" == generate ]]'
+desktop-file-validate /usr/share/applications/wildocc-studio.desktop
+appstreamcli validate --no-net /usr/share/metainfo/io.github.wildocc.Studio.metainfo.xml >/dev/null
+if lintian --tag-display-limit 0 "${debs[@]}" | tee lintian.txt | grep -q '^E:'; then
+  cat lintian.txt
+  echo "FAIL: lintian reports errors" >&2
+  exit 1
+fi
+echo "lintian warnings: $(grep -c '^W:' lintian.txt || true)"
+echo "installed package: OK"
