@@ -43,7 +43,7 @@ fs::path offocc_helper() {
 int run_offocc_helper(int argc, char** argv) {
   const fs::path helper = offocc_helper();
   if (!fs::exists(helper)) {
-    std::fprintf(stderr, "error: %s needs LibTorch: %s is not there (install libtorch-dev and rebuild)\n", argv[argc > 0 ? 1 : 0],
+    std::fprintf(stderr, "error: %s needs LibTorch: %s is not there (install the wildocc-offocc package, or libtorch-dev and rebuild)\n", argv[argc > 0 ? 1 : 0],
                  helper.c_str());
     return 1;
   }
