@@ -34,7 +34,12 @@ else()
   message(STATUS "rsvg-convert not found (librsvg2-bin): the packages get the SVG icon only")
 endif()
 
-# Man pages and bash completion, from the executables' own --help.
+# Man pages and bash completion, from the executables' own --help; not in a
+# sanitizer or fuzzing build (its executables report leaks at exit, and no
+# package is made from it).
+if(WILDOCC_SANITIZE OR WILDOCC_BUILD_FUZZERS)
+  return()
+endif()
 find_program(HELP2MAN help2man)
 set(WILDOCC_MAN_DIR ${CMAKE_CURRENT_BINARY_DIR}/man)
 set(WILDOCC_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/completion/wildocc)
