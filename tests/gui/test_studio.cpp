@@ -147,11 +147,15 @@ class TestStudio : public QObject {
     window.generate_current_window(out);
     QVERIFY(window.job().running());
     // The window answers while the job runs: a key moves to the next scan at once.
+    // The key goes to the 3D view, as after a click in it: a progress dialog
+    // shown and closed under load may hand the focus to a spin box, which
+    // keeps the arrow keys for itself (as it should; seen once in CI).
     QApplication::setActiveWindow(&window);
-    QTest::keyClick(&window, Qt::Key_Right);
+    window.scene_view()->setFocus();
+    QTest::keyClick(window.scene_view(), Qt::Key_Right);
     QCOMPARE(window.current_scan(), 1);
     QVERIFY(window.job().running());
-    QTest::keyClick(&window, Qt::Key_Left);
+    QTest::keyClick(window.scene_view(), Qt::Key_Left);
     window.job().wait();
     QCOMPARE(finished.count(), 2);
     QCOMPARE(finished.back().at(0).toBool(), true);

@@ -131,6 +131,10 @@ void BackgroundJob::poll() {
   delete impl_->thread;
   impl_->thread = nullptr;
   if (impl_->dialog) {
+    // Hidden now, deleted later: a shown (window-modal) dialog would block
+    // the window until the event loop next deletes it — after wait(), which
+    // returns from inside a nested loop, that is not soon (a key lost in CI).
+    impl_->dialog->hide();
     impl_->dialog->deleteLater();
     impl_->dialog = nullptr;
   }
