@@ -1,6 +1,7 @@
 #include "app/studio/session/scan_cache.h"
 
 #include <algorithm>
+#include <system_error>
 
 namespace wildocc {
 
@@ -71,7 +72,13 @@ std::shared_ptr<const ScanData> ScanCache::get(size_t scan) {
 void ScanCache::prefetch(size_t scan) {
   if (!sequence_ || scan >= sequence_->size() || entries_.count(scan)) return;
   std::shared_ptr<const Sequence> sequence = sequence_;
-  remember(scan, std::async(std::launch::async, [sequence, scan] { return read_scan_data(*sequence, scan); }).share());
+  Entry entry;
+  try {
+    entry = std::async(std::launch::async, [sequence, scan] { return read_scan_data(*sequence, scan); }).share();
+  } catch (const std::system_error&) {
+    return;  // no thread to read ahead with: the scan is read when asked for
+  }
+  remember(scan, std::move(entry));
   // The scan just asked for stays the most recent.
   if (recent_.size() > 1) {
     recent_.remove(scan);
