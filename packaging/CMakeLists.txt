@@ -104,6 +104,7 @@ set(CPACK_DEBIAN_WILDOCC_PACKAGE_NAME wildocc)
 set(CPACK_DEBIAN_OFFOCC_PACKAGE_NAME wildocc-offocc)
 set(CPACK_DEBIAN_STUDIO_PACKAGE_NAME wildocc-studio)
 # Loaded at run time, not linked: Mesa's drivers (llvmpipe, EGL for wildocc-render), a font.
+# (libOSMesa is linked: dpkg-shlibdeps adds libosmesa6.)
 set(CPACK_DEBIAN_WILDOCC_PACKAGE_DEPENDS "libgl1-mesa-dri, libegl-mesa0, fonts-dejavu-core")
 set(CPACK_DEBIAN_WILDOCC_PACKAGE_RECOMMENDS "wildocc-offocc, wildocc-studio")
 set(CPACK_DEBIAN_OFFOCC_PACKAGE_DEPENDS "wildocc (= ${PROJECT_VERSION})")

@@ -25,8 +25,10 @@ done
 /usr/bin/wildocc generate world/00000 --out labels --window 6 -q
 /usr/bin/wildocc eval --gt world/00000/wildocc_truth --pred labels -q | grep -E "geometry IoU|mIoU"
 /usr/bin/wildocc train --help >/dev/null  # the OFFOcc helper answers through the CLI
-env -u DISPLAY /usr/bin/wildocc-render world/00000 --scan 3 --layer labels --labels labels --out render.png
-[[ -s render.png ]] || { echo "FAIL: wildocc-render wrote no image" >&2; exit 1; }
+for gl in egl osmesa; do  # headless through either OpenGL context
+  env -u DISPLAY /usr/bin/wildocc-render world/00000 --scan 3 --layer labels --labels labels --gl $gl --out render-$gl.png
+  [[ -s render-$gl.png ]] || { echo "FAIL: wildocc-render --gl $gl wrote no image" >&2; exit 1; }
+done
 "$top/packaging/with-display.sh" /usr/bin/wildocc-studio world/00000 --scan 2 --labels labels --screenshot studio.png
 "$top/packaging/with-display.sh" /usr/bin/wildocc-studio labels/manifest.json --scan 2 --screenshot from-manifest.png
 ls -la ./*.png

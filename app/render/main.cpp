@@ -1,7 +1,8 @@
-// wildocc-render: a view of a scan rendered with no X server (EGL + Mesa),
+// wildocc-render: a view of a scan rendered with no X server (Mesa through
+// EGL or OSMesa, --gl),
 // for headless servers and screenshot tests. Thin: loads data through core,
 // draws through the widgets' scene layers.
-//   wildocc-render SEQ --scan N --layer truth|labels|none [--labels DIR] --out OUT.png
+//   wildocc-render SEQ --scan N --layer truth|labels|none [--labels DIR] [--gl egl|osmesa] --out OUT.png
 #include "wildocc_version.h"
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -14,7 +15,7 @@
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
-#include "widgets/offscreen/egl_window.h"
+#include "widgets/offscreen/offscreen_window.h"
 #include "widgets/views/scene_layers.h"
 
 using namespace wildocc;
@@ -28,6 +29,7 @@ struct RenderOptions {
   std::optional<std::string> labels_format, sequence_name;
   std::vector<fs::path> calib_roots;
   std::string layer = "truth", size = "1280x800";
+  std::optional<std::string> gl;
   size_t scan = 0;
   bool no_points = false;
 };
@@ -68,19 +70,20 @@ int run(const RenderOptions& o) {
     grid = read_occupancy(dir / (frame + ".npy"), format, spec, seq.ontology());
   }
   layers.set_voxels(grid ? &*grid : nullptr, spec, occupancy_palette(seq.ontology()), VoxelFilter{});
-  EglWindow window(width, height);
+  OffscreenWindow window(width, height, o.gl ? std::optional(parse_gl_backend(*o.gl)) : std::nullopt);
   window.add_renderer(layers.renderer());
   const auto rgb = window.render_rgb();
   if (is_uniform(rgb)) throw wildocc::Error("the render is uniform: the OpenGL context does not draw");
   write_png(o.out.string(), rgb, width, height);
-  std::printf("wrote %s (%dx%d, %zu points, %zu voxel faces) with %s\n", o.out.c_str(), width, height, layers.point_count(),
-              layers.voxel_face_count(), EglWindow::describe_gl().c_str());
+  std::printf("wrote %s (%dx%d, %zu points, %zu voxel faces) with %s through %s\n", o.out.c_str(), width, height,
+              layers.point_count(), layers.voxel_face_count(), OffscreenWindow::describe_gl().c_str(),
+              gl_backend_name(window.backend()).c_str());
   return 0;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"wildocc-render — render a scan's view with no X server (EGL + Mesa)"};
+  CLI::App app{"wildocc-render — render a scan's view with no X server (Mesa through EGL or OSMesa)"};
   RenderOptions o;
   app.set_version_flag("--version", std::string("wildocc-render ") + WILDOCC_VERSION_LINE);
   app.add_option("SEQ", o.sequence, "sequence folder, or a dataset root with --sequence")->required();
@@ -94,6 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "PNG to write")->capture_default_str();
   app.add_option("--size", o.size, "WIDTHxHEIGHT")->capture_default_str();
   app.add_flag("--no-points", o.no_points, "hide the scan's points");
+  app.add_option("--gl", o.gl, "OpenGL context: egl (Mesa's surfaceless EGL) or osmesa (default: egl, else osmesa)")
+      ->check(CLI::IsMember({"egl", "osmesa"}));
   try {
     app.parse(argc, argv);
     return run(o);

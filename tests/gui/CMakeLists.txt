@@ -12,10 +12,12 @@ target_compile_definitions(test_screenshots PRIVATE WILDOCC_REFERENCE_DIR="${CMA
 add_test(NAME test_screenshots COMMAND test_screenshots)
 set_tests_properties(test_screenshots PROPERTIES LABELS gui)
 
-# No X at all: the test removes DISPLAY before starting wildocc-render.
+# No X at all: the test removes DISPLAY before starting wildocc-render, once
+# per OpenGL context (EGL, OSMesa), against test_screenshots' reference.
 add_executable(test_render_nox test_render_nox.cpp)
-target_link_libraries(test_render_nox PRIVATE wildocc_test_support Qt5::Gui)
-target_compile_definitions(test_render_nox PRIVATE WILDOCC_RENDER="$<TARGET_FILE:wildocc-render>")
+target_link_libraries(test_render_nox PRIVATE wildocc_test_support Qt5::Gui Qt5::Test)
+target_compile_definitions(test_render_nox PRIVATE WILDOCC_RENDER="$<TARGET_FILE:wildocc-render>"
+                                                   WILDOCC_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/references")
 add_dependencies(test_render_nox wildocc-render)
 add_test(NAME test_render_nox COMMAND test_render_nox)
 
