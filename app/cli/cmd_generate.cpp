@@ -67,7 +67,9 @@ void print_windows(const GenerateReport& r) {
     for (const auto& [mesh, depth] : w.depths) {
       const auto tiles = w.tiles.find(mesh);
       const size_t count = tiles == w.tiles.end() ? 1 : tiles->second;
-      std::printf("  %-22s depth %d, finest cell %.3f m%s\n", mesh.c_str(), depth.first, depth.second,
+      const auto points = w.surface_points.find(mesh);
+      std::printf("  %-22s depth %d, finest cell %.3f m, %zu points%s\n", mesh.c_str(), depth.first, depth.second,
+                  points == w.surface_points.end() ? size_t{0} : points->second,
                   count > 1 ? (" (deepest of " + std::to_string(count) + " tiles)").c_str() : "");
     }
     for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);

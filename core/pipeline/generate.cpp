@@ -1,7 +1,13 @@
 #include "core/pipeline/generate.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <chrono>
 #include <fstream>
+#include <future>
+#include <mutex>
+#include <unordered_set>
 #include <nlohmann/json.hpp>
 
 #include "core/common/atomic_file.h"
@@ -9,6 +15,7 @@
 #include "core/common/fnv1a.h"
 #include "core/common/folder_lock.h"
 #include "core/common/progress.h"
+#include "core/common/thread_budget.h"
 #include "core/editing/edited_labels.h"
 #include "core/formats/cloud_io.h"
 #include "core/formats/labels_folder.h"
@@ -101,6 +108,26 @@ ScanPlan plan_scans(const Sequence& seq, const fs::path& out, const std::string&
   return plan;
 }
 
+// The progress of a window read ahead: nothing shown (the bar is the current
+// window's), but a cancel of the run stops it too.
+class ReadAheadProgress final : public Progress {
+ public:
+  explicit ReadAheadProgress(const Progress& run) : run_(run) {}
+  void begin(const std::string&, size_t) override {}
+  void advance(size_t) override {}
+  void end() override {}
+  bool cancelled() const override { return run_.cancelled(); }
+
+ private:
+  const Progress& run_;
+};
+
+// A key for the cell of side `size` holding p (21 bits a coordinate).
+uint64_t thinning_cell(const Eigen::Vector3f& p, double size) {
+  const auto q = [&](float v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / size)) + (1 << 20)) & 0x1FFFFF; };
+  return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
+}
+
 // Coarse ground + fine non-ground meshes, or one whole-scene mesh.
 // `normals`: one per cloud point (range image), or empty (k-NN per mesh).
 TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
@@ -108,18 +135,23 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
   struct Part {
     std::vector<Eigen::Vector3f> points, origins, normals;
   };
-  auto split = [&](int want) {
+  // want: 1 ground, 0 non-ground, −1 all; surface_thin > 0 keeps the first
+  // point (in the window's order: deterministic) of each cell of that size.
+  auto split = [&](int want, double surface_thin) {
     Part part;
+    std::unordered_set<uint64_t> cells;
     for (size_t i = 0; i < cloud.size(); ++i)
       if (want < 0 || cloud.ground[i] == want) {
+        if (surface_thin > 0 && !cells.insert(thinning_cell(cloud.points[i], surface_thin)).second) continue;
         part.points.push_back(cloud.points[i]);
         part.origins.push_back(cloud.sensor_origin(i));
         if (!normals.empty()) part.normals.push_back(normals[i]);
       }
     return part;
   };
-  auto run = [&](int want, int depth, double cell, double distance, const std::string& name) {
-    const Part part = split(want);
+  auto run = [&](int want, int depth, double cell, double distance, double surface_thin, const std::string& name) {
+    const Part part = split(want, surface_thin);
+    report.surface_points[name] = part.points.size();
     PoissonSettings s{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell, c.tile, c.tile_margin};
     SurfaceResult r = reconstruct_tiled(part.points, part.origins, s, name, normals.empty() ? nullptr : &part.normals);
     report.tiles[name] = r.tiles;
@@ -130,11 +162,13 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
     if (!intermediate.empty()) write_mesh(intermediate / (name + "_mesh.ply"), r.mesh);
     return std::move(r.mesh);
   };
-  if (c.mode == ReconstructionMode::Single) return run(-1, c.depth_single, c.cell_single, c.trim_distance_non_ground, "scene");
+  if (c.mode == ReconstructionMode::Single)
+    return run(-1, c.depth_single, c.cell_single, c.trim_distance_non_ground, c.surface_thin_non_ground, "scene");
   if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
-  TriangleMesh mesh = run(1, c.depth_ground, c.cell_ground, c.trim_distance_ground, "ground");
+  TriangleMesh mesh = run(1, c.depth_ground, c.cell_ground, c.trim_distance_ground, c.surface_thin_ground, "ground");
   if (report.non_ground_points >= 50) {
-    TriangleMesh fine = run(0, c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, "non_ground");
+    TriangleMesh fine =
+        run(0, c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground, "non_ground");
     const auto offset = static_cast<uint32_t>(mesh.vertices.size());
     mesh.vertices.insert(mesh.vertices.end(), fine.vertices.begin(), fine.vertices.end());
     for (auto f : fine.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
@@ -275,6 +309,11 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   GenerateReport report;
   report.scans_kept_edited = plan.kept_edited;
   report.scans_rewritten_other_config = plan.other_config;
+  struct PlannedWindow {
+    size_t first, last;
+    std::vector<size_t> todo;
+  };
+  std::vector<PlannedWindow> windows;
   for (size_t first = 0; first < seq.size(); first += static_cast<size_t>(c.window)) {
     const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
     if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
@@ -287,15 +326,28 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       if (plan.todo[i]) todo.push_back(i);
     }
     report.scans_skipped += selected - todo.size();
-    if (todo.empty()) continue;
-
+    if (!todo.empty()) windows.push_back({first, last, std::move(todo)});
+  }
+  // The next window's scans are read while this one is reconstructed: its
+  // Poisson runs on one thread and leaves the other cores to the reading. Not
+  // on a budget of one thread (the reading would be a second one).
+  ReadAheadProgress read_ahead_progress(progress);
+  std::future<AggregatedCloud> next_cloud;
+  for (size_t k = 0; k < windows.size(); ++k) {
+    const size_t first = windows[k].first, last = windows[k].last;
+    const std::vector<size_t>& todo = windows[k].todo;
     WindowReport w;
     w.first = first;
     w.last = last;
     const fs::path intermediate = c.save_intermediate ? out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first))) : fs::path();
     auto t = Clock::now();
-    const AggregatedCloud cloud = aggregate_window(seq, first, last, c, progress);
-    w.seconds["aggregate"] = since(t);
+    const AggregatedCloud cloud = next_cloud.valid() ? next_cloud.get() : aggregate_window(seq, first, last, c, progress);
+    w.seconds["aggregate"] = since(t);  // what was left of it when read ahead
+    progress.check_cancelled();
+    if (k + 1 < windows.size() && thread_budget() > 1)
+      next_cloud = std::async(std::launch::async, [&seq, &c, &read_ahead_progress, next = windows[k + 1]] {
+        return aggregate_window(seq, next.first, next.last, c, read_ahead_progress);
+      });
     w.raw_points = cloud.raw_points;
     w.points = cloud.size();
     for (uint8_t g : cloud.ground) (g ? w.ground_points : w.non_ground_points)++;
@@ -315,29 +367,47 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     w.seconds["vote_index"] = since(t);
 
     progress.begin("grids " + std::to_string(first) + "-" + std::to_string(last - 1), todo.size());
-    size_t voxels = 0;
-    double vote_seconds = 0;
-    for (size_t n = 0; n < todo.size(); ++n) {
-      progress.check_cancelled();
-      const size_t i = todo[n];
-      const Eigen::Isometry3d world_from_ego = seq.poses()[i] * c.grid.sensor_to_ego.inverse();
-      t = Clock::now();
-      std::vector<uint8_t> occupied;
-      voxelize_mesh(mesh, world_from_ego.inverse(), c.grid, c.voxelize, occupied);
-      occupying.mark_voxels(world_from_ego.inverse(), c.grid, occupied);
-      w.seconds["voxelize"] += since(t);
-      t = Clock::now();
-      const VoteResult vote = vote_labels(labelled, occupied, world_from_ego, c.grid, c.vote, c.k);
-      vote_seconds += since(t);
-      voxels += vote.voxels.size();
-      t = Clock::now();
-      write_scan_outputs(out, seq.frame(i), vote, c.grid, hash);
-      w.seconds["write"] += since(t);
-      ++w.scans_written;
-      progress.advance(n + 1);
-    }
+    // Scans are independent given the window's mesh and points: several at a
+    // time (each one's voxelize and vote are parallel too, but leave a core
+    // idle in their serial parts: the face list, the grid scan, the writes).
+    // Each scan's files depend on that scan alone, whatever the order.
+    std::mutex report_mutex;
+    size_t voxels = 0, finished = 0;
+    double voxelize_sum = 0, vote_sum = 0, write_sum = 0;  // summed over scans, some at once
+    const auto t_grids = Clock::now();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+      for (size_t n = range.begin(); n != range.end(); ++n) {
+        progress.check_cancelled();
+        const size_t i = todo[n];
+        const Eigen::Isometry3d world_from_ego = seq.poses()[i] * c.grid.sensor_to_ego.inverse();
+        auto t_scan = Clock::now();
+        std::vector<uint8_t> occupied;
+        voxelize_mesh(mesh, world_from_ego.inverse(), c.grid, c.voxelize, occupied);
+        occupying.mark_voxels(world_from_ego.inverse(), c.grid, occupied);
+        const double voxelize_seconds = since(t_scan);
+        t_scan = Clock::now();
+        const VoteResult vote = vote_labels(labelled, occupied, world_from_ego, c.grid, c.vote, c.k);
+        const double this_vote_seconds = since(t_scan);
+        t_scan = Clock::now();
+        write_scan_outputs(out, seq.frame(i), vote, c.grid, hash);
+        const double write_seconds = since(t_scan);
+        const std::lock_guard lock(report_mutex);
+        voxelize_sum += voxelize_seconds;
+        vote_sum += this_vote_seconds;
+        write_sum += write_seconds;
+        voxels += vote.voxels.size();
+        ++w.scans_written;
+        progress.advance(++finished);
+      }
+    });
     progress.end();
-    w.seconds["vote"] = vote_seconds;
+    // The stages' shares of the loop's wall time, so a window's stages still
+    // add up to its wall time.
+    const double grids_wall = since(t_grids), summed = std::max(voxelize_sum + vote_sum + write_sum, 1e-12);
+    w.seconds["voxelize"] = grids_wall * voxelize_sum / summed;
+    w.seconds["vote"] = grids_wall * vote_sum / summed;
+    w.seconds["write"] = grids_wall * write_sum / summed;
+    const double vote_seconds = w.seconds["vote"];
     w.peak_rss_gb = peak_rss_gb();
     report.voxels_voted += voxels;
     report.vote_seconds += vote_seconds;

@@ -32,6 +32,7 @@ struct WindowReport {
   size_t scans_written = 0;
   std::map<std::string, double> seconds;  // per stage
   std::map<std::string, std::pair<int, double>> depths;  // per mesh: Poisson depth, finest cell (m)
+  std::map<std::string, size_t> surface_points;            // per mesh: points given to Poisson
   std::map<std::string, size_t> tiles;                   // per mesh: reconstructions run (1 untiled)
   double peak_rss_gb = 0;
 };

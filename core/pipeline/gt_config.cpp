@@ -39,6 +39,8 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("ground_classes", c.ground_classes);
     get("thin_ground", c.thin_ground);
     get("thin_non_ground", c.thin_non_ground);
+    get("surface_thin_ground", c.surface_thin_ground);
+    get("surface_thin_non_ground", c.surface_thin_non_ground);
     get("crop_margin", c.crop_margin);
     get("normal_k", c.normal_k);
     get("normals", c.normals);
@@ -84,6 +86,8 @@ void GtConfig::check() const {
     require(std::isfinite(d) && d >= 0, "trim distances, crop_margin and memory_cap_gb must be finite and not negative");
   for (double cell : {cell_ground, cell_non_ground, cell_single})
     require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
+  for (double thin : {surface_thin_ground, surface_thin_non_ground})
+    require(std::isfinite(thin) && (thin == 0 || (thin >= 0.01 && thin <= 10)), "surface_thin_* must be 0 (no further thinning) or 0.01–10 m");
   require(std::isfinite(tile) && (tile == 0 || tile >= 1), "tile must be 0 (no tiles) or at least 1 m");
   require(std::isfinite(tile_margin) && tile_margin >= 0 && tile_margin <= 100, "tile_margin must be 0–100 m");
   require(normals == "knn" || normals == "range_image", "normals must be knn or range_image");
@@ -116,6 +120,8 @@ std::string GtConfig::to_json() const {
   if (cell_non_ground > 0) j["cell_non_ground"] = cell_non_ground;
   if (cell_single > 0) j["cell_single"] = cell_single;
   if (occupy_points != "none") j["occupy_points"] = occupy_points;
+  if (surface_thin_ground > 0) j["surface_thin_ground"] = surface_thin_ground;
+  if (surface_thin_non_ground > 0) j["surface_thin_non_ground"] = surface_thin_non_ground;
   if (normals != "knn") j["normals"] = normals;
   if (tile > 0) {
     j["tile"] = tile;

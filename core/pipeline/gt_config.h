@@ -26,6 +26,13 @@ struct GtConfig {
   double self_box[3] = {3.0, 3.0, 2.0};   // |x|,|y|,|z| of the robot itself, sensor frame
   double thin_ground = 0.10;              // duplicate thinning cell, metres
   double thin_non_ground = 0.04;
+  // > 0: the Poisson input keeps one point per cell of this size (metres), the
+  // first in the window's order; the vote and occupy_points keep every point
+  // of the thinning above. 0: Poisson takes them all. Non-ground 0.12 m scored
+  // better than all points at 80, 200 and 400 scans on three worlds, with a
+  // fifth of the points to fit normals to (docs/ground-truth-pipeline.md,
+  // "Surface thinning"); 0.16 lost geometry IoU on 80-scan windows.
+  double surface_thin_ground = 0, surface_thin_non_ground = 0.12;
   double crop_margin = 2.0;               // beyond the window's grids, metres
   int normal_k = 50;                      // MEASURED.md: k = 20 leaves 21 % of ground normals > 30° off
   // knn: the plane through each point's normal_k nearest window points;

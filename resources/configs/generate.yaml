@@ -5,6 +5,8 @@ mode: c2f                   # c2f: coarse ground + fine non-ground Poisson (pape
 ground_classes: [grass, dirt, mud, puddle, water, asphalt, concrete]
 thin_ground: 0.10           # one point per cell of this size (m), before Poisson
 thin_non_ground: 0.04
+surface_thin_ground: 0      # > 0: Poisson gets one point per cell of this size (m); the vote keeps them all
+surface_thin_non_ground: 0.12
 crop_margin: 2.0            # keep points within the window's grids grown by this (m)
 normal_k: 50                # neighbours for normals (k = 20 leaves 21 % of ground normals > 30° off)
 depth_ground: 8             # paper: 8

@@ -428,6 +428,55 @@ class TestPipeline : public QObject {
     QCOMPARE(compared, 2 * seq.size());
   }
 
+  // Reading the next window while this one is reconstructed (issue 16)
+  // changes no byte: two windows in one run = each window run alone.
+  void reading_the_next_window_ahead_changes_no_byte() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = cheap_config();
+    c.window = 3;
+    const GenerateReport both = generate_ground_truth(seq, path("ahead_both"), c, quiet_);
+    QCOMPARE(both.windows.size(), size_t(2));
+    generate_ground_truth(seq, path("ahead_alone"), c, quiet_, size_t{0});
+    generate_ground_truth(seq, path("ahead_alone"), c, quiet_, size_t{3});
+    for (uint32_t frame = 0; frame < seq.size(); ++frame) {
+      const std::string name = layout::frame_name(frame) + ".npy";
+      QVERIFY2(read_file(path("ahead_both") / name) == read_file(path("ahead_alone") / name), name.c_str());
+    }
+  }
+
+  // surface_thin_*: Poisson gets one point per cell (the first in the window's
+  // order); the vote and occupy_points keep every aggregated point.
+  void surface_thinning_gives_poisson_one_point_per_cell() {
+    const Sequence seq = Sequence::open(seq_);
+    GtConfig c = cheap_config();
+    c.surface_thin_non_ground = 0.15;
+    const AggregatedCloud cloud = aggregate_window(seq, 0, seq.size(), c, quiet_);
+    std::set<std::array<int64_t, 3>> cells;
+    size_t non_ground = 0;
+    for (size_t i = 0; i < cloud.size(); ++i)
+      if (!cloud.ground[i]) {
+        ++non_ground;
+        const Eigen::Vector3f& p = cloud.points[i];
+        cells.insert({static_cast<int64_t>(std::floor(p.x() / 0.15f)), static_cast<int64_t>(std::floor(p.y() / 0.15f)),
+                      static_cast<int64_t>(std::floor(p.z() / 0.15f))});
+      }
+    const GenerateReport thinned = generate_ground_truth(seq, path("surface_thin"), c, quiet_);
+    const WindowReport& w = thinned.windows.at(0);
+    QCOMPARE(w.non_ground_points, non_ground);
+    QCOMPARE(w.surface_points.at("non_ground"), cells.size());
+    QVERIFY(cells.size() < non_ground / 2);
+    QCOMPARE(w.surface_points.at("ground"), w.ground_points);  // surface_thin_ground 0: all of them
+    // Every voxel holding a window point is still occupied (occupy_points: all).
+    const Eigen::Isometry3d ego_from_world = (seq.poses()[2] * c.grid.sensor_to_ego.inverse()).inverse();
+    const OccupancyGrid grid = read_occupancy(path("surface_thin") / "000002.npy", OccupancyFormat::WildOcc, c.grid, ontology());
+    for (size_t i = 0; i < cloud.size(); i += 97)
+      if (const auto v = c.grid.voxel_of(ego_from_world * cloud.points[i].cast<double>()))
+        QVERIFY(grid.at((*v)[0], (*v)[1], (*v)[2]) != kEmpty);
+    GtConfig bad = c;
+    bad.surface_thin_non_ground = 0.001;
+    QVERIFY_EXCEPTION_THROWN(bad.check(), Error);
+  }
+
   void generate_is_resumable_and_scores_well_against_the_truth() {
     const Sequence seq = Sequence::open(seq_);
     GtConfig c = fast_config();

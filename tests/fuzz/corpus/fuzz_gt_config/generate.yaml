@@ -5,6 +5,8 @@ mode: c2f                   # c2f: coarse ground + fine non-ground Poisson (pape
 ground_classes: [grass, dirt, mud, puddle, water, asphalt, concrete]
 thin_ground: 0.10           # one point per cell of this size (m), before Poisson
 thin_non_ground: 0.04
+surface_thin_ground: 0      # > 0: Poisson gets one point per cell of this size (m); the vote keeps them all
+surface_thin_non_ground: 0.12
 crop_margin: 2.0            # keep points within the window's grids grown by this (m)
 normal_k: 50                # neighbours for normals (k = 20 leaves 21 % of ground normals > 30° off)
 depth_ground: 8             # paper: 8
@@ -13,6 +15,9 @@ depth_single: 10            # SurroundOcc's baseline: 10–11
 cell_ground: 0              # > 0: finest Poisson cell (m); the depth follows the window's extent instead of depth_ground
 cell_non_ground: 0          # the same for the non-ground mesh (replaces depth_non_ground)
 cell_single: 0              # and for single mode (replaces depth_single)
+tile: 0                     # > 0: reconstruct each mesh in square XY tiles of this side (m); 0: one mesh
+tile_margin: 3.0            # each tile also takes its neighbours' points this far around it (m)
+occupy_points: all          # none (the paper) | non_ground | all: voxels holding a window point are occupied besides the mesh's
 trim: both                  # distance | density | both | none (both scored best against the truth)
 trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
 trim_distance_non_ground: 0.15
