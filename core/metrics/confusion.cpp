@@ -15,10 +15,22 @@ void ConfusionMatrix::add(const OccupancyGrid& truth, const OccupancyGrid& predi
   if (mask && mask->size() != truth.size()) throw Error("mask size differs from the grid");
   const auto& t = truth.labels();
   const auto& p = prediction.labels();
+  // Most voxels are empty in both: counted in a register, not by incrementing
+  // one cell of the matrix millions of times in a row (each increment waits
+  // for the last; perf: this loop was 23 % of an 80-scan eval).
+  static_assert(kEmpty == 0);
+  uint64_t both_empty = 0;
   for (size_t v = 0; v < t.size(); ++v) {
-    if (t[v] == kIgnore || (mask && !(*mask)[v])) continue;
-    ++cm_[index(t[v], p[v] == kIgnore ? kEmpty : p[v])];
+    const uint8_t tv = t[v];
+    if (tv == kIgnore || (mask && !(*mask)[v])) continue;
+    const uint8_t pv = p[v] == kIgnore ? kEmpty : p[v];
+    if ((tv | pv) == 0) {
+      ++both_empty;
+      continue;
+    }
+    ++cm_[index(tv, pv)];
   }
+  cm_[index(kEmpty, kEmpty)] += both_empty;
 }
 
 void ConfusionMatrix::unmerge(const ConfusionMatrix& other) {

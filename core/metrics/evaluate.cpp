@@ -1,5 +1,7 @@
 #include "core/metrics/evaluate.h"
 
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -97,24 +99,43 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
     if (!preds.count(stem)) throw DataError(file, "no prediction with stem " + stem + " in " + pred_dir.string());
   EvalResult result;
   progress.begin("eval " + pred_dir.filename().string(), preds.size());
-  for (const auto& [stem, pred_file] : preds) {
+  // Scans are read and counted a few at a time (reading dominates: 80 scans
+  // took 0.24 s on one core against numpy's 0.55 s); the per-scan sums are
+  // integers, merged in stem order, so the totals are the same whatever runs
+  // first. A bad file still stops the run with its own message.
+  struct ScanSums {
+    ConfusionMatrix matrix;
+    ErrorCauseTable causes;
+  };
+  std::vector<std::pair<std::string, fs::path>> pairs(preds.begin(), preds.end());
+  constexpr size_t kBatch = 32;
+  for (size_t begin = 0; begin < pairs.size(); begin += kBatch) {
     progress.check_cancelled();
-    const fs::path& truth_file = truths.at(stem);
-    const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), o.grid, ontology);
-    const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), o.grid, ontology);
-    const std::vector<uint8_t>* mask = nullptr;
-    if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
-    if (o.causes) {
-      const std::vector<uint8_t>* observed = truth.mask(kObservedMask);
-      if (!observed)
-        throw DataError(truth_file, std::string("has no ") + kObservedMask +
-                                        ": --causes needs the synthetic world's truth (SEQ/wildocc_truth/)");
-      result.causes.add(truth, pred, *observed, mask);
+    const size_t end = std::min(pairs.size(), begin + kBatch);
+    std::vector<ScanSums> sums(end - begin);
+    tbb::parallel_for(begin, end, [&](size_t n) {
+      const auto& [stem, pred_file] = pairs[n];
+      const fs::path& truth_file = truths.at(stem);
+      const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), o.grid, ontology);
+      const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), o.grid, ontology);
+      const std::vector<uint8_t>* mask = nullptr;
+      if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
+      ScanSums& scan = sums[n - begin];
+      if (o.causes) {
+        const std::vector<uint8_t>* observed = truth.mask(kObservedMask);
+        if (!observed)
+          throw DataError(truth_file, std::string("has no ") + kObservedMask +
+                                          ": --causes needs the synthetic world's truth (SEQ/wildocc_truth/)");
+        scan.causes.add(truth, pred, *observed, mask);
+      }
+      scan.matrix.add(truth, pred, mask);
+    });
+    for (const ScanSums& scan : sums) {
+      result.matrix.merge(scan.matrix);
+      if (o.causes) result.causes.merge(scan.causes);
+      result.voxels += scan.matrix.total();
+      progress.advance(++result.scans);
     }
-    const uint64_t before = result.matrix.total();
-    result.matrix.add(truth, pred, mask);
-    result.voxels += result.matrix.total() - before;
-    progress.advance(++result.scans);
   }
   progress.end();
   return result;

@@ -507,6 +507,31 @@ class TestPipeline : public QObject {
     QVERIFY(r.matrix.miou(ontology().evaluated_ids()) > 0.6);
   }
 
+  // eval reads and counts scans several at a time (issue 16): its sums equal
+  // one scan after another, on one thread and on all (uses the previous
+  // test's "gt" folder).
+  void eval_sums_every_scan_once_whatever_the_threads() {
+    const GtConfig c = fast_config();
+    ConfusionMatrix expected;
+    for (uint32_t frame = 0; frame < 6; ++frame) {
+      const std::string stem = layout::frame_name(frame);
+      const OccupancyGrid truth = read_occupancy(seq_ / "wildocc_truth" / (stem + ".npz"), OccupancyFormat::Occ3D, c.grid, ontology());
+      const OccupancyGrid pred = read_occupancy(path("gt") / (stem + ".npy"), OccupancyFormat::WildOcc, c.grid, ontology());
+      expected.add(truth, pred);
+    }
+    QVERIFY(expected.total() > 0);
+    for (size_t threads : {size_t{1}, size_t{4}}) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      const EvalResult r = evaluate_folders(seq_ / "wildocc_truth", path("gt"), EvalOptions{}, ontology(), quiet_);
+      QCOMPARE(r.scans, size_t(6));
+      QCOMPARE(r.voxels, expected.total());
+      for (int t = 0; t < 256; ++t)
+        for (int p = 0; p < 256; ++p)
+          if (r.matrix.at(uint8_t(t), uint8_t(p)) != expected.at(uint8_t(t), uint8_t(p)))
+            QFAIL(qPrintable(QString("cell %1, %2 differs on %3 threads").arg(t).arg(p).arg(threads)));
+    }
+  }
+
   // Issue 12: run A, then run B stopped after its first window, then B again
   // used to report "0 written" while the second window still held A's labels.
   void a_resumed_run_never_mixes_two_configs() {
