@@ -77,6 +77,7 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   // The paper's pipeline as published: no point occupies a voxel by itself.
   GtConfig published;
   published.occupy_points = "none";
+  published.surface_thin_non_ground = 0;  // every aggregated point into Poisson
   AccuracySetting paper{"c2f, depth 8 / 10 (paper preset)", published};
   AccuracySetting single{"single, depth 10", published};
   single.config.mode = ReconstructionMode::Single;
@@ -91,6 +92,10 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   std::vector<AccuracySetting> chosen;
   for (const std::string& name : o.settings) {
     const std::string base = name.substr(0, name.find('+'));
+    if (name == "default") {  // what `wildocc generate` runs with no flags
+      chosen.push_back({"default (c2f 8 / 10, surface thinning 0.12 m, + points)", GtConfig{}});
+      continue;
+    }
     AccuracySetting row = base == "paper" ? paper : base == "single" ? single : by_size;
     if (name.ends_with("+points")) {  // the window's points occupy their voxels too
       row.config.occupy_points = "all";
@@ -192,9 +197,9 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--windows", a->windows, "window lengths in scans (one world of each length per seed)")
       ->check(CLI::PositiveNumber)->delimiter(',')->capture_default_str();
   accuracy->add_option("--settings", a->settings,
-                       "rows: paper (c2f, depths 8 / 10), single (depth 10), size (c2f by cell size); NAME+points: the same with "
+                       "rows: paper (c2f, depths 8 / 10, every point into Poisson), single (depth 10), size (c2f by cell size), default (generate with no flags); NAME+points: the same with "
                        "the window's points occupying their voxels")
-      ->check(CLI::IsMember({"paper", "single", "size", "paper+points", "single+points", "size+points"}))
+      ->check(CLI::IsMember({"paper", "single", "size", "paper+points", "single+points", "size+points", "default"}))
       ->delimiter(',')
       ->capture_default_str();
   accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
