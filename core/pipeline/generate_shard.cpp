@@ -24,20 +24,22 @@ namespace fs = std::filesystem;
 
 namespace {
 // The cost model, fitted to windows measured on the 2-core VM with the
-// default config (paper depths, occupy_points all), points counted from the
-// scan files as the plan counts them (docs/cluster.md, "The plan's estimates"):
+// default config (paper depths, occupy_points all, surface thinning 0.12 m),
+// points counted from the scan files as the plan counts them (docs/cluster.md,
+// "The plan's estimates"):
 //   scans x points per scan      seconds   peak RSS
-//   10 x 32,768 (512 columns)       5.5     0.31 GB
-//   100 x 131,072                  28-49    0.58 GB   (four windows of world seed 101)
-//   400 x 131,072                  51.4     0.87 GB
+//   100 x 131,072                  26.7     0.37-0.70 GB  (four windows of world seed 101, a niced fuzzer beside)
+//   400 x 131,072                  35.0     0.66 GB       (quiet)
+// The memory base covers the next window's scans read ahead beside the
+// current window (the later 100-scan windows peaked 0.1 GB above the first).
 // Poisson at a set depth costs about the same for any window past a few
 // million points (its octree is bounded by the depth, not by the points), so
 // small windows cost more per scan; every scan's own grid costs a little.
 constexpr double kSecondsPerWindow = 3.0;
-constexpr double kSecondsPerScan = 0.05;
-constexpr double kPoissonSeconds = 33.0;          // at the default depths, once past...
+constexpr double kSecondsPerScan = 0.028;
+constexpr double kPoissonSeconds = 21.0;          // normals + Poisson at the default depths, once past...
 constexpr double kPoissonSaturationPoints = 5e6;  // ...this many points
-constexpr double kBaseMemoryGb = 0.31;
+constexpr double kBaseMemoryGb = 0.50;
 constexpr double kMemoryGbAt13M = 0.28;  // above the base, growing as the square root of the points
 constexpr size_t kBytesPerRawPoint = 16;  // KITTI .bin: x, y, z, intensity as float32
 
