@@ -43,12 +43,17 @@ struct Candidate {
   bool ground;
 };
 
+// Ground and non-ground thin separately: the ground bit keeps their cells apart.
 uint64_t cell_key(const Eigen::Vector3f& p, double size, bool ground) {
-  const auto q = [&](float v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / size)) + (1 << 20)) & 0x1FFFFF; };
-  return (static_cast<uint64_t>(ground) << 63) | (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
+  return (static_cast<uint64_t>(ground) << 63) | thinning_cell(p, size);
 }
 
 }  // namespace
+
+uint64_t thinning_cell(const Eigen::Vector3f& p, double size) {
+  const auto q = [&](float v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / size)) + (1 << 20)) & 0x1FFFFF; };
+  return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
+}
 
 AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last, const GtConfig& config,
                                  Progress& progress) {

@@ -28,6 +28,10 @@ struct AggregatedCloud {
   Eigen::Vector3f sensor_origin(size_t point) const { return sensor_origin_of_scan[scan[point] - first_scan]; }
 };
 
+// A key for the cell of side `size` holding p (21 bits a coordinate, so
+// unique within ±125 km at 0.12 m); bit 63 is left free.
+uint64_t thinning_cell(const Eigen::Vector3f& p, double size);
+
 // World-frame box holding every grid of the window, grown by `margin`.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> window_bounds(const Sequence& seq, size_t first, size_t last,
                                                           const GridSpec& grid, double margin);

@@ -122,12 +122,6 @@ class ReadAheadProgress final : public Progress {
   const Progress& run_;
 };
 
-// A key for the cell of side `size` holding p (21 bits a coordinate).
-uint64_t thinning_cell(const Eigen::Vector3f& p, double size) {
-  const auto q = [&](float v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / size)) + (1 << 20)) & 0x1FFFFF; };
-  return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
-}
-
 // Coarse ground + fine non-ground meshes, or one whole-scene mesh.
 // `normals`: one per cloud point (range image), or empty (k-NN per mesh).
 TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,

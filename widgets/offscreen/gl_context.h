@@ -19,9 +19,4 @@ class OffscreenGlContext {
 std::unique_ptr<OffscreenGlContext> make_egl_context(int width, int height);
 std::unique_ptr<OffscreenGlContext> make_osmesa_context(int width, int height);
 
-// Which context GLEW loads its entry points for (see osmesa_context.cpp):
-// OSMesa's functions are found through OSMesaGetProcAddress, everything else
-// through the system's glXGetProcAddressARB.
-void route_gl_entry_points_to_osmesa(bool on);
-
 }  // namespace wildocc

@@ -23,6 +23,7 @@
 namespace wildocc {
 namespace {
 
+// While an OSMesa context is in use, GLEW is answered from OSMesa (below).
 std::atomic<bool> osmesa_entry_points{false};
 
 using ProcAddress = void (*)();
@@ -54,13 +55,13 @@ class OsMesaContext final : public OffscreenGlContext {
     context_ = OSMesaCreateContextAttribs(attributes, nullptr);
     if (!context_) throw Error("OSMesa: cannot create an OpenGL 3.2 core context (install libosmesa6)");
     pixels_.assign(static_cast<size_t>(width) * height * 4, 0);
-    route_gl_entry_points_to_osmesa(true);
+    osmesa_entry_points = true;
   }
 
   ~OsMesaContext() override {
     if (!context_) return;
     OSMesaDestroyContext(context_);
-    route_gl_entry_points_to_osmesa(false);
+    osmesa_entry_points = false;
   }
 
   void make_current() override {
@@ -76,10 +77,6 @@ class OsMesaContext final : public OffscreenGlContext {
 };
 
 }  // namespace
-
-void route_gl_entry_points_to_osmesa(bool on) {
-  osmesa_entry_points = on;
-}
 
 std::unique_ptr<OffscreenGlContext> make_osmesa_context(int width, int height) {
   auto context = std::make_unique<OsMesaContext>();
