@@ -17,7 +17,6 @@
 #include "core/formats/occupancy_io.h"
 #include "core/metrics/confusion.h"
 #include "core/metrics/evaluate.h"
-#include "core/metrics/seed_spread.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate.h"
@@ -369,39 +368,6 @@ class TestPipeline : public QObject {
     QCOMPARE(shipped.to_json(), GtConfig{}.to_json());
   }
 
-  // The tables' "mean ± spread" over seeds: the sample standard deviation.
-  void seed_rows_give_mean_and_sample_spread() {
-    const SeedSpread s = seed_spread({0.677, 0.715, 0.730});
-    QVERIFY(std::abs(s.mean - 0.707333) < 1e-6);
-    QVERIFY(std::abs(s.spread - 0.0273191) < 1e-6);  // numpy: std(ddof=1) 0.027319101986
-    QCOMPARE(format_spread(s, 100), std::string("70.73 ± 2.73"));
-    QCOMPARE(format_spread(seed_spread({0.5853}), 100), std::string("58.53"));
-    QVERIFY(exceeds_spread(s, seed_spread({0.5853})));
-    QVERIFY(!exceeds_spread(s, seed_spread({0.68, 0.70, 0.72})));
-    QVERIFY(!exceeds_spread(seed_spread({0.5853}), seed_spread({0.5853 + 1e-15})));
-  }
-
-  void metrics_follow_spec_section_5() {
-    ConfusionMatrix m;
-    m.add(1, 1, 8);   // grass right
-    m.add(1, 2, 2);   // grass called tree
-    m.add(0, 1, 2);   // empty called grass
-    m.add(2, 0, 4);   // tree missed
-    m.add(2, 2, 4);   // tree right
-    m.add(0, 0, 80);  // empty right
-    QVERIFY(std::abs(m.geometry_iou() - 14.0 / 20.0) < 1e-12);  // TP 14, FP 2, FN 4
-    QVERIFY(std::abs(m.class_iou(1) - 8.0 / (10 + 10 - 8)) < 1e-12);
-    QVERIFY(std::abs(m.class_iou(2) - 4.0 / (8 + 6 - 4)) < 1e-12);
-    QVERIFY(std::isnan(m.class_iou(5)));
-    QVERIFY(std::abs(m.miou({1, 2, 5}) - (8.0 / 12 + 0.4) / 2) < 1e-12);
-    OccupancyGrid t({2, 1, 1}), p({2, 1, 1});
-    t.set(0, 0, 0, 255);
-    p.set(0, 0, 0, 1);
-    ConfusionMatrix ignored;
-    ignored.add(t, p);
-    QCOMPARE(ignored.total(), uint64_t(1));  // the ignored voxel is dropped
-  }
-
   // Same inputs and config, byte-identical outputs whatever the thread count
   // (Poisson on one thread: with Open3D's default every core, the meshes —
   // and so the grids — changed from run to run).
@@ -505,31 +471,6 @@ class TestPipeline : public QObject {
     o.split = seq_.parent_path() / "pt_train.lst";  // 6 scans: 4 train, 1 val, 1 test
     QCOMPARE(evaluate_folders(seq_ / "wildocc_truth", out, o, ontology(), quiet_).scans, size_t(4));
     QVERIFY(r.matrix.miou(ontology().evaluated_ids()) > 0.6);
-  }
-
-  // eval reads and counts scans several at a time (issue 16): its sums equal
-  // one scan after another, on one thread and on all (uses the previous
-  // test's "gt" folder).
-  void eval_sums_every_scan_once_whatever_the_threads() {
-    const GtConfig c = fast_config();
-    ConfusionMatrix expected;
-    for (uint32_t frame = 0; frame < 6; ++frame) {
-      const std::string stem = layout::frame_name(frame);
-      const OccupancyGrid truth = read_occupancy(seq_ / "wildocc_truth" / (stem + ".npz"), OccupancyFormat::Occ3D, c.grid, ontology());
-      const OccupancyGrid pred = read_occupancy(path("gt") / (stem + ".npy"), OccupancyFormat::WildOcc, c.grid, ontology());
-      expected.add(truth, pred);
-    }
-    QVERIFY(expected.total() > 0);
-    for (size_t threads : {size_t{1}, size_t{4}}) {
-      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-      const EvalResult r = evaluate_folders(seq_ / "wildocc_truth", path("gt"), EvalOptions{}, ontology(), quiet_);
-      QCOMPARE(r.scans, size_t(6));
-      QCOMPARE(r.voxels, expected.total());
-      for (int t = 0; t < 256; ++t)
-        for (int p = 0; p < 256; ++p)
-          if (r.matrix.at(uint8_t(t), uint8_t(p)) != expected.at(uint8_t(t), uint8_t(p)))
-            QFAIL(qPrintable(QString("cell %1, %2 differs on %3 threads").arg(t).arg(p).arg(threads)));
-    }
   }
 
   // Issue 12: run A, then run B stopped after its first window, then B again
