@@ -16,10 +16,18 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 # returns densities for trimming (MEASURED.md).
 find_package(Open3D REQUIRED GLOBAL)
 find_package(nanoflann REQUIRED GLOBAL)
+# CGAL's Polygon_mesh_processing: the pieces of a trimmed mesh. Its own target,
+# so CGAL's compile flags and its header cost stay on that one file.
+find_package(CGAL 5.5 REQUIRED)
 
 file(GLOB_RECURSE WILDOCC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # OFFOcc is its own pair of targets (LibTorch), below.
 list(FILTER WILDOCC_CORE_SOURCES EXCLUDE REGEX "/offocc/")
+list(FILTER WILDOCC_CORE_SOURCES EXCLUDE REGEX "/mesh_components.cpp$")
+add_library(wildocc_mesh_pieces STATIC pipeline/mesh_components.cpp)
+set_target_properties(wildocc_mesh_pieces PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(wildocc_mesh_pieces PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(wildocc_mesh_pieces PRIVATE CGAL::CGAL)
 add_library(wildocc_core STATIC ${WILDOCC_CORE_SOURCES})
 set_target_properties(wildocc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(wildocc_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -27,7 +35,7 @@ target_compile_options(wildocc_core PRIVATE -Wall -Wextra)
 target_link_libraries(wildocc_core
   PUBLIC Eigen3::Eigen wildocc_resources
   PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP JPEG::JPEG ${PCL_LIBRARIES}
-          Open3D::Open3D nanoflann::nanoflann)
+          Open3D::Open3D nanoflann::nanoflann wildocc_mesh_pieces)
 target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 add_subdirectory(offocc)

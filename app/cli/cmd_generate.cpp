@@ -23,7 +23,7 @@ struct GenerateOptions {
   std::optional<std::filesystem::path> config, ontology;
   std::optional<std::string> grid;
   std::optional<std::string> mode, vote, trim, voxelize, occupy_points, normals;
-  std::optional<int> k, window, depth_ground, depth_non_ground, depth_single;
+  std::optional<int> k, window, depth_ground, depth_non_ground, depth_single, min_piece_faces;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin;
   bool save_intermediate = false, quiet = false, no_overwrite = false;
@@ -56,6 +56,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
+  if (o.min_piece_faces) c.min_piece_faces = *o.min_piece_faces;
   c.save_intermediate = o.save_intermediate;
   return c;
 }
@@ -244,9 +245,12 @@ void add_generate(CLI::App& app, int argc, char** argv) {
       ->check(CLI::IsMember({"none", "non_ground", "all"}));
   cmd->add_option("--normals", o->normals, "normal estimation: knn (the window's nearest points) or range_image (each scan's beam and column neighbours; default knn)")
       ->check(CLI::IsMember({"knn", "range_image"}));
-  cmd->add_option("--trim", o->trim, "mesh trimming (default distance)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
+  cmd->add_option("--trim", o->trim, "mesh trimming (default both)")->check(CLI::IsMember({"distance", "density", "both", "none"}));
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
   cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");
+  cmd->add_option("--min-piece-faces", o->min_piece_faces,
+                  "after trimming, drop mesh pieces of fewer faces than this (default 0: keep every piece)")
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--voxelize", o->voxelize, "faces: exact rasterization; vertices: SurroundOcc's binning")
       ->check(CLI::IsMember({"faces", "vertices"}));
   cmd->add_option("--memory-cap-gb", o->memory_cap_gb, "refuse a Poisson run estimated above this (default 70 % of free memory)");

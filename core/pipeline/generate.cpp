@@ -24,6 +24,7 @@
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate_manifest.h"
+#include "core/pipeline/mesh_components.h"
 #include "core/pipeline/range_normals.h"
 #include "core/pipeline/reconstruct.h"
 #include "core/pipeline/scan_record.h"
@@ -153,6 +154,13 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
     report.seconds["normals"] += r.seconds_normals;
     report.seconds["poisson_" + name] += r.seconds_poisson;
     report.seconds["trim"] += r.seconds_trim;
+    if (c.min_piece_faces > 1) {
+      const auto t = std::chrono::steady_clock::now();
+      size_t pieces = 0;
+      r.mesh = without_small_pieces(r.mesh, static_cast<size_t>(c.min_piece_faces), &pieces);
+      report.pieces_dropped[name] = pieces;
+      report.seconds["pieces"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    }
     if (!intermediate.empty()) write_mesh(intermediate / (name + "_mesh.ply"), r.mesh);
     return std::move(r.mesh);
   };
@@ -201,10 +209,12 @@ void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq,
 }  // namespace
 
 nlohmann::json window_entry(const WindowReport& w, const std::string& config_hash) {
-  return {{"first_scan", w.first}, {"last_scan", w.last}, {"raw_points", w.raw_points}, {"points", w.points},
+  nlohmann::json entry = {{"first_scan", w.first}, {"last_scan", w.last}, {"raw_points", w.raw_points}, {"points", w.points},
           {"ground_points", w.ground_points}, {"non_ground_points", w.non_ground_points}, {"faces", w.faces},
           {"scans_written", w.scans_written}, {"seconds", w.seconds}, {"peak_rss_gb", w.peak_rss_gb},
           {"config_hash", config_hash}};
+  if (!w.pieces_dropped.empty()) entry["pieces_dropped"] = w.pieces_dropped;
+  return entry;
 }
 
 void write_sequence_manifest(const fs::path& out, const nlohmann::json& config, const std::string& config_hash,

@@ -34,6 +34,7 @@ struct WindowReport {
   std::map<std::string, std::pair<int, double>> depths;  // per mesh: Poisson depth, finest cell (m)
   std::map<std::string, size_t> surface_points;            // per mesh: points given to Poisson
   std::map<std::string, size_t> tiles;                   // per mesh: reconstructions run (1 untiled)
+  std::map<std::string, size_t> pieces_dropped;          // per mesh: small pieces dropped (min_piece_faces)
   double peak_rss_gb = 0;
 };
 

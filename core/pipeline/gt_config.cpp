@@ -57,6 +57,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("trim_distance_ground", c.trim_distance_ground);
     get("trim_distance_non_ground", c.trim_distance_non_ground);
     get("trim_density_quantile", c.trim_density_quantile);
+    get("min_piece_faces", c.min_piece_faces);
     if (y["voxelize"]) c.voxelize = y["voxelize"].as<std::string>() == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
     if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
     get("k", c.k);
@@ -94,6 +95,7 @@ void GtConfig::check() const {
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
           "occupy_points must be none, non_ground or all");
   require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
+  require(min_piece_faces >= 0 && min_piece_faces <= 1000000, "min_piece_faces must be 0 (keep every piece) to 1000000");
 }
 
 std::string GtConfig::to_json() const {
@@ -123,6 +125,7 @@ std::string GtConfig::to_json() const {
   if (surface_thin_ground > 0) j["surface_thin_ground"] = surface_thin_ground;
   if (surface_thin_non_ground > 0) j["surface_thin_non_ground"] = surface_thin_non_ground;
   if (normals != "knn") j["normals"] = normals;
+  if (min_piece_faces > 1) j["min_piece_faces"] = min_piece_faces;
   if (tile > 0) {
     j["tile"] = tile;
     j["tile_margin"] = tile_margin;

@@ -61,6 +61,10 @@ struct GtConfig {
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;
+  // > 1: after trimming, pieces of a mesh with fewer faces than this (faces
+  // joined through edges, mesh_components.h) are dropped; 0: every piece kept.
+  // (In the JSON only when set.)
+  int min_piece_faces = 0;
   VoxelizeMode voxelize = VoxelizeMode::Faces;
   VoteMode vote = VoteMode::Knn;
   int k = 15;

@@ -2,6 +2,8 @@
 add_executable(bench_rellis_io bench_rellis_io.cpp)
 target_link_libraries(bench_rellis_io PRIVATE wildocc_core)
 add_executable(bench_normals bench_normals.cpp)
+add_executable(bench_mesh_pieces bench_mesh_pieces.cpp)
+target_link_libraries(bench_mesh_pieces PRIVATE wildocc_core)
 target_link_libraries(bench_normals PRIVATE wildocc_core)
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

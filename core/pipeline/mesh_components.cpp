@@ -1,0 +1,108 @@
+#include "core/pipeline/mesh_components.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/common/error.h"
+
+namespace wildocc {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+// A CGAL surface mesh whose face i is `mesh.faces[i]`. Orienting the soup
+// first splits the vertices where pieces touch only at a point (a trimmed
+// Poisson mesh has them), which a halfedge structure cannot hold.
+SurfaceMesh as_surface_mesh(const TriangleMesh& mesh) {
+  std::vector<Point> points;
+  points.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) points.emplace_back(v[0], v[1], v[2]);
+  std::vector<std::array<size_t, 3>> polygons;
+  polygons.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces) {
+    for (uint32_t v : f)
+      if (v >= mesh.vertices.size()) throw Error("mesh face refers to vertex " + std::to_string(v) + " of " + std::to_string(mesh.vertices.size()));
+    polygons.push_back({f[0], f[1], f[2]});
+  }
+  PMP::orient_polygon_soup(points, polygons);
+  SurfaceMesh out;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, out);
+  if (out.number_of_faces() != mesh.faces.size())
+    throw Error("mesh of " + std::to_string(mesh.faces.size()) + " faces became " + std::to_string(out.number_of_faces()) +
+                " in CGAL (degenerate faces?)");
+  return out;
+}
+
+}  // namespace
+
+MeshPieces mesh_pieces(const TriangleMesh& mesh) {
+  MeshPieces result;
+  if (mesh.faces.empty()) return result;
+  SurfaceMesh sm = as_surface_mesh(mesh);
+  auto component = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:piece", 0).first;
+  const std::size_t count = PMP::connected_components(sm, component);
+  // CGAL numbers the pieces in the order their first face is met (face order).
+  std::vector<size_t> faces_of(count, 0);
+  for (auto f : sm.faces()) ++faces_of[component[f]];
+  std::vector<uint32_t> order(count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return faces_of[a] > faces_of[b]; });
+  std::vector<uint32_t> rank(count);
+  for (uint32_t r = 0; r < count; ++r) rank[order[r]] = r;
+  result.piece_faces.resize(count);
+  for (uint32_t r = 0; r < count; ++r) result.piece_faces[r] = faces_of[order[r]];
+  result.piece_of_face.resize(mesh.faces.size());
+  for (auto f : sm.faces()) result.piece_of_face[f.idx()] = rank[component[f]];
+  return result;
+}
+
+TriangleMesh without_small_pieces(const TriangleMesh& mesh, size_t min_faces, size_t* removed_pieces, size_t* removed_faces) {
+  if (removed_pieces) *removed_pieces = 0;
+  if (removed_faces) *removed_faces = 0;
+  if (min_faces <= 1 || mesh.faces.empty()) return mesh;
+  const MeshPieces pieces = mesh_pieces(mesh);
+  TriangleMesh out;
+  std::vector<int64_t> remap(mesh.vertices.size(), -1);
+  std::vector<uint8_t> used(mesh.vertices.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    if (pieces.piece_faces[pieces.piece_of_face[f]] >= min_faces)
+      for (uint32_t v : mesh.faces[f]) used[v] = 1;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!used[v]) continue;
+    remap[v] = static_cast<int64_t>(out.vertices.size());
+    out.vertices.push_back(mesh.vertices[v]);
+    if (!mesh.vertex_colors.empty()) out.vertex_colors.push_back(mesh.vertex_colors[v]);
+    if (!mesh.vertex_labels.empty()) out.vertex_labels.push_back(mesh.vertex_labels[v]);
+  }
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (pieces.piece_faces[pieces.piece_of_face[f]] < min_faces) continue;
+    const auto& face = mesh.faces[f];
+    out.faces.push_back({static_cast<uint32_t>(remap[face[0]]), static_cast<uint32_t>(remap[face[1]]),
+                         static_cast<uint32_t>(remap[face[2]])});
+  }
+  if (removed_pieces)
+    *removed_pieces = static_cast<size_t>(std::count_if(pieces.piece_faces.begin(), pieces.piece_faces.end(),
+                                                        [&](size_t n) { return n < min_faces; }));
+  if (removed_faces) *removed_faces = mesh.faces.size() - out.faces.size();
+  return out;
+}
+
+size_t self_intersecting_pairs(const TriangleMesh& mesh) {
+  if (mesh.faces.empty()) return 0;
+  const SurfaceMesh sm = as_surface_mesh(mesh);
+  std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
+  PMP::self_intersections(sm.faces(), sm, std::back_inserter(pairs));
+  return pairs.size();
+}
+
+}  // namespace wildocc

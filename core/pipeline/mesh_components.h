@@ -1,0 +1,35 @@
+#pragma once
+// Connected pieces of a reconstructed mesh (CGAL Polygon_mesh_processing):
+// after trimming, a Poisson mesh can keep small pieces cut off from every
+// larger surface; issue 16 counts them and measures dropping them
+// (docs/ground-truth-pipeline.md, "Small mesh pieces").
+#include <cstddef>
+#include <vector>
+
+#include "core/formats/cloud_io.h"
+
+namespace wildocc {
+
+struct MeshPieces {
+  // Faces of each piece (faces joined through a shared edge), largest first.
+  std::vector<size_t> piece_faces;
+  // For every face of the mesh, the index of its piece in `piece_faces`.
+  std::vector<uint32_t> piece_of_face;
+};
+
+// The mesh's pieces. Orientation does not matter; faces that share only a
+// vertex are in different pieces. Deterministic: ties in size keep the order
+// of each piece's first face.
+MeshPieces mesh_pieces(const TriangleMesh& mesh);
+
+// The mesh without the pieces of fewer than `min_faces` faces (vertices no
+// face uses any more dropped, the others in their order). `removed_pieces`
+// and `removed_faces`, when given, say what went.
+TriangleMesh without_small_pieces(const TriangleMesh& mesh, size_t min_faces, size_t* removed_pieces = nullptr,
+                                  size_t* removed_faces = nullptr);
+
+// Pairs of faces that intersect other than through a shared edge or vertex
+// (CGAL's self_intersections); slow on large meshes — a measurement, not a stage.
+size_t self_intersecting_pairs(const TriangleMesh& mesh);
+
+}  // namespace wildocc
