@@ -1,8 +1,8 @@
 #pragma once
-// Connected pieces of a reconstructed mesh (CGAL Polygon_mesh_processing):
-// after trimming, a Poisson mesh can keep small pieces cut off from every
-// larger surface; issue 16 counts them and measures dropping them
-// (docs/ground-truth-pipeline.md, "Small mesh pieces").
+// Connected pieces of a reconstructed mesh: after trimming, a Poisson mesh
+// can keep small pieces cut off from every larger surface; issue 16 counts
+// them and measures dropping them (docs/ground-truth-pipeline.md, "Small
+// mesh pieces").
 #include <cstddef>
 #include <vector>
 
@@ -18,9 +18,13 @@ struct MeshPieces {
 };
 
 // The mesh's pieces. Orientation does not matter; faces that share only a
-// vertex are in different pieces. Deterministic: ties in size keep the order
+// vertex are in different pieces, all the faces on one edge in one. Deterministic: ties in size keep the order
 // of each piece's first face.
 MeshPieces mesh_pieces(const TriangleMesh& mesh);
+
+// The same through CGAL's Polygon_mesh_processing::connected_components (the
+// soup oriented first): 30x slower, kept as the check on mesh_pieces.
+MeshPieces mesh_pieces_by_cgal(const TriangleMesh& mesh);
 
 // The mesh without the pieces of fewer than `min_faces` faces (vertices no
 // face uses any more dropped, the others in their order). `removed_pieces`

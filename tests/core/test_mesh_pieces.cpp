@@ -97,6 +97,19 @@ class TestMeshPieces : public QObject {
     QCOMPARE(pieces.piece_of_face[6], 2u);
     QCOMPARE(pieces.piece_of_face[9], 3u);
     QCOMPARE(pieces.piece_of_face[10], 4u);
+    // CGAL's connected_components (the soup oriented first) finds the same.
+    const MeshPieces by_cgal = mesh_pieces_by_cgal(mesh);
+    QCOMPARE(by_cgal.piece_faces, pieces.piece_faces);
+    QCOMPARE(by_cgal.piece_of_face, pieces.piece_of_face);
+  }
+
+  // Three faces on one edge (a fin, as marching cubes leaves where two sheets
+  // meet) are one piece: no face of a real surface goes for its topology.
+  void faces_on_one_edge_are_one_piece() {
+    TriangleMesh mesh;
+    mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0.5f, 1, 0}, {0.5f, -1, 0}, {0.5f, 0, 1}};
+    mesh.faces = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+    QCOMPARE(mesh_pieces(mesh).piece_faces, (std::vector<size_t>{3}));
   }
 
   void small_pieces_are_dropped_and_the_rest_kept_as_it_was() {
