@@ -13,43 +13,17 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <fcntl.h>
-#include <unistd.h>
 #include <cstdio>
 
 #include "core/common/error.h"
 #include "core/pipeline/point_index.h"
+#include "core/pipeline/poisson_process.h"
 
 namespace wildocc {
 
 namespace {
 using Clock = std::chrono::steady_clock;
 
-// Open3D's PoissonRecon writes diagnostics ("Extract bad average roots: 4")
-// straight to stdout, where they break the CLI's tables. Nothing else of ours
-// writes to stdout while Poisson runs, so its stdout goes to /dev/null then.
-class QuietStdout {
- public:
-  QuietStdout() {
-    std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
-    if (null >= 0) ::close(null);
-  }
-  ~QuietStdout() {
-    std::fflush(stdout);
-    if (saved_ >= 0) {
-      ::dup2(saved_, STDOUT_FILENO);
-      ::close(saved_);
-    }
-  }
-  QuietStdout(const QuietStdout&) = delete;
-  QuietStdout& operator=(const QuietStdout&) = delete;
-
- private:
-  int saved_ = -1;
-};
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string gigabytes(double bytes) {
@@ -191,37 +165,35 @@ std::vector<uint8_t> faces_to_keep(const open3d::geometry::TriangleMesh& mesh, c
   return keep;
 }
 
-// Poisson over `cloud` (points with oriented normals; `points` are the same
-// in float for the distance trim), then trimming; faces outside `inside` dropped.
-SurfaceResult poisson_trimmed(const open3d::geometry::PointCloud& cloud, const std::vector<Eigen::Vector3f>& points, int depth,
-                              const PoissonSettings& s, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+// Trimming of a solved mesh; faces outside `inside` dropped. `points` are the
+// Poisson input in float, for the distance trim.
+SurfaceResult trimmed(const PoissonSolve& solved, const std::vector<Eigen::Vector3f>& points, int depth, const PoissonSettings& s,
+                      const std::function<bool(const Eigen::Vector3d&)>& inside) {
   SurfaceResult result;
   result.input_points = points.size();
   result.depth = depth;
   result.cell = cell_of_depth(points, depth);
-  auto t = Clock::now();
-  // Not a structured binding: clang 14 cannot capture one in the lambdas below.
-  auto poisson = [&] {
-    const QuietStdout quiet;
-    // One thread: with Open3D's default (every core) the mesh changes from run
-    // to run (6 of 30 grids of a 30-scan window differed; one thread: 0), and
-    // it was 2x slower with the other core busy. Quiet 2-core VM, same window:
-    // ground 1.8-2.1 s vs 1.5-1.7 s, non-ground 5.5-5.7 s vs 5.2-5.3 s.
-    return open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(cloud, static_cast<size_t>(depth), 0, kPoissonScale,
-                                                                      /*linear_fit=*/false, /*n_threads=*/1);
-  }();
-  const auto& mesh = *std::get<0>(poisson);
-  result.seconds_poisson = seconds_since(t);
+  result.seconds_poisson = solved.seconds;
+  const auto& mesh = *solved.mesh;
   result.faces_untrimmed = mesh.triangles_.size();
-
-  t = Clock::now();
-  std::vector<uint8_t> keep = faces_to_keep(mesh, std::get<1>(poisson), points, s);
+  const auto t = Clock::now();
+  std::vector<uint8_t> keep = faces_to_keep(mesh, solved.densities, points, s);
   if (inside)
     for (size_t f = 0; f < keep.size(); ++f)
       if (keep[f] && !inside(face_centroid(mesh, f))) keep[f] = 0;
   result.mesh = filtered_mesh(mesh, keep);
   result.seconds_trim = seconds_since(t);
   return result;
+}
+
+// Poisson over `cloud` (points with oriented normals), then trimming. One
+// thread: with Open3D's default (every core) the mesh changes from run to run
+// (6 of 30 grids of a 30-scan window differed; one thread: 0), and it was 2x
+// slower with the other core busy. Quiet 2-core VM, same window: ground
+// 1.8-2.1 s vs 1.5-1.7 s, non-ground 5.5-5.7 s vs 5.2-5.3 s.
+SurfaceResult poisson_trimmed(const open3d::geometry::PointCloud& cloud, const std::vector<Eigen::Vector3f>& points, int depth,
+                              const PoissonSettings& s, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+  return trimmed(solve_poisson(cloud, depth), points, depth, s, inside);
 }
 
 int chosen_depth(const std::vector<Eigen::Vector3f>& points, const PoissonSettings& s) {
@@ -387,6 +359,39 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
   result.seconds_poisson = poisson;
   result.seconds_trim = trim;
   return result;
+}
+
+std::pair<SurfaceResult, SurfaceResult> reconstruct_side_by_side(const SurfaceJob& first, const SurfaceJob& second) {
+  const auto alone = [](const SurfaceJob& j) { return reconstruct_tiled(j.points, j.origins, j.settings, j.what, j.normals); };
+  if (first.settings.tile > 0 || second.settings.tile > 0) return {alone(first), alone(second)};
+  SurfaceResult estimate[2];
+  const SurfaceJob* jobs[2] = {&first, &second};
+  for (int n = 0; n < 2; ++n) {
+    check_enough_points(jobs[n]->points.size(), jobs[n]->what);
+    estimate[n].depth = chosen_depth(jobs[n]->points, jobs[n]->settings);
+    estimate[n].estimated_bytes = estimated_poisson_bytes(jobs[n]->points.size(), estimate[n].depth);
+    check_memory(estimate[n], jobs[n]->settings, jobs[n]->points.size(), jobs[n]->what);
+  }
+  const double cap = std::min(first.settings.memory_cap_bytes, second.settings.memory_cap_bytes);
+  if (cap > 0 && estimate[0].estimated_bytes + estimate[1].estimated_bytes > cap) return {alone(first), alone(second)};
+
+  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+  double normals_seconds[2];
+  auto t = Clock::now();
+  const open3d::geometry::PointCloud first_cloud = oriented_cloud(first.points, first.origins, first.settings.normal_k, first.normals);
+  normals_seconds[0] = seconds_since(t);
+  PoissonChild child(first_cloud, estimate[0].depth, first.what);
+  t = Clock::now();
+  const open3d::geometry::PointCloud second_cloud =
+      oriented_cloud(second.points, second.origins, second.settings.normal_k, second.normals);
+  normals_seconds[1] = seconds_since(t);
+  SurfaceResult second_result = trimmed(solve_poisson(second_cloud, estimate[1].depth), second.points, estimate[1].depth, second.settings, {});
+  SurfaceResult first_result = trimmed(child.collect(), first.points, estimate[0].depth, first.settings, {});
+  first_result.seconds_normals = normals_seconds[0];
+  second_result.seconds_normals = normals_seconds[1];
+  first_result.estimated_bytes = estimate[0].estimated_bytes;
+  second_result.estimated_bytes = estimate[1].estimated_bytes;
+  return {std::move(first_result), std::move(second_result)};
 }
 
 }  // namespace wildocc

@@ -64,6 +64,22 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
                                 const PoissonSettings& settings, const std::string& what,
                                 const std::vector<Eigen::Vector3f>* normals = nullptr);
 
+// One reconstruction's input, for reconstruct_side_by_side.
+struct SurfaceJob {
+  const std::vector<Eigen::Vector3f>& points;
+  const std::vector<Eigen::Vector3f>& origins;
+  PoissonSettings settings;
+  std::string what;
+  const std::vector<Eigen::Vector3f>* normals = nullptr;
+};
+
+// Two reconstructions at once: the first's Poisson solve in a forked child
+// process while this one runs the second's (PoissonRecon's globals allow one
+// solve per process). The meshes are those reconstruct_tiled gives for each
+// alone; tiled settings, or two memory estimates above the cap together, run
+// one after the other. The child's memory is not in this process's peak RSS.
+std::pair<SurfaceResult, SurfaceResult> reconstruct_side_by_side(const SurfaceJob& first, const SurfaceJob& second);
+
 // Unoriented normals of the plane through each point's k nearest points
 // (nanoflann), UnitZ where fewer than 3 are found; `only` restricts the fit
 // to those points (the others keep UnitZ).
