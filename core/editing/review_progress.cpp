@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <stdexcept>
+
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/rellis/layout.h"
@@ -11,6 +14,22 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr const char* kFormat = "wildocc-review-1";
+
+// A voxel index as the file stores it: a whole number 0 to 2^32 - 1. (A
+// float or a larger number converted as it is would be undefined behaviour:
+// tests/fuzz/corpus/fuzz_review_progress/regression-float-index-ed9d59ec.)
+uint32_t voxel_index(const nlohmann::json& value) {
+  if (!value.is_number_unsigned() || value.get<uint64_t>() > UINT32_MAX)
+    throw std::invalid_argument("voxel index " + value.dump() + " is not a whole number from 0 to 4294967295");
+  return static_cast<uint32_t>(value.get<uint64_t>());
+}
+
+// A scan's key: its frame number in digits (layout::frame_name), nothing else.
+uint32_t frame_of(const std::string& name) {
+  if (name.empty() || name.size() > 9 || name.find_first_not_of("0123456789") != std::string::npos)
+    throw std::invalid_argument("scan key \"" + name + "\" is not a frame number");
+  return static_cast<uint32_t>(std::stoul(name));
+}
 const std::map<uint32_t, ReviewMark> kNoMarks;
 }  // namespace
 
@@ -64,11 +83,9 @@ ReviewProgress read_review_progress(const fs::path& file) {
     const nlohmann::json doc = nlohmann::json::parse(read_file(file));
     if (doc.value("format", "") != kFormat) throw DataError(file, std::string("not a ") + kFormat + " file");
     for (const auto& [name, scan] : doc.at("scans").items()) {
-      const uint32_t frame = static_cast<uint32_t>(std::stoul(name));
-      for (uint32_t voxel : scan.at("done").get<std::vector<uint32_t>>())
-        progress.mark(frame, voxel, ReviewMark::Done);
-      for (uint32_t voxel : scan.at("skipped").get<std::vector<uint32_t>>())
-        progress.mark(frame, voxel, ReviewMark::Skipped);
+      const uint32_t frame = frame_of(name);
+      for (const auto& voxel : scan.at("done")) progress.mark(frame, voxel_index(voxel), ReviewMark::Done);
+      for (const auto& voxel : scan.at("skipped")) progress.mark(frame, voxel_index(voxel), ReviewMark::Skipped);
     }
   } catch (const DataError&) {
     throw;

@@ -115,6 +115,7 @@ std::vector<int64_t> frustum_voxels(const Sequence& seq, const OffoccConfig& con
 }
 
 void complete_depth(std::vector<float>& depth, int rows, int cols, double max_depth) {
+  if (rows <= 0 || cols <= 0) return;  // nothing to complete (OpenCV refuses an empty image)
   // Work on inverted depth so that dilation prefers near surfaces (Ku 2018).
   cv::Mat d(rows, cols, CV_32F, depth.data());
   cv::Mat inv = cv::Mat::zeros(rows, cols, CV_32F);

@@ -5,6 +5,8 @@
 #include "core/offocc/torchscript_model.h"
 
 #include <chrono>
+#include <cstdint>
+#include <stdexcept>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -29,15 +31,25 @@ InferReport infer_torchscript(const fs::path& model_file, const DataSource& sour
   if (fs::exists(meta)) {
     try {
       const auto j = nlohmann::json::parse(read_file(meta));
-      config.image_height = j.value("image_height", config.image_height);
-      config.image_width = j.value("image_width", config.image_width);
-      config.sweeps = j.value("sweeps", config.sweeps);
+      // Whole numbers only: a float past int's range converted as it is is undefined behaviour.
+      const auto whole = [&](const char* key, int& field) {
+        if (!j.contains(key)) return;
+        if (!j[key].is_number_integer() || j[key].get<int64_t>() < INT32_MIN || j[key].get<int64_t>() > INT32_MAX)
+          throw std::invalid_argument(std::string(key) + " must be a whole number");
+        field = static_cast<int>(j[key].get<int64_t>());
+      };
+      whole("image_height", config.image_height);
+      whole("image_width", config.image_width);
+      whole("sweeps", config.sweeps);
     } catch (const std::exception& e) {
       throw DataError(meta, e.what());
     }
     // The sizes of the tensors made for the model: bounded before any allocation.
-    if (config.image_height < 1 || config.image_height > 4096 || config.image_width < 1 || config.image_width > 4096)
-      throw DataError(meta, "image_height and image_width must be 1–4096 pixels");
+    // At least 8: the depth target is made at 1/8 of the image (an image 5
+    // pixels wide had none, and OpenCV threw from a worker:
+    // tests/fuzz/corpus/fuzz_torchscript_json/regression-narrow-image-592fbdcd).
+    if (config.image_height < 8 || config.image_height > 4096 || config.image_width < 8 || config.image_width > 4096)
+      throw DataError(meta, "image_height and image_width must be 8–4096 pixels");
     if (config.sweeps < 1 || config.sweeps > 64) throw DataError(meta, "sweeps must be 1–64");
   }
   torch::jit::script::Module module;

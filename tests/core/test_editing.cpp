@@ -10,6 +10,7 @@
 #include "core/common/atomic_file.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/propagation.h"
+#include "core/editing/review_progress.h"
 #include "core/editing/review_queue.h"
 #include "core/editing/voxel_edit.h"
 #include "core/editing/voxel_selection.h"
@@ -325,6 +326,32 @@ class TestEditing : public QObject {
     QCOMPARE(queue[0].voxel, uint32_t(40));
     QCOMPARE(queue[1].voxel, uint32_t(9));
     QCOMPARE(queue[2].voxel, uint32_t(12));
+  }
+
+  // The review file round-trips; an index that is not a whole uint32 (a
+  // float, a negative or too large number) or a scan key that is not digits
+  // is refused with the file's name, not converted (fuzz_review_progress).
+  void review_progress_refuses_indices_that_are_not_whole_numbers() {
+    QTemporaryDir dir;
+    const std::filesystem::path file = std::filesystem::path(dir.path().toStdString()) / "review.json";
+    ReviewProgress progress;
+    progress.mark(3, 4294967295u, ReviewMark::Done);
+    progress.mark(3, 17, ReviewMark::Skipped);
+    write_review_progress(file, progress);
+    QVERIFY(read_review_progress(file) == progress);
+    for (const std::string bad : {"{\"format\": \"wildocc-review-1\", \"scans\": {\"000001\": {\"done\": [0.5], \"skipped\": []}}}",
+                                  "{\"format\": \"wildocc-review-1\", \"scans\": {\"000001\": {\"done\": [1e125], \"skipped\": []}}}",
+                                  "{\"format\": \"wildocc-review-1\", \"scans\": {\"000001\": {\"done\": [-3], \"skipped\": []}}}",
+                                  "{\"format\": \"wildocc-review-1\", \"scans\": {\"000001\": {\"done\": [4294967296], \"skipped\": []}}}",
+                                  "{\"format\": \"wildocc-review-1\", \"scans\": {\"00001?\": {\"done\": [1], \"skipped\": []}}}"}) {
+      test::write_bytes(file, bad);
+      try {
+        read_review_progress(file);
+        QFAIL(("accepted: " + bad).c_str());
+      } catch (const DataError& e) {
+        QVERIFY2(std::string(e.what()).find("review.json") != std::string::npos, e.what());
+      }
+    }
   }
 };
 

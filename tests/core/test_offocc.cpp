@@ -426,6 +426,26 @@ class TestOffocc : public QObject {
                               "is not the file checkpoint.json records");
   }
 
+  // MODEL.json's sizes are whole numbers within bounds, checked before the
+  // model is loaded (fuzz_torchscript_json: an image 5 pixels wide had no
+  // depth target, and OpenCV threw from a worker thread).
+  void a_torchscript_model_json_with_bad_sizes_is_refused() {
+    const fs::path dir = fs::path(tmp_.path().toStdString()) / "ts_bad";
+    fs::create_directories(dir);
+    test::write_bytes(dir / "model.pt", "not read: MODEL.json is checked first");
+    SilentProgress quiet;
+    for (const std::string json : {"{\"image_height\": 96, \"image_width\": 5}", "{\"image_height\": 1e300}",
+                                   "{\"image_width\": 96.5}", "{\"sweeps\": 0}"}) {
+      test::write_bytes(dir / "model.json", json);
+      try {
+        infer_torchscript(dir / "model.pt", DataSource{sequence_, std::nullopt, std::nullopt}, dir / "pred", quiet, 1);
+        QFAIL(("accepted: " + json).c_str());
+      } catch (const DataError& e) {
+        QVERIFY2(std::string(e.what()).find("model.json") != std::string::npos, e.what());
+      }
+    }
+  }
+
   void runs_a_torchscript_model_exported_by_python() {
     const std::string python = test::python_with_numpy();
     if (python.empty() || std::system((python + " -c 'import torch' 2>/dev/null").c_str()) != 0)
