@@ -249,7 +249,7 @@ void add_generate(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--trim-distance-ground", o->trim_distance_ground, "drop ground faces farther than this from every point (m)");
   cmd->add_option("--trim-distance-non-ground", o->trim_distance_non_ground, "the same for non-ground and single meshes (m)");
   cmd->add_option("--min-piece-faces", o->min_piece_faces,
-                  "after trimming, drop mesh pieces of fewer faces than this (default 0: keep every piece)")
+                  "after trimming, drop mesh pieces of fewer faces than this (default 50; 0 keeps every piece)")
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--voxelize", o->voxelize, "faces: exact rasterization; vertices: SurroundOcc's binning")
       ->check(CLI::IsMember({"faces", "vertices"}));

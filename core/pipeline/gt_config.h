@@ -63,8 +63,10 @@ struct GtConfig {
   double trim_density_quantile = 0.10;
   // > 1: after trimming, pieces of a mesh with fewer faces than this (faces
   // joined through edges, mesh_components.h) are dropped; 0: every piece kept.
-  // (In the JSON only when set.)
-  int min_piece_faces = 0;
+  // 50 scored above keeping them at 80, 200 and 400 scans on three worlds
+  // (+0.36 IoU at 400, all voxels) for 0.3 s a window (docs/ground-truth-
+  // pipeline.md, "Small mesh pieces"). (In the JSON only when above 1.)
+  int min_piece_faces = 50;
   VoxelizeMode voxelize = VoxelizeMode::Faces;
   VoteMode vote = VoteMode::Knn;
   int k = 15;

@@ -22,7 +22,7 @@ trim: both                  # distance | density | both | none (both scored best
 trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
 trim_distance_non_ground: 0.15
 trim_density_quantile: 0.10 # drop vertices below this quantile of Poisson density (SurroundOcc's 0.1)
-min_piece_faces: 0          # > 1: then drop mesh pieces of fewer faces than this (0: keep every piece)
+min_piece_faces: 50         # after trimming, drop mesh pieces of fewer faces than this (0: keep every piece)
 voxelize: faces             # faces: exact triangle-box rasterization; vertices: SurroundOcc's binning
 vote: knn                   # knn: majority of the k nearest labelled points; nearest: SurroundOcc
 k: 15

@@ -156,6 +156,7 @@ class TestMeshPieces : public QObject {
     c.depth_ground = 6;
     c.depth_non_ground = 7;
     c.occupy_points = "none";  // the mesh alone, so its pieces show in the grid
+    c.min_piece_faces = 0;     // every piece kept (the default drops those under 50 faces)
     generate_ground_truth(seq, path("all_pieces"), c, quiet_);
     GtConfig dropping = c;
     dropping.min_piece_faces = 1000000;  // every piece goes: nothing left of the mesh
