@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -112,6 +113,7 @@ PoissonChild::PoissonChild(const open3d::geometry::PointCloud& cloud, int depth,
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(what_ + ": no pipe for the Poisson child process: " + std::strerror(errno));
   std::fflush(nullptr);  // nothing buffered is written twice
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) {
     const int error = errno;
@@ -120,6 +122,11 @@ PoissonChild::PoissonChild(const open3d::geometry::PointCloud& cloud, int depth,
     throw Error(what_ + ": cannot start the Poisson child process: " + std::strerror(error));
   }
   if (pid_ == 0) {
+    // The child dies with this process: it holds copies of this process's
+    // descriptors (the output folder's lock among them), which a killed run
+    // must not leave held while an orphan finishes its solve.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(4);  // the parent died before prctl
     ::close(fds[0]);
     run_child(fds[1], cloud, depth);
   }
