@@ -25,7 +25,7 @@ struct GenerateOptions {
   std::optional<std::string> mode, vote, trim, voxelize, occupy_points, normals;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single, min_piece_faces;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
-  std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin;
+  std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin, tile_non_ground;
   bool save_intermediate = false, quiet = false, no_overwrite = false;
   std::optional<std::string> shard;
   std::optional<std::filesystem::path> merge;
@@ -51,6 +51,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.cell_single) c.cell_single = *o.cell_single;
   if (o.tile) c.tile = *o.tile;
   if (o.tile_margin) c.tile_margin = *o.tile_margin;
+  if (o.tile_non_ground) c.tile_non_ground = *o.tile_non_ground;
   if (o.occupy_points) c.occupy_points = *o.occupy_points;
   if (o.normals) c.normals = *o.normals;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
@@ -238,6 +239,8 @@ void add_generate(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--cell-single", o->cell_single, "finest Poisson cell in single mode, metres (replaces --depth-single)")
       ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--tile", o->tile, "reconstruct each mesh in square XY tiles of this side, metres (default: one mesh)")
+      ->check(CLI::Range(1.0, 100000.0));
+  cmd->add_option("--tile-non-ground", o->tile_non_ground, "reconstruct the non-ground mesh alone in square XY tiles of this side, metres (instead of --tile)")
       ->check(CLI::Range(1.0, 100000.0));
   cmd->add_option("--tile-margin", o->tile_margin, "points of the neighbouring tiles each tile sees, metres (default 3)")
       ->check(CLI::Range(0.0, 100.0));

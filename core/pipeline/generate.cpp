@@ -145,8 +145,8 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
       }
     return part;
   };
-  auto settings = [&](int depth, double cell, double distance) {
-    return PoissonSettings{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell, c.tile, c.tile_margin};
+  auto settings = [&](int depth, double cell, double distance, double tile) {
+    return PoissonSettings{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell, tile, c.tile_margin};
   };
   // Reports a reconstructed mesh and drops its small pieces (min_piece_faces).
   auto finish = [&](SurfaceResult r, const std::string& name) {
@@ -165,42 +165,48 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
     if (!intermediate.empty()) write_mesh(intermediate / (name + "_mesh.ply"), r.mesh);
     return std::move(r.mesh);
   };
-  auto run = [&](int want, int depth, double cell, double distance, double surface_thin, const std::string& name) {
-    const Part part = split(want, surface_thin);
-    report.surface_points[name] = part.points.size();
-    return finish(reconstruct_tiled(part.points, part.origins, settings(depth, cell, distance), name,
-                                    normals.empty() ? nullptr : &part.normals),
-                  name);
+  // Every Poisson solve of the window (a mesh, or each of its tiles) in a
+  // child process of its own when the thread budget allows two or more at
+  // once, each on one thread: the meshes are those of one after the other
+  // (the one-thread-vs-all byte test checks it).
+  const int processes = static_cast<int>(std::min<size_t>(
+      static_cast<size_t>(thread_budget()), tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+  struct Mesh {
+    int want;  // 1 ground, 0 non-ground, −1 all
+    int depth;
+    double cell, distance, surface_thin, tile;
+    std::string name;
   };
-  auto append = [](TriangleMesh& mesh, const TriangleMesh& more) {
-    const auto offset = static_cast<uint32_t>(mesh.vertices.size());
-    mesh.vertices.insert(mesh.vertices.end(), more.vertices.begin(), more.vertices.end());
-    for (auto f : more.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
-  };
-  if (c.mode == ReconstructionMode::Single)
-    return run(-1, c.depth_single, c.cell_single, c.trim_distance_non_ground, c.surface_thin_non_ground, "scene");
-  if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
-  if (report.non_ground_points < 50)
-    return run(1, c.depth_ground, c.cell_ground, c.trim_distance_ground, c.surface_thin_ground, "ground");
-  if (std::min<size_t>(static_cast<size_t>(thread_budget()),
-                       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)) < 2) {
-    TriangleMesh mesh = run(1, c.depth_ground, c.cell_ground, c.trim_distance_ground, c.surface_thin_ground, "ground");
-    append(mesh, run(0, c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground, "non_ground"));
-    return mesh;
+  std::vector<Mesh> meshes;
+  if (c.mode == ReconstructionMode::Single) {
+    meshes.push_back({-1, c.depth_single, c.cell_single, c.trim_distance_non_ground, c.surface_thin_non_ground, c.tile, "scene"});
+  } else {
+    if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
+    meshes.push_back({1, c.depth_ground, c.cell_ground, c.trim_distance_ground, c.surface_thin_ground, c.tile, "ground"});
+    if (report.non_ground_points >= 50)
+      meshes.push_back({0, c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground,
+                        c.tile_non_ground > 0 ? c.tile_non_ground : c.tile, "non_ground"});
   }
-  // Two cores or more: the ground's Poisson runs in a child process beside the
-  // non-ground's (each on one thread, so the meshes are those of one after the
-  // other; the one-thread-vs-all byte test checks it).
-  const Part ground = split(1, c.surface_thin_ground), non_ground = split(0, c.surface_thin_non_ground);
-  report.surface_points["ground"] = ground.points.size();
-  report.surface_points["non_ground"] = non_ground.points.size();
-  auto [ground_surface, non_ground_surface] = reconstruct_side_by_side(
-      {ground.points, ground.origins, settings(c.depth_ground, c.cell_ground, c.trim_distance_ground), "ground",
-       normals.empty() ? nullptr : &ground.normals},
-      {non_ground.points, non_ground.origins, settings(c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground),
-       "non_ground", normals.empty() ? nullptr : &non_ground.normals});
-  TriangleMesh mesh = finish(std::move(ground_surface), "ground");
-  append(mesh, finish(std::move(non_ground_surface), "non_ground"));
+  std::vector<Part> parts;
+  std::vector<SurfaceJob> jobs;
+  parts.reserve(meshes.size());
+  for (const Mesh& m : meshes) {
+    parts.push_back(split(m.want, m.surface_thin));
+    report.surface_points[m.name] = parts.back().points.size();
+  }
+  for (size_t n = 0; n < meshes.size(); ++n) {
+    const Mesh& m = meshes[n];
+    jobs.push_back({parts[n].points, parts[n].origins, settings(m.depth, m.cell, m.distance, m.tile), m.name,
+                    normals.empty() ? nullptr : &parts[n].normals});
+  }
+  std::vector<SurfaceResult> surfaces = reconstruct_surfaces(jobs, processes);
+  TriangleMesh mesh;
+  for (size_t n = 0; n < meshes.size(); ++n) {
+    const TriangleMesh part = finish(std::move(surfaces[n]), meshes[n].name);
+    const auto offset = static_cast<uint32_t>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), part.vertices.begin(), part.vertices.end());
+    for (auto f : part.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  }
   return mesh;
 }
 

@@ -52,6 +52,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("cell_single", c.cell_single);
     get("tile", c.tile);
     get("tile_margin", c.tile_margin);
+    get("tile_non_ground", c.tile_non_ground);
     get("occupy_points", c.occupy_points);
     get("trim", c.trim);
     get("trim_distance_ground", c.trim_distance_ground);
@@ -89,7 +90,8 @@ void GtConfig::check() const {
     require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
   for (double thin : {surface_thin_ground, surface_thin_non_ground})
     require(std::isfinite(thin) && (thin == 0 || (thin >= 0.01 && thin <= 10)), "surface_thin_* must be 0 (no further thinning) or 0.01–10 m");
-  require(std::isfinite(tile) && (tile == 0 || tile >= 1), "tile must be 0 (no tiles) or at least 1 m");
+  for (double side : {tile, tile_non_ground})
+    require(std::isfinite(side) && (side == 0 || side >= 1), "tile and tile_non_ground must be 0 (no tiles) or at least 1 m");
   require(std::isfinite(tile_margin) && tile_margin >= 0 && tile_margin <= 100, "tile_margin must be 0–100 m");
   require(normals == "knn" || normals == "range_image", "normals must be knn or range_image");
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
@@ -126,10 +128,9 @@ std::string GtConfig::to_json() const {
   if (surface_thin_non_ground > 0) j["surface_thin_non_ground"] = surface_thin_non_ground;
   if (normals != "knn") j["normals"] = normals;
   if (min_piece_faces > 1) j["min_piece_faces"] = min_piece_faces;
-  if (tile > 0) {
-    j["tile"] = tile;
-    j["tile_margin"] = tile_margin;
-  }
+  if (tile > 0) j["tile"] = tile;
+  if (tile_non_ground > 0) j["tile_non_ground"] = tile_non_ground;
+  if (tile > 0 || tile_non_ground > 0) j["tile_margin"] = tile_margin;
   return j.dump(2);
 }
 

@@ -53,6 +53,10 @@ struct GtConfig {
   // each with `tile_margin` metres of its neighbours' points (reconstruct.h);
   // 0: one reconstruction per mesh. (In the JSON only when set.)
   double tile = 0, tile_margin = 3.0;
+  // > 0: the non-ground mesh alone is tiled, in tiles of this side (instead of
+  // `tile`). Tiles let a by-size cell be met closely (a tile's extent picks its
+  // depth) and their solves run in parallel processes. (In the JSON only when set.)
+  double tile_non_ground = 0;
   // Voxels holding a point of the window (none | non_ground | all) are
   // occupied besides those the mesh touches: `all` closed most holes against
   // the synthetic truth (+3.9 IoU at 80 scans, +4.6 at 400, docs/ground-truth-

@@ -6,10 +6,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <mutex>
+#include <numeric>
+#include <system_error>
+#include <thread>
 
 #include "core/common/error.h"
 #include "core/pipeline/reconstruct.h"
@@ -19,32 +26,43 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Open3D's PoissonRecon writes diagnostics ("Extract bad average roots: 4")
-// straight to stdout, where they break the CLI's tables. Nothing else of ours
-// writes to stdout while Poisson runs, so its stdout goes to /dev/null then.
-class QuietStdout {
+// Open3D's PoissonRecon writes diagnostics straight to stdout ("Extract bad
+// average roots: 4") and warnings to stderr ("[WARNING] ./PoissonRecon/Src/
+// FEMTree.IsoSurface.specialized.inl (Line 1858)"), where they break the
+// CLI's tables and progress bar. Both go to /dev/null while Poisson runs: an
+// in-process solve runs only when nothing else of ours does (a thread budget
+// of one; solve_poisson_all), and a child does nothing else.
+class QuietOutput {
  public:
-  QuietStdout() {
-    std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
+  QuietOutput() {
+    std::fflush(nullptr);
     const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
+    for (int n = 0; n < 2; ++n) {
+      saved_[n] = ::dup(kStreams[n]);
+      if (saved_[n] >= 0 && null >= 0) ::dup2(null, kStreams[n]);
+    }
     if (null >= 0) ::close(null);
   }
-  ~QuietStdout() {
-    std::fflush(stdout);
-    if (saved_ >= 0) {
-      ::dup2(saved_, STDOUT_FILENO);
-      ::close(saved_);
-    }
+  ~QuietOutput() {
+    std::fflush(nullptr);
+    for (int n = 0; n < 2; ++n)
+      if (saved_[n] >= 0) {
+        ::dup2(saved_[n], kStreams[n]);
+        ::close(saved_[n]);
+      }
   }
-  QuietStdout(const QuietStdout&) = delete;
-  QuietStdout& operator=(const QuietStdout&) = delete;
+  QuietOutput(const QuietOutput&) = delete;
+  QuietOutput& operator=(const QuietOutput&) = delete;
 
  private:
-  int saved_ = -1;
+  static constexpr int kStreams[2] = {STDOUT_FILENO, STDERR_FILENO};
+  int saved_[2] = {-1, -1};
 };
 
+// One thread: with Open3D's default (every core) the mesh changes from run to
+// run (6 of 30 grids of a 30-scan window differed; one thread: 0), and it was
+// 2x slower with the other core busy. Quiet 2-core VM, same window: ground
+// 1.8-2.1 s vs 1.5-1.7 s, non-ground 5.5-5.7 s vs 5.2-5.3 s.
 PoissonSolve solve(const open3d::geometry::PointCloud& cloud, int depth) {
   const auto t = Clock::now();
   auto [mesh, densities] = open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(
@@ -81,8 +99,13 @@ bool read_all(int fd, void* data, size_t bytes) {
 // The child's message: a status byte, then either the seconds, the three
 // counts and the arrays, or an error's length and text.
 [[noreturn]] void run_child(int fd, const open3d::geometry::PointCloud& cloud, int depth) {
+  // Poisson's chatter and warnings (QuietOutput); a failure comes back down
+  // the pipe or as the signal that ended the child.
   const int null = ::open("/dev/null", O_WRONLY);
-  if (null >= 0) ::dup2(null, STDOUT_FILENO);
+  if (null >= 0) {
+    ::dup2(null, STDOUT_FILENO);
+    ::dup2(null, STDERR_FILENO);
+  }
   try {
     const PoissonSolve s = solve(cloud, depth);
     const uint8_t ok = 1;
@@ -105,11 +128,17 @@ bool read_all(int fd, void* data, size_t bytes) {
 }  // namespace
 
 PoissonSolve solve_poisson(const open3d::geometry::PointCloud& cloud, int depth) {
-  const QuietStdout quiet;
+  const QuietOutput quiet;
   return solve(cloud, depth);
 }
 
+// Children are started one at a time: a child forked while another's pipe is
+// still open at both ends here would hold that pipe's write end, and this
+// process would wait for the second child's exit to see the first one's death.
+std::mutex starting_children;
+
 PoissonChild::PoissonChild(const open3d::geometry::PointCloud& cloud, int depth, std::string what) : what_(std::move(what)) {
+  const std::lock_guard<std::mutex> one_at_a_time(starting_children);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(what_ + ": no pipe for the Poisson child process: " + std::strerror(errno));
   std::fflush(nullptr);  // nothing buffered is written twice
@@ -181,6 +210,51 @@ PoissonSolve PoissonChild::collect() {
                 " (out of memory?)");
   throw Error(what_ + ": the Poisson child process ended without a mesh (exit status " +
               std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+}
+
+std::vector<PoissonSolve> solve_poisson_all(const std::vector<PoissonTask>& tasks, int processes) {
+  std::vector<PoissonSolve> solved(tasks.size());
+  if (processes <= 1) {
+    for (size_t n = 0; n < tasks.size(); ++n) solved[n] = solve_poisson(*tasks[n].cloud, tasks[n].depth);
+    return solved;
+  }
+  // Every solve in a child, none here, even a single one: a child forked
+  // during a solve in this process would inherit PoissonRecon's global state
+  // half-way through, and this process's other threads (the next window's
+  // reading) keep their stderr.
+  std::vector<size_t> order(tasks.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return tasks[a].cost > tasks[b].cost; });
+  std::vector<std::exception_ptr> failed(tasks.size());
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t k = next++; k < order.size(); k = next++) {
+      const PoissonTask& task = tasks[order[k]];
+      try {
+        PoissonChild child(*task.cloud, task.depth, task.what);
+        solved[order[k]] = child.collect();
+      } catch (...) {
+        failed[order[k]] = std::current_exception();
+      }
+    }
+  };
+  // Threads that only wait on their children (this one among them); the
+  // children do the work. A thread that cannot be started leaves its share
+  // to the others.
+  std::vector<std::thread> waiters;
+  const size_t count = std::min(tasks.size(), static_cast<size_t>(processes));
+  for (size_t w = 1; w < count; ++w) {
+    try {
+      waiters.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  work();
+  for (auto& w : waiters) w.join();
+  for (const auto& f : failed)
+    if (f) std::rethrow_exception(f);
+  return solved;
 }
 
 }  // namespace wildocc

@@ -8,6 +8,7 @@
 #include <open3d/geometry/TriangleMesh.h>
 #include <sys/types.h>
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,7 +22,7 @@ struct PoissonSolve {
 };
 
 // On one thread: with Open3D's default (every core) the mesh changes from run
-// to run. Poisson's chatter on stdout is silenced meanwhile.
+// to run. Poisson's chatter on stdout and stderr is silenced meanwhile.
 PoissonSolve solve_poisson(const open3d::geometry::PointCloud& cloud, int depth);
 
 // The same solve in a forked child process, started by the constructor; the
@@ -42,5 +43,20 @@ class PoissonChild {
   int fd_ = -1;
   std::string what_;
 };
+
+// One solve of solve_poisson_all.
+struct PoissonTask {
+  const open3d::geometry::PointCloud* cloud = nullptr;
+  int depth = 8;
+  std::string what;  // for errors
+  double cost = 0;   // the larger start first (e.g. points); only the order of starts
+};
+
+// Every task's solve, each the mesh solve_poisson gives, in the tasks' order.
+// `processes` ≤ 1: one after the other in this process; else up to
+// `processes` PoissonChild processes at once (one thread each), started
+// costliest first, so the result is the same whatever `processes` is. Throws
+// the error of the first failed task, in the tasks' order.
+std::vector<PoissonSolve> solve_poisson_all(const std::vector<PoissonTask>& tasks, int processes);
 
 }  // namespace wildocc

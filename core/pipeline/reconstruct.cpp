@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <numeric>
 #include <cstdio>
 
 #include "core/common/error.h"
@@ -186,16 +187,6 @@ SurfaceResult trimmed(const PoissonSolve& solved, const std::vector<Eigen::Vecto
   return result;
 }
 
-// Poisson over `cloud` (points with oriented normals), then trimming. One
-// thread: with Open3D's default (every core) the mesh changes from run to run
-// (6 of 30 grids of a 30-scan window differed; one thread: 0), and it was 2x
-// slower with the other core busy. Quiet 2-core VM, same window: ground
-// 1.8-2.1 s vs 1.5-1.7 s, non-ground 5.5-5.7 s vs 5.2-5.3 s.
-SurfaceResult poisson_trimmed(const open3d::geometry::PointCloud& cloud, const std::vector<Eigen::Vector3f>& points, int depth,
-                              const PoissonSettings& s, const std::function<bool(const Eigen::Vector3d&)>& inside) {
-  return trimmed(solve_poisson(cloud, depth), points, depth, s, inside);
-}
-
 int chosen_depth(const std::vector<Eigen::Vector3f>& points, const PoissonSettings& s) {
   return s.finest_cell > 0 ? depth_for_cell(points, s.finest_cell) : s.depth;
 }
@@ -280,118 +271,153 @@ std::vector<Eigen::Vector3d> plane_normals(const std::vector<Eigen::Vector3f>& p
 SurfaceResult reconstruct_surface(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
                                   const PoissonSettings& s, const std::string& what,
                                   const std::vector<Eigen::Vector3f>* normals) {
-  check_enough_points(points.size(), what);
-  SurfaceResult estimate;
-  estimate.depth = chosen_depth(points, s);
-  estimate.estimated_bytes = estimated_poisson_bytes(points.size(), estimate.depth);
-  check_memory(estimate, s, points.size(), what);
-  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
-  const auto t = Clock::now();
-  const open3d::geometry::PointCloud cloud = oriented_cloud(points, origins, s.normal_k, normals);
-  const double seconds_normals = seconds_since(t);
-  SurfaceResult result = poisson_trimmed(cloud, points, estimate.depth, s, {});
-  result.seconds_normals = seconds_normals;
-  result.estimated_bytes = estimate.estimated_bytes;
-  return result;
+  PoissonSettings whole = s;
+  whole.tile = 0;
+  return reconstruct_tiled(points, origins, whole, what, normals);
 }
 
 SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
                                 const PoissonSettings& s, const std::string& what,
                                 const std::vector<Eigen::Vector3f>* normals) {
-  if (!(s.tile > 0)) return reconstruct_surface(points, origins, s, what, normals);
-  check_enough_points(points.size(), what);
-  if (!(s.tile_margin >= 0)) throw Error(what + ": the tile margin must not be negative");
-  std::vector<Tile> tiles = cut_into_tiles(points, s.tile, s.tile_margin);
-  std::vector<std::vector<Eigen::Vector3f>> tile_points(tiles.size());
-  std::vector<int> tile_depth(tiles.size(), 0);
-  SurfaceResult result;
-  result.input_points = points.size();
-  for (size_t n = 0; n < tiles.size(); ++n) {
-    for (size_t i : tiles[n].members) tile_points[n].push_back(points[i]);
-    if (tile_points[n].size() < 50) continue;
-    tile_depth[n] = chosen_depth(tile_points[n], s);
+  return std::move(reconstruct_surfaces({SurfaceJob{points, origins, s, what, normals}}, 1).front());
+}
+
+namespace {
+// One job's reconstructions before the solve: its tiles (one covering
+// everything when untiled), each tile's points and depth, and the oriented
+// cloud of every tile that holds enough points for a surface.
+struct PreparedJob {
+  std::vector<Tile> tiles;
+  std::vector<std::vector<Eigen::Vector3f>> tile_points;
+  std::vector<int> tile_depth;
+  std::vector<open3d::geometry::PointCloud> tile_cloud;
+  std::vector<double> tile_bytes, tile_cell;
+  double seconds_normals = 0;
+  bool tiled = false;  // more than one tile
+};
+
+constexpr size_t kFewestSurfacePoints = 50;
+
+PreparedJob prepare(const SurfaceJob& job) {
+  const PoissonSettings& s = job.settings;
+  check_enough_points(job.points.size(), job.what);
+  PreparedJob p;
+  if (s.tile > 0) {
+    if (!(s.tile_margin >= 0)) throw Error(job.what + ": the tile margin must not be negative");
+    p.tiles = cut_into_tiles(job.points, s.tile, s.tile_margin);
+  } else {
+    p.tiles.push_back({-HUGE_VAL, -HUGE_VAL, HUGE_VAL, HUGE_VAL, {}});
+  }
+  const bool whole = s.tile <= 0;
+  p.tiled = p.tiles.size() > 1;
+  p.tile_points.resize(p.tiles.size());
+  p.tile_depth.assign(p.tiles.size(), 0);
+  p.tile_bytes.assign(p.tiles.size(), 0);
+  p.tile_cell.assign(p.tiles.size(), 0);
+  for (size_t n = 0; n < p.tiles.size(); ++n) {
+    if (!whole)
+      for (size_t i : p.tiles[n].members) p.tile_points[n].push_back(job.points[i]);
+    const std::vector<Eigen::Vector3f>& points = whole ? job.points : p.tile_points[n];
+    if (points.size() < kFewestSurfacePoints) continue;
     SurfaceResult estimate;
-    estimate.depth = tile_depth[n];
-    estimate.estimated_bytes = estimated_poisson_bytes(tile_points[n].size(), estimate.depth);
-    check_memory(estimate, s, tile_points[n].size(), what + " (a tile)");
-    result.estimated_bytes = std::max(result.estimated_bytes, estimate.estimated_bytes);
+    estimate.depth = p.tile_depth[n] = chosen_depth(points, s);
+    estimate.estimated_bytes = p.tile_bytes[n] = estimated_poisson_bytes(points.size(), estimate.depth);
+    p.tile_cell[n] = cell_of_depth(points, estimate.depth);
+    check_memory(estimate, s, points.size(), whole ? job.what : job.what + " (a tile)");
   }
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   const auto t = Clock::now();
-  const open3d::geometry::PointCloud all = oriented_cloud(points, origins, s.normal_k, normals);
-  result.seconds_normals = seconds_since(t);
-
-  std::vector<SurfaceResult> parts(tiles.size());
-  // One tile after another: Open3D's PoissonRecon keeps its thread pool in
-  // globals (ThreadPool::Init / Terminate per call), so two calls at once
-  // would tear it down under each other; each call uses every core itself.
-  for (size_t n = 0; n < tiles.size(); ++n) {
-    if (tile_points[n].size() < 50) continue;
-    open3d::geometry::PointCloud cloud;
-    for (size_t i : tiles[n].members) {
-      cloud.points_.push_back(all.points_[i]);
-      cloud.normals_.push_back(all.normals_[i]);
-    }
-    const Tile& tile = tiles[n];
-    parts[n] = poisson_trimmed(cloud, tile_points[n], tile_depth[n], s,
-                               [&tile](const Eigen::Vector3d& p) { return tile.in_core(p); });
+  open3d::geometry::PointCloud all = oriented_cloud(job.points, job.origins, s.normal_k, job.normals);
+  p.seconds_normals = seconds_since(t);
+  p.tile_cloud.resize(p.tiles.size());
+  if (whole) {
+    p.tile_cloud.front() = std::move(all);
+    return p;
   }
+  for (size_t n = 0; n < p.tiles.size(); ++n) {
+    if (p.tile_points[n].size() < kFewestSurfacePoints) continue;
+    for (size_t i : p.tiles[n].members) {
+      p.tile_cloud[n].points_.push_back(all.points_[i]);
+      p.tile_cloud[n].normals_.push_back(all.normals_[i]);
+    }
+  }
+  return p;
+}
 
-  // In tile order, so the mesh is the same whatever the thread count.
-  double poisson = 0, trim = 0;
+// The job's mesh from its tiles' solves, in tile order (so the same whatever
+// ran where).
+SurfaceResult assemble(const SurfaceJob& job, const PreparedJob& p, std::vector<PoissonSolve>& solves, size_t& next_solve) {
+  if (!p.tiled) {
+    SurfaceResult r = trimmed(solves[next_solve++], job.points, p.tile_depth.front(), job.settings, {});
+    r.seconds_normals = p.seconds_normals;
+    r.estimated_bytes = p.tile_bytes.front();
+    return r;
+  }
+  SurfaceResult result;
+  result.input_points = job.points.size();
+  result.seconds_normals = p.seconds_normals;
   result.tiles = 0;
-  for (size_t n = 0; n < tiles.size(); ++n) {
-    if (tile_points[n].size() < 50) {
-      for (size_t i : tiles[n].members)
-        if (tiles[n].in_core(all.points_[i])) ++result.points_in_empty_tiles;
+  for (size_t n = 0; n < p.tiles.size(); ++n) {
+    const Tile& tile = p.tiles[n];
+    if (p.tile_points[n].size() < kFewestSurfacePoints) {
+      for (size_t i : tile.members)
+        if (tile.in_core(job.points[i].cast<double>())) ++result.points_in_empty_tiles;
       continue;
     }
+    const SurfaceResult part = trimmed(solves[next_solve++], p.tile_points[n], p.tile_depth[n], job.settings,
+                                       [&tile](const Eigen::Vector3d& q) { return tile.in_core(q); });
     ++result.tiles;
-    append_mesh(result.mesh, parts[n].mesh);
-    result.faces_untrimmed += parts[n].faces_untrimmed;
-    if (parts[n].depth > result.depth) {
-      result.depth = parts[n].depth;
-      result.cell = parts[n].cell;
+    append_mesh(result.mesh, part.mesh);
+    result.faces_untrimmed += part.faces_untrimmed;
+    if (part.depth > result.depth) {
+      result.depth = part.depth;
+      result.cell = part.cell;
     }
-    poisson += parts[n].seconds_poisson;
-    trim += parts[n].seconds_trim;
+    result.seconds_poisson += part.seconds_poisson;
+    result.seconds_trim += part.seconds_trim;
+    result.estimated_bytes = std::max(result.estimated_bytes, p.tile_bytes[n]);
   }
-  result.seconds_poisson = poisson;
-  result.seconds_trim = trim;
   return result;
 }
 
-std::pair<SurfaceResult, SurfaceResult> reconstruct_side_by_side(const SurfaceJob& first, const SurfaceJob& second) {
-  const auto alone = [](const SurfaceJob& j) { return reconstruct_tiled(j.points, j.origins, j.settings, j.what, j.normals); };
-  if (first.settings.tile > 0 || second.settings.tile > 0) return {alone(first), alone(second)};
-  SurfaceResult estimate[2];
-  const SurfaceJob* jobs[2] = {&first, &second};
-  for (int n = 0; n < 2; ++n) {
-    check_enough_points(jobs[n]->points.size(), jobs[n]->what);
-    estimate[n].depth = chosen_depth(jobs[n]->points, jobs[n]->settings);
-    estimate[n].estimated_bytes = estimated_poisson_bytes(jobs[n]->points.size(), estimate[n].depth);
-    check_memory(estimate[n], jobs[n]->settings, jobs[n]->points.size(), jobs[n]->what);
-  }
-  const double cap = std::min(first.settings.memory_cap_bytes, second.settings.memory_cap_bytes);
-  if (cap > 0 && estimate[0].estimated_bytes + estimate[1].estimated_bytes > cap) return {alone(first), alone(second)};
+// The largest sum of `processes` of the estimates: what that many solves at
+// once may need.
+double peak_of_concurrent(std::vector<double> bytes, int processes) {
+  std::sort(bytes.rbegin(), bytes.rend());
+  bytes.resize(std::min(bytes.size(), static_cast<size_t>(std::max(processes, 1))));
+  return std::accumulate(bytes.begin(), bytes.end(), 0.0);
+}
+}  // namespace
 
-  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
-  double normals_seconds[2];
-  auto t = Clock::now();
-  const open3d::geometry::PointCloud first_cloud = oriented_cloud(first.points, first.origins, first.settings.normal_k, first.normals);
-  normals_seconds[0] = seconds_since(t);
-  PoissonChild child(first_cloud, estimate[0].depth, first.what);
-  t = Clock::now();
-  const open3d::geometry::PointCloud second_cloud =
-      oriented_cloud(second.points, second.origins, second.settings.normal_k, second.normals);
-  normals_seconds[1] = seconds_since(t);
-  SurfaceResult second_result = trimmed(solve_poisson(second_cloud, estimate[1].depth), second.points, estimate[1].depth, second.settings, {});
-  SurfaceResult first_result = trimmed(child.collect(), first.points, estimate[0].depth, first.settings, {});
-  first_result.seconds_normals = normals_seconds[0];
-  second_result.seconds_normals = normals_seconds[1];
-  first_result.estimated_bytes = estimate[0].estimated_bytes;
-  second_result.estimated_bytes = estimate[1].estimated_bytes;
-  return {std::move(first_result), std::move(second_result)};
+std::vector<SurfaceResult> reconstruct_surfaces(const std::vector<SurfaceJob>& jobs, int processes) {
+  std::vector<PreparedJob> prepared;
+  prepared.reserve(jobs.size());
+  for (const SurfaceJob& job : jobs) prepared.push_back(prepare(job));
+  std::vector<PoissonTask> tasks;
+  std::vector<double> bytes;
+  double cap = 0;
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const double job_cap = jobs[j].settings.memory_cap_bytes;
+    if (job_cap > 0) cap = cap > 0 ? std::min(cap, job_cap) : job_cap;
+    for (size_t n = 0; n < prepared[j].tiles.size(); ++n) {
+      if (prepared[j].tile_depth[n] == 0) continue;  // too few points
+      const auto& cloud = prepared[j].tile_cloud[n];
+      const std::string what = prepared[j].tiled ? jobs[j].what + " (tile " + std::to_string(n + 1) + ")" : jobs[j].what;
+      // Poisson's time follows the octree's finest nodes: ~ the surface's
+      // area (the points, thinned to a spacing) over the cell squared.
+      const double cell = std::max(prepared[j].tile_cell[n], 1e-6);
+      const double cost = static_cast<double>(cloud.points_.size()) / (cell * cell);
+      tasks.push_back({&cloud, prepared[j].tile_depth[n], what, cost});
+      bytes.push_back(prepared[j].tile_bytes[n]);
+    }
+  }
+  // Solves at once within the memory cap: one at a time when even two would pass it.
+  if (cap > 0 && peak_of_concurrent(bytes, processes) > cap) processes = 1;
+  std::vector<PoissonSolve> solves = solve_poisson_all(tasks, processes);
+  std::vector<SurfaceResult> results;
+  size_t next_solve = 0;
+  for (size_t j = 0; j < jobs.size(); ++j) results.push_back(assemble(jobs[j], prepared[j], solves, next_solve));
+  return results;
 }
 
 }  // namespace wildocc

@@ -23,7 +23,8 @@ struct PoissonSettings {
   // > 0: the points are cut into square XY tiles of this side (metres), each
   // reconstructed on its own with `tile_margin` metres of its neighbours'
   // points around it and keeping the faces whose centroid lies in the tile;
-  // the tiles run in parallel. 0: one reconstruction over all the points.
+  // with finest_cell, each tile's depth is chosen from its own extent.
+  // 0: one reconstruction over all the points.
   double tile = 0;
   double tile_margin = 3.0;
 };
@@ -64,7 +65,7 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
                                 const PoissonSettings& settings, const std::string& what,
                                 const std::vector<Eigen::Vector3f>* normals = nullptr);
 
-// One reconstruction's input, for reconstruct_side_by_side.
+// One reconstruction's input, for reconstruct_surfaces.
 struct SurfaceJob {
   const std::vector<Eigen::Vector3f>& points;
   const std::vector<Eigen::Vector3f>& origins;
@@ -73,12 +74,15 @@ struct SurfaceJob {
   const std::vector<Eigen::Vector3f>* normals = nullptr;
 };
 
-// Two reconstructions at once: the first's Poisson solve in a forked child
-// process while this one runs the second's (PoissonRecon's globals allow one
-// solve per process). The meshes are those reconstruct_tiled gives for each
-// alone; tiled settings, or two memory estimates above the cap together, run
-// one after the other. The child's memory is not in this process's peak RSS.
-std::pair<SurfaceResult, SurfaceResult> reconstruct_side_by_side(const SurfaceJob& first, const SurfaceJob& second);
+// Several reconstructions, each tiled or not, with all their Poisson solves
+// (one per job, or one per tile) spread over up to `processes` processes:
+// with `processes` ≥ 2 each solve runs in a forked child on one thread
+// (PoissonRecon's globals allow one solve per process), costliest first;
+// else one after the other here. The meshes, in the jobs' order, are those
+// reconstruct_tiled gives for each job alone, whatever `processes` is. Solves
+// whose memory estimates together pass the cap run one at a time. The
+// children's memory is not in this process's peak RSS.
+std::vector<SurfaceResult> reconstruct_surfaces(const std::vector<SurfaceJob>& jobs, int processes);
 
 // Unoriented normals of the plane through each point's k nearest points
 // (nanoflann), UnitZ where fewer than 3 are found; `only` restricts the fit

@@ -16,6 +16,7 @@ cell_ground: 0              # > 0: finest Poisson cell (m); the depth follows th
 cell_non_ground: 0          # the same for the non-ground mesh (replaces depth_non_ground)
 cell_single: 0              # and for single mode (replaces depth_single)
 tile: 0                     # > 0: reconstruct each mesh in square XY tiles of this side (m); 0: one mesh
+tile_non_ground: 0          # > 0: tile the non-ground mesh alone, tiles of this side (m), instead of `tile`
 tile_margin: 3.0            # each tile also takes its neighbours' points this far around it (m)
 occupy_points: all          # none (the paper) | non_ground | all: voxels holding a window point are occupied besides the mesh's
 trim: both                  # distance | density | both | none (both scored best against the truth)

@@ -355,10 +355,26 @@ class TestPipeline : public QObject {
     const double area_ratio = surface_area(tiled.mesh) / surface_area(whole.mesh);
     qInfo("surface area, tiled / one mesh: %.3f", area_ratio);
     QVERIFY(area_ratio > 0.9 && area_ratio < 1.1);
+    // The tiles' solves in child processes, beside a second mesh's: the
+    // meshes each gives alone in this process, to the byte.
+    PoissonSettings whole_settings = s;
+    whole_settings.tile = 0;
+    const std::vector<SurfaceResult> together = reconstruct_surfaces(
+        {SurfaceJob{cloud.points, origins, whole_settings, "whole"}, SurfaceJob{cloud.points, origins, s, "tiled"}}, 2);
+    QCOMPARE(together.size(), size_t(2));
+    QCOMPARE(together[1].tiles, tiled.tiles);
+    QVERIFY(together[0].mesh.vertices == whole.mesh.vertices && together[0].mesh.faces == whole.mesh.faces);
+    QVERIFY(together[1].mesh.vertices == tiled.mesh.vertices && together[1].mesh.faces == tiled.mesh.faces);
     GtConfig t;
     const std::string before = t.hash();
     t.tile = 40;
     QVERIFY(t.hash() != before);
+    t.tile = 0;
+    t.tile_non_ground = 40;
+    QVERIFY(t.hash() != before);
+    t.tile_non_ground = 0.5;
+    QVERIFY_EXCEPTION_THROWN(t.check(), Error);
+    t.tile_non_ground = 0;
     t.tile = 0.5;
     QVERIFY_EXCEPTION_THROWN(t.check(), Error);
   }
@@ -375,23 +391,33 @@ class TestPipeline : public QObject {
     const Sequence seq = Sequence::open(seq_);
     GtConfig c = fast_config();
     c.occupy_points = "non_ground";
-    const auto run = [&](int threads, const fs::path& out) {
+    const auto run = [&](const GtConfig& config, int threads, const fs::path& out) {
       const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-      generate_ground_truth(seq, out, c, quiet_);
+      generate_ground_truth(seq, out, config, quiet_);
     };
-    run(1, path("threads1"));
+    run(c, 1, path("threads1"));
     const int all = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
-    run(all, path("threads_all"));
-    run(all, path("threads_all_again"));
+    run(c, all, path("threads_all"));
+    run(c, all, path("threads_all_again"));
+    // Non-ground tiles: their solves spread over child processes at once.
+    GtConfig tiled = c;
+    tiled.tile_non_ground = 12;
+    run(tiled, 1, path("tiles_threads1"));
+    run(tiled, all, path("tiles_threads_all"));
     size_t compared = 0;
+    bool tiles_changed_something = false;
     for (uint32_t frame = 0; frame < seq.size(); ++frame)
       for (const std::string& name : {layout::frame_name(frame) + ".npy", layout::frame_name(frame) + "_vote.npz"}) {
         const std::string one = read_file(path("threads1") / name);
         QVERIFY2(one == read_file(path("threads_all") / name), name.c_str());
         QVERIFY2(one == read_file(path("threads_all_again") / name), name.c_str());
+        const std::string tiles_one = read_file(path("tiles_threads1") / name);
+        QVERIFY2(tiles_one == read_file(path("tiles_threads_all") / name), ("tiles: " + name).c_str());
+        tiles_changed_something |= tiles_one != one;
         ++compared;
       }
     QCOMPARE(compared, 2 * seq.size());
+    QVERIFY(tiles_changed_something);  // the tiled run did reconstruct differently
   }
 
   // Reading the next window while this one is reconstructed (issue 16)
