@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -122,9 +123,13 @@ const Column& single_value(const Column& c, const fs::path& file) {
 // A whole number in [0, max] from an integer column.
 uint32_t whole_value(const PointTable& t, size_t point, const Column& c, double max, const fs::path& file) {
   const double v = t.value(point, c);
-  if (v < 0 || v > max)
-    throw DataError(file, "point " + std::to_string(point) + ": " + c.name + " " + std::to_string(static_cast<int64_t>(v)) +
-                              " is outside 0.." + std::to_string(static_cast<uint64_t>(max)));
+  if (v < 0 || v > max) {
+    // As a double: an int64_t cast of a uint64 label past 2^63 is undefined (fuzz_pcd, F12).
+    char shown[48];
+    std::snprintf(shown, sizeof shown, "%.0f", v);
+    throw DataError(file, "point " + std::to_string(point) + ": " + c.name + " " + shown + " is outside 0.." +
+                              std::to_string(static_cast<uint64_t>(max)));
+  }
   return static_cast<uint32_t>(v);
 }
 

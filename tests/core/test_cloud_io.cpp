@@ -231,6 +231,11 @@ class TestCloudIo : public QObject {
                    "claims more than LZF can unpack");
     expect_refused("cut.pcd", compressed + little_endian<uint32_t>(400) + little_endian<uint32_t>(1200) + "abcd",
                    "shorter than its 400 compressed bytes");
+    // A 64-bit label past 2^63 (fuzz_pcd, F12): refused with its value, not cast to int64_t.
+    expect_refused("label64.pcd",
+                   "FIELDS x y z label\nSIZE 4 4 4 8\nTYPE F F F U\n" + points(1) + "DATA binary\n" + std::string(12, '\0') +
+                       little_endian<uint64_t>(17217000000000000000ull),
+                   "label 17217000000000000000 is outside 0..65535");
     // 20 bytes that are not LZF: a back reference before the start of the output.
     expect_refused("lzf.pcd", compressed + little_endian<uint32_t>(20) + little_endian<uint32_t>(1200) + std::string(20, '\xE0'),
                    "not valid LZF data");
