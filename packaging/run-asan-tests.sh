@@ -53,7 +53,21 @@ if [ "$mode" = ci ]; then
 elif [ "$mode" = core ]; then
   ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?
 else
-  "$top/packaging/with-display.sh" ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?
+  # Every test outside tests/gui as in `core`; then tests/gui's under Xvfb,
+  # with two reports that are not ours turned off (docs/reliability.md):
+  # strict_string_checks makes ASan demand a NUL after strndup's n bytes,
+  # which POSIX does not, and libxkbcommon-x11 strndup()s an xcb atom name
+  # while Qt's xcb platform starts (a heap-buffer-overflow report in every GUI
+  # test before its first line); and Mesa's EGL and OSMesa drivers leak at
+  # exit from modules unloaded before LeakSanitizer can name them, so no
+  # suppression can match. ASan's memory checks and UBSan stay on.
+  gui_tests=$(cd "$top/build-asan/tests/gui" && ctest -N | sed -n 's/^ *Test *#[0-9]*: *//p' | paste -sd'|')
+  ctest --output-on-failure -j "$jobs" --timeout 1800 -E "^($gui_tests)\$" "$@" || rc=$?
+  (cd "$top/build-asan/tests/gui" &&
+     ASAN_OPTIONS="${ASAN_OPTIONS/strict_string_checks=1/strict_string_checks=0}" &&
+     ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" &&
+     export ASAN_OPTIONS &&
+     "$top/packaging/with-display.sh" ctest --output-on-failure -j "$jobs" --timeout 1800 "$@") || rc=$?
 fi
 echo "run-asan-tests ($mode): build $((built - start)) s, tests $(( $(date +%s) - built )) s, ctest exit $rc"
 exit $rc

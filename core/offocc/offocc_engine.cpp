@@ -156,6 +156,34 @@ void load_torch_file(T& object, const fs::path& file) {
   }
 }
 
+std::string shape_text(c10::IntArrayRef sizes) {
+  std::string text = "[";
+  for (size_t n = 0; n < sizes.size(); ++n) text += (n ? ", " : "") + std::to_string(sizes[n]);
+  return text + "]";
+}
+
+// torch::load gives a parameter the file's tensor whatever its shape, so the
+// weights of another network (a checkpoint.json whose num_classes was
+// changed) loaded, and the first forward threw from deep in LibTorch
+// (fuzz_checkpoint_json, F13). Every parameter and buffer keeps the shape the
+// config's network gives it, or the file is refused.
+void load_weights_of_this_network(OffoccModel& model, const fs::path& file) {
+  std::vector<std::pair<std::string, std::vector<int64_t>>> shapes;
+  for (const auto& p : model->named_parameters()) shapes.emplace_back(p.key(), p.value().sizes().vec());
+  for (const auto& b : model->named_buffers()) shapes.emplace_back(b.key(), b.value().sizes().vec());
+  load_torch_file(model, file);
+  const auto parameters = model->named_parameters();
+  const auto buffers = model->named_buffers();
+  for (const auto& [name, shape] : shapes) {
+    const torch::Tensor* loaded = parameters.find(name);
+    if (!loaded) loaded = buffers.find(name);
+    if (!loaded || loaded->sizes() != c10::IntArrayRef(shape))
+      throw DataError(file, "holds the weights of another network than checkpoint.json's config: " + name + " is " +
+                                (loaded ? shape_text(loaded->sizes()) : std::string("missing")) + ", the config's network has " +
+                                shape_text(shape));
+  }
+}
+
 const std::vector<std::string> kWeightFiles = {"model.pt", "optimizer.pt"};  // with checkpoint.json: one set
 
 struct Loaded {
@@ -181,7 +209,7 @@ Loaded load_checkpoint(const fs::path& dir, torch::Device device) {
     throw DataError(meta, e.what());
   }
   l.model = OffoccModel(l.config, static_cast<Modality>(l.modality));
-  load_torch_file(l.model, committed_checkpoint_file(dir, "model.pt", l.meta));
+  load_weights_of_this_network(l.model, committed_checkpoint_file(dir, "model.pt", l.meta));
   l.model->to(device);
   return l;
 }
@@ -288,7 +316,10 @@ void start_as_the_learned_copy(OffoccModel& model, const OffoccDataset& train, c
   auto prior = torch::tensor(std::vector<float>(counts.begin(), counts.end())).reshape({2, classes, 1, 1, layers});
   prior = (prior / prior.sum(1, true)).log();
   torch::NoGradGuard no_grad;
-  torch::Tensor* offsets = model->named_parameters(false).find("height_prior");
+  // The dict must outlive the pointer find gives into it (a temporary's was
+  // read after its end: ASan heap-use-after-free, test_cli's ablate run).
+  auto parameters = model->named_parameters(false);
+  torch::Tensor* offsets = parameters.find("height_prior");
   offsets->copy_(prior.to(offsets->device()));  // the caller checked it exists
 }
 
@@ -300,10 +331,12 @@ void start_as_the_ego_prior(OffoccModel& model, const std::vector<DataSource>& t
   const EgoPrior prior = learn_ego_prior(train, grid, scans, progress);
   const std::vector<float> logits = ego_prior_logits(prior, c.num_classes);
   torch::NoGradGuard no_grad;
-  torch::Tensor* offsets = model->named_parameters(false).find("ego_prior");  // the caller checked it exists
+  auto parameters = model->named_parameters(false);  // outlives the pointers into it
+  auto buffers = model->named_buffers(false);
+  torch::Tensor* offsets = parameters.find("ego_prior");  // the caller checked it exists
   if (offsets->numel() != static_cast<int64_t>(logits.size())) throw Error("the ego prior was learned on another grid than the model's");
   offsets->copy_(torch::tensor(logits).reshape(offsets->sizes()).to(offsets->device()));
-  torch::Tensor* bias = model->named_buffers(false).find("decision_bias");
+  torch::Tensor* bias = buffers.find("decision_bias");
   if (!bias) throw Error("this camera model has no decision bias");
   bias->zero_();
   (*bias)[0][kEmpty].fill_(ego_prior_empty_bias(prior));

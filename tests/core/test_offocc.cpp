@@ -426,6 +426,28 @@ class TestOffocc : public QObject {
                               "is not the file checkpoint.json records");
   }
 
+  // Weights that do not fit checkpoint.json's config (fuzz_checkpoint_json,
+  // F13: num_classes 9 → 4 loaded, and the first forward threw
+  // std::runtime_error from LibTorch) are refused with the file's name.
+  void a_checkpoint_whose_weights_do_not_fit_its_config_is_refused() {
+    const fs::path dir = fs::path(tmp_.path().toStdString()) / "ckpt_misfit";
+    fs::create_directories(dir);
+    OffoccConfig c = small_config();
+    c.temporal = false;
+    OffoccModel model(c, Modality::Lidar);
+    torch::save(model, (dir / "model.pt").string());
+    c.num_classes = 4;
+    const nlohmann::json meta = {{"config", nlohmann::json::parse(c.to_json())}, {"modality", "lidar"}, {"epoch", 1}};
+    test::write_bytes(dir / "checkpoint.json", meta.dump());
+    SilentProgress quiet;
+    try {
+      WILDOCC_EXPECT_DATA_ERROR(infer_offocc(dir, DataSource{sequence_, std::nullopt, std::nullopt}, dir / "pred", quiet, 1),
+                                "model.pt: holds the weights of another network than checkpoint.json's config");
+    } catch (const std::exception& e) {  // what escaped before: LibTorch's error from the forward
+      QFAIL((std::string("not a DataError: ") + e.what()).c_str());
+    }
+  }
+
   // MODEL.json's sizes are whole numbers within bounds, checked before the
   // model is loaded (fuzz_torchscript_json: an image 5 pixels wide had no
   // depth target, and OpenCV threw from a worker thread).

@@ -2,8 +2,9 @@
 // through predict_scan — what the studio calls: the JSON and its config are
 // read, the network is built from that config and model.pt loaded into it,
 // then scan 0 of a one-scan synthetic sequence is predicted. model.pt holds
-// the parameters of the tiny LiDAR model, so only a config equal to `tiny`
-// (modality lidar) gets past torch::load.
+// the parameters of the tiny LiDAR model, so only a config whose network has
+// `tiny`'s shapes (modality lidar) gets past the load (torch::load itself
+// takes any shape: F13, docs/reliability.md).
 //
 // Refusals: wildocc::Error, and c10::Error from LibTorch (torch::load
 // refusing parameters that do not fit the config, an impossible layer); the
