@@ -13,7 +13,7 @@
 # Build: $WILDOCC_FUZZ_BUILD if set, else build-asan/ (configured with
 # `cmake --preset fuzz` when it is not there yet); the harnesses are (re)built
 # with -j${WILDOCC_FUZZ_JOBS:-2}. Findings are copied to tests/fuzz/findings/<harness>/
-# (smoke: <build>/fuzz-runs/findings/<harness>/; WILDOCC_FUZZ_WORK moves fuzz-runs). Exit status 1 when any harness
+# (smoke: <build>/fuzz-runs/smoke/findings/<harness>/; WILDOCC_FUZZ_WORK moves fuzz-runs). Exit status 1 when any harness
 # found something, 2 on a usage or build error.
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -55,7 +55,10 @@ export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/packaging/lsan.supp:prin
 # One thread for TBB / OpenMP / LibTorch: two cores are shared with other jobs.
 export OMP_NUM_THREADS=1 TBB_NUM_THREADS=1
 
-work="${WILDOCC_FUZZ_WORK:-$build/fuzz-runs}"  # scratch copies of the corpora, logs, artifacts
+# Scratch copies of the corpora, logs, artifacts. The smoke tests have a folder
+# of their own: a CTest run's smoke test once wiped the folder of a long run of
+# the same harness while it fuzzed (its corpus deleted, the run ended at once).
+if [[ $smoke -eq 1 ]]; then work="${WILDOCC_FUZZ_WORK:-$build/fuzz-runs/smoke}"; else work="${WILDOCC_FUZZ_WORK:-$build/fuzz-runs}"; fi
 if [[ $smoke -eq 1 ]]; then findings_root="$work/findings"; else findings_root="$here/findings"; fi
 status=0
 printf '%-24s %12s %9s %8s %8s %s\n' harness executions exec/s seconds corpus findings
