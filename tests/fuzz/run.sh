@@ -57,7 +57,8 @@ export OMP_NUM_THREADS=1 TBB_NUM_THREADS=1
 
 # Scratch copies of the corpora, logs, artifacts. The smoke tests have a folder
 # of their own: a CTest run's smoke test once wiped the folder of a long run of
-# the same harness while it fuzzed (its corpus deleted, the run ended at once).
+# the same harness while it fuzzed, and the long run then reported the smoke
+# test's 5-second log as its own.
 if [[ $smoke -eq 1 ]]; then work="${WILDOCC_FUZZ_WORK:-$build/fuzz-runs/smoke}"; else work="${WILDOCC_FUZZ_WORK:-$build/fuzz-runs}"; fi
 if [[ $smoke -eq 1 ]]; then findings_root="$work/findings"; else findings_root="$here/findings"; fi
 status=0
