@@ -37,7 +37,11 @@ int bin_of(double azimuth, int bins) {
 uint16_t noisy_label(const Scene& scene, const LidarConfig& c, const Eigen::Vector3d& p, uint16_t truth, Rng& rng) {
   uint16_t label = truth;
   if (rng.chance(c.boundary_noise)) {
-    Eigen::Vector3d jitter(rng.normal(), rng.normal(), rng.normal());
+    // Draws named, last coordinate first: the order GCC evaluated the
+    // constructor's arguments in, so a seed's world is the one it always was
+    // and the same under clang (which evaluates them first to last).
+    const double jz = rng.normal(), jy = rng.normal(), jx = rng.normal();
+    Eigen::Vector3d jitter(jx, jy, jz);
     jitter *= c.boundary_width * std::cbrt(rng.uniform()) / (jitter.norm() + 1e-12);
     if (auto neighbour = scene.class_at(p + jitter, 0.5 * c.boundary_width)) label = *neighbour;
   }

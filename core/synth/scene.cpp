@@ -145,7 +145,10 @@ class SceneBuilder {
   Eigen::Vector2d random_spot(double min_off, double max_off) {
     const Eigen::Vector2d lo = scene_.terrain_.min(), hi = scene_.terrain_.max();
     for (int attempt = 0; attempt < 100; ++attempt) {
-      Eigen::Vector2d c(rng_.uniform(lo.x(), hi.x()), rng_.uniform(lo.y(), hi.y()));
+      // Named draws, last coordinate first (GCC's order of the constructor's
+      // arguments, unspecified in C++): a seed's world is the same whatever the compiler.
+      const double cy = rng_.uniform(lo.y(), hi.y()), cx = rng_.uniform(lo.x(), hi.x());
+      Eigen::Vector2d c(cx, cy);
       const double off = scene_.distance_to_trail(c.x(), c.y()) - config_.trail_width * 0.5;
       if (off >= min_off && off <= max_off) return c;
     }
@@ -177,7 +180,8 @@ class SceneBuilder {
   void place_bushes() {
     for (int n = count_for(config_.bushes_per_100m2); n > 0; --n) {
       const Eigen::Vector2d c = random_spot(0.3, 1e9);
-      const Eigen::Vector3d r(rng_.uniform(0.5, 1.2), rng_.uniform(0.5, 1.1), rng_.uniform(0.4, 0.9));
+      const double rz = rng_.uniform(0.4, 0.9), ry = rng_.uniform(0.5, 1.1), rx = rng_.uniform(0.5, 1.2);  // last first, as above
+      const Eigen::Vector3d r(rx, ry, rz);
       if (!is_free(c, std::max(r.x(), r.y()))) continue;
       const double ground = scene_.terrain_.height(c.x(), c.y());
       add({raw::kBush, Shape::Ellipsoid, {c.x(), c.y(), ground + 0.6 * r.z()}, r, rng_.uniform(0, M_PI),
@@ -205,8 +209,10 @@ class SceneBuilder {
       if (!is_free(c, 1.2)) continue;
       const int stones = 3 + static_cast<int>(rng_.uniform() * 5);
       for (int s = 0; s < stones; ++s) {
-        const Eigen::Vector2d p = c + Eigen::Vector2d(rng_.uniform(-0.9, 0.9), rng_.uniform(-0.9, 0.9));
-        const Eigen::Vector3d half(rng_.uniform(0.08, 0.28), rng_.uniform(0.08, 0.25), rng_.uniform(0.06, 0.18));
+        const double py = rng_.uniform(-0.9, 0.9), px = rng_.uniform(-0.9, 0.9);  // last first, as above
+        const Eigen::Vector2d p = c + Eigen::Vector2d(px, py);
+        const double hz = rng_.uniform(0.06, 0.18), hy = rng_.uniform(0.08, 0.25), hx = rng_.uniform(0.08, 0.28);
+        const Eigen::Vector3d half(hx, hy, hz);
         const double ground = ground_under(p, half.x(), half.y());
         add({raw::kRubble, Shape::Box, {p.x(), p.y(), ground + half.z() * 0.7}, half, rng_.uniform(0, M_PI), 0,
              {128, 118, 108}},
@@ -251,7 +257,8 @@ class SceneBuilder {
 
   // A bush whose surface is `gap` from the partner's, on the side away from the trail.
   void add_bush_beside(const Eigen::Vector2d& partner, double partner_reach, const Eigen::Vector2d& away, double gap) {
-    const Eigen::Vector3d r(rng_.uniform(0.5, 0.8), rng_.uniform(0.5, 0.8), rng_.uniform(0.4, 0.7));
+    const double rz = rng_.uniform(0.4, 0.7), ry = rng_.uniform(0.5, 0.8), rx = rng_.uniform(0.5, 0.8);  // last first, as above
+    const Eigen::Vector3d r(rx, ry, rz);
     const double yaw = std::atan2(away.y(), away.x());
     const Eigen::Vector2d c = partner + away * (partner_reach + gap + r.x());
     const double ground = scene_.terrain_.height(c.x(), c.y());
