@@ -132,8 +132,13 @@ open3d::geometry::PointCloud oriented_cloud(const std::vector<Eigen::Vector3f>& 
   return cloud;
 }
 
+// Fewer points than this make no surface worth solving: refused for a mesh, skipped for a tile.
+constexpr size_t kFewestSurfacePoints = 50;
+
 void check_enough_points(size_t count, const std::string& what) {
-  if (count < 50) throw Error(what + ": only " + std::to_string(count) + " points, too few for a surface (need 50)");
+  if (count < kFewestSurfacePoints)
+    throw Error(what + ": only " + std::to_string(count) + " points, too few for a surface (need " +
+                std::to_string(kFewestSurfacePoints) + ")");
 }
 
 void check_memory(const SurfaceResult& r, const PoissonSettings& s, size_t points, const std::string& what) {
@@ -295,8 +300,6 @@ struct PreparedJob {
   double seconds_normals = 0;
   bool tiled = false;  // more than one tile
 };
-
-constexpr size_t kFewestSurfacePoints = 50;
 
 PreparedJob prepare(const SurfaceJob& job) {
   const PoissonSettings& s = job.settings;
