@@ -44,14 +44,18 @@ export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1:detect_
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
 export LSAN_OPTIONS="suppressions=$top/packaging/lsan.supp:print_suppressions=0"
 # Sanitized code runs 2-5x slower: QtTest's 5-minute limit per test function
-# (which aborts the test, looking like a crash) becomes 30 minutes.
-export QTEST_FUNCTION_TIMEOUT="${QTEST_FUNCTION_TIMEOUT:-1800000}"
+# (which aborts the test, looking like a crash) becomes an hour.
+# CTest's guard per test is an hour: under load test_cli and test_offocc
+# passed CTest's former 1,800 s (docs/reliability.md). Neither limit is a
+# figure the tests assert; they stop a hung test.
+export QTEST_FUNCTION_TIMEOUT="${QTEST_FUNCTION_TIMEOUT:-3600000}"
+timeout=${WILDOCC_TEST_TIMEOUT:-3600}
 cd "$top/build-asan"
 rc=0
 if [ "$mode" = ci ]; then
-  ctest --output-on-failure -j "$jobs" --timeout 1800 -R "$ci_tests" -E 'fuzz_(checkpoint|torchscript)_json' "$@" || rc=$?
+  ctest --output-on-failure -j "$jobs" --timeout "$timeout" -R "$ci_tests" -E 'fuzz_(checkpoint|torchscript)_json' "$@" || rc=$?
 elif [ "$mode" = core ]; then
-  ctest --output-on-failure -j "$jobs" --timeout 1800 "$@" || rc=$?
+  ctest --output-on-failure -j "$jobs" --timeout "$timeout" "$@" || rc=$?
 else
   # Every test outside tests/gui as in `core`; then tests/gui's under Xvfb,
   # with two reports that are not ours turned off (docs/reliability.md):
@@ -62,12 +66,12 @@ else
   # exit from modules unloaded before LeakSanitizer can name them, so no
   # suppression can match. ASan's memory checks and UBSan stay on.
   gui_tests=$(cd "$top/build-asan/tests/gui" && ctest -N | sed -n 's/^ *Test *#[0-9]*: *//p' | paste -sd'|')
-  ctest --output-on-failure -j "$jobs" --timeout 1800 -E "^($gui_tests)\$" "$@" || rc=$?
+  ctest --output-on-failure -j "$jobs" --timeout "$timeout" -E "^($gui_tests)\$" "$@" || rc=$?
   (cd "$top/build-asan/tests/gui" &&
      ASAN_OPTIONS="${ASAN_OPTIONS/strict_string_checks=1/strict_string_checks=0}" &&
      ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" &&
      export ASAN_OPTIONS &&
-     "$top/packaging/with-display.sh" ctest --output-on-failure -j "$jobs" --timeout 1800 "$@") || rc=$?
+     "$top/packaging/with-display.sh" ctest --output-on-failure -j "$jobs" --timeout "$timeout" "$@") || rc=$?
 fi
 echo "run-asan-tests ($mode): build $((built - start)) s, tests $(( $(date +%s) - built )) s, ctest exit $rc"
 exit $rc
