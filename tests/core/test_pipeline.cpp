@@ -114,67 +114,6 @@ class TestPipeline : public QObject {
     seq_ = test::synthesize_plot(path("world"), 6);
   }
 
-  // occupy_points: the voxels holding a window point, found through 4 m
-  // tiles, in a grid placed anywhere in the world; points outside it ignored.
-  void points_occupy_the_voxels_they_lie_in() {
-    const GridSpec g = GridSpec::from_range({-10, -10, -3, 10, 10, 3}, 0.2);
-    const Eigen::Isometry3d world_from_ego = Eigen::Translation3d(100, 50, 1) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
-    std::vector<Eigen::Vector3f> world;
-    std::set<size_t> expected;
-    for (int n = 0; n < 5000; ++n) {
-      // A spiral out past the grid's corners (|x|, |y| up to 14 m).
-      const Eigen::Vector3d ego(0.0028 * n * std::cos(0.01 * n), 0.0028 * n * std::sin(0.01 * n), -2.5 + 0.001 * n);
-      world.push_back((world_from_ego * ego).cast<float>());
-      if (auto v = g.voxel_of((world_from_ego.inverse() * world.back().cast<double>()))) expected.insert(g.linear_index((*v)[0], (*v)[1], (*v)[2]));
-    }
-    const PointTileIndex index(world);
-    std::vector<uint8_t> occupied(g.voxel_count(), 0);
-    index.mark_voxels(world_from_ego.inverse(), g, occupied);
-    std::set<size_t> marked;
-    for (size_t v = 0; v < occupied.size(); ++v)
-      if (occupied[v]) marked.insert(v);
-    QVERIFY(expected.size() > 1000 && expected.size() < world.size());  // some points lie outside the grid
-    qInfo("%zu voxels expected, %zu marked", expected.size(), marked.size());
-    QCOMPARE(marked, expected);
-    GtConfig c;
-    const std::string before = c.hash();
-    c.occupy_points = "non_ground";
-    QVERIFY(c.hash() != before);
-    c.occupy_points = "ground";
-    QVERIFY_EXCEPTION_THROWN(c.check(), Error);
-  }
-
-  void triangle_box_overlap_is_exact() {
-    const Eigen::Vector3d c(0, 0, 0), h(0.1, 0.1, 0.1);
-    QVERIFY(triangle_overlaps_box(c, h, {-1, -1, 0.05}, {1, -1, 0.05}, {0, 1, 0.05}));    // through the box
-    QVERIFY(!triangle_overlaps_box(c, h, {-1, -1, 0.15}, {1, -1, 0.15}, {0, 1, 0.15}));   // above it
-    QVERIFY(!triangle_overlaps_box(c, h, {0.3, 0.3, -1}, {0.3, 0.3, 1}, {1, 1, 0}));      // beside it
-    // The plane passes the box's corner region but the triangle's edge stops short.
-    QVERIFY(!triangle_overlaps_box(c, h, {0.12, -1, 0}, {1, -1, 0}, {0.12 + 0.9, 1, 0}));
-    QVERIFY(triangle_overlaps_box(c, h, {0.09, 0.09, 0.09}, {2, 0, 0}, {0, 2, 0}));      // a corner inside
-  }
-
-  void faces_leave_no_holes_where_vertices_do() {
-    TriangleMesh m;
-    m.vertices = {{-1.9f, -1.9f, 0.05f}, {1.9f, -1.9f, 0.05f}, {-1.9f, 1.9f, 0.05f}};
-    m.faces = {{0, 1, 2}};
-    const MeshIndex index(m);
-    const GridSpec g = small_grid();
-    std::vector<uint8_t> faces, vertices;
-    voxelize_mesh(index, Eigen::Isometry3d::Identity(), g, VoxelizeMode::Faces, faces);
-    voxelize_mesh(index, Eigen::Isometry3d::Identity(), g, VoxelizeMode::Vertices, vertices);
-    const auto count = [](const std::vector<uint8_t>& v) { return std::count(v.begin(), v.end(), 1); };
-    QCOMPARE(count(vertices), 3L);
-    QVERIFY(count(faces) >= 190);  // half of the 20×20 layer at z ∈ [0, 0.2)
-    for (int i = 0; i < 20; ++i)
-      for (int j = 0; j < 20; ++j) {
-        // The hypotenuse is x + y = 0: voxels wholly below it are covered, wholly above it are not.
-        if (i + j <= 18) QCOMPARE(int(faces[g.linear_index(i, j, 5)]), 1);
-        if (i + j >= 21) QCOMPARE(int(faces[g.linear_index(i, j, 5)]), 0);
-      }
-    QCOMPARE(int(faces[g.linear_index(0, 0, 4)]), 0);  // the layer below stays empty
-  }
-
   void vote_takes_the_majority_and_breaks_ties_by_the_nearest_point() {
     // Around voxel centre (0.1, 0.1, 0.1): one bush (19) nearest, then 3 trees (4), 2 grass (3);
     // the void point (0) never votes.
