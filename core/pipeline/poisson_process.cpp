@@ -26,6 +26,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// clang-14's AddressSanitizer has no fork handler for its allocator (LLVM
+// installs one from version 18, llvm-project pull request 75290): a child
+// forked while another thread of the parent holds the allocator's lock waits
+// for it forever. Seen: test_studio's Poisson child hung in asan_memalign
+// under `packaging/run-asan-tests.sh all`. glibc's malloc is fork-safe, so the
+// ordinary build forks; a sanitized build solves in this process, one task
+// after the other, which gives the same meshes (solve_poisson_all).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kForkedChildrenAreSafe = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kForkedChildrenAreSafe = false;
+#else
+constexpr bool kForkedChildrenAreSafe = true;
+#endif
+#else
+constexpr bool kForkedChildrenAreSafe = true;
+#endif
+
 // Open3D's PoissonRecon writes diagnostics straight to stdout ("Extract bad
 // average roots: 4") and warnings to stderr ("[WARNING] ./PoissonRecon/Src/
 // FEMTree.IsoSurface.specialized.inl (Line 1858)"), where they break the
@@ -214,7 +233,7 @@ PoissonSolve PoissonChild::collect() {
 
 std::vector<PoissonSolve> solve_poisson_all(const std::vector<PoissonTask>& tasks, int processes) {
   std::vector<PoissonSolve> solved(tasks.size());
-  if (processes <= 1) {
+  if (processes <= 1 || !kForkedChildrenAreSafe) {
     for (size_t n = 0; n < tasks.size(); ++n) solved[n] = solve_poisson(*tasks[n].cloud, tasks[n].depth);
     return solved;
   }

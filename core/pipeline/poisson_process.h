@@ -55,7 +55,9 @@ struct PoissonTask {
 // Every task's solve, each the mesh solve_poisson gives, in the tasks' order.
 // `processes` ≤ 1: one after the other in this process; else up to
 // `processes` PoissonChild processes at once (one thread each), started
-// costliest first, so the result is the same whatever `processes` is. Throws
+// costliest first, so the result is the same whatever `processes` is (an
+// AddressSanitizer build always solves here: its allocator is not fork-safe,
+// poisson_process.cpp). Throws
 // the error of the first failed task, in the tasks' order.
 std::vector<PoissonSolve> solve_poisson_all(const std::vector<PoissonTask>& tasks, int processes);
 
