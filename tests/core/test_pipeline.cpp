@@ -510,9 +510,17 @@ class TestPipeline : public QObject {
     QCOMPARE(test::read_bytes(out / "000004.npy"), before);  // the previous file, whole
     for (const auto& entry : fs::directory_iterator(out))
       QVERIFY2(entry.path().filename().string().find(".tmp-") == std::string::npos, entry.path().c_str());
+    // Scans 0-2 (the first window) were written before the fault; of the
+    // second window's, which run at once, scans 3 and 5 may have been written
+    // before 4 failed (seen both ways): the resumed run writes 4 and whichever
+    // of them were not, and skips the rest.
     const GenerateReport resumed = generate_ground_truth(seq, out, c, quiet_);
-    QCOMPARE(resumed.scans_written, size_t(2));  // scans 4 and 5: 0–3 were written before the fault
-    QCOMPARE(resumed.scans_skipped, size_t(4));
+    QVERIFY2(resumed.scans_written >= 1 && resumed.scans_written <= 3, qPrintable(QString::number(resumed.scans_written)));
+    QCOMPARE(resumed.scans_written + resumed.scans_skipped, size_t(6));
+    QVERIFY(test::read_bytes(out / "000004.npy") != before);  // now this config's scan
+    const GenerateReport again = generate_ground_truth(seq, out, c, quiet_);
+    QCOMPARE(again.scans_written, size_t(0));
+    QCOMPARE(again.scans_skipped, size_t(6));
   }
 
   void bad_inputs_give_clear_messages() {
