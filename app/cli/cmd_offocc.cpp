@@ -48,7 +48,7 @@ struct TrainCli {
   std::optional<int> resnet;
   std::optional<int> epochs, batch;
   bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, no_ego_prior = false;
-  bool resume = false, quiet = false;
+  bool no_calibrate = false, resume = false, quiet = false;
   int threads = 0;
   unsigned seed = 1;
   std::optional<double> class_weight_power;
@@ -75,6 +75,7 @@ void run_train(const TrainCli& o) {
   if (o.teacher) t.teacher = std::filesystem::path(*o.teacher);
   if (o.camera) t.camera = std::filesystem::path(*o.camera);
   t.distill = !o.no_distill;
+  t.calibrate = !o.no_calibrate;
   t.resume = o.resume;
   t.threads = o.threads;
   t.max_train_scans = o.max_train;
@@ -267,6 +268,8 @@ void add_offocc(CLI::App& app) {
   train->add_flag("--no-learned-copy-start", t->no_learned_copy_start,
                   "start the LiDAR skip's per-layer offsets at 0, not at the training labels' log-frequencies (ablation)");
   train->add_flag("--no-ego-prior", t->no_ego_prior, "camera: no per-voxel offsets started at the ego prior (ablation)");
+  train->add_flag("--no-calibrate", t->no_calibrate,
+                  "camera: keep the ego prior's decision threshold, do not choose it again on the training scans after each epoch (ablation)");
   train->add_option("--seed", t->seed, "seed of the weights' initialisation and the scan order");
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));

@@ -28,6 +28,7 @@
 #include "core/metrics/confusion.h"
 #include "core/offocc/baselines.h"
 #include "core/offocc/checkpoint_set.h"
+#include "core/offocc/checkpoint_weights.h"
 #include "core/ontology/ontology.h"
 #include "core/offocc/model/losses.h"
 #include "core/offocc/model/offocc_model.h"
@@ -133,100 +134,6 @@ std::vector<OffoccSample> load(const OffoccDataset& data, const std::vector<size
   tbb::parallel_for(size_t(0), items.size(), [&](size_t n) { out[n] = data.get(items[n], previous); });
   return out;
 }
-
-// Parameters and buffers of `from` copied into `to` where name and shape agree.
-size_t copy_matching(torch::nn::Module& from, torch::nn::Module& to) {
-  torch::NoGradGuard no_grad;
-  size_t copied = 0;
-  const auto src_params = from.named_parameters(), src_buffers = from.named_buffers();
-  for (auto& p : to.named_parameters())
-    if (const auto* s = src_params.find(p.key()); s && s->sizes() == p.value().sizes()) p.value().copy_(*s), ++copied;
-  for (auto& p : to.named_buffers())
-    if (const auto* s = src_buffers.find(p.key()); s && s->sizes() == p.value().sizes()) p.value().copy_(*s), ++copied;
-  return copied;
-}
-
-// LibTorch's errors carry its whole C++ backtrace; a refusal is one line.
-template <typename T>
-void load_torch_file(T& object, const fs::path& file) {
-  try {
-    torch::load(object, file.string());
-  } catch (const c10::Error& e) {
-    throw DataError(file, std::string("not a LibTorch archive of this model: ") + e.what_without_backtrace());
-  }
-}
-
-std::string shape_text(c10::IntArrayRef sizes) {
-  std::string text = "[";
-  for (size_t n = 0; n < sizes.size(); ++n) text += (n ? ", " : "") + std::to_string(sizes[n]);
-  return text + "]";
-}
-
-// torch::load gives a parameter the file's tensor whatever its shape, so the
-// weights of another network (a checkpoint.json whose num_classes was
-// changed) loaded, and the first forward threw from deep in LibTorch
-// (fuzz_checkpoint_json, F13). Every parameter and buffer keeps the shape the
-// config's network gives it, or the file is refused.
-void load_weights_of_this_network(OffoccModel& model, const fs::path& file) {
-  std::vector<std::pair<std::string, std::vector<int64_t>>> shapes;
-  for (const auto& p : model->named_parameters()) shapes.emplace_back(p.key(), p.value().sizes().vec());
-  for (const auto& b : model->named_buffers()) shapes.emplace_back(b.key(), b.value().sizes().vec());
-  load_torch_file(model, file);
-  const auto parameters = model->named_parameters();
-  const auto buffers = model->named_buffers();
-  for (const auto& [name, shape] : shapes) {
-    const torch::Tensor* loaded = parameters.find(name);
-    if (!loaded) loaded = buffers.find(name);
-    if (!loaded || loaded->sizes() != c10::IntArrayRef(shape))
-      throw DataError(file, "holds the weights of another network than checkpoint.json's config: " + name + " is " +
-                                (loaded ? shape_text(loaded->sizes()) : std::string("missing")) + ", the config's network has " +
-                                shape_text(shape));
-  }
-}
-
-const std::vector<std::string> kWeightFiles = {"model.pt", "optimizer.pt"};  // with checkpoint.json: one set
-
-struct Loaded {
-  OffoccConfig config;
-  int modality = 0;
-  int epoch = 0;
-  double best_miou = 0;
-  OffoccModel model{nullptr};
-  nlohmann::json meta;
-};
-
-Loaded load_checkpoint(const fs::path& dir, torch::Device device) {
-  const fs::path meta = dir / "checkpoint.json";
-  if (!fs::exists(meta)) throw DataError(dir, "not an OFFOcc checkpoint (no checkpoint.json)");
-  Loaded l;
-  try {
-    l.meta = nlohmann::json::parse(read_file(meta));
-    l.config = OffoccConfig::from_json(l.meta.at("config").dump());
-    l.modality = parse_modality(l.meta.at("modality"));
-    l.epoch = l.meta.value("epoch", 0);
-    l.best_miou = l.meta.value("best_val_miou", 0.0);
-  } catch (const std::exception& e) {
-    throw DataError(meta, e.what());
-  }
-  l.model = OffoccModel(l.config, static_cast<Modality>(l.modality));
-  load_weights_of_this_network(l.model, committed_checkpoint_file(dir, "model.pt", l.meta));
-  l.model->to(device);
-  return l;
-}
-
-// Through write_file_atomically: fsynced, and a failed write (disk full)
-// leaves the previous checkpoint as it was.
-template <typename T>
-void save_atomically(const T& object, const fs::path& file) {
-  write_file_atomically(file, [&](const fs::path& tmp) {
-    try {
-      torch::save(object, tmp.string());
-    } catch (const c10::Error& e) {
-      throw DataError(tmp, e.what_without_backtrace());
-    }
-  });
-}
-
 
 void accumulate(ConfusionMatrix& cm, const torch::Tensor& labels, const torch::Tensor& prediction) {
   const auto t = labels.to(torch::kCPU).to(torch::kByte).contiguous();
@@ -342,6 +249,66 @@ void start_as_the_ego_prior(OffoccModel& model, const std::vector<DataSource>& t
   (*bias)[0][kEmpty].fill_(ego_prior_empty_bias(prior));
 }
 
+// The camera model's decision bias, chosen as the ego prior's threshold is:
+// the empty-class bias with the best geometry IoU on (at most `scans` of) the
+// training scans. The losses (Lovász above all) move the logits away from the
+// calibrated probabilities the prior's threshold was set for, and the trained
+// model marked 19-21 k voxels a scan occupied against the truth's 12-13 k
+// (docs/offocc.md). A voxel is predicted occupied when its best non-empty
+// logit passes the empty one plus the bias: a sweep over the histogram of
+// their difference finds the best bias.
+void calibrate_decision_bias(OffoccModel& model, const OffoccDataset& train, const OffoccConfig& c, size_t scans,
+                             torch::Device device, Progress& progress) {
+  torch::NoGradGuard no_grad;
+  auto buffers = model->named_buffers(false);  // outlives the pointer into it
+  torch::Tensor* bias = buffers.find("decision_bias");
+  if (!bias) return;
+  constexpr int kBins = 4000;
+  constexpr double kLow = -20, kHigh = 20;  // logit differences beyond saturate into the end bins
+  std::vector<int64_t> occupied(kBins, 0), empty(kBins, 0);
+  model->eval();
+  const size_t n = std::min(scans, train.size());
+  const size_t step = std::max<size_t>(1, train.size() / std::max<size_t>(1, n));
+  progress.begin("calibrating the decision bias", (train.size() + step - 1) / step);
+  size_t done = 0;
+  for (size_t i = 0; i < train.size(); i += step) {
+    progress.check_cancelled();
+    const Batch b = collate(load(train, {i}, c.temporal), c, device);
+    const auto logits = model->forward(b.input).logits.to(torch::kCPU);
+    const auto labels = b.labels.to(torch::kCPU).flatten();
+    const auto non_empty = torch::cat({logits.slice(1, 0, kEmpty), logits.slice(1, kEmpty + 1)}, 1).amax(1);
+    const auto margin = (logits.select(1, kEmpty) - non_empty).flatten();  // occupied iff margin < -bias
+    const auto bin = ((margin - kLow) * (kBins / (kHigh - kLow))).floor().clamp(0, kBins - 1).to(torch::kLong);
+    const auto known = labels != kIgnoreLabel;
+    const auto is_empty = labels == kEmpty;
+    const auto count = [&](const torch::Tensor& mask, std::vector<int64_t>& into) {
+      const auto h = bin.masked_select(mask).bincount({}, kBins);
+      const auto* data = h.data_ptr<int64_t>();
+      for (int k = 0; k < kBins; ++k) into[static_cast<size_t>(k)] += data[k];
+    };
+    count(known & is_empty, empty);
+    count(known & ~is_empty, occupied);
+    progress.advance(++done);
+  }
+  progress.end();
+  model->train();
+  int64_t all_occupied = 0;
+  for (int64_t v : occupied) all_occupied += v;
+  if (all_occupied == 0) return;
+  // Predicting the bins below k occupied: true positives, false positives.
+  int64_t tp = 0, fp = 0;
+  double best_iou = -1;
+  int best_k = 0;
+  for (int k = 0; k <= kBins; ++k) {
+    const double iou = static_cast<double>(tp) / static_cast<double>(all_occupied + fp);
+    if (iou > best_iou) best_iou = iou, best_k = k;
+    if (k < kBins) tp += occupied[static_cast<size_t>(k)], fp += empty[static_cast<size_t>(k)];
+  }
+  const double threshold = kLow + best_k * (kHigh - kLow) / kBins;  // occupied iff margin < threshold
+  bias->zero_();
+  (*bias)[0][kEmpty].fill_(-threshold);
+}
+
 // A resumed run keeps the architecture it was saved with: the optimizer's
 // state is per parameter, so a model built with another set cannot take it
 // (a run from before the camera's prior, resumed by a build that defaults it on).
@@ -420,7 +387,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   // names both have (the head) come from the LiDAR model: the camera's head
   // is a correction to its ego prior, which the fusion has not.
   if (o.camera && modality == Modality::Fusion) copy_matching(*load_checkpoint(*o.camera, device).model, *model);
-  std::optional<Loaded> teacher;
+  std::optional<LoadedCheckpoint> teacher;
   if (o.teacher) {
     teacher = load_checkpoint(*o.teacher, device);
     if (teacher->modality != 0) throw Error("--teacher must be a LiDAR checkpoint");
@@ -445,7 +412,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
   int first_epoch = 0;
   double best = -1;
   if (resuming) {
-    Loaded previous = load_checkpoint(o.out, device);
+    LoadedCheckpoint previous = load_checkpoint(o.out, device);
     copy_matching(*previous.model, *model);
     const fs::path optimizer_file = committed_checkpoint_file(o.out, "optimizer.pt", previous.meta);
     if (fs::exists(optimizer_file)) load_torch_file(optimizer, optimizer_file);
@@ -532,6 +499,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
       report.epochs.push_back(log);
       continue;
     }
+    if (o.calibrate && modality == Modality::Camera) calibrate_decision_bias(model, train_set, c, 50, device, progress);
     if (val_set) {
       const HeldOutScores v = validate(model, *val_set, c, o.max_val_scans, device, progress);
       std::tie(log.val_loss, log.val_iou, log.val_miou) = std::tuple(v.loss, v.iou, v.miou);
@@ -562,7 +530,7 @@ HeldOutScores score_offocc(const fs::path& checkpoint, const std::vector<DataSou
                            size_t max_scans, int threads) {
   use_threads(threads);
   const torch::Device device = pick_device();
-  Loaded l = load_checkpoint(checkpoint, device);
+  LoadedCheckpoint l = load_checkpoint(checkpoint, device);
   const OffoccDataset set(data, l.config, grid_of(data));
   return validate(l.model, set, l.config, max_scans, device, progress);
 }
@@ -571,7 +539,7 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
                          int threads) {
   use_threads(threads);
   const torch::Device device = pick_device();
-  Loaded l = load_checkpoint(checkpoint, device);
+  LoadedCheckpoint l = load_checkpoint(checkpoint, device);
   l.model->eval();
   torch::NoGradGuard no_grad;
   DataSource unlabelled = source;
@@ -610,7 +578,7 @@ void write_prediction(const fs::path& out, const OffoccDataset& data, size_t ite
 OccupancyGrid predict_scan(const fs::path& checkpoint, const fs::path& sequence, size_t scan, int threads) {
   use_threads(threads);
   const torch::Device device = pick_device();
-  Loaded l = load_checkpoint(checkpoint, device);
+  LoadedCheckpoint l = load_checkpoint(checkpoint, device);
   l.model->eval();
   torch::NoGradGuard no_grad;
   const GridSpec grid = GridSpec::paper_default();

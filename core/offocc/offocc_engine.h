@@ -31,6 +31,10 @@ struct TrainOptions {
   std::optional<std::filesystem::path> camera;   // a camera checkpoint: camera weights (fusion)
   std::optional<std::filesystem::path> init;     // any checkpoint: its parameters initialise the matching ones (user weights)
   bool distill = true;                           // camera: use the teacher's volume (λ · cosine)
+  // camera: after each epoch the decision bias is chosen again, on training
+  // scans, as the prior's threshold was (calibrate_decision_bias); false
+  // keeps the prior's threshold throughout.
+  bool calibrate = true;
   bool resume = false;
   int threads = 0;                               // 0: all cores
   size_t max_train_scans = 0, max_val_scans = 0;  // 0: all

@@ -299,6 +299,7 @@ class TestOffocc : public QObject {
     o.config.temporal = false;
     o.modality = 1;
     o.distill = false;
+    o.calibrate = false;  // the prior's own threshold (the next test calibrates)
     o.train = {train};
     o.out = fs::path(tmp_.path().toStdString()) / "camera-start";
     o.threads = 2;
@@ -334,6 +335,34 @@ class TestOffocc : public QObject {
     old.resume = true;
     QCOMPARE(train_offocc(old, quiet).epochs.size(), size_t(2));
     QVERIFY(!nlohmann::json::parse(test::read_bytes(old.out / "checkpoint.json"))["config"]["camera_ego_prior"].get<bool>());
+  }
+
+  // After each epoch the camera model's decision bias is chosen again on the
+  // training scans (the trained model over-predicted occupancy, docs/
+  // offocc.md). On the untrained model (the prior) the best bias can only
+  // match or beat the prior's threshold on those scans: seen failing with
+  // the sweep keeping the worst bias.
+  void the_camera_decision_bias_is_calibrated_on_the_training_scans() {
+    const GridSpec grid = GridSpec::paper_default();
+    const DataSource train{sequence_, labels_, std::nullopt};
+    SilentProgress quiet;
+    const EgoPrior prior = learn_ego_prior({train}, grid, 0, quiet);
+    TrainOptions o;
+    o.config = small_config();
+    o.config.epochs = 1;
+    o.config.lr = 0;
+    o.max_train_scans = 1;
+    o.config.temporal = false;
+    o.modality = 1;
+    o.distill = false;
+    o.train = {train};
+    o.out = fs::path(tmp_.path().toStdString()) / "camera-calibrated";
+    o.threads = 2;
+    train_offocc(o, quiet);
+    const HeldOutScores on_train = score_offocc(o.out, {train}, quiet, 0, 2);
+    qInfo("training IoU: the prior's threshold %.4f, the calibrated bias %.4f", prior.train_iou, on_train.iou);
+    QVERIFY(prior.train_iou > 0.05);
+    QVERIFY(on_train.iou >= prior.train_iou - 1e-3);
   }
 
   // Trained on one world, scored on another it never saw (issue 13): the
