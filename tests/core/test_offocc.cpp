@@ -67,6 +67,23 @@ class TestOffocc : public QObject {
     return c;
   }
 
+  // A camera run of one step at lr 0 into OUT: its checkpoint is the model as
+  // it starts (AdamW's decay is lr-scaled too, so nothing moves).
+  TrainOptions untrained_camera_run(const std::string& out) const {
+    TrainOptions o;
+    o.config = small_config();
+    o.config.epochs = 1;
+    o.config.lr = 0;
+    o.max_train_scans = 1;
+    o.config.temporal = false;
+    o.modality = 1;
+    o.distill = false;
+    o.train = {DataSource{sequence_, labels_, std::nullopt}};
+    o.out = fs::path(tmp_.path().toStdString()) / out;
+    o.threads = 2;
+    return o;
+  }
+
  private slots:
   void initTestCase() {
     torch::set_num_threads(2);
@@ -289,20 +306,8 @@ class TestOffocc : public QObject {
     const DataSource train{sequence_, labels_, std::nullopt};
     SilentProgress quiet;
     const EgoPrior prior = learn_ego_prior({train}, grid, 0, quiet);
-    TrainOptions o;
-    o.config = small_config();
-    // One step at lr 0 writes the checkpoint of the model as it starts
-    // (AdamW's decay is lr-scaled too, so nothing moves).
-    o.config.epochs = 1;
-    o.config.lr = 0;
-    o.max_train_scans = 1;
-    o.config.temporal = false;
-    o.modality = 1;
-    o.distill = false;
+    TrainOptions o = untrained_camera_run("camera-start");
     o.calibrate = false;  // the prior's own threshold (the next test calibrates)
-    o.train = {train};
-    o.out = fs::path(tmp_.path().toStdString()) / "camera-start";
-    o.threads = 2;
     train_offocc(o, quiet);
     const fs::path out = fs::path(tmp_.path().toStdString()) / "camera-start-pred";
     QCOMPARE(infer_offocc(o.out, DataSource{unseen_, std::nullopt, std::nullopt}, out, quiet, 2).scans, size_t(6));
@@ -347,17 +352,7 @@ class TestOffocc : public QObject {
     const DataSource train{sequence_, labels_, std::nullopt};
     SilentProgress quiet;
     const EgoPrior prior = learn_ego_prior({train}, grid, 0, quiet);
-    TrainOptions o;
-    o.config = small_config();
-    o.config.epochs = 1;
-    o.config.lr = 0;
-    o.max_train_scans = 1;
-    o.config.temporal = false;
-    o.modality = 1;
-    o.distill = false;
-    o.train = {train};
-    o.out = fs::path(tmp_.path().toStdString()) / "camera-calibrated";
-    o.threads = 2;
+    const TrainOptions o = untrained_camera_run("camera-calibrated");
     train_offocc(o, quiet);
     const HeldOutScores on_train = score_offocc(o.out, {train}, quiet, 0, 2);
     qInfo("training IoU: the prior's threshold %.4f, the calibrated bias %.4f", prior.train_iou, on_train.iou);
