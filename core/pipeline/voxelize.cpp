@@ -29,59 +29,32 @@ MeshIndex::MeshIndex(const TriangleMesh& mesh) : mesh_(mesh) {
   origin_ = lo;
   nx_ = static_cast<int>((hi.x() - lo.x()) / tile_) + 1;
   ny_ = static_cast<int>((hi.y() - lo.y()) / tile_) + 1;
-  std::vector<FaceBall> ball(mesh_.faces.size());
-  std::vector<size_t> tile_of(mesh_.faces.size());
-  tile_begin_.assign(static_cast<size_t>(nx_) * static_cast<size_t>(ny_) + 1, 0);
+  tiles_.assign(static_cast<size_t>(nx_) * ny_, {});
   for (uint32_t f = 0; f < mesh_.faces.size(); ++f) {
     const auto& face = mesh_.faces[f];
     const Eigen::Vector3d a = vertex(mesh_, face[0]), b = vertex(mesh_, face[1]), c = vertex(mesh_, face[2]);
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
-    const Eigen::Vector3f stored = centroid.cast<float>();
-    // The radius is measured from the stored (float) centroid and rounded up
-    // by a millimetre, so the ball holds the face whatever the rounding.
-    double radius = 0;
-    for (const auto* p : {&a, &b, &c}) radius = std::max(radius, (*p - stored.cast<double>()).norm());
-    ball[f] = {stored.x(), stored.y(), stored.z(), static_cast<float>(radius + 1e-3)};
-    max_extent_ = std::max(max_extent_, static_cast<double>(ball[f].radius));
+    for (const auto* p : {&a, &b, &c}) max_extent_ = std::max(max_extent_, (p->head<2>() - centroid.head<2>()).norm());
     const int tx = std::clamp(static_cast<int>((centroid.x() - origin_.x()) / tile_), 0, nx_ - 1);
     const int ty = std::clamp(static_cast<int>((centroid.y() - origin_.y()) / tile_), 0, ny_ - 1);
-    tile_of[f] = static_cast<size_t>(ty) * static_cast<size_t>(nx_) + static_cast<size_t>(tx);
-    ++tile_begin_[tile_of[f] + 1];
-  }
-  // Counting sort by tile: stable, so faces stay in ascending order within a tile.
-  for (size_t t = 1; t < tile_begin_.size(); ++t) tile_begin_[t] += tile_begin_[t - 1];
-  faces_.resize(mesh_.faces.size());
-  balls_.resize(mesh_.faces.size());
-  std::vector<size_t> next(tile_begin_.begin(), tile_begin_.end() - 1);
-  for (uint32_t f = 0; f < mesh_.faces.size(); ++f) {
-    const size_t slot = next[tile_of[f]]++;
-    faces_[slot] = f;
-    balls_[slot] = ball[f];
+    tiles_[static_cast<size_t>(ty) * nx_ + tx].push_back(f);
   }
 }
 
-std::vector<uint32_t> MeshIndex::faces_near(const Eigen::Isometry3d& ego_from_world, const GridSpec& g) const {
-  std::vector<uint32_t> near;
-  if (faces_.empty()) return near;
-  const auto [lo_in, hi_in] = grid_footprint(ego_from_world, g);
+std::vector<uint32_t> MeshIndex::faces_in(const Eigen::Vector2d& lo_in, const Eigen::Vector2d& hi_in) const {
+  std::vector<uint32_t> faces;
+  if (tiles_.empty()) return faces;
   const Eigen::Vector2d lo = lo_in - Eigen::Vector2d::Constant(max_extent_), hi = hi_in + Eigen::Vector2d::Constant(max_extent_);
   const int x0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / tile_)));
   const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() - origin_.x()) / tile_)));
   const int y0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / tile_)));
   const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() - origin_.y()) / tile_)));
-  if (x0 > x1 || y0 > y1) return near;
-  const Eigen::Vector3d box_lo = g.min, box_hi = g.max();
-  for (int ty = y0; ty <= y1; ++ty) {
-    const size_t row = static_cast<size_t>(ty) * static_cast<size_t>(nx_);
-    for (size_t n = tile_begin_[row + static_cast<size_t>(x0)]; n < tile_begin_[row + static_cast<size_t>(x1) + 1]; ++n) {
-      const FaceBall& b = balls_[n];
-      const Eigen::Vector3d c = ego_from_world * Eigen::Vector3d(b.x, b.y, b.z);
-      const Eigen::Vector3d r = Eigen::Vector3d::Constant(b.radius);
-      // A ball that reaches the box lies within its radius of every slab.
-      if (((c - box_lo).array() >= -r.array()).all() && ((box_hi - c).array() >= -r.array()).all()) near.push_back(faces_[n]);
+  for (int ty = y0; ty <= y1; ++ty)
+    for (int tx = x0; tx <= x1; ++tx) {
+      const auto& tile = tiles_[static_cast<size_t>(ty) * nx_ + tx];
+      faces.insert(faces.end(), tile.begin(), tile.end());
     }
-  }
-  return near;
+  return faces;
 }
 
 PointTileIndex::PointTileIndex(const std::vector<Eigen::Vector3f>& world_points) {
@@ -160,7 +133,8 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> grid_footprint(const Eigen::Isometry
 void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_world, const GridSpec& g, VoxelizeMode mode,
                    std::vector<uint8_t>& occupied) {
   occupied.assign(g.voxel_count(), 0);
-  const std::vector<uint32_t> faces = index.faces_near(ego_from_world, g);
+  const auto [lo, hi] = grid_footprint(ego_from_world, g);
+  const std::vector<uint32_t> faces = index.faces_in(lo, hi);
   const TriangleMesh& mesh = index.mesh();
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.voxel_size);
   tbb::parallel_for(size_t{0}, faces.size(), [&](size_t n) {

@@ -13,29 +13,21 @@
 
 namespace wildocc {
 
-// Faces bucketed by the 4 m xy tile of their centroid, each with the ball
-// around its centroid that holds it, so a scan touches only the faces near its
-// grid and rejects most of the rest with one transform instead of three.
+// Faces bucketed by the 4 m xy tile of their centroid, so a scan touches only
+// the faces near its grid.
 class MeshIndex {
  public:
   explicit MeshIndex(const TriangleMesh& mesh);
   const TriangleMesh& mesh() const { return mesh_; }
-  // Every face that may touch the grid placed by ego_from_world: those whose
-  // ball reaches into the grid's box (a superset of the faces that touch it),
-  // in ascending order within each tile.
-  std::vector<uint32_t> faces_near(const Eigen::Isometry3d& ego_from_world, const GridSpec& grid) const;
+  // Faces whose centroid lies in the xy box grown by the largest face extent.
+  std::vector<uint32_t> faces_in(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
 
  private:
-  struct FaceBall {
-    float x, y, z, radius;  // centroid (world frame) and the farthest vertex's distance, rounded up
-  };
   TriangleMesh mesh_;
-  double tile_ = 4.0, max_extent_ = 0;  // max_extent_: the largest ball radius
+  double tile_ = 4.0, max_extent_ = 0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   int nx_ = 0, ny_ = 0;
-  std::vector<size_t> tile_begin_;  // nx·ny + 1 offsets into faces_ and balls_
-  std::vector<uint32_t> faces_;     // sorted by tile, ascending within one
-  std::vector<FaceBall> balls_;     // faces_[n]'s ball
+  std::vector<std::vector<uint32_t>> tiles_;
 };
 
 // Points bucketed by the 4 m xy tile they lie in, so a scan touches only the

@@ -1,6 +1,6 @@
 // Stage 5, the mesh and the points into a scan's grid: exact triangle-box
 // rasterization, the vertex binning kept for parity, the points that occupy
-// their voxels, and the culling that spares a scan the faces far from its grid.
+// their voxels.
 #include <QtTest/QtTest>
 
 #include <algorithm>
@@ -91,11 +91,12 @@ class TestVoxelize : public QObject {
     QCOMPARE(int(faces[g.linear_index(0, 0, 4)]), 0);  // the layer below stays empty
   }
 
-  // MeshIndex::faces_near rejects a face with one transform when the ball
-  // around its centroid misses the grid. Triangles of every size around a
-  // tilted grid, many straddling its faces and corners: what voxelize_mesh
-  // marks must be what testing every face against every voxel marks.
-  void culling_far_faces_loses_no_voxel() {
+  // Triangles of every size around a tilted grid, many straddling its faces
+  // and corners: what voxelize_mesh marks (the faces near the grid's
+  // footprint, each tested on the voxels of its bounding box, a face inside
+  // one voxel marking it at once) must be what testing every face against
+  // every voxel marks.
+  void voxelize_marks_what_testing_every_face_on_every_voxel_marks() {
     const GridSpec g = small_grid();  // 20 x 20 x 10 voxels
     const Eigen::Isometry3d world_from_ego = Eigen::Translation3d(37.5, -12.25, 3) *
                                              Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()) *
@@ -134,10 +135,8 @@ class TestVoxelize : public QObject {
       touching += touches;
     }
     const MeshIndex index(mesh);
-    const size_t near = index.faces_near(ego_from_world, g).size();
-    qInfo("%zu faces, %zu touch the grid, %zu kept as near", mesh.faces.size(), touching, near);
-    QVERIFY(near >= touching);
-    QVERIFY(near < mesh.faces.size() * 9 / 10);  // the culling did reject faces
+    qInfo("%zu faces, %zu touch the grid", mesh.faces.size(), touching);
+    QVERIFY(touching > 100 && touching < mesh.faces.size());  // some lie wholly outside
     std::vector<uint8_t> voxelized;
     voxelize_mesh(index, ego_from_world, g, VoxelizeMode::Faces, voxelized);
     QVERIFY(marked_voxels(every_face).size() > 1000);
