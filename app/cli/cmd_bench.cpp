@@ -65,6 +65,7 @@ struct AccuracyOptions {
   std::vector<int> windows{80, 200, 400};
   std::vector<std::string> settings{"paper", "single", "size"};
   double cell_ground = 0.15, cell_non_ground = 0.08, tile = 0;
+  std::vector<std::filesystem::path> configs;  // more rows: generate config files
   std::optional<std::filesystem::path> table;
 };
 
@@ -103,6 +104,7 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
     }
     chosen.push_back(row);
   }
+  for (const auto& file : o.configs) chosen.push_back({"config " + file.filename().string(), GtConfig::from_yaml_file(file)});
   return chosen;
 }
 
@@ -205,6 +207,8 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--cell-non-ground", a->cell_non_ground, "its finest non-ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--tile", a->tile, "the by-size setting in XY tiles of this side, metres (0: one mesh each)")->check(CLI::Range(0.0, 100000.0))->capture_default_str();
+  accuracy->add_option("--config", a->configs, "more rows: generate config files (e.g. resources/configs/generate-by-size.yaml), each a row named by its file")
+      ->check(CLI::ExistingFile);
   accuracy->add_option("--table", a->table, "also write the table (markdown) to this file");
   accuracy->callback([a] { run_accuracy(*a); });
 }

@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <future>
+#include <map>
 #include <mutex>
 #include <unordered_set>
 #include <nlohmann/json.hpp>
@@ -127,18 +129,23 @@ class ReadAheadProgress final : public Progress {
 // Coarse ground + fine non-ground meshes, or one whole-scene mesh.
 // `normals`: one per cloud point (range image), or empty (k-NN per mesh).
 TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
-                                const GtConfig& c, double cap, WindowReport& report, const fs::path& intermediate) {
+                                const GtConfig& c, const std::vector<double>& thin_by_raw_id,
+                                const std::vector<int>& own_mesh_of_raw_id, double cap,
+                                WindowReport& report, const fs::path& intermediate) {
   struct Part {
     std::vector<Eigen::Vector3f> points, origins, normals;
   };
-  // want: 1 ground, 0 non-ground, −1 all; surface_thin > 0 keeps the first
-  // point (in the window's order: deterministic) of each cell of that size.
-  auto split = [&](int want, double surface_thin) {
+  // The points of one mesh (`takes`); surface_thin > 0 keeps the first point
+  // (in the window's order: deterministic) of each cell of that size, or of
+  // its class's size (surface_thin_classes): each size its own cells.
+  auto split = [&](const std::function<bool(size_t)>& takes, double surface_thin) {
     Part part;
-    std::unordered_set<uint64_t> cells;
+    std::map<double, std::unordered_set<uint64_t>> cells_of_size;
     for (size_t i = 0; i < cloud.size(); ++i)
-      if (want < 0 || cloud.ground[i] == want) {
-        if (surface_thin > 0 && !cells.insert(thinning_cell(cloud.points[i], surface_thin)).second) continue;
+      if (takes(i)) {
+        const double own = thin_by_raw_id.empty() ? -1.0 : thin_by_raw_id[cloud.labels[i]];
+        const double thin = own >= 0 ? own : surface_thin;
+        if (thin > 0 && !cells_of_size[thin].insert(thinning_cell(cloud.points[i], thin)).second) continue;
         part.points.push_back(cloud.points[i]);
         part.origins.push_back(cloud.sensor_origin(i));
         if (!normals.empty()) part.normals.push_back(normals[i]);
@@ -172,32 +179,52 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
   const int processes = static_cast<int>(std::min<size_t>(
       static_cast<size_t>(thread_budget()), tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
   struct Mesh {
-    int want;  // 1 ground, 0 non-ground, −1 all
+    std::function<bool(size_t)> takes;  // which of the window's points
     int depth;
     double cell, distance, surface_thin, tile;
     std::string name;
+    double density_quantile;
   };
   std::vector<Mesh> meshes;
   if (c.mode == ReconstructionMode::Single) {
-    meshes.push_back({-1, c.depth_single, c.cell_single, c.trim_distance_non_ground, c.surface_thin_non_ground, c.tile, "scene"});
+    meshes.push_back({[](size_t) { return true; }, c.depth_single, c.cell_single, c.trim_distance_non_ground,
+                      c.surface_thin_non_ground, c.tile, "scene", c.trim_density_quantile});
   } else {
     if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
-    meshes.push_back({1, c.depth_ground, c.cell_ground, c.trim_distance_ground, c.surface_thin_ground, c.tile, "ground"});
-    if (report.non_ground_points >= 50)
-      meshes.push_back({0, c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground,
-                        c.tile_non_ground > 0 ? c.tile_non_ground : c.tile, "non_ground"});
+    meshes.push_back({[&](size_t i) { return cloud.ground[i] == 1; }, c.depth_ground, c.cell_ground, c.trim_distance_ground,
+                      c.surface_thin_ground, c.tile, "ground", c.trim_density_quantile});
+    const double non_ground_tile = c.tile_non_ground > 0 ? c.tile_non_ground : c.tile;
+    // own_mesh_classes: each such class's points are a non-ground mesh of
+    // their own, the rest of the non-ground another.
+    auto own_class = [&](size_t i) { return !own_mesh_of_raw_id.empty() && own_mesh_of_raw_id[cloud.labels[i]] >= 0; };
+    meshes.push_back({[&](size_t i) { return cloud.ground[i] == 0 && !own_class(i); }, c.depth_non_ground, c.cell_non_ground,
+                      c.trim_distance_non_ground, c.surface_thin_non_ground, non_ground_tile, "non_ground",
+                      c.non_ground_density_quantile()});
+    for (size_t k = 0; k < c.own_mesh_classes.size(); ++k)
+      meshes.push_back({[&, k](size_t i) { return cloud.ground[i] == 0 && own_mesh_of_raw_id[cloud.labels[i]] == static_cast<int>(k); },
+                        c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground,
+                        non_ground_tile, "non_ground_" + c.own_mesh_classes[k], c.trim_density_quantile});
   }
   std::vector<Part> parts;
   std::vector<SurfaceJob> jobs;
-  parts.reserve(meshes.size());
-  for (const Mesh& m : meshes) {
-    parts.push_back(split(m.want, m.surface_thin));
+  std::vector<Mesh> solved;  // the meshes with enough points to solve
+  for (Mesh& m : meshes) {
+    // The ground and scene meshes are always solved; a non-ground one when 50
+    // of the window's points (before the surface thinning) are its.
+    const bool always = m.name == "ground" || m.name == "scene";
+    size_t taken = 0;
+    for (size_t i = 0; i < cloud.size() && !always && taken < 50; ++i) taken += m.takes(i);
+    if (!always && taken < 50) continue;
+    parts.push_back(split(m.takes, m.surface_thin));
     report.surface_points[m.name] = parts.back().points.size();
+    solved.push_back(std::move(m));
   }
+  meshes = std::move(solved);
   for (size_t n = 0; n < meshes.size(); ++n) {
     const Mesh& m = meshes[n];
     jobs.push_back({parts[n].points, parts[n].origins, settings(m.depth, m.cell, m.distance, m.tile), m.name,
                     normals.empty() ? nullptr : &parts[n].normals});
+    jobs.back().settings.density_quantile = m.density_quantile;
   }
   std::vector<SurfaceResult> surfaces = reconstruct_surfaces(jobs, processes);
   TriangleMesh mesh;
@@ -342,6 +369,10 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   const ScanPlan plan = plan_scans(seq, out, hash, range, frames, scope.on_change, in_scope);
   const auto recorded_windows = previous_windows(out);
   const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
+  const std::vector<double> thin_by_raw_id =
+      c.surface_thin_classes.empty() ? std::vector<double>() : c.surface_thin_by_raw_id(seq.ontology());
+  const std::vector<int> own_mesh_of_raw_id =
+      c.own_mesh_classes.empty() ? std::vector<int>() : c.own_mesh_by_raw_id(seq.ontology());
   GenerateReport report;
   report.scans_kept_edited = plan.kept_edited;
   report.scans_rewritten_other_config = plan.other_config;
@@ -395,7 +426,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       normals = window_range_normals(seq, cloud);
       w.seconds["normals"] = since(t);  // the k-NN fallback adds to it
     }
-    const MeshIndex mesh(reconstruct_window(cloud, normals, c, cap, w, intermediate));
+    const MeshIndex mesh(reconstruct_window(cloud, normals, c, thin_by_raw_id, own_mesh_of_raw_id, cap, w, intermediate));
     w.faces = mesh.mesh().faces.size();
     const PointTileIndex occupying(points_that_occupy(cloud, c.occupy_points));
     t = Clock::now();

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -41,6 +42,8 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("thin_non_ground", c.thin_non_ground);
     get("surface_thin_ground", c.surface_thin_ground);
     get("surface_thin_non_ground", c.surface_thin_non_ground);
+    get("surface_thin_classes", c.surface_thin_classes);
+    get("own_mesh_classes", c.own_mesh_classes);
     get("crop_margin", c.crop_margin);
     get("normal_k", c.normal_k);
     get("normals", c.normals);
@@ -58,6 +61,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("trim_distance_ground", c.trim_distance_ground);
     get("trim_distance_non_ground", c.trim_distance_non_ground);
     get("trim_density_quantile", c.trim_density_quantile);
+    get("trim_density_quantile_non_ground", c.trim_density_quantile_non_ground);
     get("min_piece_faces", c.min_piece_faces);
     if (y["voxelize"]) c.voxelize = y["voxelize"].as<std::string>() == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
     if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
@@ -88,8 +92,11 @@ void GtConfig::check() const {
     require(std::isfinite(d) && d >= 0, "trim distances, crop_margin and memory_cap_gb must be finite and not negative");
   for (double cell : {cell_ground, cell_non_ground, cell_single})
     require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
+  auto thin_ok = [](double thin) { return std::isfinite(thin) && (thin == 0 || (thin >= 0.01 && thin <= 10)); };
   for (double thin : {surface_thin_ground, surface_thin_non_ground})
-    require(std::isfinite(thin) && (thin == 0 || (thin >= 0.01 && thin <= 10)), "surface_thin_* must be 0 (no further thinning) or 0.01–10 m");
+    require(thin_ok(thin), "surface_thin_* must be 0 (no further thinning) or 0.01–10 m");
+  for (const auto& [name, thin] : surface_thin_classes)
+    require(thin_ok(thin), "surface_thin_classes: " + name + " must be 0 (no further thinning) or 0.01–10 m");
   for (double side : {tile, tile_non_ground})
     require(std::isfinite(side) && (side == 0 || side >= 1), "tile and tile_non_ground must be 0 (no tiles) or at least 1 m");
   require(std::isfinite(tile_margin) && tile_margin >= 0 && tile_margin <= 100, "tile_margin must be 0–100 m");
@@ -97,6 +104,8 @@ void GtConfig::check() const {
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
           "occupy_points must be none, non_ground or all");
   require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
+  require(trim_density_quantile_non_ground == -1 || (trim_density_quantile_non_ground >= 0 && trim_density_quantile_non_ground <= 1),
+          "trim_density_quantile_non_ground must be -1 (as trim_density_quantile) or within [0, 1]");
   require(min_piece_faces >= 0 && min_piece_faces <= 1000000, "min_piece_faces must be 0 (keep every piece) to 1000000");
 }
 
@@ -126,6 +135,9 @@ std::string GtConfig::to_json() const {
   if (occupy_points != "none") j["occupy_points"] = occupy_points;
   if (surface_thin_ground > 0) j["surface_thin_ground"] = surface_thin_ground;
   if (surface_thin_non_ground > 0) j["surface_thin_non_ground"] = surface_thin_non_ground;
+  if (!surface_thin_classes.empty()) j["surface_thin_classes"] = surface_thin_classes;
+  if (!own_mesh_classes.empty()) j["own_mesh_classes"] = own_mesh_classes;
+  if (trim_density_quantile_non_ground >= 0) j["trim_density_quantile_non_ground"] = trim_density_quantile_non_ground;
   if (normals != "knn") j["normals"] = normals;
   if (min_piece_faces > 1) j["min_piece_faces"] = min_piece_faces;
   if (tile > 0) j["tile"] = tile;
@@ -148,6 +160,30 @@ std::vector<uint16_t> GtConfig::ground_raw_ids(const Ontology& ontology) const {
     ids.push_back(cls->id);
   }
   return ids;
+}
+
+std::vector<double> GtConfig::surface_thin_by_raw_id(const Ontology& ontology) const {
+  std::vector<double> cells(65536, -1.0);
+  for (const auto& [name, thin] : surface_thin_classes) {
+    const RawClass* cls = ontology.find_raw(name);
+    if (!cls) throw Error("surface_thin_classes: class '" + name + "' is not in ontology " + ontology.name());
+    cells[cls->id] = thin;
+  }
+  return cells;
+}
+
+std::vector<int> GtConfig::own_mesh_by_raw_id(const Ontology& ontology) const {
+  std::vector<int> mesh_of(65536, -1);
+  for (size_t k = 0; k < own_mesh_classes.size(); ++k) {
+    const std::string& name = own_mesh_classes[k];
+    const RawClass* cls = ontology.find_raw(name);
+    if (!cls) throw Error("own_mesh_classes: class '" + name + "' is not in ontology " + ontology.name());
+    if (std::find(ground_classes.begin(), ground_classes.end(), name) != ground_classes.end())
+      throw Error("own_mesh_classes: '" + name + "' is a ground class");
+    if (mesh_of[cls->id] >= 0) throw Error("own_mesh_classes: '" + name + "' is named twice");
+    mesh_of[cls->id] = static_cast<int>(k);
+  }
+  return mesh_of;
 }
 
 }  // namespace wildocc

@@ -3,6 +3,7 @@
 // the CLI flags, the config file and the manifest all come from this struct.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,14 @@ struct GtConfig {
   // fifth of the points to fit normals to (docs/ground-truth-pipeline.md,
   // "Surface thinning"); 0.16 lost geometry IoU on 80-scan windows.
   double surface_thin_ground = 0, surface_thin_non_ground = 0.12;
+  // Raw class name → its own surface-thinning cell (metres, 0: no further
+  // thinning), instead of the two above for points of that class. (In the
+  // JSON only when set.)
+  std::map<std::string, double> surface_thin_classes;
+  // Raw non-ground classes whose points make a Poisson mesh of their own
+  // (non-ground settings, its own density trimming), apart from the rest of
+  // the non-ground. (In the JSON only when set.)
+  std::vector<std::string> own_mesh_classes;
   double crop_margin = 2.0;               // beyond the window's grids, metres
   int normal_k = 50;                      // MEASURED.md: k = 20 leaves 21 % of ground normals > 30° off
   // knn: the plane through each point's normal_k nearest window points;
@@ -65,6 +74,14 @@ struct GtConfig {
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;
+  // ≥ 0: the quantile for the non-ground mesh (what own_mesh_classes leaves
+  // of it), instead of trim_density_quantile; −1: that one. With trees in a
+  // mesh of their own, 0.5 trimmed the rest's Poisson skin best (docs/ground-
+  // truth-pipeline.md, "Trees in a mesh of their own"). (In the JSON when set.)
+  double trim_density_quantile_non_ground = -1;
+  double non_ground_density_quantile() const {
+    return trim_density_quantile_non_ground >= 0 ? trim_density_quantile_non_ground : trim_density_quantile;
+  }
   // > 1: after trimming, pieces of a mesh with fewer faces than this (faces
   // joined through edges, mesh_components.h) are dropped; 0: every piece kept.
   // 50 scored above keeping them at 80, 200 and 400 scans on three worlds
@@ -86,6 +103,14 @@ struct GtConfig {
   // Throws Error for a value outside what the pipeline accepts.
   void check() const;
   std::vector<uint16_t> ground_raw_ids(const Ontology& ontology) const;
+  // The surface_thin_classes cell of each raw id (65,536 entries), −1 where
+  // the mesh's own surface_thin_* applies. Throws Error for a name the
+  // ontology does not hold.
+  std::vector<double> surface_thin_by_raw_id(const Ontology& ontology) const;
+  // Per raw id (65,536 entries), the index in own_mesh_classes of its class,
+  // −1 for the others. Throws Error for a name the ontology does not hold or
+  // a ground class.
+  std::vector<int> own_mesh_by_raw_id(const Ontology& ontology) const;
 };
 
 std::string mode_name(ReconstructionMode mode);
