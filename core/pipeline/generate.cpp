@@ -152,8 +152,8 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
       }
     return part;
   };
-  auto settings = [&](int depth, double cell, double distance, double tile) {
-    return PoissonSettings{depth, c.normal_k, c.trim, distance, c.trim_density_quantile, cap, cell, tile, c.tile_margin};
+  auto settings = [&](int depth, double cell, double distance, double tile, double density_quantile) {
+    return PoissonSettings{depth, c.normal_k, c.trim, distance, density_quantile, cap, cell, tile, c.tile_margin};
   };
   // Reports a reconstructed mesh and drops its small pieces (min_piece_faces).
   auto finish = [&](SurfaceResult r, const std::string& name) {
@@ -209,12 +209,13 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
   std::vector<SurfaceJob> jobs;
   std::vector<Mesh> solved;  // the meshes with enough points to solve
   for (Mesh& m : meshes) {
-    // The ground and scene meshes are always solved; a non-ground one when 50
-    // of the window's points (before the surface thinning) are its.
+    // The ground and scene meshes are always solved; a non-ground one when
+    // kFewestSurfacePoints of the window's points (before the surface
+    // thinning) are its.
     const bool always = m.name == "ground" || m.name == "scene";
     size_t taken = 0;
-    for (size_t i = 0; i < cloud.size() && !always && taken < 50; ++i) taken += m.takes(i);
-    if (!always && taken < 50) continue;
+    for (size_t i = 0; i < cloud.size() && !always && taken < kFewestSurfacePoints; ++i) taken += m.takes(i);
+    if (!always && taken < kFewestSurfacePoints) continue;
     parts.push_back(split(m.takes, m.surface_thin));
     report.surface_points[m.name] = parts.back().points.size();
     solved.push_back(std::move(m));
@@ -222,9 +223,8 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
   meshes = std::move(solved);
   for (size_t n = 0; n < meshes.size(); ++n) {
     const Mesh& m = meshes[n];
-    jobs.push_back({parts[n].points, parts[n].origins, settings(m.depth, m.cell, m.distance, m.tile), m.name,
-                    normals.empty() ? nullptr : &parts[n].normals});
-    jobs.back().settings.density_quantile = m.density_quantile;
+    jobs.push_back({parts[n].points, parts[n].origins, settings(m.depth, m.cell, m.distance, m.tile, m.density_quantile),
+                    m.name, normals.empty() ? nullptr : &parts[n].normals});
   }
   std::vector<SurfaceResult> surfaces = reconstruct_surfaces(jobs, processes);
   TriangleMesh mesh;

@@ -132,8 +132,6 @@ open3d::geometry::PointCloud oriented_cloud(const std::vector<Eigen::Vector3f>& 
   return cloud;
 }
 
-// Fewer points than this make no surface worth solving: refused for a mesh, skipped for a tile.
-constexpr size_t kFewestSurfacePoints = 50;
 
 void check_enough_points(size_t count, const std::string& what) {
   if (count < kFewestSurfacePoints)

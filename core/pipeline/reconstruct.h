@@ -66,6 +66,10 @@ SurfaceResult reconstruct_tiled(const std::vector<Eigen::Vector3f>& points, cons
                                 const std::vector<Eigen::Vector3f>* normals = nullptr);
 
 // One reconstruction's input, for reconstruct_surfaces.
+// Fewer points than this make no surface worth solving: refused for a mesh,
+// skipped for a tile, and a non-ground mesh of fewer is not attempted.
+inline constexpr size_t kFewestSurfacePoints = 50;
+
 struct SurfaceJob {
   const std::vector<Eigen::Vector3f>& points;
   const std::vector<Eigen::Vector3f>& origins;
