@@ -191,17 +191,20 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
                       c.surface_thin_non_ground, c.tile, "scene", c.trim_density_quantile});
   } else {
     if (report.ground_points == 0) throw Error("the window has no ground points (classes: see ground_classes)");
-    meshes.push_back({[&](size_t i) { return cloud.ground[i] == 1; }, c.depth_ground, c.cell_ground, c.trim_distance_ground,
+    meshes.push_back({[&cloud](size_t i) { return cloud.ground[i] == 1; }, c.depth_ground, c.cell_ground, c.trim_distance_ground,
                       c.surface_thin_ground, c.tile, "ground", c.trim_density_quantile});
     const double non_ground_tile = c.tile_non_ground > 0 ? c.tile_non_ground : c.tile;
     // own_mesh_classes: each such class's points are a non-ground mesh of
-    // their own, the rest of the non-ground another.
-    auto own_class = [&](size_t i) { return !own_mesh_of_raw_id.empty() && own_mesh_of_raw_id[cloud.labels[i]] >= 0; };
-    meshes.push_back({[&](size_t i) { return cloud.ground[i] == 0 && !own_class(i); }, c.depth_non_ground, c.cell_non_ground,
+    // their own, the rest of the non-ground another. (The predicates run
+    // after this block: they capture only what outlives it.)
+    const auto in_own_mesh = [&cloud, &own_mesh_of_raw_id](size_t i) {
+      return !own_mesh_of_raw_id.empty() && own_mesh_of_raw_id[cloud.labels[i]] >= 0;
+    };
+    meshes.push_back({[&cloud, in_own_mesh](size_t i) { return cloud.ground[i] == 0 && !in_own_mesh(i); }, c.depth_non_ground, c.cell_non_ground,
                       c.trim_distance_non_ground, c.surface_thin_non_ground, non_ground_tile, "non_ground",
                       c.non_ground_density_quantile()});
     for (size_t k = 0; k < c.own_mesh_classes.size(); ++k)
-      meshes.push_back({[&, k](size_t i) { return cloud.ground[i] == 0 && own_mesh_of_raw_id[cloud.labels[i]] == static_cast<int>(k); },
+      meshes.push_back({[&cloud, &own_mesh_of_raw_id, k](size_t i) { return cloud.ground[i] == 0 && own_mesh_of_raw_id[cloud.labels[i]] == static_cast<int>(k); },
                         c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground,
                         non_ground_tile, "non_ground_" + c.own_mesh_classes[k], c.trim_density_quantile});
   }
