@@ -36,17 +36,19 @@ void run_generate(const BenchOptions& o) {
   }
   GtConfig config;
   if (o.mode) config.mode = parse_mode(*o.mode);
-  if (o.depth_ground) config.depth_ground = *o.depth_ground;
-  if (o.depth_non_ground) config.depth_non_ground = *o.depth_non_ground;
+  if (o.depth_ground) config.depth_ground = *o.depth_ground, config.cell_ground = 0;
+  if (o.depth_non_ground) config.depth_non_ground = *o.depth_non_ground, config.cell_non_ground = 0;
   const std::filesystem::path out = o.work / ("gt-" + config.hash());
   std::filesystem::remove_all(out);  // a benchmark measures a cold run, not a resumed one
   const Sequence seq = Sequence::open(sequence);
   const GenerateReport r = generate_ground_truth(seq, out, config, progress);
-  std::printf("\nwildocc generate on %zu synthetic scans (%s, ground depth %d, non-ground depth %d, window %d)\n", seq.size(),
-              mode_name(config.mode).c_str(), config.depth_ground, config.depth_non_ground, config.window);
+  std::printf("\nwildocc generate on %zu synthetic scans (%s, window %d)\n", seq.size(), mode_name(config.mode).c_str(),
+              config.window);
   for (const auto& w : r.windows) {
     std::printf("window %zu-%zu: %zu points kept of %zu, %zu faces, peak RSS %.2f GB\n", w.first, w.last - 1, w.points,
                 w.raw_points, w.faces, w.peak_rss_gb);
+    for (const auto& [mesh, depth] : w.depths)
+      std::printf("  %-22s depth %d, finest cell %.3f m\n", mesh.c_str(), depth.first, depth.second);
     double total = 0;
     for (const auto& [stage, seconds] : w.seconds) {
       std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
@@ -76,7 +78,7 @@ struct AccuracySetting {
 
 std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   // The paper's pipeline as published: no point occupies a voxel by itself.
-  GtConfig published;
+  GtConfig published = GtConfig::paper_depths();
   published.occupy_points = "none";
   published.surface_thin_non_ground = 0;  // every aggregated point into Poisson
   AccuracySetting paper{"c2f, depth 8 / 10 (paper preset)", published};
@@ -94,7 +96,7 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   for (const std::string& name : o.settings) {
     const std::string base = name.substr(0, name.find('+'));
     if (name == "default") {  // what `wildocc generate` runs with no flags
-      chosen.push_back({"default (c2f 8 / 10, surface thinning 0.12 m, + points)", GtConfig{}});
+      chosen.push_back({"default (c2f, cell 0.15 / 0.08 m, trees their own mesh, + points)", GtConfig{}});
       continue;
     }
     AccuracySetting row = base == "paper" ? paper : base == "single" ? single : by_size;
@@ -187,8 +189,8 @@ void add_bench(CLI::App& app) {
   generate->add_option("--work", o->work, "working folder (the synthetic sequence is kept for reruns)")->capture_default_str();
   generate->add_option("--scans", o->scans, "scans of the synthetic sequence")->capture_default_str();
   generate->add_option("--mode", o->mode, "c2f or single")->check(CLI::IsMember({"c2f", "single"}));
-  generate->add_option("--depth-ground", o->depth_ground, "Poisson depth of the ground mesh");
-  generate->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the non-ground mesh");
+  generate->add_option("--depth-ground", o->depth_ground, "Poisson depth of the ground mesh (instead of the default cell size)");
+  generate->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the non-ground meshes (instead of the default cell size)");
   generate->callback([o] { run_generate(*o); });
   auto a = std::make_shared<AccuracyOptions>();
   auto* accuracy = bench->add_subcommand(
@@ -207,7 +209,7 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--cell-ground", a->cell_ground, "the by-size setting's finest ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--cell-non-ground", a->cell_non_ground, "its finest non-ground cell, metres")->check(CLI::Range(0.001, 10.0))->capture_default_str();
   accuracy->add_option("--tile", a->tile, "the by-size setting in XY tiles of this side, metres (0: one mesh each)")->check(CLI::Range(0.0, 100000.0))->capture_default_str();
-  accuracy->add_option("--config", a->configs, "more rows: generate config files (e.g. resources/configs/generate-by-size.yaml), each a row named by its file")
+  accuracy->add_option("--config", a->configs, "more rows: generate config files (e.g. resources/configs/generate-paper-depths.yaml), each a row named by its file")
       ->check(CLI::ExistingFile);
   accuracy->add_option("--table", a->table, "also write the table (markdown) to this file");
   accuracy->callback([a] { run_accuracy(*a); });

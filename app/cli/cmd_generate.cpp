@@ -43,9 +43,10 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.voxelize) c.voxelize = *o.voxelize == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
   if (o.k) c.k = *o.k;
   if (o.window) c.window = *o.window;
-  if (o.depth_ground) c.depth_ground = *o.depth_ground;
-  if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground;
-  if (o.depth_single) c.depth_single = *o.depth_single;
+  // A depth asked for is the depth used, unless its cell is given too.
+  if (o.depth_ground) c.depth_ground = *o.depth_ground, c.cell_ground = 0;
+  if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground, c.cell_non_ground = 0;
+  if (o.depth_single) c.depth_single = *o.depth_single, c.cell_single = 0;
   if (o.cell_ground) c.cell_ground = *o.cell_ground;
   if (o.cell_non_ground) c.cell_non_ground = *o.cell_non_ground;
   if (o.cell_single) c.cell_single = *o.cell_single;
@@ -221,20 +222,20 @@ void add_generate(CLI::App& app, int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--calib-root", o->calib_roots, "also look for calibration in DIR/<seq>/ (repeatable)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--config", o->config, "pipeline YAML (resources/configs/generate.yaml)")->check(CLI::ExistingFile);
+  cmd->add_option("--config", o->config, "pipeline YAML (resources/configs/generate.yaml: the defaults; generate-paper-depths.yaml: the paper's depths 8 / 10)")->check(CLI::ExistingFile);
   cmd->add_option("--mode", o->mode, "c2f: coarse ground + fine non-ground Poisson; single: one whole-scene Poisson")
       ->check(CLI::IsMember({"c2f", "single"}));
   cmd->add_option("--vote", o->vote, "knn: majority of the k nearest labelled points; nearest: the nearest one; in_voxel: those of the k inside the voxel when 3 or more are")
       ->check(CLI::IsMember({"knn", "nearest", "in_voxel"}));
   cmd->add_option("--k", o->k, "neighbours in the vote (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--window", o->window, "scans reconstructed at once (default 400)")->check(CLI::PositiveNumber);
-  cmd->add_option("--depth-ground", o->depth_ground, "Poisson depth of the coarse ground mesh (default 8)")->check(CLI::Range(4, 14));
-  cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (default 10)")->check(CLI::Range(4, 14));
+  cmd->add_option("--depth-ground", o->depth_ground, "Poisson depth of the coarse ground mesh (the paper: 8; replaces the default --cell-ground)")->check(CLI::Range(4, 14));
+  cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (the paper: 13, measured: 10; replaces the default --cell-non-ground)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-single", o->depth_single, "Poisson depth in single mode (default 10)")->check(CLI::Range(4, 14));
   // Resolution by size: the depth follows the window's extent (docs/ground-truth-pipeline.md).
-  cmd->add_option("--cell-ground", o->cell_ground, "finest Poisson cell of the ground mesh, metres: the depth follows the extent (replaces --depth-ground)")
+  cmd->add_option("--cell-ground", o->cell_ground, "finest Poisson cell of the ground mesh, metres: the depth follows the extent (default 0.15)")
       ->check(CLI::Range(0.001, 10.0));
-  cmd->add_option("--cell-non-ground", o->cell_non_ground, "finest Poisson cell of the non-ground mesh, metres (replaces --depth-non-ground)")
+  cmd->add_option("--cell-non-ground", o->cell_non_ground, "finest Poisson cell of the non-ground meshes, metres (default 0.08)")
       ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--cell-single", o->cell_single, "finest Poisson cell in single mode, metres (replaces --depth-single)")
       ->check(CLI::Range(0.001, 10.0));

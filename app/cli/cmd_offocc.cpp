@@ -51,7 +51,7 @@ struct TrainCli {
   bool no_calibrate = false, resume = false, quiet = false;
   int threads = 0;
   unsigned seed = 1;
-  std::optional<double> class_weight_power;
+  std::optional<double> class_weight_power, depth_step, depth_max;
   size_t max_train = 0, max_val = 0;
 };
 
@@ -67,6 +67,9 @@ void run_train(const TrainCli& o) {
   t.seed = o.seed;
   if (o.class_weight_power) t.config.class_weight_power = *o.class_weight_power;
   if (o.resnet) t.config.resnet_depth = *o.resnet;
+  if (o.depth_step) t.config.depth_step = *o.depth_step;
+  if (o.depth_max) t.config.depth_max = *o.depth_max;
+  t.config = OffoccConfig::from_json(t.config.to_json());  // the checkpoint's own checks: refuse what it would
   if (o.init) t.init = std::filesystem::path(*o.init);
   t.modality = parse_modality(o.modality);
   t.train = sources(o.train, o.labels_format);
@@ -270,6 +273,8 @@ void add_offocc(CLI::App& app) {
   train->add_flag("--no-ego-prior", t->no_ego_prior, "camera: no per-voxel offsets started at the ego prior (ablation)");
   train->add_flag("--no-calibrate", t->no_calibrate,
                   "camera: keep the ego prior's decision threshold, do not choose it again on the training scans after each epoch (ablation)");
+  train->add_option("--depth-step", t->depth_step, "camera: depth bins' width, metres (override the config's)")->check(CLI::Range(0.05, 10.0));
+  train->add_option("--depth-max", t->depth_max, "camera: the last depth bin's far end, metres (override the config's)")->check(CLI::Range(1.0, 500.0));
   train->add_option("--seed", t->seed, "seed of the weights' initialisation and the scan order");
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));

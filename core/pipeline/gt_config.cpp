@@ -28,6 +28,15 @@ VoteMode parse_vote(const std::string& n) {
   throw Error("unknown vote '" + n + "' (knn, nearest, in_voxel)");
 }
 
+GtConfig GtConfig::paper_depths() {
+  GtConfig c;
+  c.cell_ground = c.cell_non_ground = c.cell_single = 0;
+  c.surface_thin_classes.clear();
+  c.own_mesh_classes.clear();
+  c.trim_density_quantile_non_ground = -1;
+  return c;
+}
+
 GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
   GtConfig c;
   try {
@@ -50,6 +59,10 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("depth_ground", c.depth_ground);
     get("depth_non_ground", c.depth_non_ground);
     get("depth_single", c.depth_single);
+    // A depth asked for is the depth used, unless the file names its cell too.
+    if (y["depth_ground"]) c.cell_ground = 0;
+    if (y["depth_non_ground"]) c.cell_non_ground = 0;
+    if (y["depth_single"]) c.cell_single = 0;
     get("cell_ground", c.cell_ground);
     get("cell_non_ground", c.cell_non_ground);
     get("cell_single", c.cell_single);

@@ -35,13 +35,17 @@ struct GtConfig {
   // "Surface thinning"); 0.16 lost geometry IoU on 80-scan windows.
   double surface_thin_ground = 0, surface_thin_non_ground = 0.12;
   // Raw class name → its own surface-thinning cell (metres, 0: no further
-  // thinning), instead of the two above for points of that class. (In the
-  // JSON only when set.)
-  std::map<std::string, double> surface_thin_classes;
+  // thinning), instead of the two above for points of that class. Trees at
+  // 0.16 m: three quarters of the non-ground Poisson input were tree points
+  // (238 k of 317 k, world 101), and their mesh lost nothing measurable for
+  // half the solve (docs/ground-truth-pipeline.md, "Trees in a mesh of their
+  // own"). (In the JSON only when set.)
+  std::map<std::string, double> surface_thin_classes{{"tree", 0.16}};
   // Raw non-ground classes whose points make a Poisson mesh of their own
   // (non-ground settings, its own density trimming), apart from the rest of
-  // the non-ground. (In the JSON only when set.)
-  std::vector<std::string> own_mesh_classes;
+  // the non-ground: with trees apart, the rest can be trimmed harder (below).
+  // (In the JSON only when set.)
+  std::vector<std::string> own_mesh_classes{"tree"};
   double crop_margin = 2.0;               // beyond the window's grids, metres
   int normal_k = 50;                      // MEASURED.md: k = 20 leaves 21 % of ground normals > 30° off
   // knn: the plane through each point's normal_k nearest window points;
@@ -49,15 +53,20 @@ struct GtConfig {
   // image (range_normals.h), k-NN only where that has none. (In the JSON
   // only when not knn.)
   std::string normals = "knn";
-  // Depths and trimming chosen against the synthetic truth (docs/ground-truth-pipeline.md):
-  // non-ground depth 10 scored as depth 13 at a third of the time; density + distance
-  // trimming beat either rule alone. The paper's 13 stays a setting.
+  // The depths used where the cell size below is 0 (paper_depths(), single
+  // mode): non-ground depth 10 scored as depth 13 at a third of the time
+  // (docs/ground-truth-pipeline.md); the paper's 13 stays a setting.
   int depth_ground = 8, depth_non_ground = 10, depth_single = 10;
   // > 0: resolution by size (issue 14): each mesh's depth is chosen from its
   // points' extent so that its finest octree cell is at most this many metres;
-  // 0: the depth above. (Only written to the JSON when set, so the hash of a
+  // 0: the depth above. Cells 0.15 / 0.08 m scored above depths 8 / 10 at
+  // 80, 200 and 400 scans on every world measured, and with the class
+  // settings above reach the issue's 95 / 88 on LiDAR-observed voxels of
+  // unseen worlds at 400 scans (docs/ground-truth-pipeline.md). Naming a
+  // depth in a config file or on the command line without its cell sets the
+  // cell to 0. (Only written to the JSON when set, so the hash of a
   // depth-only config stays what it was.)
-  double cell_ground = 0, cell_non_ground = 0, cell_single = 0;
+  double cell_ground = 0.15, cell_non_ground = 0.08, cell_single = 0;
   // > 0: every mesh is reconstructed in square XY tiles of this side (metres),
   // each with `tile_margin` metres of its neighbours' points (reconstruct.h);
   // 0: one reconstruction per mesh. (In the JSON only when set.)
@@ -78,7 +87,7 @@ struct GtConfig {
   // of it), instead of trim_density_quantile; −1: that one. With trees in a
   // mesh of their own, 0.5 trimmed the rest's Poisson skin best (docs/ground-
   // truth-pipeline.md, "Trees in a mesh of their own"). (In the JSON when set.)
-  double trim_density_quantile_non_ground = -1;
+  double trim_density_quantile_non_ground = 0.5;
   double non_ground_density_quantile() const {
     return trim_density_quantile_non_ground >= 0 ? trim_density_quantile_non_ground : trim_density_quantile;
   }
@@ -95,7 +104,13 @@ struct GtConfig {
   bool save_intermediate = false;
   GridSpec grid;
 
+  // The defaults before resolution by size (issue 14): the paper's depths
+  // 8 / 10, one non-ground mesh, one density quantile; the rest as the
+  // defaults. Its hash is that of the defaults of then (resources/configs/
+  // generate-paper-depths.yaml writes it out).
+  static GtConfig paper_depths();
   // YAML with the same keys as the fields (see resources/configs/generate.yaml).
+  // A depth named without its cell size sets that cell to 0 (the depth is used).
   static GtConfig from_yaml_file(const std::filesystem::path& file);
   std::string to_json() const;
   // Changes whenever a setting that changes the output changes.

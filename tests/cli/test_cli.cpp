@@ -52,6 +52,29 @@ class TestCli : public QObject {
     QVERIFY(std::abs(miou - words[5].toDouble()) < 1e-3);
   }
 
+  // The default Poisson resolution is by cell size; a depth given on the
+  // command line is the depth used, unless its cell is given too.
+  void a_depth_on_the_command_line_replaces_the_default_cell() {
+    const QString world = QString::fromStdString(path("depthworld").string());
+    QCOMPARE(run({"synth", "-q", "--out", world, "--scans", "2", "--columns", "512", "--image-every", "0", "--no-truth"}).code, 0);
+    const auto config_of = [&](const QString& name, const QStringList& flags) {
+      const QString out = QString::fromStdString(path(name.toStdString()).string());
+      const Result r = run(QStringList{"generate", "-q", world + "/00000", "--out", out} + flags);
+      if (r.code != 0) qWarning("%s", qPrintable(r.output));
+      return QJsonDocument::fromJson(QByteArray::fromStdString(test::read_bytes(path(name.toStdString()) / "manifest.json")))
+          .object()["config"].toObject();
+    };
+    const QJsonObject by_size = config_of("by-size", {});
+    QCOMPARE(by_size["cell_ground"].toDouble(), 0.15);
+    QCOMPARE(by_size["cell_non_ground"].toDouble(), 0.08);
+    const QJsonObject depths = config_of("depths", {"--depth-ground", "6", "--depth-non-ground", "7"});
+    QCOMPARE(depths["depth_ground"].toInt(), 6);
+    QVERIFY(!depths.contains("cell_ground") && !depths.contains("cell_non_ground"));
+    const QJsonObject both = config_of("both", {"--depth-ground", "6", "--cell-ground", "0.5"});
+    QCOMPARE(both["cell_ground"].toDouble(), 0.5);
+    QCOMPARE(both["cell_non_ground"].toDouble(), 0.08);
+  }
+
   // Start-up: wildocc itself loads neither LibTorch (its OFFOcc subcommands
   // run in the wildocc-offocc helper) nor OpenCV's imgcodecs (README, Start-up).
   void the_cli_loads_neither_libtorch_nor_imgcodecs() {

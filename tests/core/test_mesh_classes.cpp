@@ -21,7 +21,7 @@ class TestMeshClasses : public QObject {
   fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
   const Ontology& ontology() { return Ontology::default_ontology(); }
   GtConfig fast_config() {
-    GtConfig c;
+    GtConfig c = GtConfig::paper_depths();
     c.depth_ground = 7;
     c.depth_non_ground = 8;
     c.depth_single = 8;
@@ -78,11 +78,6 @@ class TestMeshClasses : public QObject {
       bad.own_mesh_classes = {refused};
       QVERIFY_EXCEPTION_THROWN(bad.own_mesh_by_raw_id(ontology()), Error);
     }
-    const GtConfig preset = GtConfig::from_yaml_file(WILDOCC_RESOURCE_DIR "/configs/generate-by-size.yaml");
-    QCOMPARE(preset.own_mesh_classes, std::vector<std::string>{"tree"});
-    QCOMPARE(preset.surface_thin_classes.at("tree"), 0.16);
-    QCOMPARE(preset.trim_density_quantile_non_ground, 0.5);
-    QCOMPARE(preset.cell_non_ground, 0.08);
   }
 };
 

@@ -152,7 +152,7 @@ class TestMeshPieces : public QObject {
   void generate_drops_small_pieces_and_only_empties_voxels() {
     const fs::path seq_root = test::synthesize_plot(path("world"), 4);
     const Sequence seq = Sequence::open(seq_root);
-    GtConfig c;
+    GtConfig c = GtConfig::paper_depths();
     c.depth_ground = 6;
     c.depth_non_ground = 7;
     c.occupy_points = "none";  // the mesh alone, so its pieces show in the grid

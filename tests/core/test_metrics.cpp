@@ -30,7 +30,7 @@ class TestMetrics : public QObject {
   // A 6-scan plot and its generated grids (coarse depths: the sums matter here).
   void initTestCase() {
     seq_ = test::synthesize_plot(path("world"), 6);
-    GtConfig c;
+    GtConfig c = GtConfig::paper_depths();
     c.depth_ground = 6;
     c.depth_non_ground = 6;
     generate_ground_truth(Sequence::open(seq_), path("gt"), c, quiet_);

@@ -90,7 +90,7 @@ class TestOffocc : public QObject {
     sequence_ = test::synthesize_plot(tmp_.path().toStdString(), 6, 240, 150);
     labels_ = fs::path(tmp_.path().toStdString()) / "generated";
     SilentProgress quiet;
-    GtConfig gt;
+    GtConfig gt = GtConfig::paper_depths();
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
     generate_ground_truth(Sequence::open(sequence_), labels_, gt, quiet);

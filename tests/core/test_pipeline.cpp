@@ -95,7 +95,7 @@ class TestPipeline : public QObject {
   fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
   const Ontology& ontology() { return Ontology::default_ontology(); }
   GtConfig fast_config() {
-    GtConfig c;
+    GtConfig c = GtConfig::paper_depths();
     c.depth_ground = 7;
     c.depth_non_ground = 8;
     c.depth_single = 8;
@@ -222,7 +222,7 @@ class TestPipeline : public QObject {
     QCOMPARE(r.depth, 9);
     QVERIFY(r.cell <= 0.01);
     // A depth-only config keeps its hash; a cell size is a new config.
-    GtConfig c;
+    GtConfig c = GtConfig::paper_depths();
     const std::string before = c.hash();
     c.cell_ground = 0.15;
     QVERIFY(c.hash() != before);
@@ -318,9 +318,21 @@ class TestPipeline : public QObject {
     QVERIFY_EXCEPTION_THROWN(t.check(), Error);
   }
 
-  void the_shipped_config_file_holds_the_defaults() {
+  void the_shipped_config_files_hold_the_defaults_and_the_paper_depths() {
     const GtConfig shipped = GtConfig::from_yaml_file(WILDOCC_RESOURCE_DIR "/configs/generate.yaml");
     QCOMPARE(shipped.to_json(), GtConfig{}.to_json());
+    const GtConfig paper = GtConfig::from_yaml_file(WILDOCC_RESOURCE_DIR "/configs/generate-paper-depths.yaml");
+    QCOMPARE(paper.to_json(), GtConfig::paper_depths().to_json());
+    QVERIFY(paper.hash() != shipped.hash());
+    // A depth named without its cell is the depth used; the other mesh keeps its cell.
+    const fs::path depth_only = path("depth-only.yaml");
+    test::write_bytes(depth_only, "depth_non_ground: 9\n");
+    const GtConfig named = GtConfig::from_yaml_file(depth_only);
+    QCOMPARE(named.cell_non_ground, 0.0);
+    QCOMPARE(named.depth_non_ground, 9);
+    QCOMPARE(named.cell_ground, GtConfig{}.cell_ground);
+    test::write_bytes(depth_only, "depth_non_ground: 9\ncell_non_ground: 0.1\n");
+    QCOMPARE(GtConfig::from_yaml_file(depth_only).cell_non_ground, 0.1);
   }
 
   // Same inputs and config, byte-identical outputs whatever the thread count

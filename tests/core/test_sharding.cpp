@@ -49,7 +49,7 @@ class TestSharding : public QObject {
   const Ontology& ontology() { return Ontology::default_ontology(); }
   // Three windows of four scans; what is written matters here, not how good it is.
   GtConfig config() {
-    GtConfig c;
+    GtConfig c = GtConfig::paper_depths();
     c.window = 4;
     c.depth_ground = 6;
     c.depth_non_ground = 6;

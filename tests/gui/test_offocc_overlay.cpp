@@ -110,7 +110,7 @@ class TestOffoccOverlay : public QObject {
 #else
     const fs::path labels = fs::path(tmp_.path().toStdString()) / "generated";
     SilentProgress quiet;
-    GtConfig gt;
+    GtConfig gt = GtConfig::paper_depths();
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
     generate_ground_truth(Sequence::open(sequence_.toStdString()), labels, gt, quiet);

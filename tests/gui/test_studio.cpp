@@ -32,7 +32,7 @@ class TestStudio : public QObject {
     QSettings().clear();
     sequence_ = QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
     SilentProgress quiet;
-    GtConfig gt;
+    GtConfig gt = GtConfig::paper_depths();
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
     gt.save_intermediate = true;

@@ -54,7 +54,7 @@ class TestStudioFaults : public QObject {
     sequence_ =
         QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
     SilentProgress quiet;
-    GtConfig gt;
+    GtConfig gt = GtConfig::paper_depths();
     gt.depth_ground = 7;
     gt.depth_non_ground = 8;
     generated_ = tmp_.path() + "/generated";
