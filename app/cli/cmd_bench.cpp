@@ -37,7 +37,7 @@ void run_generate(const BenchOptions& o) {
   GtConfig config;
   if (o.mode) config.mode = parse_mode(*o.mode);
   if (o.depth_ground) config.depth_ground = *o.depth_ground, config.cell_ground = 0;
-  if (o.depth_non_ground) config.depth_non_ground = *o.depth_non_ground, config.cell_non_ground = 0;
+  if (o.depth_non_ground) config.depth_non_ground = *o.depth_non_ground, config.cell_non_ground = config.cell_own_mesh = 0;
   const std::filesystem::path out = o.work / ("gt-" + config.hash());
   std::filesystem::remove_all(out);  // a benchmark measures a cold run, not a resumed one
   const Sequence seq = Sequence::open(sequence);
@@ -96,7 +96,7 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   for (const std::string& name : o.settings) {
     const std::string base = name.substr(0, name.find('+'));
     if (name == "default") {  // what `wildocc generate` runs with no flags
-      chosen.push_back({"default (c2f, cell 0.15 / 0.08 m, trees their own mesh, + points)", GtConfig{}});
+      chosen.push_back({"default (c2f, cell 0.15 / 0.08 m, trees their own mesh at 0.12 m, + points)", GtConfig{}});
       continue;
     }
     AccuracySetting row = base == "paper" ? paper : base == "single" ? single : by_size;

@@ -25,7 +25,7 @@ struct GenerateOptions {
   std::optional<std::string> mode, vote, trim, voxelize, occupy_points, normals;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single, min_piece_faces;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
-  std::optional<double> cell_ground, cell_non_ground, cell_single, tile, tile_margin, tile_non_ground;
+  std::optional<double> cell_ground, cell_non_ground, cell_single, cell_own_mesh, tile, tile_margin, tile_non_ground;
   bool save_intermediate = false, quiet = false, no_overwrite = false;
   std::optional<std::string> shard;
   std::optional<std::filesystem::path> merge;
@@ -45,11 +45,12 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.window) c.window = *o.window;
   // A depth asked for is the depth used, unless its cell is given too.
   if (o.depth_ground) c.depth_ground = *o.depth_ground, c.cell_ground = 0;
-  if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground, c.cell_non_ground = 0;
+  if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground, c.cell_non_ground = c.cell_own_mesh = 0;
   if (o.depth_single) c.depth_single = *o.depth_single, c.cell_single = 0;
   if (o.cell_ground) c.cell_ground = *o.cell_ground;
   if (o.cell_non_ground) c.cell_non_ground = *o.cell_non_ground;
   if (o.cell_single) c.cell_single = *o.cell_single;
+  if (o.cell_own_mesh) c.cell_own_mesh = *o.cell_own_mesh;
   if (o.tile) c.tile = *o.tile;
   if (o.tile_margin) c.tile_margin = *o.tile_margin;
   if (o.tile_non_ground) c.tile_non_ground = *o.tile_non_ground;
@@ -236,6 +237,8 @@ void add_generate(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--cell-ground", o->cell_ground, "finest Poisson cell of the ground mesh, metres: the depth follows the extent (default 0.15)")
       ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--cell-non-ground", o->cell_non_ground, "finest Poisson cell of the non-ground meshes, metres (default 0.08)")
+      ->check(CLI::Range(0.001, 10.0));
+  cmd->add_option("--cell-own-mesh", o->cell_own_mesh, "finest Poisson cell of the own_mesh_classes meshes (the trees), metres (default 0.12)")
       ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--cell-single", o->cell_single, "finest Poisson cell in single mode, metres (replaces --depth-single)")
       ->check(CLI::Range(0.001, 10.0));

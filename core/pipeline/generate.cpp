@@ -205,8 +205,8 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
                       c.non_ground_density_quantile()});
     for (size_t k = 0; k < c.own_mesh_classes.size(); ++k)
       meshes.push_back({[&cloud, &own_mesh_of_raw_id, k](size_t i) { return cloud.ground[i] == 0 && own_mesh_of_raw_id[cloud.labels[i]] == static_cast<int>(k); },
-                        c.depth_non_ground, c.cell_non_ground, c.trim_distance_non_ground, c.surface_thin_non_ground,
-                        non_ground_tile, "non_ground_" + c.own_mesh_classes[k], c.trim_density_quantile});
+                        c.depth_non_ground, c.cell_own_mesh > 0 ? c.cell_own_mesh : c.cell_non_ground, c.trim_distance_non_ground,
+                        c.surface_thin_non_ground, non_ground_tile, "non_ground_" + c.own_mesh_classes[k], c.trim_density_quantile});
   }
   std::vector<Part> parts;
   std::vector<SurfaceJob> jobs;

@@ -30,7 +30,7 @@ VoteMode parse_vote(const std::string& n) {
 
 GtConfig GtConfig::paper_depths() {
   GtConfig c;
-  c.cell_ground = c.cell_non_ground = c.cell_single = 0;
+  c.cell_ground = c.cell_non_ground = c.cell_single = c.cell_own_mesh = 0;
   c.surface_thin_classes.clear();
   c.own_mesh_classes.clear();
   c.trim_density_quantile_non_ground = -1;
@@ -61,11 +61,12 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("depth_single", c.depth_single);
     // A depth asked for is the depth used, unless the file names its cell too.
     if (y["depth_ground"]) c.cell_ground = 0;
-    if (y["depth_non_ground"]) c.cell_non_ground = 0;
+    if (y["depth_non_ground"]) c.cell_non_ground = c.cell_own_mesh = 0;
     if (y["depth_single"]) c.cell_single = 0;
     get("cell_ground", c.cell_ground);
     get("cell_non_ground", c.cell_non_ground);
     get("cell_single", c.cell_single);
+    get("cell_own_mesh", c.cell_own_mesh);
     get("tile", c.tile);
     get("tile_margin", c.tile_margin);
     get("tile_non_ground", c.tile_non_ground);
@@ -103,7 +104,7 @@ void GtConfig::check() const {
   require(trim == "distance" || trim == "density" || trim == "both" || trim == "none", "trim must be distance, density, both or none");
   for (double d : {trim_distance_ground, trim_distance_non_ground, crop_margin, memory_cap_gb})
     require(std::isfinite(d) && d >= 0, "trim distances, crop_margin and memory_cap_gb must be finite and not negative");
-  for (double cell : {cell_ground, cell_non_ground, cell_single})
+  for (double cell : {cell_ground, cell_non_ground, cell_single, cell_own_mesh})
     require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
   auto thin_ok = [](double thin) { return std::isfinite(thin) && (thin == 0 || (thin >= 0.01 && thin <= 10)); };
   for (double thin : {surface_thin_ground, surface_thin_non_ground})
@@ -145,6 +146,7 @@ std::string GtConfig::to_json() const {
   if (cell_ground > 0) j["cell_ground"] = cell_ground;
   if (cell_non_ground > 0) j["cell_non_ground"] = cell_non_ground;
   if (cell_single > 0) j["cell_single"] = cell_single;
+  if (cell_own_mesh > 0) j["cell_own_mesh"] = cell_own_mesh;
   if (occupy_points != "none") j["occupy_points"] = occupy_points;
   if (surface_thin_ground > 0) j["surface_thin_ground"] = surface_thin_ground;
   if (surface_thin_non_ground > 0) j["surface_thin_non_ground"] = surface_thin_non_ground;

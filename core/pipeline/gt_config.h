@@ -67,6 +67,12 @@ struct GtConfig {
   // cell to 0. (Only written to the JSON when set, so the hash of a
   // depth-only config stays what it was.)
   double cell_ground = 0.15, cell_non_ground = 0.08, cell_single = 0;
+  // > 0: the finest cell of the own_mesh_classes meshes, instead of
+  // cell_non_ground. The trees at 0.12 m (depth 10 where the rest gets 11 on
+  // a 400-scan window) scored the same as at 0.08 (−0.01…+0.06 on five
+  // worlds) and brought the window under the 53 s on the mean
+  // (docs/ground-truth-pipeline.md, "The defaults"). (In the JSON only when set.)
+  double cell_own_mesh = 0.12;
   // > 0: every mesh is reconstructed in square XY tiles of this side (metres),
   // each with `tile_margin` metres of its neighbours' points (reconstruct.h);
   // 0: one reconstruction per mesh. (In the JSON only when set.)
@@ -110,7 +116,8 @@ struct GtConfig {
   // generate-paper-depths.yaml writes it out).
   static GtConfig paper_depths();
   // YAML with the same keys as the fields (see resources/configs/generate.yaml).
-  // A depth named without its cell size sets that cell to 0 (the depth is used).
+  // A depth named without its cell size sets that cell to 0 (the depth is
+  // used; depth_non_ground: the own meshes' cell too).
   static GtConfig from_yaml_file(const std::filesystem::path& file);
   std::string to_json() const;
   // Changes whenever a setting that changes the output changes.

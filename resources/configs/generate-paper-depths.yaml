@@ -7,4 +7,5 @@ depth_ground: 8                       # naming a depth sets its cell to 0: the d
 depth_non_ground: 10
 surface_thin_classes: {}              # every non-ground class thinned to surface_thin_non_ground
 own_mesh_classes: []                  # trees in the one non-ground mesh
+cell_own_mesh: 0
 trim_density_quantile_non_ground: -1  # that mesh trimmed at trim_density_quantile

@@ -16,6 +16,7 @@ depth_single: 10            # SurroundOcc's baseline: 10–11
 cell_ground: 0.15           # > 0: finest Poisson cell (m), the depth follows the mesh's extent; 0: depth_ground. Naming a depth alone sets its cell to 0
 cell_non_ground: 0.08       # the same for the non-ground meshes (0: depth_non_ground)
 cell_single: 0              # and for single mode (0: depth_single)
+cell_own_mesh: 0.12         # the same for the own_mesh_classes meshes (0: cell_non_ground)
 tile: 0                     # > 0: reconstruct each mesh in square XY tiles of this side (m); 0: one mesh
 tile_non_ground: 0          # > 0: tile the non-ground mesh alone, tiles of this side (m), instead of `tile`
 tile_margin: 3.0            # each tile also takes its neighbours' points this far around it (m)

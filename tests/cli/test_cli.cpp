@@ -67,9 +67,10 @@ class TestCli : public QObject {
     const QJsonObject by_size = config_of("by-size", {});
     QCOMPARE(by_size["cell_ground"].toDouble(), 0.15);
     QCOMPARE(by_size["cell_non_ground"].toDouble(), 0.08);
+    QCOMPARE(by_size["cell_own_mesh"].toDouble(), 0.12);
     const QJsonObject depths = config_of("depths", {"--depth-ground", "6", "--depth-non-ground", "7"});
     QCOMPARE(depths["depth_ground"].toInt(), 6);
-    QVERIFY(!depths.contains("cell_ground") && !depths.contains("cell_non_ground"));
+    QVERIFY(!depths.contains("cell_ground") && !depths.contains("cell_non_ground") && !depths.contains("cell_own_mesh"));
     const QJsonObject both = config_of("both", {"--depth-ground", "6", "--cell-ground", "0.5"});
     QCOMPARE(both["cell_ground"].toDouble(), 0.5);
     QCOMPARE(both["cell_non_ground"].toDouble(), 0.08);

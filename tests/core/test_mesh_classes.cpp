@@ -53,7 +53,14 @@ class TestMeshClasses : public QObject {
     const WindowReport& w = own.windows.at(0);
     QCOMPARE(w.surface_points.at("non_ground_tree"), cells_of(true, 0.16));
     QCOMPARE(w.surface_points.at("non_ground"), cells_of(false, c.surface_thin_non_ground));
-    QVERIFY(w.depths.count("non_ground_tree"));
+    QCOMPARE(w.depths.at("non_ground_tree").first, c.depth_non_ground);
+    // cell_own_mesh: the trees' depth follows their extent and that cell, the rest keeps its depth.
+    GtConfig own_cell = c;
+    own_cell.cell_own_mesh = 0.5;
+    const WindowReport cell = generate_ground_truth(seq, path("own_tree_cell"), own_cell, quiet_).windows.at(0);
+    QVERIFY(cell.depths.at("non_ground_tree").second <= 0.5 && cell.depths.at("non_ground_tree").second > 0.25);
+    QCOMPARE(cell.depths.at("non_ground").first, c.depth_non_ground);
+    QVERIFY(own_cell.hash() != c.hash());
     // A harder trim of the rest drops faces of that mesh alone.
     GtConfig harder = c;
     harder.trim_density_quantile_non_ground = 0.5;

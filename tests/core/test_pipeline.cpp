@@ -329,6 +329,7 @@ class TestPipeline : public QObject {
     test::write_bytes(depth_only, "depth_non_ground: 9\n");
     const GtConfig named = GtConfig::from_yaml_file(depth_only);
     QCOMPARE(named.cell_non_ground, 0.0);
+    QCOMPARE(named.cell_own_mesh, 0.0);  // the own meshes are non-ground meshes
     QCOMPARE(named.depth_non_ground, 9);
     QCOMPARE(named.cell_ground, GtConfig{}.cell_ground);
     test::write_bytes(depth_only, "depth_non_ground: 9\ncell_non_ground: 0.1\n");
