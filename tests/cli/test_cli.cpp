@@ -92,6 +92,14 @@ class TestCli : public QObject {
     QVERIFY2(train_help.code == 0 && train_help.output.contains("Usage: wildocc train"), qPrintable(train_help.output));
   }
 
+  // train's depth-bin overrides pass the checkpoint's own checks before any data is read.
+  void train_refuses_depth_bins_a_checkpoint_would_refuse() {
+    const Result r = run({"train", "--train", "nowhere/00000:nowhere_gt", "--modality", "camera", "--out",
+                          QString::fromStdString(path("bins").string()), "--depth-max", "1.5"});
+    QVERIFY2(r.code != 0 && r.output.contains("depth_min < depth_max"), qPrintable(r.output));
+    QVERIFY(!fs::exists(path("bins")));
+  }
+
   void every_subcommand_has_help() {
     for (const char* cmd : {"synth", "info", "convert"}) {
       const Result r = run({cmd, "--help"});
