@@ -36,8 +36,8 @@ void run_generate(const BenchOptions& o) {
   }
   GtConfig config;
   if (o.mode) config.mode = parse_mode(*o.mode);
-  if (o.depth_ground) config.depth_ground = *o.depth_ground, config.cell_ground = 0;
-  if (o.depth_non_ground) config.depth_non_ground = *o.depth_non_ground, config.cell_non_ground = config.cell_own_mesh = 0;
+  if (o.depth_ground) config.use_depth_ground(*o.depth_ground);
+  if (o.depth_non_ground) config.use_depth_non_ground(*o.depth_non_ground);
   const std::filesystem::path out = o.work / ("gt-" + config.hash());
   std::filesystem::remove_all(out);  // a benchmark measures a cold run, not a resumed one
   const Sequence seq = Sequence::open(sequence);

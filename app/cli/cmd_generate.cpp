@@ -43,10 +43,10 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.voxelize) c.voxelize = *o.voxelize == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
   if (o.k) c.k = *o.k;
   if (o.window) c.window = *o.window;
-  // A depth asked for is the depth used, unless its cell is given too.
-  if (o.depth_ground) c.depth_ground = *o.depth_ground, c.cell_ground = 0;
-  if (o.depth_non_ground) c.depth_non_ground = *o.depth_non_ground, c.cell_non_ground = c.cell_own_mesh = 0;
-  if (o.depth_single) c.depth_single = *o.depth_single, c.cell_single = 0;
+  // A depth asked for is the depth used, unless its cell is given too (below).
+  if (o.depth_ground) c.use_depth_ground(*o.depth_ground);
+  if (o.depth_non_ground) c.use_depth_non_ground(*o.depth_non_ground);
+  if (o.depth_single) c.use_depth_single(*o.depth_single);
   if (o.cell_ground) c.cell_ground = *o.cell_ground;
   if (o.cell_non_ground) c.cell_non_ground = *o.cell_non_ground;
   if (o.cell_single) c.cell_single = *o.cell_single;

@@ -56,13 +56,10 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("crop_margin", c.crop_margin);
     get("normal_k", c.normal_k);
     get("normals", c.normals);
-    get("depth_ground", c.depth_ground);
-    get("depth_non_ground", c.depth_non_ground);
-    get("depth_single", c.depth_single);
-    // A depth asked for is the depth used, unless the file names its cell too.
-    if (y["depth_ground"]) c.cell_ground = 0;
-    if (y["depth_non_ground"]) c.cell_non_ground = c.cell_own_mesh = 0;
-    if (y["depth_single"]) c.cell_single = 0;
+    // A depth asked for is the depth used, unless the file names its cell too (below).
+    if (y["depth_ground"]) c.use_depth_ground(y["depth_ground"].as<int>());
+    if (y["depth_non_ground"]) c.use_depth_non_ground(y["depth_non_ground"].as<int>());
+    if (y["depth_single"]) c.use_depth_single(y["depth_single"].as<int>());
     get("cell_ground", c.cell_ground);
     get("cell_non_ground", c.cell_non_ground);
     get("cell_single", c.cell_single);

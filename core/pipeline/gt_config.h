@@ -115,6 +115,12 @@ struct GtConfig {
   // defaults. Its hash is that of the defaults of then (resources/configs/
   // generate-paper-depths.yaml writes it out).
   static GtConfig paper_depths();
+  // A depth asked for is the depth used: each sets its mesh's cell to 0
+  // (the non-ground depth the own meshes' cell too), the config file's and
+  // the command line's rule when a depth is named without its cell.
+  void use_depth_ground(int depth) { depth_ground = depth, cell_ground = 0; }
+  void use_depth_non_ground(int depth) { depth_non_ground = depth, cell_non_ground = cell_own_mesh = 0; }
+  void use_depth_single(int depth) { depth_single = depth, cell_single = 0; }
   // YAML with the same keys as the fields (see resources/configs/generate.yaml).
   // A depth named without its cell size sets that cell to 0 (the depth is
   // used; depth_non_ground: the own meshes' cell too).
