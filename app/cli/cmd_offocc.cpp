@@ -47,7 +47,8 @@ struct TrainCli {
   std::optional<std::string> teacher, camera, init, labels_format;
   std::optional<int> resnet;
   std::optional<int> epochs, batch;
-  bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, no_ego_prior = false;
+  bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, no_ego_prior = false,
+       depth_prior = false, no_depth_learning = false;
   bool no_calibrate = false, resume = false, quiet = false;
   int threads = 0;
   unsigned seed = 1;
@@ -64,6 +65,8 @@ void run_train(const TrainCli& o) {
   if (o.no_lidar_skip) t.config.lidar_skip = false;
   if (o.no_learned_copy_start) t.config.learned_copy_start = false;
   if (o.no_ego_prior) t.config.camera_ego_prior = false;
+  if (o.depth_prior || o.no_depth_learning) t.config.camera_depth_prior = true;
+  if (o.no_depth_learning) t.config.camera_learn_depth = false;
   t.seed = o.seed;
   if (o.class_weight_power) t.config.class_weight_power = *o.class_weight_power;
   if (o.resnet) t.config.resnet_depth = *o.resnet;
@@ -92,13 +95,13 @@ void run_train(const TrainCli& o) {
     std::fflush(stdout);
     if (!lead) return;
   }
-  std::printf("epoch  loss     ce       lovasz   depth    distill  val loss  val IoU  val mIoU  seconds\n");
+  std::printf("epoch  loss     ce       lovasz   depth    distill  val loss  val depth  val IoU  val mIoU  seconds\n");
   if (r.initial_val.scans > 0)  // the untrained model: what training improved on
-    std::printf("%5d  %7s  %7s  %7s  %7s  %7s  %7.4f   %6.2f   %6.2f   %7s\n", 0, "", "", "", "", "", r.initial_val.loss,
-                100 * r.initial_val.iou, 100 * r.initial_val.miou, "");
+    std::printf("%5d  %7s  %7s  %7s  %7s  %7s  %7.4f   %7.4f    %6.2f   %6.2f   %7s\n", 0, "", "", "", "", "", r.initial_val.loss,
+                r.initial_val.depth_loss, 100 * r.initial_val.iou, 100 * r.initial_val.miou, "");
   for (const auto& e : r.epochs)
-    std::printf("%5d  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f   %6.2f   %6.2f   %7.1f\n", e.epoch, e.loss, e.ce, e.lovasz,
-                e.depth, e.distill, e.val_loss, 100 * e.val_iou, 100 * e.val_miou, e.seconds);
+    std::printf("%5d  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f  %7.4f   %7.4f    %6.2f   %6.2f   %7.1f\n", e.epoch, e.loss, e.ce, e.lovasz,
+                e.depth, e.distill, e.val_loss, e.val_depth, 100 * e.val_iou, 100 * e.val_miou, e.seconds);
   std::printf("checkpoint: %s (log.csv, curves.png)\n", r.checkpoint.c_str());
 }
 
@@ -271,6 +274,10 @@ void add_offocc(CLI::App& app) {
   train->add_flag("--no-learned-copy-start", t->no_learned_copy_start,
                   "start the LiDAR skip's per-layer offsets at 0, not at the training labels' log-frequencies (ablation)");
   train->add_flag("--no-ego-prior", t->no_ego_prior, "camera: no per-voxel offsets started at the ego prior (ablation)");
+  train->add_flag("--depth-prior", t->depth_prior,
+                  "camera: per-pixel depth offsets started at the training scans' depth distribution (docs/offocc.md)");
+  train->add_flag("--no-depth-learning", t->no_depth_learning,
+                  "camera: lift with that distribution only (implies --depth-prior); the image does not change it");
   train->add_flag("--no-calibrate", t->no_calibrate,
                   "camera: keep the ego prior's decision threshold, do not choose it again on the training scans after each epoch (ablation)");
   train->add_option("--depth-step", t->depth_step, "camera: depth bins' width, metres (override the config's)")->check(CLI::Range(0.05, 10.0));

@@ -25,6 +25,8 @@ struct OffoccConfig {
   bool lidar_skip = true;                 // full-resolution LiDAR path to the logits (docs/offocc.md)
   bool learned_copy_start = true;         // its per-layer offsets start at the training labels' log-frequencies
   bool camera_ego_prior = true;           // camera model: per-voxel logit offsets that start as the ego prior (docs/offocc.md)
+  bool camera_depth_prior = false;        // camera branch: per-pixel depth-bin offsets started at the training depths' distribution
+  bool camera_learn_depth = true;         // false: the lift uses that distribution as it started (needs camera_depth_prior)
   // Spatio-temporal alignment
   bool temporal = true;
   int temporal_frames = 3;                // k previous frames

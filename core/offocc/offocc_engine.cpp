@@ -161,7 +161,9 @@ HeldOutScores validate(OffoccModel& model, const OffoccDataset& data, const Offo
     progress.check_cancelled();
     const auto samples = load(data, {i}, c.temporal);
     const Batch b = collate(samples, c, device);
-    const auto logits = model->forward(b.input).logits;
+    const ModelOutput out = model->forward(b.input);
+    const auto& logits = out.logits;
+    if (out.depth_logits.defined()) scores.depth_loss += depth_kl_loss(out.depth_logits, b.depth, c.depth_min, c.depth_step).item<double>();
     scores.loss += torch::nn::functional::cross_entropy(
                        logits, b.labels, torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kIgnoreLabel))
                        .item<double>();
@@ -170,17 +172,19 @@ HeldOutScores validate(OffoccModel& model, const OffoccDataset& data, const Offo
   }
   model->train();
   scores.loss /= std::max<size_t>(1, scores.scans);
+  scores.depth_loss /= std::max<size_t>(1, scores.scans);
   scores.iou = cm.geometry_iou();
   scores.miou = cm.miou(Ontology::default_ontology().evaluated_ids());  // as wildocc eval
   return scores;
 }
 
 void write_log(const fs::path& out, const std::vector<EpochLog>& epochs) {
-  std::string csv = "epoch,loss,ce,lovasz,depth,distill,val_iou,val_miou,seconds,val_loss\n";
+  std::string csv = "epoch,loss,ce,lovasz,depth,distill,val_iou,val_miou,seconds,val_loss,val_depth\n";
   for (const auto& e : epochs)
     csv += std::to_string(e.epoch) + "," + std::to_string(e.loss) + "," + std::to_string(e.ce) + "," + std::to_string(e.lovasz) +
            "," + std::to_string(e.depth) + "," + std::to_string(e.distill) + "," + std::to_string(e.val_iou) + "," +
-           std::to_string(e.val_miou) + "," + std::to_string(e.seconds) + "," + std::to_string(e.val_loss) + "\n";
+           std::to_string(e.val_miou) + "," + std::to_string(e.seconds) + "," + std::to_string(e.val_loss) + "," +
+           std::to_string(e.val_depth) + "\n";
   write_file_atomically(out / "log.csv", csv);
   // The curves: training loss (left axis, red) and val IoU / mIoU (0–100, blue / green).
   const int w = 640, h = 360, m = 40;
@@ -228,6 +232,29 @@ void start_as_the_learned_copy(OffoccModel& model, const OffoccDataset& train, c
   auto parameters = model->named_parameters(false);
   torch::Tensor* offsets = parameters.find("height_prior");
   offsets->copy_(prior.to(offsets->device()));  // the caller checked it exists
+}
+
+// The camera branch's per-pixel depth offsets start as the log of the mean
+// depth target over (at most `scans` of) the training scans: the depth
+// distribution that minimises the depth term for a model blind to the image.
+// A pixel never known gets uniform odds (a one-scan uniform pseudo-count).
+void start_with_the_depth_prior(OffoccModel& model, const OffoccDataset& train, const OffoccConfig& c, size_t scans) {
+  const int64_t bins = c.depth_bins(), pixels = static_cast<int64_t>(c.feature_height()) * c.feature_width();
+  auto sum = torch::full({pixels, bins}, 1.0 / static_cast<double>(bins), torch::kDouble);
+  auto count = torch::ones({pixels, 1}, torch::kDouble);
+  const size_t step = std::max<size_t>(1, train.size() / std::max<size_t>(1, scans));
+  for (size_t i = 0; i < train.size(); i += step) {
+    const OffoccSample s = train.get(i, false);
+    const auto depth = tensor_of(s.current.depth, {pixels}, torch::kFloat).to(torch::kDouble);
+    const auto known = (depth > 0).nonzero().squeeze(1);
+    sum.index_add_(0, known, depth_bin_target(depth.index({known}), bins, c.depth_min, c.depth_step));
+    count.index_add_(0, known, torch::ones({known.size(0), 1}, torch::kDouble));
+  }
+  const auto prior = (sum / count).log().t().reshape({1, bins, c.feature_height(), c.feature_width()}).to(torch::kFloat);
+  torch::NoGradGuard no_grad;
+  auto parameters = model->named_parameters(true);  // outlives the pointer into it
+  torch::Tensor* offsets = parameters.find("camera_branch.depth_prior");  // the caller checked it exists
+  offsets->copy_(prior.to(offsets->device()));
 }
 
 // The camera model's per-voxel offsets start as the ego prior learned from
@@ -318,6 +345,8 @@ OffoccConfig with_the_saved_architecture(OffoccConfig c, const fs::path& out) {
     const OffoccConfig saved = OffoccConfig::from_json(nlohmann::json::parse(read_file(meta)).at("config").dump());
     c.lidar_skip = saved.lidar_skip;
     c.camera_ego_prior = saved.camera_ego_prior;
+    c.camera_depth_prior = saved.camera_depth_prior;
+    c.camera_learn_depth = saved.camera_learn_depth;
   } catch (const std::exception& e) {
     throw DataError(meta, e.what());
   }
@@ -338,8 +367,9 @@ std::vector<EpochLog> read_log(const fs::path& file) {
     std::vector<double> v;
     std::stringstream fields(line);
     for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
-    if (v.size() != 9 && v.size() != 10) continue;  // 9: written before val_loss
-    epochs.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v.size() > 9 ? v[9] : 0.0});
+    if (v.size() < 9 || v.size() > 11) continue;  // 9: written before val_loss, 10: before val_depth
+    v.resize(11, 0.0);
+    epochs.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]});
   }
   return epochs;
 }
@@ -383,6 +413,8 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     start_as_the_learned_copy(model, train_set, c, 50);
   if (c.camera_ego_prior && !resuming && model->named_parameters(false).contains("ego_prior"))
     start_as_the_ego_prior(model, o.train, grid, c, 50, progress);
+  if (c.camera_depth_prior && !resuming && model->named_parameters(true).contains("camera_branch.depth_prior"))
+    start_with_the_depth_prior(model, train_set, c, 50);
   // The fusion takes the camera's weights first and the LiDAR's last, so the
   // names both have (the head) come from the LiDAR model: the camera's head
   // is a correction to its ego prior, which the fusion has not.
@@ -502,7 +534,7 @@ TrainReport train_offocc(const TrainOptions& o, Progress& progress) {
     if (o.calibrate && modality == Modality::Camera) calibrate_decision_bias(model, train_set, c, 50, device, progress);
     if (val_set) {
       const HeldOutScores v = validate(model, *val_set, c, o.max_val_scans, device, progress);
-      std::tie(log.val_loss, log.val_iou, log.val_miou) = std::tuple(v.loss, v.iou, v.miou);
+      std::tie(log.val_loss, log.val_iou, log.val_miou, log.val_depth) = std::tuple(v.loss, v.iou, v.miou, v.depth_loss);
     }
     log.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     report.epochs.push_back(log);

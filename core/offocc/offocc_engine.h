@@ -46,13 +46,15 @@ struct EpochLog {
   double loss = 0, ce = 0, lovasz = 0, depth = 0, distill = 0;
   double val_iou = 0, val_miou = 0;
   double seconds = 0;
-  double val_loss = 0;  // held-out cross-entropy (HeldOutScores::loss)
+  double val_loss = 0;   // held-out cross-entropy (HeldOutScores::loss)
+  double val_depth = 0;  // held-out depth term (HeldOutScores::depth_loss), camera and fusion
 };
 
 // A model on data it was not trained on: `wildocc eval`'s geometry IoU and
-// mIoU, and the mean unweighted cross-entropy per labelled voxel.
+// mIoU, the mean unweighted cross-entropy per labelled voxel, and (camera,
+// fusion) the depth term: whether the depth learned carries over.
 struct HeldOutScores {
-  double loss = 0, iou = 0, miou = 0;
+  double loss = 0, iou = 0, miou = 0, depth_loss = 0;
   size_t scans = 0;
 };
 

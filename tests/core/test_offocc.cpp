@@ -342,6 +342,38 @@ class TestOffocc : public QObject {
     QVERIFY(!nlohmann::json::parse(test::read_bytes(old.out / "checkpoint.json"))["config"]["camera_ego_prior"].get<bool>());
   }
 
+  // The camera's depth starts as the training scans' per-pixel depth
+  // distribution (docs/offocc.md): the untrained model's depth term on those
+  // scans is far below that of the same network without the start (its depth
+  // near uniform). With camera_learn_depth off training leaves that depth as
+  // it is; with it on, a step moves it.
+  void an_untrained_camera_model_starts_at_the_training_depths() {
+    const DataSource train{sequence_, labels_, std::nullopt};
+    SilentProgress quiet;
+    const auto depth_term = [&](const TrainOptions& o) { return score_offocc(o.out, {train}, quiet, 0, 2).depth_loss; };
+    TrainOptions o = untrained_camera_run("camera-depth-start");
+    o.config.camera_depth_prior = true;
+    train_offocc(o, quiet);
+    TrainOptions blind = untrained_camera_run("camera-depth-uniform");
+    blind.config.camera_depth_prior = false;
+    blind.config.camera_learn_depth = true;
+    train_offocc(blind, quiet);
+    const double with_prior = depth_term(o), without = depth_term(blind);
+    qInfo("depth term on the training scans: %.4f with the start, %.4f without", with_prior, without);
+    QVERIFY(without > 1.0);
+    QVERIFY(with_prior < 0.6 * without);
+    for (const bool learn : {false, true}) {
+      TrainOptions step = untrained_camera_run(learn ? "camera-depth-learned" : "camera-depth-kept");
+      step.config.lr = 1e-2;
+      step.config.camera_depth_prior = true;
+      step.config.camera_learn_depth = learn;
+      train_offocc(step, quiet);
+      const double after = depth_term(step);
+      qInfo("learn depth %d: %.6f after one step", learn, after);
+      QCOMPARE(std::abs(after - with_prior) > 1e-4, learn);
+    }
+  }
+
   // After each epoch the camera model's decision bias is chosen again on the
   // training scans (the trained model over-predicted occupancy, docs/
   // offocc.md). On the untrained model (the prior) the best bias can only

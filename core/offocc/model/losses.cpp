@@ -28,16 +28,18 @@ torch::Tensor lovasz_softmax(const torch::Tensor& logits, const torch::Tensor& l
   return torch::stack(per_class).mean();
 }
 
+torch::Tensor depth_bin_target(const torch::Tensor& depth, int64_t bins, double depth_min, double depth_step) {
+  const auto centres = depth_min + depth_step * (torch::arange(bins, depth.options()) + 0.5);
+  auto q = (-0.5 * ((centres.unsqueeze(0) - depth.unsqueeze(1)) / depth_step).pow(2)).exp() + 1e-8;
+  return q / q.sum(1, true);
+}
+
 torch::Tensor depth_kl_loss(const torch::Tensor& depth_logits, const torch::Tensor& target, double depth_min,
                             double depth_step) {
-  const int64_t bins = depth_logits.size(1);
-  const auto centres = depth_min + depth_step * (torch::arange(bins, depth_logits.options()) + 0.5);
   const auto valid = target > 0;  // [B, H, W]
   if (valid.sum().item<int64_t>() == 0) return depth_logits.sum() * 0;
   const auto log_p = depth_logits.log_softmax(1).movedim(1, -1).index({valid});  // [N, D]
-  const auto d = target.index({valid}).unsqueeze(1);                              // [N, 1]
-  auto q = (-0.5 * ((centres.unsqueeze(0) - d) / depth_step).pow(2)).exp() + 1e-8;
-  q = q / q.sum(1, true);
+  const auto q = depth_bin_target(target.index({valid}), depth_logits.size(1), depth_min, depth_step);
   return (q * (q.log() - log_p)).sum(1).mean();
 }
 

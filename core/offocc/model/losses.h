@@ -10,6 +10,9 @@ inline constexpr int64_t kIgnoreLabel = 255;
 
 // logits [B, K, X, Y, Z], labels [B, X, Y, Z] int64 (255 ignored).
 torch::Tensor lovasz_softmax(const torch::Tensor& logits, const torch::Tensor& labels);
+// The depth loss's target: per known depth (metres, [N]) a Gaussian over the
+// D bins, σ one bin, normalised: [N, D].
+torch::Tensor depth_bin_target(const torch::Tensor& depth, int64_t bins, double depth_min, double depth_step);
 // depth_logits [B, D, H, W]; target [B, H, W] metres, 0 where unknown.
 torch::Tensor depth_kl_loss(const torch::Tensor& depth_logits, const torch::Tensor& target, double depth_min,
                             double depth_step);

@@ -103,6 +103,20 @@ CameraBranchImpl::CameraBranchImpl(const OffoccConfig& config) : config_(config)
   depth_net = register_module(
       "depth_net", nn::Conv2d(nn::Conv2dOptions(config.fpn_channels, config.depth_bins() + config.context_channels, 1)));
   encoder = register_module("encoder", conv3d_block(config.context_channels, config.voxel_channels));
+  // An option, not the default: tiny's depth learned from 60 scans of one
+  // world did not carry over to another (held-out depth term 2.00 → 1.67
+  // while the training one fell 1.01 → 0.29). The camera is fixed on the
+  // robot, so each pixel's depth has a distribution over the training scans;
+  // its log is an offset the trainer starts from, and depth_net's depth rows
+  // start at zero, so the untrained depth is that distribution (held-out
+  // 1.62). Camera occupancy with it was no better over 3 seeds, learned or
+  // kept fixed (docs/offocc.md).
+  if (config.camera_depth_prior) {
+    depth_prior = register_parameter("depth_prior", torch::zeros({1, config.depth_bins(), config.feature_height(), config.feature_width()}));
+    torch::NoGradGuard no_grad;
+    depth_net->weight.slice(0, 0, config.depth_bins()).zero_();
+    depth_net->bias.slice(0, 0, config.depth_bins()).zero_();
+  }
 }
 
 std::pair<torch::Tensor, torch::Tensor> CameraBranchImpl::forward(const FrameTensors& frame) {
@@ -118,7 +132,9 @@ std::pair<torch::Tensor, torch::Tensor> CameraBranchImpl::forward(const FrameTen
   // Lift: depth distribution × context, splatted into the voxel volume.
   const auto out = depth_net->forward(p);
   const int64_t bins = config_.depth_bins();
-  const auto depth_logits = out.slice(1, 0, bins);
+  auto depth_logits = out.slice(1, 0, bins);
+  if (depth_prior.defined())
+    depth_logits = config_.camera_learn_depth ? depth_logits + depth_prior : depth_prior.detach().expand_as(depth_logits);
   const auto context = out.slice(1, bins);
   const auto lifted = depth_logits.softmax(1).unsqueeze(1) * context.unsqueeze(2);  // [B, C, D, Hf, Wf]
   const int64_t b = lifted.size(0), c = lifted.size(1);

@@ -85,6 +85,7 @@ class CameraBranchImpl : public torch::nn::Module {
   torch::nn::ModuleList lateral{nullptr};
   torch::nn::Conv2d smooth{nullptr}, depth_net{nullptr};
   ConvBlock3d encoder{nullptr};
+  torch::Tensor depth_prior;  // [1, D, Hf, Wf]: per-pixel depth-bin logit offsets (camera_depth_prior)
 };
 TORCH_MODULE(CameraBranch);
 
