@@ -27,9 +27,11 @@ mapfile -t sums < <(sed -n 's/^rank \([01]\) of 2 parameter checksum \([0-9a-f]*
 [[ ${#sums[@]} -eq 2 ]] || fail "expected a checksum line from each of 2 ranks"
 [[ "${sums[0]}" == "${sums[1]}" ]] || fail "the ranks' weights differ: ${sums[*]}"
 [[ -f multi/checkpoint.json && -f multi/log.csv ]] || fail "rank 0 wrote no checkpoint"
-# The loss per epoch (log.csv column 2) of two ranks x batch 1 against one process x batch 2.
+# The loss per epoch (log.csv column 2; the pasted rows are two logs of NF / 2 columns each)
+# of two ranks x batch 1 against one process x batch 2.
 paste -d, <(tail -n +2 single/log.csv) <(tail -n +2 multi/log.csv) | awk -F, '
-  { d = ($2 - $12) / $2; if (d < 0) d = -d; printf "epoch %d: loss %.5f (1 x batch 2) vs %.5f (2 x batch 1), %.3f %%\n", $1, $2, $12, 100 * d
+  { m = NF / 2 + 2; d = ($2 - $m) / $2; if (d < 0) d = -d
+    printf "epoch %d: loss %.5f (1 x batch 2) vs %.5f (2 x batch 1), %.3f %%\n", $1, $2, $m, 100 * d
     if (d > 0.02) bad = 1; n++ }
   END { exit (bad || n != 2) }' || fail "the 2-rank loss curve leaves 2 % of the 1-process one"
 
