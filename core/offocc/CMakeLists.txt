@@ -14,7 +14,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
 add_library(wildocc_offocc STATIC checkpoint_set.cpp checkpoint_set.h checkpoint_weights.cpp checkpoint_weights.h offocc_config.cpp offocc_config.h dataset.cpp dataset.h offocc_engine.cpp offocc_engine.h
   torchscript_model.cpp torchscript_model.h baselines.cpp baselines.h distributed.cpp distributed.h
-  distributed_training.cpp distributed_training.h)
+  distributed_training.cpp distributed_training.h training_starts.cpp training_starts.h)
 target_link_libraries(wildocc_offocc PUBLIC wildocc_core PRIVATE wildocc_offocc_model torch TBB::tbb ${OpenCV_LIBS}
   nlohmann_json::nlohmann_json)
 target_include_directories(wildocc_offocc SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
