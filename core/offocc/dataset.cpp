@@ -173,7 +173,6 @@ FrameArrays OffoccDataset::frame(size_t source, size_t scan) const {
   FrameArrays f;
   f.frustum = frustums_[source];
   f.lidar = lidar_voxels(source, scan);
-  Scan points;
   // Image: resized, RGB, ImageNet-normalized.
   const int h = config_.image_height, w = config_.image_width;
   f.image.assign(3 * static_cast<size_t>(h) * w, 0.0f);
@@ -189,19 +188,26 @@ FrameArrays OffoccDataset::frame(size_t source, size_t scan) const {
           f.image[(static_cast<size_t>(c) * h + y) * w + x] = (px[2 - c] / 255.0f - mean[c]) / stdev[c];
       }
   }
-  // Depth target: this scan's points in the image, nearest per feature pixel, completed.
+  f.depth = depth_target(source, scan);
+  return f;
+}
+
+// This scan's points in the image, nearest per feature pixel, completed.
+std::vector<float> OffoccDataset::depth_target(size_t source, size_t scan) const {
+  const Sequence& seq = *sequences_[source];
   const int hf = config_.feature_height(), wf = config_.feature_width();
-  f.depth.assign(static_cast<size_t>(hf) * wf, 0.0f);
+  std::vector<float> depth(static_cast<size_t>(hf) * wf, 0.0f);
+  Scan points;
   seq.load_scan_into(scan, points);
   const CameraModel& camera = seq.calibration().camera;
   for (const ImagePoint& p : project_scan(points, seq.calibration())) {
     const int u = static_cast<int>((p.u + 0.5) * wf / camera.width), v = static_cast<int>((p.v + 0.5) * hf / camera.height);
     if (u < 0 || v < 0 || u >= wf || v >= hf || p.depth < config_.depth_min || p.depth >= config_.depth_max) continue;
-    float& d = f.depth[static_cast<size_t>(v) * wf + u];
+    float& d = depth[static_cast<size_t>(v) * wf + u];
     if (d == 0 || p.depth < d) d = p.depth;
   }
-  complete_depth(f.depth, hf, wf, config_.depth_max);
-  return f;
+  complete_depth(depth, hf, wf, config_.depth_max);
+  return depth;
 }
 
 std::vector<int64_t> OffoccDataset::warp(size_t source, size_t current, size_t previous) const {
@@ -235,6 +241,8 @@ OffoccSample OffoccDataset::get(size_t i, bool with_previous) const {
 }
 
 std::vector<float> OffoccDataset::lidar_input(size_t i) const { return lidar_voxels(items_[i].first, items_[i].second); }
+
+std::vector<float> OffoccDataset::depth_target_of(size_t i) const { return depth_target(items_[i].first, items_[i].second); }
 
 std::vector<uint8_t> OffoccDataset::labels_of(size_t i) const {
   const auto [source, scan] = items_[i];

@@ -66,6 +66,8 @@ class OffoccDataset {
   // labels (X·Y·Z; empty without a labels folder): what the baselines need.
   std::vector<float> lidar_input(size_t i) const;
   std::vector<uint8_t> labels_of(size_t i) const;
+  // Sample i's depth target alone (Hf·Wf metres, 0 unknown; as FrameArrays::depth).
+  std::vector<float> depth_target_of(size_t i) const;
   size_t scan_of(size_t i) const { return items_[i].second; }
   // Voxel counts per class over (at most `scans`) samples' labels.
   std::vector<double> class_frequency(size_t scans) const;
@@ -73,6 +75,7 @@ class OffoccDataset {
  private:
   FrameArrays frame(size_t source, size_t scan) const;
   std::vector<float> lidar_voxels(size_t source, size_t scan) const;
+  std::vector<float> depth_target(size_t source, size_t scan) const;
   std::vector<int64_t> warp(size_t source, size_t current, size_t previous) const;
   OffoccConfig config_;
   GridSpec grid_, volume_;

@@ -50,8 +50,7 @@ void start_with_the_depth_prior(OffoccModel& model, const OffoccDataset& train, 
   auto count = torch::ones({pixels, 1}, torch::kDouble);
   const size_t step = std::max<size_t>(1, train.size() / std::max<size_t>(1, scans));
   for (size_t i = 0; i < train.size(); i += step) {
-    const OffoccSample s = train.get(i, false);
-    const auto depth = torch::tensor(s.current.depth).to(torch::kDouble);  // [pixels]
+    const auto depth = torch::tensor(train.depth_target_of(i)).to(torch::kDouble);  // [pixels]
     const auto known = (depth > 0).nonzero().squeeze(1);
     sum.index_add_(0, known, depth_bin_target(depth.index({known}), bins, c.depth_min, c.depth_step));
     count.index_add_(0, known, torch::ones({known.size(0), 1}, torch::kDouble));
