@@ -52,7 +52,7 @@ struct TrainCli {
   bool no_calibrate = false, resume = false, quiet = false;
   int threads = 0;
   unsigned seed = 1;
-  std::optional<double> class_weight_power, depth_step, depth_max;
+  std::optional<double> class_weight_power, depth_step, depth_max, lr, correction_gain;
   size_t max_train = 0, max_val = 0;
 };
 
@@ -72,6 +72,8 @@ void run_train(const TrainCli& o) {
   if (o.resnet) t.config.resnet_depth = *o.resnet;
   if (o.depth_step) t.config.depth_step = *o.depth_step;
   if (o.depth_max) t.config.depth_max = *o.depth_max;
+  if (o.lr) t.config.lr = *o.lr;
+  if (o.correction_gain) t.config.camera_correction_gain = *o.correction_gain;
   t.config = OffoccConfig::from_json(t.config.to_json());  // the checkpoint's own checks: refuse what it would
   if (o.init) t.init = std::filesystem::path(*o.init);
   t.modality = parse_modality(o.modality);
@@ -282,6 +284,10 @@ void add_offocc(CLI::App& app) {
                   "camera: keep the ego prior's decision threshold, do not choose it again on the training scans after each epoch (ablation)");
   train->add_option("--depth-step", t->depth_step, "camera: depth bins' width, metres (override the config's)")->check(CLI::Range(0.05, 10.0));
   train->add_option("--depth-max", t->depth_max, "camera: the last depth bin's far end, metres (override the config's)")->check(CLI::Range(1.0, 500.0));
+  train->add_option("--correction-gain", t->correction_gain,
+                    "camera: scale of the image's correction to the ego prior, logits = prior + G · head (docs/offocc.md)")
+      ->check(CLI::Range(0.01, 1000.0));
+  train->add_option("--lr", t->lr, "AdamW learning rate (override the config's: 1e-3 tiny, 3e-4 paper)")->check(CLI::Range(1e-7, 1.0));
   train->add_option("--seed", t->seed, "seed of the weights' initialisation and the scan order");
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));

@@ -41,7 +41,7 @@ OffoccConfig OffoccConfig::named(const std::string& name) {
 #define WILDOCC_OFFOCC_FIELDS(X)                                                                                  \
   X(name) X(grid) X(volume_stride) X(num_classes) X(resnet_depth) X(resnet_width) X(image_height) X(image_width) \
   X(fpn_channels) X(context_channels) X(depth_min) X(depth_max) X(depth_step) X(sweeps) X(voxel_channels)       \
-  X(lidar_skip) X(learned_copy_start) X(camera_ego_prior) X(camera_depth_prior) X(camera_learn_depth)                                                       \
+  X(lidar_skip) X(learned_copy_start) X(camera_ego_prior) X(camera_depth_prior) X(camera_learn_depth) X(camera_correction_gain)                                                       \
   X(temporal) X(temporal_frames) X(temporal_spacing) X(lambda_distill) X(depth_weight) X(lovasz_weight) X(lr)   \
   X(class_weight_power)   \
   X(weight_decay) X(epochs) X(batch)
@@ -77,6 +77,8 @@ void check_sizes(const OffoccConfig& c) {
   require((c.depth_max - c.depth_min) / c.depth_step <= 1024, "at most 1024 depth bins");
   require(c.depth_bins() >= 1, "at least one depth bin");
   require(c.camera_learn_depth || c.camera_depth_prior, "camera_learn_depth false needs camera_depth_prior");
+  require(std::isfinite(c.camera_correction_gain) && c.camera_correction_gain > 0 && c.camera_correction_gain <= 1000,
+          "camera_correction_gain must be in (0, 1000]");
   require(c.sweeps >= 1 && c.sweeps <= 64, "sweeps must be 1–64");
   require(c.temporal_frames >= 0 && c.temporal_frames <= 16 && c.temporal_spacing >= 0 && c.temporal_spacing <= 1000,
           "temporal_frames must be 0–16 and temporal_spacing 0–1000");

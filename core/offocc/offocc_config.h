@@ -27,6 +27,7 @@ struct OffoccConfig {
   bool camera_ego_prior = true;           // camera model: per-voxel logit offsets that start as the ego prior (docs/offocc.md)
   bool camera_depth_prior = false;        // camera branch: per-pixel depth-bin offsets started at the training depths' distribution
   bool camera_learn_depth = true;         // false: the lift uses that distribution as it started (needs camera_depth_prior)
+  double camera_correction_gain = 1.0;    // camera model with the ego prior: logits = prior + gain · head (docs/offocc.md)
   // Spatio-temporal alignment
   bool temporal = true;
   int temporal_frames = 3;                // k previous frames

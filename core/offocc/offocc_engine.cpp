@@ -278,6 +278,7 @@ OffoccConfig with_the_saved_architecture(OffoccConfig c, const fs::path& out) {
     c.camera_ego_prior = saved.camera_ego_prior;
     c.camera_depth_prior = saved.camera_depth_prior;
     c.camera_learn_depth = saved.camera_learn_depth;
+    c.camera_correction_gain = saved.camera_correction_gain;
   } catch (const std::exception& e) {
     throw DataError(meta, e.what());
   }

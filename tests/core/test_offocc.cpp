@@ -235,6 +235,42 @@ class TestOffocc : public QObject {
     }
   }
 
+  // The camera model's logits are the ego prior plus the image's correction
+  // times camera_correction_gain (docs/offocc.md: at gain 1, 60 steps moved
+  // the head's last weights by at most 0.07, too little to outvote a prior
+  // several logits deep). Old checkpoints, without the field, keep gain 1.
+  void the_camera_correction_is_scaled_by_its_gain() {
+    OffoccConfig c = small_config();
+    c.temporal = false;
+    const FrameTensors f{torch::rand({1, 4, 100, 100, 40}), torch::rand({1, 3, c.image_height, c.image_width}),
+                         torch::randint(0, c.volume_voxels(), {1, c.depth_bins() * c.feature_height() * c.feature_width()}, torch::kLong)};
+    torch::manual_seed(5);
+    OffoccModel unit(c, Modality::Camera);
+    c.camera_correction_gain = 4;
+    OffoccModel scaled(c, Modality::Camera);
+    torch::NoGradGuard no_grad;
+    for (auto& item : unit->named_parameters()) {
+      if (item.key().rfind("head.", 0) == 0 || item.key() == "ego_prior") item.value().normal_();  // untrained: head 0
+      scaled->named_parameters()[item.key()].copy_(item.value());
+    }
+    for (auto& item : unit->named_buffers()) scaled->named_buffers()[item.key()].copy_(item.value());
+    unit->eval();
+    scaled->eval();
+    const torch::Tensor prior = unit->named_parameters()["ego_prior"];
+    const torch::Tensor correction = unit->forward({f, {}, {}}).logits - prior;
+    const torch::Tensor scaled_correction = scaled->forward({f, {}, {}}).logits - prior;
+    qInfo("correction: mean |.| %.4f at gain 1, %.4f at gain 4", correction.abs().mean().item<double>(),
+          scaled_correction.abs().mean().item<double>());
+    QVERIFY(correction.abs().mean().item<double>() > 0.1);
+    QVERIFY(torch::allclose(scaled_correction, 4 * correction, 1e-4, 1e-3));
+    QCOMPARE(OffoccConfig::from_json(c.to_json()).camera_correction_gain, 4.0);
+    auto old = nlohmann::json::parse(c.to_json());
+    old.erase("camera_correction_gain");
+    QCOMPARE(OffoccConfig::from_json(old.dump()).camera_correction_gain, 1.0);
+    old["camera_correction_gain"] = 0;
+    QVERIFY_EXCEPTION_THROWN(OffoccConfig::from_json(old.dump()), std::invalid_argument);
+  }
+
   void the_losses_reward_the_right_answer() {
     const auto labels = torch::randint(0, 3, {1, 4, 4, 4}, torch::kLong);
     const auto right = torch::one_hot(labels, 3).permute({0, 4, 1, 2, 3}).to(torch::kFloat) * 20;

@@ -282,7 +282,7 @@ ModelOutput OffoccModelImpl::forward(const ModelInput& input) {
     out.logits = out.logits + lidar_skip->forward(torch::cat({lidar, lidar_full_resolution}, 1)) + hit * height_prior[0] +
                  (1 - hit) * height_prior[1];
   }
-  if (ego_prior.defined()) out.logits = out.logits + ego_prior;
+  if (ego_prior.defined()) out.logits = config_.camera_correction_gain * out.logits + ego_prior;
   return out;
 }
 
