@@ -1,3 +1,4 @@
+#include "app/studio/counted.h"
 #include "app/studio/edit_tools.h"
 
 #include <QAction>
@@ -83,6 +84,11 @@ EditTools::EditTools(SceneView& view, LabelEditor& editor, QWidget* parent) : QW
     tool_actions_.push_back(a);
   }
   set_tool(EditTool::Navigate);
+  // However a stroke ends (release, a scan switch, Ctrl+Z or Ctrl+S mid-drag), the view leaves its stroke mode.
+  connect(&editor_, &LabelEditor::stroke_ended, this, [this] {
+    view_.layers().end_stroke();
+    view_.render_frame();
+  });
   connect(&view_, &SceneView::tool_pressed, this, &EditTools::press);
   connect(&view_, &SceneView::tool_dragged, this, &EditTools::drag);
   connect(&view_, &SceneView::tool_released, this, &EditTools::release);
@@ -91,8 +97,9 @@ EditTools::EditTools(SceneView& view, LabelEditor& editor, QWidget* parent) : QW
 }
 
 void EditTools::set_context(std::optional<size_t> scan, const GridSpec& spec, std::function<VoxelFilter()> filter,
-                            std::function<EditRules()> locks) {
+                            std::function<EditRules()> locks, const QString& not_editable) {
   scan_ = scan;
+  not_editable_ = not_editable;
   spec_ = spec;
   filter_ = std::move(filter);
   locks_ = std::move(locks);
@@ -164,7 +171,7 @@ bool EditTools::accept_prediction_in_box(VoxelIndex lo, VoxelIndex hi) {
     tell(tr("the box's shown voxels already agree with the prediction"));
     return false;
   }
-  tell(tr("%1 voxels of the box took the prediction").arg(count));
+  tell(tr("%1 of the box took the prediction").arg(counted(count, tr("voxel"), tr("voxels"))));
   return true;
 }
 
@@ -189,9 +196,7 @@ void EditTools::begin_stroke(uint8_t provenance) {
 
 void EditTools::finish_stroke(const QString& text) {
   if (!editor_.stroking()) return;
-  editor_.end_stroke(text.isEmpty() ? tr("Brush") : text);
-  view_.layers().end_stroke();
-  view_.render_frame();
+  editor_.end_stroke(text.isEmpty() ? tr("Brush") : text);  // stroke_ended redraws the view
 }
 
 void EditTools::press(const QPoint& position, Qt::KeyboardModifiers modifiers) {
@@ -207,7 +212,10 @@ void EditTools::release(const QPoint& position, Qt::KeyboardModifiers modifiers)
 }
 
 void EditTools::press_tool(const QPoint& position, Qt::KeyboardModifiers modifiers) {
-  if (!editable()) return;
+  if (!editable()) {
+    if (tool_ != EditTool::Navigate && !not_editable_.isEmpty()) tell(not_editable_);  // never silently nothing
+    return;
+  }
   switch (tool_) {
     case EditTool::Paint:
     case EditTool::Erase:

@@ -47,8 +47,9 @@ class EditTools : public QWidget {
 
   // What the tools act on: the shown scan, its grid geometry and filter,
   // and the lock rules of the legend (read at each edit).
+  // `not_editable`: what a tool says when used with no scan to edit (read-only, and why).
   void set_context(std::optional<size_t> scan, const GridSpec& spec, std::function<VoxelFilter()> filter,
-                   std::function<EditRules()> locks);
+                   std::function<EditRules()> locks, const QString& not_editable = {});
   // OFFOcc's prediction of the shown scan, read at each edit; nullptr (or no
   // source) when there is none: the prediction tools then say so and do nothing.
   void set_prediction_source(std::function<const OccupancyGrid*()> prediction);
@@ -103,6 +104,7 @@ class EditTools : public QWidget {
   SceneView& view_;
   LabelEditor& editor_;
   std::optional<size_t> scan_;
+  QString not_editable_;  // what a tool used now says (read-only and by whom, or no labels layer)
   GridSpec spec_;
   std::function<VoxelFilter()> filter_;
   std::function<EditRules()> locks_;

@@ -1,3 +1,4 @@
+#include "app/studio/counted.h"
 #include "app/studio/label_editor.h"
 
 #include <QTimer>
@@ -147,6 +148,10 @@ void LabelEditor::end_stroke(const QString& text) {
   if (!stroke_) return;
   Stroke stroke = std::move(*stroke_);
   stroke_.reset();
+  struct Ended {  // on every way out, the empty stroke's too
+    LabelEditor& editor;
+    ~Ended() { emit editor.stroke_ended(); }
+  } ended{*this};
   EditedScans::Scan& s = state(stroke.scan);
   // merge() dropped voxels the stroke changed and changed back: their provenance returns too.
   std::vector<uint8_t> kept(s.provenance.size(), 0);
@@ -162,6 +167,20 @@ void LabelEditor::end_stroke(const QString& text) {
   undo_->push(new EditCommand(*this, std::move(parts), text, true));
   schedule_journal();
   emit dirty_changed(dirty());
+}
+
+void LabelEditor::end_stroke_in_progress() {
+  if (stroking()) end_stroke(tr("Brush"));
+}
+
+void LabelEditor::undo() {
+  end_stroke_in_progress();  // the stroke is the newest step: undo takes it back whole
+  undo_->undo();
+}
+
+void LabelEditor::redo() {
+  end_stroke_in_progress();  // a new step clears the redo tail, as after any edit
+  undo_->redo();
 }
 
 std::optional<VoxelEdit> LabelEditor::last_edit_of(size_t scan) const {
@@ -201,6 +220,7 @@ std::vector<size_t> LabelEditor::dirty_scans() const {
 
 void LabelEditor::save() {
   if (!store_) return;
+  end_stroke_in_progress();  // a save never holds half a stroke
   store_->save();
   undo_->setClean();
   emit dirty_changed(false);
@@ -238,6 +258,12 @@ QString LabelEditor::restore_history() {
       if (!scan || grid_hash(state(*scan).saved) != hash)
         return tr("undo history of this folder not restored: scan %1 changed since it was saved").arg(frame);
     }
+    const size_t voxels = spec_.voxel_count();
+    for (const EditStep& step : history.steps)
+      for (const auto& p : step.parts)
+        for (const auto& c : p.edit.changes)
+          if (c.index >= voxels)
+            return tr("undo history of this folder not restored: voxel %1 is outside the grid").arg(c.index);
     for (const EditStep& step : history.steps) {
       std::vector<EditCommand::Part> parts;
       for (const auto& p : step.parts)
@@ -247,7 +273,7 @@ QString LabelEditor::restore_history() {
     }
     undo_->setClean();
     return history.steps.empty() ? QString()
-                                 : tr("undo history restored: %1 steps").arg(history.steps.size());
+                                 : tr("undo history restored: %1").arg(counted(history.steps.size(), tr("step"), tr("steps")));
   } catch (const std::exception& e) {
     return tr("undo history of this folder not restored: %1").arg(QString::fromStdString(e.what()));
   }
@@ -255,31 +281,32 @@ QString LabelEditor::restore_history() {
 
 size_t LabelEditor::save_as(const fs::path& folder) {
   if (!dir_ || !sequence_) throw Error("no labels folder is open");
-  // Empty but for .wildocc/, where the caller took the folder's lock.
-  const auto holds_data = [](const fs::directory_entry& e) { return e.path().filename() != ".wildocc"; };
-  if (fs::exists(folder) &&
-      std::any_of(fs::directory_iterator(folder), fs::directory_iterator(), holds_data))
-    throw Error(folder.string() + ": not empty; choose an empty or new folder");
-  fs::create_directories(folder);
-  size_t scans = 0;
-  for (const auto& entry : fs::directory_iterator(*dir_)) {
-    // The journal and the studio's own state (.journal, .wildocc) stay with the old folder.
-    if (!entry.is_regular_file() || entry.path().filename().string().starts_with('.')) continue;
-    fs::copy_file(entry.path(), folder / entry.path().filename(), fs::copy_options::overwrite_existing);
-    scans +=
-        entry.path().extension() == ".npy" && entry.path().stem().string().find('.') == std::string::npos;
-  }
-  const fs::path old = *dir_;
+  end_stroke_in_progress();
+  const size_t scans = store_->save_as(folder);  // throws with nothing changed here
   dir_ = folder;
-  store_->move_to(folder);
-  try {
-    save();
-  } catch (...) {
-    dir_ = old;
-    store_->move_to(old);
-    throw;
-  }
+  undo_->setClean();
+  emit dirty_changed(false);
+  write_history();
   return scans;
+}
+
+LabelEditor::Resumed LabelEditor::resume(const RecoveryChoice& choose) {
+  Resumed resumed;
+  resumed.history = restore_history();  // first: its steps end at the saved grids the journals start from
+  if (choose) resume_journals(choose, resumed);
+  else resumed.pending = pending_recovery().size();
+  return resumed;
+}
+
+void LabelEditor::resume_journals(const RecoveryChoice& choose, Resumed& resumed) {
+  resumed.pending = pending_recovery().size();
+  if (resumed.pending == 0) return;
+  const std::optional<bool> restore_them = choose(resumed.pending);
+  if (!restore_them) return;  // left on disk for the next open
+  if (*restore_them)
+    resumed.restored = restore(&resumed.skipped);
+  else
+    discard_recovery();
 }
 
 void LabelEditor::schedule_journal() {

@@ -5,10 +5,24 @@
 // after a crash, and carrying an edit to the rest of the window. The grids
 // and their files are core's (core/editing/edited_scans.h), the voxel work
 // too; this class keeps it undoable and safe.
+//
+// It owns the order of everything that touches the folder's files, so the
+// window only asks:
+// - Opening: resume() restores the undo history saved with the grids first
+//   (its steps lead to the saved grids), then the crash journals on top (they
+//   were made after that save), as one more undo step; a journal nobody was
+//   asked about stays on disk for the next open.
+// - A brush stroke in progress ends (as its own undo step) before an undo, a
+//   redo, a save or a Save As: none of them ever sees half a stroke.
+// - save() marks a scan saved once its files are on disk; save_as() marks
+//   nothing saved until every file of the new folder is written, and only
+//   then moves editing there and drops the old folder's journals of those
+//   edits. A failure leaves every unsaved edit here, dirty, in the old folder.
 #include <QObject>
 #include <QString>
 #include <QStringList>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 
@@ -58,6 +72,9 @@ class LabelEditor : public QObject {
   void stroke_dab(const VoxelEdit& dab);
   void end_stroke(const QString& text);
   bool stroking() const { return stroke_.has_value(); }
+  // Undo and redo, after ending a stroke in progress (the Edit menu's actions call these).
+  void undo();
+  void redo();
 
   // The newest undo step that changed only `scan`, for "apply to window".
   std::optional<VoxelEdit> last_edit_of(size_t scan) const;
@@ -78,12 +95,26 @@ class LabelEditor : public QObject {
   // Copies the folder's files (grids, side files, grid.yaml; not the journal)
   // into `folder`, writes every dirty scan there, and edits there from now on.
   // Returns the number of scans in the new folder. Throws when `folder` is
-  // not empty or cannot be written; the open folder is then unchanged.
+  // not empty or cannot be written; the open folder and every edit are then
+  // as they were (EditedScans::save_as).
   size_t save_as(const std::filesystem::path& folder);
-  // The undo steps saved with the folder's labels, back on the stack when the
-  // saved grids are still those they led to. Returns what the user should be
-  // told (steps restored, or why not), empty when there was no history.
-  QString restore_history();
+
+  // What resume() did, for the user.
+  struct Resumed {
+    QString history;       // steps restored, or why not; empty when the folder had none
+    size_t pending = 0;    // scans with a crash journal
+    size_t restored = 0;   // voxels the journals changed (0 when not restored)
+    QStringList skipped;   // journals that could not be applied, and why
+  };
+  // What to do with the crash journals of `scans` scans: restore them
+  // (true), discard them (false), or leave them on disk (nullopt).
+  using RecoveryChoice = std::function<std::optional<bool>(size_t scans)>;
+  // Right after open(): the history, then the journals (see the header's top).
+  // Without `choose` the journals stay on disk.
+  Resumed resume(const RecoveryChoice& choose = {});
+  // The journal half of resume(), for a window that asks once it is shown:
+  // call after resume() without a choice.
+  void resume_journals(const RecoveryChoice& choose, Resumed& resumed);
   // Writes the journals now (the timer does it a few seconds after a change).
   void write_journals();
 
@@ -97,6 +128,8 @@ class LabelEditor : public QObject {
  signals:
   void changed(size_t scan);
   void dirty_changed(bool dirty);
+  // A stroke became an undo step (or was dropped as empty): the view leaves its stroke mode.
+  void stroke_ended();
   // The crash journal could not be written (read-only or full disk, a shared
   // mount): emitted once per failing streak. The edits stay in memory and the
   // journal is tried again; `message` names the file and the reason.
@@ -109,6 +142,8 @@ class LabelEditor : public QObject {
   void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after,
                   bool forward);
   void write_history();
+  void end_stroke_in_progress();
+  QString restore_history();
 
   const Sequence* sequence_ = nullptr;
   std::optional<std::filesystem::path> dir_;

@@ -169,17 +169,12 @@ int main(int argc, char** argv) {
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
     if (chosen == "edits") window.set_voxel_source(wildocc::VoxelSource::Edits);
     if (parser.isSet(predictions)) {
-      // `wildocc infer` output: the shown scan's prediction, against the ground truth.
-      const auto* seq = window.sequence();
-      const size_t shown = static_cast<size_t>(window.current_scan());
-      const auto file = std::filesystem::path(parser.value(predictions).toStdString()) /
-                        (wildocc::layout::frame_name(seq->frame(shown)) + ".npy");
-      try {
-        window.set_prediction(shown, wildocc::read_occupancy(file, wildocc::OccupancyFormat::WildOcc,
-                                                             wildocc::GridSpec::paper_default(), seq->ontology()));
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
+      // `wildocc infer` output: every shown scan's prediction, against the ground truth.
+      if (auto error = window.set_predictions_folder(parser.value(predictions))) {
+        std::fprintf(stderr, "error: %s\n", qPrintable(*error));
         if (batch) return 1;
+      } else if (!parser.isSet(layer)) {
+        window.set_voxel_source(wildocc::VoxelSource::PredictionDiff);  // what --predictions is for, unless --layer says
       }
     }
     if (chosen == "prediction") window.set_voxel_source(wildocc::VoxelSource::Prediction);

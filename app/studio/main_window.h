@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "app/studio/label_editor.h"
 #include "app/studio/layers/voxel_layers.h"
 #include "app/studio/panels/clip_panel.h"
 #include "core/formats/occupancy_io.h"
@@ -114,6 +115,7 @@ class MainWindow : public QMainWindow {
   size_t review_queue_size() const;
   size_t reviewed_count() const;
   ReviewPanel& review() const { return *review_panel_; }
+  ClipPanel& clip_panel() const { return *clip_panel_; }
   // Moves to the next / previous queued voxel: flies there and shows its properties.
   void review_step(int delta);
   std::optional<VoxelIndex> review_current() const;
@@ -121,6 +123,11 @@ class MainWindow : public QMainWindow {
   bool run_offocc();
   // A prediction made elsewhere (tests, or a folder of `wildocc infer` output).
   void set_prediction(size_t scan, OccupancyGrid prediction);
+  // `wildocc infer --out DIR`: each shown scan's prediction read from DIR
+  // (--predictions). Returns the problem with the current scan's, if any.
+  std::optional<QString> set_predictions_folder(const QString& folder);
+  // Pipeline › Generate's result (Ctrl+G): opened as labels, its crash journals offered back.
+  void open_generated(const QString& folder);
   bool has_prediction(size_t scan) const;
   // IoU (%) of a class for the current scan / over all scans run; NaN when undefined. Class 0: geometry.
   double prediction_iou(uint8_t cls, bool all_scans) const;
@@ -165,7 +172,7 @@ class MainWindow : public QMainWindow {
   QString not_editable() const;
   // main_window_editing.cpp
   bool settle_unsaved_edits(bool interactive = true);
-  void offer_recovery();
+  void offer_recovery(LabelEditor::Resumed resumed);
   void on_edited(size_t scan);
   void on_journal_failed(const QString& message);
   void choose_save_as();

@@ -96,15 +96,25 @@ void MainWindow::declare_file_actions() {
 
 void MainWindow::declare_edit_actions() {
   const QString edit = tr("&Edit");
-  actions_->adopt({"edit.undo", edit, tr("&Undo"), {QKeySequence::Undo}, {}, "edit-undo"},
-                  editor_->undo_stack()->createUndoAction(this));
-  actions_->adopt({"edit.redo",
-                   edit,
-                   tr("&Redo"),
-                   {key(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), key(Qt::CTRL | Qt::Key_Y)},
-                   {},
-                   "edit-redo"},
-                  editor_->undo_stack()->createRedoAction(this));
+  // Ours, not the stack's createUndoAction(): they end a brush stroke in progress first (LabelEditor::undo).
+  QUndoStack* stack = editor_->undo_stack();
+  const auto can_undo = [stack] { return stack->canUndo(); };
+  const auto can_redo = [stack] { return stack->canRedo(); };
+  actions_->add({"edit.undo", edit, tr("&Undo"), {QKeySequence::Undo}, {}, "edit-undo", false, {}, can_undo},
+                [this] { editor_->undo(); });
+  actions_->add({"edit.redo",
+                 edit,
+                 tr("&Redo"),
+                 {key(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), key(Qt::CTRL | Qt::Key_Y)},
+                 {},
+                 "edit-redo",
+                 false,
+                 {},
+                 can_redo},
+                [this] { editor_->redo(); });
+  // The actions themselves as receivers: the connection ends with them, never on a half-destroyed window.
+  connect(stack, &QUndoStack::canUndoChanged, actions_->find("edit.undo"), &QAction::setEnabled);
+  connect(stack, &QUndoStack::canRedoChanged, actions_->find("edit.redo"), &QAction::setEnabled);
   actions_->separator(edit);
   for (QAction* tool : edit_tools_->tool_actions()) {
     // The tools are EditTools' own actions (one exclusive group); declared here for menus, F1 and overrides.

@@ -47,22 +47,25 @@ void MainWindow::build_dataset_bar() {
     }
   });
   dataset_bar_->hide();
-  connect(pipeline_, &PipelineController::generated, this, [this](const QString& folder) {
-    if (editor_->dirty()) {  // edited while the job ran: keep the edits, leave the result for later
-      status_->setText(tr("ground truth of this window is in %1; not opened, to keep your unsaved edits "
-                          "(save, then open it)")
-                           .arg(folder));
-      return;
-    }
-    if (auto error = open_labels(folder, false)) return status_->setText(*error);
-    world_folder_.reset();
-    update_world_layers();
-    status_->setText(tr("ground truth of this window in %1").arg(folder));
-  });
+  connect(pipeline_, &PipelineController::generated, this, &MainWindow::open_generated);
   connect(pipeline_, &PipelineController::failed, this, [this](const QString& message, bool cancelled) {
     status_->setText(message);
     if (!cancelled) notify(tr("Generation failed"), message);
   });
+}
+
+void MainWindow::open_generated(const QString& folder) {
+  if (editor_->dirty()) {  // edited while the job ran: keep the edits, leave the result for later
+    status_->setText(tr("ground truth of this window is in %1; not opened, to keep your unsaved edits "
+                        "(save, then open it)")
+                         .arg(folder));
+    return;
+  }
+  // Interactive: the folder's crash journals are offered back here too (never deleted unasked).
+  if (auto error = open_labels(folder, true)) return status_->setText(*error);
+  world_folder_.reset();
+  update_world_layers();
+  status_->setText(tr("ground truth of this window in %1").arg(folder));
 }
 
 std::optional<QString> MainWindow::refused(const QString& title, const QString& message, bool interactive) {
@@ -214,17 +217,28 @@ void MainWindow::after_labels_opened(bool interactive) {
     status_->setText(tr("review progress starts empty: %1").arg(QString::fromStdString(e.what())));
   }
   if (save_as_button_) save_as_button_->hide();
-  if (interactive) offer_recovery();
-  const QString history = editor_->restore_history();
-  set_voxel_source(VoxelSource::Labels);
-  if (!history.isEmpty()) status_->setText(history);
+  LabelEditor::Resumed resumed;
+  try {
+    resumed = editor_->resume();  // the undo history now, the journals once asked
+  } catch (const std::exception& e) {
+    report(tr("Restoring the undo history"), QString::fromStdString(e.what()));
+  }
+  set_voxel_source(VoxelSource::Labels);  // the view holds this folder's grid and spec first: then the panels
+  class_panel_->set_grid(session_->grid_spec());  // this folder's grid, not the last one's
+  clip_panel_->set_grid(session_->grid_spec());
+  if (!resumed.history.isEmpty()) status_->setText(resumed.history);
+  if (interactive && resumed.pending > 0) offer_recovery(resumed);
   update_title();
-  if (session_->read_only_holder()) {
+  if (session_->read_only_reason()) {
     status_->setText(not_editable());
     if (interactive)
       notify(tr("Labels opened read-only"),
-             not_editable() + tr(".\nThey show as they are on disk; open them again once it has finished to edit them."));
+             not_editable() + tr(".\nThey show as they are on disk; nothing can edit them here."));
+  } else if (session_->labels_folder_unwritable()) {
+    status_->setText(tr("this labels folder cannot be written: edits are kept in memory; "
+                        "File › Save labels as… writes them to another folder"));
   }
+  actions_->update_enabled();  // the editing actions follow whether the labels can be edited
 }
 
 std::optional<QString> MainWindow::open_compare_labels(const QString& folder, bool interactive) {

@@ -6,7 +6,9 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QStatusBar>
+#include <QTimer>
 
+#include "app/studio/counted.h"
 #include "app/studio/actions/action_registry.h"
 #include "app/studio/edit_tools.h"
 #include "app/studio/jobs/offocc_controller.h"
@@ -28,7 +30,7 @@ bool MainWindow::settle_unsaved_edits(bool interactive) {
 }
 
 bool MainWindow::save_labels(QString* error) {
-  if (session_->read_only_holder()) {
+  if (session_->read_only_reason()) {
     status_->setText(not_editable());
     if (error) *error = not_editable();
     return false;
@@ -36,8 +38,8 @@ bool MainWindow::save_labels(QString* error) {
   try {
     const size_t scans = editor_->dirty_scans().size();
     editor_->save();
-    status_->setText(tr("saved %1 edited scans to %2")
-                         .arg(scans)
+    status_->setText(tr("saved %1 to %2")
+                         .arg(counted(scans, tr("edited scan"), tr("edited scans")))
                          .arg(QString::fromStdString(editor_->folder().value_or("").string())));
     return true;
   } catch (const std::exception& e) {
@@ -58,8 +60,9 @@ bool MainWindow::save_labels_as(const QString& folder, QString* error) {
     // The copy is the folder being edited now; nothing is re-read.
     session_->relocate_labels(folder.toStdString(), std::move(lock));
     review_panel_->keep_in(folder.toStdString());
-    status_->setText(tr("saved all %1 scans to %2; editing there").arg(scans).arg(folder));
+    status_->setText(tr("saved %1 to %2; editing there").arg(counted(scans, tr("scan"), tr("scans")), folder));
     if (save_as_button_) save_as_button_->hide();
+    update_title();
     return true;
   } catch (const std::exception& e) {
     const QString message = QString::fromStdString(e.what());
@@ -72,6 +75,7 @@ bool MainWindow::save_labels_as(const QString& folder, QString* error) {
 void MainWindow::choose_save_as() {
   const QString folder =
       QFileDialog::getExistingDirectory(this, tr("Save the labels into another (empty) folder"));
+  scene_view_->setFocus();  // keys go back to the 3D view
   if (!folder.isEmpty()) save_labels_as(folder);
 }
 
@@ -94,30 +98,39 @@ void MainWindow::on_journal_failed(const QString& message) {
   save_as_button_->show();
 }
 
-void MainWindow::offer_recovery() {
-  const auto pending = editor_->pending_recovery();
-  if (pending.empty()) return;
-  const auto answer = QMessageBox::question(
-      this, tr("Restore unsaved edits?"),
-      tr("The studio stopped before saving edits of %1 scans in this folder. Restore them?")
-          .arg(pending.size()),
-      QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
-  if (answer == QMessageBox::Yes) {
-    QStringList skipped;
-    const size_t voxels = editor_->restore(&skipped);
-    status_->setText(tr("restored %1 edited voxels").arg(voxels));
-    if (!skipped.isEmpty())
-      QMessageBox::warning(this, tr("Some edits were not restored"), skipped.join("\n"));
-  } else {
-    editor_->discard_recovery();
+// The window's half of LabelEditor::resume: the question. Asked once the
+// window is on screen (the box names the window it restores into).
+void MainWindow::offer_recovery(LabelEditor::Resumed resumed) {
+  if (!isVisible()) {
+    QTimer::singleShot(0, this, [this, resumed] { offer_recovery(resumed); });
+    return;
   }
+  auto choose = [this](size_t scans) -> std::optional<bool> {
+    const auto answer = QMessageBox::question(
+        this, tr("Restore unsaved edits?"),
+        tr("The studio stopped before saving edits of %1 in %2. Restore them?")
+            .arg(counted(scans, tr("scan"), tr("scans")), QString::fromStdString(editor_->folder().value_or("").string())),
+        QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+    return answer == QMessageBox::Yes;
+  };
+  try {
+    editor_->resume_journals(choose, resumed);
+  } catch (const std::exception& e) {
+    report(tr("Restoring unsaved edits"), QString::fromStdString(e.what()));
+    return;
+  }
+  if (resumed.restored > 0) status_->setText(tr("restored %1").arg(counted(resumed.restored, tr("edited voxel"), tr("edited voxels"))));
+  if (!resumed.skipped.isEmpty())
+    QMessageBox::warning(this, tr("Some edits were not restored"), resumed.skipped.join("\n"));
+  scene_view_->setFocus();  // the keys go back to the 3D view
 }
 
 void MainWindow::update_edit_context() {
   const bool editable = source_ == VoxelSource::Labels && session_->editable();
   edit_tools_->set_context(
       editable ? std::optional<size_t>(current_scan()) : std::nullopt, session_->grid_spec(),
-      [this] { return scene_view_->voxel_filter(); }, [this] { return class_panel_->lock_rules(); });
+      [this] { return scene_view_->voxel_filter(); }, [this] { return class_panel_->lock_rules(); },
+      editable ? QString() : not_editable());
 }
 
 void MainWindow::on_edited(size_t scan) {
@@ -138,8 +151,7 @@ void MainWindow::on_edited(size_t scan) {
 }
 
 QString MainWindow::not_editable() const {
-  if (const auto& holder = session_->read_only_holder())
-    return tr("read-only: the labels folder is in use by %1").arg(QString::fromStdString(holder->describe()));
+  if (const auto& why = session_->read_only_reason()) return tr("read-only: %1").arg(QString::fromStdString(*why));
   return tr("box edits work on the generated labels layer (L) of an opened labels folder");
 }
 
@@ -177,16 +189,17 @@ size_t MainWindow::apply_last_edit_to_window(bool confirm) {
   }
   if (confirm &&
       QMessageBox::question(this, tr("Apply to window"),
-                            tr("The last edit changes %1 voxels in %2 other scans of scans %3–%4. Apply?")
-                                .arg(preview.voxels)
-                                .arg(preview.edits.size())
+                            tr("The last edit changes %1 in %2 of scans %3–%4. Apply?")
+                                .arg(counted(preview.voxels, tr("voxel"), tr("voxels")))
+                                .arg(counted(preview.edits.size(), tr("other scan"), tr("other scans")))
                                 .arg(first)
                                 .arg(last - 1)) != QMessageBox::Yes)
     return 0;
   const size_t voxels = preview.voxels, scans = preview.edits.size();
   editor_->apply(std::move(preview.edits),
-                 tr("Apply to window: %1 voxels in %2 scans").arg(voxels).arg(scans));
-  status_->setText(tr("applied to the window: %1 voxels in %2 scans (one undo step)").arg(voxels).arg(scans));
+                 tr("Apply to window: %1 in %2").arg(counted(voxels, tr("voxel"), tr("voxels")), counted(scans, tr("scan"), tr("scans"))));
+  status_->setText(tr("applied to the window: %1 in %2 (one undo step)")
+                       .arg(counted(voxels, tr("voxel"), tr("voxels")), counted(scans, tr("scan"), tr("scans"))));
   return voxels;
 }
 

@@ -1,6 +1,7 @@
 // The window's jobs and review queue: OFFOcc runs and scores, Pipeline ›
 // Generate (through the unsaved-edits rule), and the review queue's walk —
 // each forwarded to the part that owns it (jobs/, panels/review_panel).
+#include <QFileInfo>
 #include <QLabel>
 
 #include "app/studio/jobs/offocc_controller.h"
@@ -19,6 +20,15 @@ void MainWindow::set_offocc_checkpoint(const QString& folder) {
 }
 void MainWindow::set_prediction(size_t scan, OccupancyGrid prediction) {
   offocc_->set_prediction(scan, std::move(prediction));
+}
+std::optional<QString> MainWindow::set_predictions_folder(const QString& folder) {
+  if (!sequence()) return tr("--predictions %1: open a sequence first").arg(folder);
+  if (!QFileInfo(folder).isDir()) return tr("%1: folder does not exist").arg(folder);
+  offocc_->set_predictions_folder(std::filesystem::path(folder.toStdString()));
+  QString why;
+  if (session_->has_scan() && !offocc_->load_folder_prediction(static_cast<size_t>(current_scan()), &why)) return why;
+  load_grid();
+  return std::nullopt;
 }
 bool MainWindow::has_prediction(size_t scan) const {
   return offocc_->prediction(scan) != nullptr;

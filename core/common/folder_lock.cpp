@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -87,13 +88,33 @@ std::string key_of(const fs::path& dir) {
   return (ec ? fs::absolute(dir) : canonical).lexically_normal().string();
 }
 
-int open_lock_file(const fs::path& dir, const fs::path& file) {
+bool injected_fault(const char* what) {
+  const char* fault = std::getenv("WILDOCC_FAIL_LOCK");
+  return fault && std::strcmp(fault, what) == 0;
+}
+
+struct LockFile {
+  int fd = -1;
+  bool writable = false;
+};
+
+// Read-write (and created) when allowed; read-only when the file exists but
+// this user may not write it.
+LockFile open_lock_file(const fs::path& dir, const fs::path& file) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
   if (ec) throw DataError(dir, "cannot create " + file.parent_path().string() + " for the folder's lock: " + ec.message());
-  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw DataError(file, std::string("cannot open the folder's lock file: ") + std::strerror(errno));
-  return fd;
+  int fd = injected_fault("open") ? (errno = EACCES, -1) : ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd >= 0) return {fd, true};
+  const int error = errno;
+  fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) return {fd, false};
+  throw DataError(file, std::string("cannot open the folder's lock file: ") + std::strerror(error));
+}
+
+int lock_descriptor(int fd, LockMode mode) {
+  if (injected_fault("flock")) return errno = ENOLCK, -1;
+  return ::flock(fd, (mode == LockMode::Shared ? LOCK_SH : LOCK_EX) | LOCK_NB);
 }
 }  // namespace
 
@@ -115,19 +136,22 @@ std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std
   std::lock_guard guard(registry_mutex);
   if (auto held = registry()[key].lock()) return FolderLock(held);
   const fs::path file = lock_file(dir, name);
-  const int fd = open_lock_file(dir, file);
-  if (::flock(fd, (mode == LockMode::Shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
+  const LockFile opened = open_lock_file(dir, file);
+  const int fd = opened.fd;
+  if (lock_descriptor(fd, mode) != 0) {
     const int error = errno;
     const LockHolder other = parse_holder(read_descriptor(fd));
     ::close(fd);
-    if (error != EWOULDBLOCK) throw DataError(file, std::string("cannot lock the folder: ") + std::strerror(error));
+    if (error != EWOULDBLOCK)
+      throw LockUnavailable(file, std::string("cannot lock the folder (") + std::strerror(error) +
+                                      "): its file system keeps no locks, so another writer could not be kept out");
     if (holder) *holder = other;
     return std::nullopt;
   }
   auto held = std::make_shared<Held>();
   held->folder = dir;
   held->fd = fd;
-  write_holder(fd, file, program);
+  if (opened.writable) write_holder(fd, file, program);  // a read-only lock file keeps the last holder's name
   registry()[key] = held;
   return FolderLock(held);
 }

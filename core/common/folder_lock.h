@@ -36,12 +36,26 @@ class FolderBusy : public DataError {
   LockHolder holder_;
 };
 
+// The folder can be written but no lock can be had on it (flock fails: NFS
+// without a lock manager, ENOLCK). Not "busy": nobody is known to hold it,
+// and nobody could be kept out either.
+class LockUnavailable : public DataError {
+ public:
+  using DataError::DataError;
+};
+
 enum class LockMode { Exclusive, Shared };
 
 class FolderLock {
  public:
   // Takes DIR's lock (creating DIR/.wildocc); throws FolderBusy naming the
-  // holder, or DataError when the lock file cannot be made.
+  // holder, LockUnavailable when flock fails, or DataError when the lock
+  // file can be neither made nor opened. A lock file this user may only read
+  // (a group-shared folder, mode 0644) is opened read-only and locked all the
+  // same (flock needs no write access); the holder's name is then not written.
+  // Tests: WILDOCC_FAIL_LOCK=open makes the read-write open fail (EACCES),
+  // WILDOCC_FAIL_LOCK=flock makes flock fail (ENOLCK): root passes every
+  // permission check, so a test cannot make them fail otherwise.
   static FolderLock acquire(const std::filesystem::path& dir, const std::string& program,
                             LockMode mode = LockMode::Exclusive, const std::string& name = "lock");
   // The same, but returns nullopt (and the holder) instead of throwing FolderBusy.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/editing/edited_labels.h"
 #include "core/rellis/sequence.h"
@@ -18,19 +19,16 @@ bool EditedScans::has_file(size_t index) const {
 
 EditedScans::Scan& EditedScans::scan(size_t index) {
   if (index >= sequence_.size()) throw Error("scan " + std::to_string(index) + " is not in the sequence");
-  auto& slot = scans_[index];
-  if (!slot) {
-    auto s = std::make_unique<Scan>();
-    const uint32_t frame = sequence_.frame(index);
-    const fs::path file = edited_path(dir_, frame);
-    s->saved = fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_.ontology())
-                                : OccupancyGrid(spec_.dims);
-    s->saved_provenance = read_provenance(dir_, frame, s->saved.size());
-    s->current = s->saved;
-    s->provenance = s->saved_provenance;
-    slot = std::move(s);
-  }
-  return *slot;
+  if (const auto found = scans_.find(index); found != scans_.end()) return *found->second;
+  auto s = std::make_unique<Scan>();  // read whole before it enters: a read that throws leaves no entry
+  const uint32_t frame = sequence_.frame(index);
+  const fs::path file = edited_path(dir_, frame);
+  s->saved =
+      fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_.ontology()) : OccupancyGrid(spec_.dims);
+  s->saved_provenance = read_provenance(dir_, frame, s->saved.size());
+  s->current = s->saved;
+  s->provenance = s->saved_provenance;
+  return *scans_.emplace(index, std::move(s)).first->second;
 }
 
 OccupancyGrid EditedScans::automatic_grid(size_t index) {
@@ -66,6 +64,7 @@ void EditedScans::save() {
     save_edited_scan(dir_, sequence_.frame(index), spec_, s.current, s.provenance, format_);
     s.saved = s.current;  // only once its files are on disk: a failure leaves it dirty
     s.saved_provenance = s.provenance;
+    journaled_.erase(index);  // save_edited_scan removed it
   }
 }
 
@@ -74,7 +73,8 @@ void EditedScans::write_journals() {
     const fs::path file = journal_path(dir_, sequence_.frame(index));
     if (s->dirty()) {
       write_journal(file, s->saved, s->current, s->saved_provenance, s->provenance);
-    } else {
+      journaled_.insert(index);
+    } else if (journaled_.erase(index)) {  // ours, and its edits are saved or undone
       std::error_code ignored;
       fs::remove(file, ignored);
     }
@@ -93,6 +93,50 @@ void EditedScans::remove_journals() {
     std::error_code ignored;
     fs::remove(journal_path(dir_, sequence_.frame(index)), ignored);
   }
+  journaled_.clear();
+}
+
+namespace {
+bool holds_data(const fs::path& folder) {
+  if (!fs::exists(folder)) return false;
+  return std::any_of(fs::directory_iterator(folder), fs::directory_iterator(),
+                     [](const fs::directory_entry& e) { return e.path().filename() != ".wildocc"; });
+}
+
+// Grids, side files, grid.yaml, the manifest: every plain file not the studio's own (.journal, .wildocc).
+bool copied_by_save_as(const fs::directory_entry& entry) {
+  return entry.is_regular_file() && !entry.path().filename().string().starts_with('.');
+}
+}  // namespace
+
+size_t EditedScans::save_as(const fs::path& folder) {
+  if (holds_data(folder)) throw Error(folder.string() + ": not empty; choose an empty or new folder");
+  fs::create_directories(folder);
+  for (const auto& entry : fs::directory_iterator(dir_))
+    if (copied_by_save_as(entry))
+      write_file_atomically(folder / entry.path().filename(), read_file(entry.path()));  // synced, unlike copy_file
+  const std::vector<size_t> dirty = dirty_scans();
+  for (size_t index : dirty) {
+    const Scan& s = *scans_.at(index);
+    save_edited_scan(folder, sequence_.frame(index), spec_, s.current, s.provenance, format_);
+  }
+  // Every file is on disk in `folder`: from here on nothing can fail.
+  for (size_t index : dirty) {
+    Scan& s = *scans_.at(index);
+    s.saved = s.current;
+    s.saved_provenance = s.provenance;
+  }
+  // The old folder's journals of these edits (ours, and any restored crash journal) would offer them again there.
+  journaled_.insert(dirty.begin(), dirty.end());
+  for (size_t index : journaled_) {
+    std::error_code ignored;
+    fs::remove(journal_path(dir_, sequence_.frame(index)), ignored);
+  }
+  journaled_.clear();
+  dir_ = folder;
+  size_t scans = 0;
+  for (size_t index = 0; index < sequence_.size(); ++index) scans += has_file(index);
+  return scans;
 }
 
 }  // namespace wildocc

@@ -2,11 +2,23 @@
 // The edited grids of a labels folder, without any GUI: per scan touched so
 // far, the grid last saved and the grid as edited (each with its provenance),
 // loaded from the folder on first use; applying and reverting voxel edits;
-// which scans are dirty; saving them; their crash journals. The studio's
-// LabelEditor adds the undo stack and the journal timer on top.
+// which scans are dirty; saving them, in place or into another folder; their
+// crash journals. The studio's LabelEditor adds the undo stack and the
+// journal timer on top.
+//
+// Its rules, which no caller has to remember:
+// - A scan enters only once its files were read: a scan that fails to read
+//   throws from scan() and leaves nothing behind (no half-made entry that
+//   dirty(), save() or the journal would then trip over).
+// - save() marks a scan saved once its own files are on disk in this folder.
+// - save_as() marks nothing saved until every file of the new folder is on
+//   disk: a failure part-way leaves every edit dirty here, in the old folder.
+// - The journal removes only the journals it wrote itself: a crash journal
+//   left by an earlier studio stays until it is restored or discarded.
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "core/editing/voxel_edit.h"
@@ -28,8 +40,6 @@ class EditedScans {
 
   EditedScans(const Sequence& sequence, std::filesystem::path dir, GridSpec spec, OccupancyFormat format);
   const std::filesystem::path& folder() const { return dir_; }
-  // Edits go to another folder from now on (Save As); the grids stay.
-  void move_to(std::filesystem::path dir) { dir_ = std::move(dir); }
   const Sequence& sequence() const { return sequence_; }
   const GridSpec& spec() const { return spec_; }
 
@@ -46,6 +56,13 @@ class EditedScans {
   std::vector<size_t> dirty_scans() const;
   // Writes every dirty scan (edited_labels.h: atomic, automatic grid kept on first save).
   void save();
+  // Copies every file of the folder (grids, side files, grid.yaml; not the
+  // journal nor .wildocc) into `folder`, each written atomically, then writes
+  // every dirty scan there; only then are the scans saved, the old folder's
+  // journals (edits now saved elsewhere) removed, and `folder` the one edited.
+  // Returns how many scans the new folder holds. Throws when `folder` is not
+  // empty (but for .wildocc) or a write fails; this object is then unchanged.
+  size_t save_as(const std::filesystem::path& folder);
   // Journals of the dirty scans written, those of clean scans removed. Throws on a write that fails.
   void write_journals();
   // Scans with a journal in the folder (left by a studio that did not save).
@@ -58,6 +75,7 @@ class EditedScans {
   GridSpec spec_;
   OccupancyFormat format_;
   std::map<size_t, std::unique_ptr<Scan>> scans_;
+  std::set<size_t> journaled_;  // scans whose journal this object wrote
 };
 
 }  // namespace wildocc

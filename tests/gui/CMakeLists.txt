@@ -63,6 +63,12 @@ target_compile_definitions(test_studio_faults PRIVATE WILDOCC_SCREENSHOT_DIR="${
 add_test(NAME test_studio_faults COMMAND test_studio_faults)
 set_tests_properties(test_studio_faults PROPERTIES LABELS gui)
 
+# No path loses a labeller's work (issue 34): each fault through the real window, files checked on disk.
+add_executable(test_work_kept test_work_kept.cpp studio_driver.h)
+target_link_libraries(test_work_kept PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+add_test(NAME test_work_kept COMMAND test_work_kept)
+set_tests_properties(test_work_kept PROPERTIES LABELS gui)
+
 # SceneLayers' chunked voxel faces across edits and brush strokes (no rendering).
 add_executable(test_scene_layers test_scene_layers.cpp)
 target_link_libraries(test_scene_layers PRIVATE wildocc_widgets wildocc_test_support Qt5::Test)

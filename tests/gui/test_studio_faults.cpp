@@ -190,10 +190,17 @@ class TestStudioFaults : public QObject {
     window.actions().find("edit.box_relabel")->trigger();  // the slot's error is caught and said
     QVERIFY2(window.status_text().contains("000001.npy"), qPrintable(window.status_text()));
     window.set_clip_box(std::nullopt);
-    window.show_scan(0);
+    // A scan that sorts after the damaged one, edited past the journal tick and
+    // saved: every pass over the edited scans walks past scan 1 (issue 34, fault 1).
+    window.show_scan(2);
+    window.scene_view()->grab_frame();
     QVERIFY(window.shown_grid() && window.shown_grid()->occupied_count() > 0);
     QVERIFY(paint_a_stroke(window));
     QVERIFY(window.isWindowModified());
+    QVERIFY(QTest::qWaitFor([&] { return fs::exists(journal_path(labels.toStdString(), 2)); }, 10000));
+    QVERIFY(window.save_labels());
+    QVERIFY(grid_on_disk(path(labels, "000002.npy")) == window.editor().grid(2));
+    QCOMPARE(read_bytes(path(labels, "000001.npy")), std::string("\x93NUMPY garbage"));
   }
 
   // Quit with unsaved edits asks; Cancel keeps the window and the edits,

@@ -6,6 +6,9 @@
 
 #include "app/studio/session/studio_session.h"
 #include "core/common/progress.h"
+#include "core/formats/labels_folder.h"
+#include "core/formats/occupancy_io.h"
+#include "core/rellis/layout.h"
 #include "core/metrics/confusion.h"
 #include "core/ontology/ontology.h"
 #include "widgets/jobs/background_job.h"
@@ -50,6 +53,39 @@ const OccupancyGrid* OffoccController::prediction(size_t scan) const {
 }
 
 void OffoccController::set_prediction(size_t scan, OccupancyGrid prediction) {
+  from_folder_.erase(scan);  // a run's result is kept
+  add_prediction(scan, std::move(prediction));
+  emit prediction_added(scan);
+}
+
+void OffoccController::set_predictions_folder(std::optional<std::filesystem::path> folder) {
+  for (size_t scan : from_folder_) predictions_.erase(scan);
+  from_folder_.clear();
+  folder_ = std::move(folder);
+}
+
+bool OffoccController::load_folder_prediction(size_t scan, QString* why) {
+  if (!folder_ || !session_.sequence() || predictions_.count(scan)) return true;
+  const Sequence& sequence = session_.seq();
+  const std::filesystem::path file = *folder_ / (layout::frame_name(sequence.frame(scan)) + ".npy");
+  if (!std::filesystem::exists(file)) {
+    *why = tr("no OFFOcc prediction for this scan in %1").arg(QString::fromStdString(folder_->string()));
+    return false;
+  }
+  try {
+    const OccupancyFormat format = read_labels_folder(*folder_).format.value_or(OccupancyFormat::WildOcc);
+    OccupancyGrid grid = read_occupancy(file, format, session_.grid_spec(), sequence.ontology());
+    for (size_t shown : from_folder_) predictions_.erase(shown);  // one folder grid in memory: the shown scan's
+    from_folder_ = {scan};
+    add_prediction(scan, std::move(grid));
+    return true;
+  } catch (const std::exception& e) {
+    *why = QString::fromStdString(e.what());
+    return false;
+  }
+}
+
+void OffoccController::add_prediction(size_t scan, OccupancyGrid prediction) {
   if (!run_total_) run_total_ = std::make_unique<ConfusionMatrix>();
   if (const auto old = confusions_.find(scan); old != confusions_.end()) {
     run_total_->unmerge(*old->second);
@@ -63,7 +99,6 @@ void OffoccController::set_prediction(size_t scan, OccupancyGrid prediction) {
   }
   predictions_[scan] = std::move(prediction);
   update_table();
-  emit prediction_added(scan);
 }
 
 bool OffoccController::run(QString* why) {
@@ -136,6 +171,8 @@ void OffoccController::set_highlight(uint8_t cls) {
 
 void OffoccController::clear() {
   predictions_.clear();
+  from_folder_.clear();
+  folder_.reset();
   confusions_.clear();
   run_total_.reset();
   highlight_ = 0;

@@ -4,7 +4,10 @@
 // per-class IoU table (this scan / all scans run) against the ground truth.
 #include <QObject>
 #include <QString>
+#include <filesystem>
 #include <map>
+#include <optional>
+#include <set>
 #include <memory>
 
 #include "core/grid/occupancy_grid.h"
@@ -30,6 +33,14 @@ class OffoccController : public QObject {
   // Starts a run on the current scan; false with `why` when it cannot start.
   bool run(QString* why);
   void set_prediction(size_t scan, OccupancyGrid prediction);
+  // A folder of `wildocc infer` predictions (NNNNNN.npy): each scan's is read
+  // when the scan is shown (load_folder_prediction), on the session's grid,
+  // and only the shown one's grid is kept (its IoU counts stay for the table).
+  void set_predictions_folder(std::optional<std::filesystem::path> folder);
+  const std::optional<std::filesystem::path>& predictions_folder() const { return folder_; }
+  // Reads the scan's prediction from the folder unless it is in memory; false
+  // with `why` when the folder has none for it or it cannot be read.
+  bool load_folder_prediction(size_t scan, QString* why);
   const std::map<size_t, OccupancyGrid>& predictions() const { return predictions_; }
   const OccupancyGrid* prediction(size_t scan) const;
   // IoU (%) of a class for the current scan / over all scans run; NaN when undefined. Class 0: geometry.
@@ -48,7 +59,10 @@ class OffoccController : public QObject {
  private:
   StudioSession& session_;
   BackgroundJob& job_;
+  void add_prediction(size_t scan, OccupancyGrid prediction);
   std::map<size_t, OccupancyGrid> predictions_;
+  std::optional<std::filesystem::path> folder_;
+  std::set<size_t> from_folder_;  // predictions_ read from folder_ (released when another is shown)
   std::map<size_t, std::unique_ptr<ConfusionMatrix>> confusions_;
   // Their sum, kept as predictions come and go: the table's "all run" column
   // reads it instead of summing every scan's 64 k counts 18 times a switch.

@@ -26,7 +26,8 @@ void add_box(std::vector<std::vector<Eigen::Vector3f>>& lines, const Eigen::Vect
 }  // namespace
 
 std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, const GridSpec& spec,
-                                                      size_t scan, const std::optional<VoxelBox>& clip) {
+                                                      size_t scan, const std::optional<VoxelBox>& clip,
+                                                      const std::optional<VoxelIndex>& marked) {
   // Everything in the scan's ego frame: the trajectory through every pose,
   // and the camera frustum out to 4 m.
   const Eigen::Isometry3d ego_from_world = (sequence.poses()[scan] * spec.sensor_to_ego.inverse()).inverse();
@@ -44,6 +45,11 @@ std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, 
     const double s = spec.voxel_size;
     add_box(lines, spec.min + s * Eigen::Vector3d(lo[0], lo[1], lo[2]),
             spec.min + s * Eigen::Vector3d(hi[0] + 1, hi[1] + 1, hi[2] + 1));
+  }
+  if (marked) {  // a box a little larger than the voxel, so that its faces do not hide it
+    const Eigen::Vector3d c = spec.center((*marked)[0], (*marked)[1], (*marked)[2]);
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.6 * spec.voxel_size);
+    add_box(lines, c - half, c + half);
   }
   return lines;
 }

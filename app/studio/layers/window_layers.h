@@ -19,9 +19,10 @@ namespace wildocc {
 class Sequence;
 class SceneView;
 
-// Polylines in the scan's ego frame.
+// Polylines in the scan's ego frame; `marked`: a voxel boxed (the review queue's).
 std::vector<std::vector<Eigen::Vector3f>> scan_guides(const Sequence& sequence, const GridSpec& spec,
-                                                      size_t scan, const std::optional<VoxelBox>& clip);
+                                                      size_t scan, const std::optional<VoxelBox>& clip,
+                                                      const std::optional<VoxelIndex>& marked = std::nullopt);
 
 // Shows the window layers chosen in `shown` (aggregate, ground, non-ground,
 // whole-scene mesh) in `view`, reading them from the labels folder's

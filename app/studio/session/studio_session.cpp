@@ -2,6 +2,7 @@
 
 #include <QCryptographicHash>
 #include <QStandardPaths>
+#include <unistd.h>
 
 #include "app/studio/label_editor.h"
 #include "core/common/error.h"
@@ -49,9 +50,12 @@ void StudioSession::open_sequence(const fs::path& folder) {
   editor_.close();
   sequence_.emplace(std::move(opened));
   grid_spec_ = spec;
+  sequence_grid_spec_ = spec;
   labels_dir_.reset();
   labels_lock_.reset();
   read_only_holder_.reset();
+  read_only_reason_.reset();
+  labels_unwritable_ = false;
   compare_dir_.reset();
   current_ = -1;
   emit sequence_opened();
@@ -89,33 +93,46 @@ void StudioSession::open_labels(const fs::path& folder) {
   labels_format_ = forced_format_.value_or(recorded.format.value_or(OccupancyFormat::WildOcc));
   // wildocc-v1 files carry their own grid (raw os1 frame); they are read into
   // the sequence's grid, the same voxels in the ego frame.
-  if (labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid) grid_spec_ = *recorded.grid;
-  if (sequence_ && !read_only_holder_) editor_.open(*sequence_, folder, grid_spec_, labels_format_);
-  if (read_only_holder_) editor_.close();
+  // A folder without a recorded grid is on the sequence's, never on the last folder's.
+  grid_spec_ = labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid ? *recorded.grid : sequence_grid_spec_;
+  if (sequence_ && !read_only_reason_) editor_.open(*sequence_, folder, grid_spec_, labels_format_);
+  if (read_only_reason_) editor_.close();
   emit labels_opened();
 }
 
+namespace {
+bool folder_writable(const fs::path& folder) {
+  return ::access(folder.c_str(), W_OK) == 0;
+}
+}  // namespace
+
 void StudioSession::take_labels_lock(const fs::path& folder) {
-  LockHolder holder;
-  std::optional<FolderLock> lock;
-  try {
-    lock = FolderLock::try_acquire(folder, "wildocc-studio", &holder);
-  } catch (const DataError&) {
-    // A folder we cannot write holds no lock either; saving into it reports
-    // that, and Save labels as… moves the edits elsewhere.
-    lock.reset();
-    holder = {};
-    labels_lock_.reset();
-    read_only_holder_.reset();
+  labels_lock_.reset();
+  read_only_holder_.reset();
+  read_only_reason_.reset();
+  labels_unwritable_ = false;
+  if (!folder_writable(folder)) {  // nobody can save here, so nobody needs keeping out
+    labels_unwritable_ = true;
     return;
   }
-  labels_lock_ = std::move(lock);
-  read_only_holder_ = labels_lock_ ? std::nullopt : std::optional<LockHolder>(holder);
+  LockHolder holder;
+  try {
+    labels_lock_ = FolderLock::try_acquire(folder, "wildocc-studio", &holder);
+  } catch (const DataError& e) {  // writable, yet no lock: editing would race a second editor's saves
+    read_only_reason_ = std::string("no lock can be had on this folder: ") + e.what();
+    return;
+  }
+  if (!labels_lock_) {
+    read_only_holder_ = holder;
+    read_only_reason_ = "the labels folder is in use by " + holder.describe();
+  }
 }
 
 void StudioSession::relocate_labels(const fs::path& folder, FolderLock lock) {
   labels_lock_ = std::move(lock);
   read_only_holder_.reset();
+  read_only_reason_.reset();
+  labels_unwritable_ = false;
   labels_dir_ = folder;
 }
 

@@ -50,7 +50,11 @@ class StudioSession : public QObject {
   void close_dataset();
   // Takes the folder's lock (core/common/folder_lock.h). When another process
   // (a second studio, `wildocc generate`) holds it, the labels open read-only:
-  // they show, nothing can edit them, and read_only_holder() says who holds them.
+  // they show, nothing can edit them, and read_only_holder() says who holds
+  // them. When a writable folder cannot be locked at all (NFS without locks)
+  // they open read-only too, and read_only_reason() says why: two editors
+  // without a lock would overwrite each other's saves. A folder nobody can
+  // write is not locked and stays editable: its edits go out by Save labels as….
   void open_labels(const std::filesystem::path& folder);
   // Throws what open_labels would for a folder that is missing or whose grid.yaml is malformed.
   static void check_labels(const std::filesystem::path& folder);
@@ -59,6 +63,10 @@ class StudioSession : public QObject {
   // `lock`: the new folder's, taken before anything was written there.
   void relocate_labels(const std::filesystem::path& folder, FolderLock lock);
   const std::optional<LockHolder>& read_only_holder() const { return read_only_holder_; }
+  // Why the labels cannot be edited (held by another, or no lock to be had); empty when they can.
+  const std::optional<std::string>& read_only_reason() const { return read_only_reason_; }
+  // The open folder cannot be written (no lock taken); edits leave it by Save As.
+  bool labels_folder_unwritable() const { return labels_unwritable_; }
   void set_dataset_labels(std::optional<std::filesystem::path> root) { dataset_labels_ = std::move(root); }
 
   const Sequence* sequence() const { return sequence_ ? &*sequence_ : nullptr; }
@@ -108,6 +116,9 @@ class StudioSession : public QObject {
   std::optional<std::filesystem::path> dataset_labels_, labels_dir_, compare_dir_;
   std::optional<FolderLock> labels_lock_;
   std::optional<LockHolder> read_only_holder_;
+  std::optional<std::string> read_only_reason_;
+  bool labels_unwritable_ = false;
+  GridSpec sequence_grid_spec_;  // the sequence's own (its wildocc_truth/grid.yaml, else the paper's)
   std::optional<OccupancyFormat> forced_format_;
   OccupancyFormat labels_format_ = OccupancyFormat::WildOcc, compare_format_ = OccupancyFormat::WildOcc;
   SequenceOpenOptions open_options_;
