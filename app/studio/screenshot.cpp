@@ -2,7 +2,9 @@
 
 #include <QApplication>
 #include <QImage>
+#include <QFileInfo>
 #include <QPixmap>
+#include <QSaveFile>
 #include <cstdio>
 
 #include "app/studio/main_window.h"
@@ -29,7 +31,11 @@ bool write_screenshot(MainWindow& window, const QString& file) {
     return false;
   }
   const QImage frame = window.grab().toImage();
-  if (!frame.save(file)) {
+  // QSaveFile: a temporary file renamed over the target on commit, like core's write_file_atomically.
+  QSaveFile out(file);
+  const QByteArray format = QFileInfo(file).suffix().toLower().toLatin1();
+  if (!out.open(QIODevice::WriteOnly) || !frame.save(&out, format.isEmpty() ? "PNG" : format.constData()) ||
+      !out.commit()) {
     std::fprintf(stderr, "error: cannot write %s\n", qPrintable(file));
     return false;
   }
