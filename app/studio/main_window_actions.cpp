@@ -77,7 +77,9 @@ void MainWindow::declare_file_actions() {
         if (!folder.isEmpty()) open_compare_labels(folder);
       });
   actions_->separator(file);
-  actions_->add({"file.save", file, tr("&Save labels"), {QKeySequence::Save}, {}, "document-save"},
+  // Greyed while the labels cannot be edited (none open, or read-only: held by another, no lock).
+  actions_->add({"file.save", file, tr("&Save labels"), {QKeySequence::Save}, {}, "document-save", false, {},
+                 [this] { return editor_->is_open(); }},
                 [this] { save_labels(); });
   actions_->add({"file.save_as",
                  file,

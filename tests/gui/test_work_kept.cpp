@@ -195,6 +195,7 @@ class TestWorkKept : public QObject {
       QVERIFY2(window.status_text().contains("read-only"), qPrintable(window.status_text()));
       QVERIFY(!window.isWindowModified());
       QVERIFY(!window.actions().find("edit.box_relabel")->isEnabled());
+      QVERIFY(!window.actions().find("file.save")->isEnabled());
       QVERIFY(!window.save_labels());
       QVERIFY(grid_on_disk(path(labels, "000000.npy")) == before);
     }
