@@ -1,4 +1,3 @@
-#include "app/studio/counted.h"
 #include "app/studio/edit_tools.h"
 
 #include <QAction>
@@ -9,6 +8,7 @@
 #include <QFormLayout>
 #include <QLabel>
 
+#include "app/studio/counted.h"
 #include "app/studio/label_editor.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/voxel_selection.h"
@@ -84,7 +84,8 @@ EditTools::EditTools(SceneView& view, LabelEditor& editor, QWidget* parent) : QW
     tool_actions_.push_back(a);
   }
   set_tool(EditTool::Navigate);
-  // However a stroke ends (release, a scan switch, Ctrl+Z or Ctrl+S mid-drag), the view leaves its stroke mode.
+  // However a stroke ends (release, a scan switch, Ctrl+Z or Ctrl+S mid-drag), the view leaves its stroke
+  // mode.
   connect(&editor_, &LabelEditor::stroke_ended, this, [this] {
     view_.layers().end_stroke();
     view_.render_frame();
@@ -96,8 +97,9 @@ EditTools::EditTools(SceneView& view, LabelEditor& editor, QWidget* parent) : QW
   connect(&view_, &SceneView::alt_clicked, this, &EditTools::eyedrop);
 }
 
-void EditTools::set_context(std::optional<size_t> scan, const GridSpec& spec, std::function<VoxelFilter()> filter,
-                            std::function<EditRules()> locks, const QString& not_editable) {
+void EditTools::set_context(std::optional<size_t> scan, const GridSpec& spec,
+                            std::function<VoxelFilter()> filter, std::function<EditRules()> locks,
+                            const QString& not_editable) {
   scan_ = scan;
   not_editable_ = not_editable;
   spec_ = spec;
@@ -213,7 +215,8 @@ void EditTools::release(const QPoint& position, Qt::KeyboardModifiers modifiers)
 
 void EditTools::press_tool(const QPoint& position, Qt::KeyboardModifiers modifiers) {
   if (!editable()) {
-    if (tool_ != EditTool::Navigate && !not_editable_.isEmpty()) tell(not_editable_);  // never silently nothing
+    if (tool_ != EditTool::Navigate && !not_editable_.isEmpty())
+      tell(not_editable_);  // never silently nothing
     return;
   }
   switch (tool_) {

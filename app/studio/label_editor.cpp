@@ -1,4 +1,3 @@
-#include "app/studio/counted.h"
 #include "app/studio/label_editor.h"
 
 #include <QTimer>
@@ -6,6 +5,7 @@
 #include <QUndoStack>
 #include <algorithm>
 
+#include "app/studio/counted.h"
 #include "core/common/error.h"
 #include "core/editing/edit_history.h"
 #include "core/editing/edited_labels.h"
@@ -148,10 +148,17 @@ void LabelEditor::end_stroke(const QString& text) {
   if (!stroke_) return;
   Stroke stroke = std::move(*stroke_);
   stroke_.reset();
-  struct Ended {  // on every way out, the empty stroke's too
-    LabelEditor& editor;
-    ~Ended() { emit editor.stroke_ended(); }
-  } ended{*this};
+  try {
+    push_stroke(std::move(stroke), text);
+  } catch (...) {
+    emit stroke_ended();  // the view leaves its stroke mode whatever happened
+    throw;
+  }
+  emit stroke_ended();
+}
+
+// The ended stroke as one undo step (none when it changed nothing).
+void LabelEditor::push_stroke(Stroke stroke, const QString& text) {
   EditedScans::Scan& s = state(stroke.scan);
   // merge() dropped voxels the stroke changed and changed back: their provenance returns too.
   std::vector<uint8_t> kept(s.provenance.size(), 0);
@@ -272,8 +279,9 @@ QString LabelEditor::restore_history() {
       undo_->push(new EditCommand(*this, std::move(parts), QString::fromStdString(step.text), true));
     }
     undo_->setClean();
-    return history.steps.empty() ? QString()
-                                 : tr("undo history restored: %1").arg(counted(history.steps.size(), tr("step"), tr("steps")));
+    return history.steps.empty()
+               ? QString()
+               : tr("undo history restored: %1").arg(counted(history.steps.size(), tr("step"), tr("steps")));
   } catch (const std::exception& e) {
     return tr("undo history of this folder not restored: %1").arg(QString::fromStdString(e.what()));
   }
@@ -293,8 +301,10 @@ size_t LabelEditor::save_as(const fs::path& folder) {
 LabelEditor::Resumed LabelEditor::resume(const RecoveryChoice& choose) {
   Resumed resumed;
   resumed.history = restore_history();  // first: its steps end at the saved grids the journals start from
-  if (choose) resume_journals(choose, resumed);
-  else resumed.pending = pending_recovery().size();
+  if (choose)
+    resume_journals(choose, resumed);
+  else
+    resumed.pending = pending_recovery().size();
   return resumed;
 }
 

@@ -101,10 +101,10 @@ class LabelEditor : public QObject {
 
   // What resume() did, for the user.
   struct Resumed {
-    QString history;       // steps restored, or why not; empty when the folder had none
-    size_t pending = 0;    // scans with a crash journal
-    size_t restored = 0;   // voxels the journals changed (0 when not restored)
-    QStringList skipped;   // journals that could not be applied, and why
+    QString history;      // steps restored, or why not; empty when the folder had none
+    size_t pending = 0;   // scans with a crash journal
+    size_t restored = 0;  // voxels the journals changed (0 when not restored)
+    QStringList skipped;  // journals that could not be applied, and why
   };
   // What to do with the crash journals of `scans` scans: restore them
   // (true), discard them (false), or leave them on disk (nullopt).
@@ -158,6 +158,7 @@ class LabelEditor : public QObject {
     VoxelEdit edit;
   };
   std::optional<Stroke> stroke_;
+  void push_stroke(Stroke stroke, const QString& text);
   std::vector<uint8_t> stroke_provenance_;  // the scan's provenance when the stroke began
   uint8_t stroke_source_ = kManualEdit;     // the provenance the stroke's voxels take
 };

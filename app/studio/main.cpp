@@ -174,7 +174,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "error: %s\n", qPrintable(*error));
         if (batch) return 1;
       } else if (!parser.isSet(layer)) {
-        window.set_voxel_source(wildocc::VoxelSource::PredictionDiff);  // what --predictions is for, unless --layer says
+        window.set_voxel_source(
+            wildocc::VoxelSource::PredictionDiff);  // what --predictions is for, unless --layer says
       }
     }
     if (chosen == "prediction") window.set_voxel_source(wildocc::VoxelSource::Prediction);

@@ -1,4 +1,3 @@
-#include "app/studio/counted.h"
 #include "app/studio/main_window.h"
 
 #include <QAction>
@@ -16,6 +15,7 @@
 #include <QUndoView>
 
 #include "app/studio/actions/action_registry.h"
+#include "app/studio/counted.h"
 #include "app/studio/edit_tools.h"
 #include "app/studio/jobs/offocc_controller.h"
 #include "app/studio/jobs/pipeline_controller.h"
@@ -62,7 +62,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   scan_cache_ = std::make_unique<ScanCache>();
   session_->set_prompt([this](size_t scans) {
     const auto answer = QMessageBox::question(
-        this, tr("Unsaved edits"), (scans == 1 ? tr("1 scan has unsaved label edits. Save it?")
+        this, tr("Unsaved edits"),
+        (scans == 1 ? tr("1 scan has unsaved label edits. Save it?")
                     : tr("%1 scans have unsaved label edits. Save them?").arg(scans)),
         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
     return answer == QMessageBox::Save      ? StudioSession::Answer::Save
@@ -108,7 +109,8 @@ void MainWindow::notify(const QString& title, const QString& text) {
   box->setObjectName("notification");
   box->setAttribute(Qt::WA_DeleteOnClose);
   box->setModal(false);
-  connect(box, &QMessageBox::finished, this, [this] { scene_view_->setFocus(); });  // keys go back to the 3D view
+  connect(box, &QMessageBox::finished, this,
+          [this] { scene_view_->setFocus(); });  // keys go back to the 3D view
   box->show();
 }
 
@@ -161,8 +163,8 @@ void MainWindow::build_docks() {
   connect(review_panel_, &ReviewPanel::voxel_chosen, this, [this](const VoxelIndex& v) {
     scene_view_->fly_to(session_->grid_spec().center(v[0], v[1], v[2]));
     if (session_->has_scan())  // the voxel under review, boxed in the view
-      scene_view_->set_guides(scan_guides(*sequence(), session_->grid_spec(), static_cast<size_t>(current_scan()),
-                                          clip_panel_->clip_box(), v));
+      scene_view_->set_guides(scan_guides(*sequence(), session_->grid_spec(),
+                                          static_cast<size_t>(current_scan()), clip_panel_->clip_box(), v));
     pick_voxel(v);
   });
   connect(review_panel_, &ReviewPanel::progress_not_saved, this, [this](const QString& message) {
@@ -360,7 +362,8 @@ void MainWindow::show_scan(int index) {
     status_->setText(data->error);
   }
   QString no_prediction;
-  if (!offocc_->load_folder_prediction(i, &no_prediction)) status_->setText(status_->text() + " · " + no_prediction);
+  if (!offocc_->load_folder_prediction(i, &no_prediction))
+    status_->setText(status_->text() + " · " + no_prediction);
   load_grid();
   offocc_->update_table();
   update_edit_context();
@@ -451,10 +454,13 @@ void MainWindow::update_title() {
   // [*]: Qt shows the dirty marker there while there are unsaved edits.
   const QString read_only = session_->read_only_reason() ? tr(" (read-only)") : QString();
   const QString labels =
-      session_->labels_dir() ? tr(" — labels %1%2").arg(QString::fromStdString(session_->labels_dir()->string()), read_only)
-                             : QString();
-  setWindowTitle(sequence() ? tr("%1[*]%2 — WildOcc Studio").arg(QString::fromStdString(sequence()->root().string()), labels)
-                            : tr("WildOcc Studio[*]"));
+      session_->labels_dir()
+          ? tr(" — labels %1%2").arg(QString::fromStdString(session_->labels_dir()->string()), read_only)
+          : QString();
+  setWindowTitle(
+      sequence()
+          ? tr("%1[*]%2 — WildOcc Studio").arg(QString::fromStdString(sequence()->root().string()), labels)
+          : tr("WildOcc Studio[*]"));
 }
 
 QStringList MainWindow::recent_sequences() const {

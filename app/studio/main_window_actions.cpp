@@ -78,7 +78,14 @@ void MainWindow::declare_file_actions() {
       });
   actions_->separator(file);
   // Greyed while the labels cannot be edited (none open, or read-only: held by another, no lock).
-  actions_->add({"file.save", file, tr("&Save labels"), {QKeySequence::Save}, {}, "document-save", false, {},
+  actions_->add({"file.save",
+                 file,
+                 tr("&Save labels"),
+                 {QKeySequence::Save},
+                 {},
+                 "document-save",
+                 false,
+                 {},
                  [this] { return editor_->is_open(); }},
                 [this] { save_labels(); });
   actions_->add({"file.save_as",

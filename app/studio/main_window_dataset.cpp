@@ -235,8 +235,9 @@ void MainWindow::after_labels_opened(bool interactive) {
       notify(tr("Labels opened read-only"),
              not_editable() + tr(".\nThey show as they are on disk; nothing can edit them here."));
   } else if (session_->labels_folder_unwritable()) {
-    status_->setText(tr("this labels folder cannot be written: edits are kept in memory; "
-                        "File › Save labels as… writes them to another folder"));
+    status_->setText(
+        tr("this labels folder cannot be written: edits are kept in memory; "
+           "File › Save labels as… writes them to another folder"));
   }
   actions_->update_enabled();  // the editing actions follow whether the labels can be edited
 }

@@ -8,8 +8,8 @@
 #include <QStatusBar>
 #include <QTimer>
 
-#include "app/studio/counted.h"
 #include "app/studio/actions/action_registry.h"
+#include "app/studio/counted.h"
 #include "app/studio/edit_tools.h"
 #include "app/studio/jobs/offocc_controller.h"
 #include "app/studio/label_editor.h"
@@ -60,7 +60,8 @@ bool MainWindow::save_labels_as(const QString& folder, QString* error) {
     // The copy is the folder being edited now; nothing is re-read.
     session_->relocate_labels(folder.toStdString(), std::move(lock));
     review_panel_->keep_in(folder.toStdString());
-    status_->setText(tr("saved %1 to %2; editing there").arg(counted(scans, tr("scan"), tr("scans")), folder));
+    status_->setText(
+        tr("saved %1 to %2; editing there").arg(counted(scans, tr("scan"), tr("scans")), folder));
     if (save_as_button_) save_as_button_->hide();
     update_title();
     return true;
@@ -106,11 +107,12 @@ void MainWindow::offer_recovery(LabelEditor::Resumed resumed) {
     return;
   }
   auto choose = [this](size_t scans) -> std::optional<bool> {
-    const auto answer = QMessageBox::question(
-        this, tr("Restore unsaved edits?"),
-        tr("The studio stopped before saving edits of %1 in %2. Restore them?")
-            .arg(counted(scans, tr("scan"), tr("scans")), QString::fromStdString(editor_->folder().value_or("").string())),
-        QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
+    const auto answer =
+        QMessageBox::question(this, tr("Restore unsaved edits?"),
+                              tr("The studio stopped before saving edits of %1 in %2. Restore them?")
+                                  .arg(counted(scans, tr("scan"), tr("scans")),
+                                       QString::fromStdString(editor_->folder().value_or("").string())),
+                              QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
     return answer == QMessageBox::Yes;
   };
   try {
@@ -119,7 +121,9 @@ void MainWindow::offer_recovery(LabelEditor::Resumed resumed) {
     report(tr("Restoring unsaved edits"), QString::fromStdString(e.what()));
     return;
   }
-  if (resumed.restored > 0) status_->setText(tr("restored %1").arg(counted(resumed.restored, tr("edited voxel"), tr("edited voxels"))));
+  if (resumed.restored > 0)
+    status_->setText(
+        tr("restored %1").arg(counted(resumed.restored, tr("edited voxel"), tr("edited voxels"))));
   if (!resumed.skipped.isEmpty())
     QMessageBox::warning(this, tr("Some edits were not restored"), resumed.skipped.join("\n"));
   scene_view_->setFocus();  // the keys go back to the 3D view
@@ -151,7 +155,8 @@ void MainWindow::on_edited(size_t scan) {
 }
 
 QString MainWindow::not_editable() const {
-  if (const auto& why = session_->read_only_reason()) return tr("read-only: %1").arg(QString::fromStdString(*why));
+  if (const auto& why = session_->read_only_reason())
+    return tr("read-only: %1").arg(QString::fromStdString(*why));
   return tr("box edits work on the generated labels layer (L) of an opened labels folder");
 }
 
@@ -196,10 +201,12 @@ size_t MainWindow::apply_last_edit_to_window(bool confirm) {
                                 .arg(last - 1)) != QMessageBox::Yes)
     return 0;
   const size_t voxels = preview.voxels, scans = preview.edits.size();
-  editor_->apply(std::move(preview.edits),
-                 tr("Apply to window: %1 in %2").arg(counted(voxels, tr("voxel"), tr("voxels")), counted(scans, tr("scan"), tr("scans"))));
-  status_->setText(tr("applied to the window: %1 in %2 (one undo step)")
-                       .arg(counted(voxels, tr("voxel"), tr("voxels")), counted(scans, tr("scan"), tr("scans"))));
+  editor_->apply(std::move(preview.edits), tr("Apply to window: %1 in %2")
+                                               .arg(counted(voxels, tr("voxel"), tr("voxels")),
+                                                    counted(scans, tr("scan"), tr("scans"))));
+  status_->setText(
+      tr("applied to the window: %1 in %2 (one undo step)")
+          .arg(counted(voxels, tr("voxel"), tr("voxels")), counted(scans, tr("scan"), tr("scans"))));
   return voxels;
 }
 

@@ -26,7 +26,8 @@ std::optional<QString> MainWindow::set_predictions_folder(const QString& folder)
   if (!QFileInfo(folder).isDir()) return tr("%1: folder does not exist").arg(folder);
   offocc_->set_predictions_folder(std::filesystem::path(folder.toStdString()));
   QString why;
-  if (session_->has_scan() && !offocc_->load_folder_prediction(static_cast<size_t>(current_scan()), &why)) return why;
+  if (session_->has_scan() && !offocc_->load_folder_prediction(static_cast<size_t>(current_scan()), &why))
+    return why;
   load_grid();
   return std::nullopt;
 }

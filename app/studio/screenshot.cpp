@@ -1,8 +1,8 @@
 #include "app/studio/screenshot.h"
 
 #include <QApplication>
-#include <QImage>
 #include <QFileInfo>
+#include <QImage>
 #include <QPixmap>
 #include <QSaveFile>
 #include <cstdio>

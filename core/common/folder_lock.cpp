@@ -5,8 +5,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <map>
@@ -104,7 +104,8 @@ LockFile open_lock_file(const fs::path& dir, const fs::path& file) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
   if (ec) throw DataError(dir, "cannot create " + file.parent_path().string() + " for the folder's lock: " + ec.message());
-  int fd = injected_fault("open") ? (errno = EACCES, -1) : ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  int fd = injected_fault("open") ? (errno = EACCES, -1)
+                                  : ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd >= 0) return {fd, true};
   const int error = errno;
   fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
@@ -143,8 +144,9 @@ std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std
     const LockHolder other = parse_holder(read_descriptor(fd));
     ::close(fd);
     if (error != EWOULDBLOCK)
-      throw LockUnavailable(file, std::string("cannot lock the folder (") + std::strerror(error) +
-                                      "): its file system keeps no locks, so another writer could not be kept out");
+      throw LockUnavailable(file,
+                            std::string("cannot lock the folder (") + std::strerror(error) +
+                                "): its file system keeps no locks, so another writer could not be kept out");
     if (holder) *holder = other;
     return std::nullopt;
   }

@@ -23,8 +23,8 @@ EditedScans::Scan& EditedScans::scan(size_t index) {
   auto s = std::make_unique<Scan>();  // read whole before it enters: a read that throws leaves no entry
   const uint32_t frame = sequence_.frame(index);
   const fs::path file = edited_path(dir_, frame);
-  s->saved =
-      fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_.ontology()) : OccupancyGrid(spec_.dims);
+  s->saved = fs::exists(file) ? read_occupancy(file, format_, spec_, sequence_.ontology())
+                              : OccupancyGrid(spec_.dims);
   s->saved_provenance = read_provenance(dir_, frame, s->saved.size());
   s->current = s->saved;
   s->provenance = s->saved_provenance;
@@ -114,7 +114,8 @@ size_t EditedScans::save_as(const fs::path& folder) {
   fs::create_directories(folder);
   for (const auto& entry : fs::directory_iterator(dir_))
     if (copied_by_save_as(entry))
-      write_file_atomically(folder / entry.path().filename(), read_file(entry.path()));  // synced, unlike copy_file
+      write_file_atomically(folder / entry.path().filename(),
+                            read_file(entry.path()));  // synced, unlike copy_file
   const std::vector<size_t> dirty = dirty_scans();
   for (size_t index : dirty) {
     const Scan& s = *scans_.at(index);
@@ -126,7 +127,8 @@ size_t EditedScans::save_as(const fs::path& folder) {
     s.saved = s.current;
     s.saved_provenance = s.provenance;
   }
-  // The old folder's journals of these edits (ours, and any restored crash journal) would offer them again there.
+  // The old folder's journals of these edits (ours, and any restored crash journal) would offer them again
+  // there.
   journaled_.insert(dirty.begin(), dirty.end());
   for (size_t index : journaled_) {
     std::error_code ignored;

@@ -20,7 +20,9 @@ using namespace wildocc;
 namespace fs = std::filesystem;
 
 namespace {
-GridSpec small() { return GridSpec::from_range({0, -2, -1, 4, 2, 1}, 0.2); }  // 20×20×10
+GridSpec small() {
+  return GridSpec::from_range({0, -2, -1, 4, 2, 1}, 0.2);
+}  // 20×20×10
 
 OccupancyGrid grid_of(uint8_t label) {
   OccupancyGrid g(small().dims);
@@ -63,7 +65,9 @@ class TestEditSafety : public QObject {
     test::write_bytes(dir / "grid.yaml", small().to_yaml());
     return dir;
   }
-  EditedScans open(const fs::path& dir) { return EditedScans(*sequence_, dir, small(), OccupancyFormat::WildOcc); }
+  EditedScans open(const fs::path& dir) {
+    return EditedScans(*sequence_, dir, small(), OccupancyFormat::WildOcc);
+  }
   uint32_t frame(size_t n) const { return sequence_->frame(n); }
 
  private slots:
@@ -149,7 +153,8 @@ class TestEditSafety : public QObject {
     QCOMPARE(on_disk(edited_path(elsewhere, frame(0))).labels()[7], uint8_t(4));
     QCOMPARE(on_disk(edited_path(dir, frame(0))).labels()[7], uint8_t(0));
     for (size_t n = 1; n < sequence_->size(); ++n)
-      QCOMPARE(test::read_bytes(edited_path(elsewhere, frame(n))), test::read_bytes(edited_path(dir, frame(n))));
+      QCOMPARE(test::read_bytes(edited_path(elsewhere, frame(n))),
+               test::read_bytes(edited_path(dir, frame(n))));
     QCOMPARE(test::read_bytes(elsewhere / "grid.yaml"), test::read_bytes(dir / "grid.yaml"));
     QVERIFY_EXCEPTION_THROWN(scans.save_as(elsewhere), Error);  // not empty now
   }
@@ -166,7 +171,8 @@ class TestEditSafety : public QObject {
     QVERIFY(lock);
     const auto holder = FolderLock::holder_of(dir);  // a second open of the file sees it held
     QVERIFY(holder);
-    QCOMPARE(holder->program, std::string("the folder's first writer"));  // a read-only file keeps the old name
+    QCOMPARE(holder->program,
+             std::string("the folder's first writer"));  // a read-only file keeps the old name
     lock.reset();
     QVERIFY(!FolderLock::holder_of(dir));
     qputenv("WILDOCC_FAIL_LOCK", "flock");

@@ -30,7 +30,9 @@ using namespace wildocc::test;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path path(const QString& folder, const char* file) { return fs::path(folder.toStdString()) / file; }
+fs::path path(const QString& folder, const char* file) {
+  return fs::path(folder.toStdString()) / file;
+}
 
 // Waits past the journal timer (2 s after an edit) until `scan`'s journal is on disk.
 bool journal_written(const QString& labels, uint32_t frame) {
@@ -201,7 +203,7 @@ class TestWorkKept : public QObject {
     }
     qunsetenv("WILDOCC_FAIL_LOCK");
     FolderLock::acquire(labels.toStdString(), "first");  // leaves .wildocc/lock behind, released
-    qputenv("WILDOCC_FAIL_LOCK", "open");  // the lock file is someone else's, mode 0644
+    qputenv("WILDOCC_FAIL_LOCK", "open");                // the lock file is someone else's, mode 0644
     MainWindow window;
     open(window, labels);
     qunsetenv("WILDOCC_FAIL_LOCK");

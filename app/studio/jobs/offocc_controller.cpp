@@ -8,9 +8,9 @@
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
-#include "core/rellis/layout.h"
 #include "core/metrics/confusion.h"
 #include "core/ontology/ontology.h"
+#include "core/rellis/layout.h"
 #include "widgets/jobs/background_job.h"
 #ifdef WILDOCC_HAVE_TORCH
 #include "core/offocc/offocc_engine.h"
@@ -75,7 +75,8 @@ bool OffoccController::load_folder_prediction(size_t scan, QString* why) {
   try {
     const OccupancyFormat format = read_labels_folder(*folder_).format.value_or(OccupancyFormat::WildOcc);
     OccupancyGrid grid = read_occupancy(file, format, session_.grid_spec(), sequence.ontology());
-    for (size_t shown : from_folder_) predictions_.erase(shown);  // one folder grid in memory: the shown scan's
+    for (size_t shown : from_folder_)
+      predictions_.erase(shown);  // one folder grid in memory: the shown scan's
     from_folder_ = {scan};
     add_prediction(scan, std::move(grid));
     return true;

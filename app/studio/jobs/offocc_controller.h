@@ -6,9 +6,9 @@
 #include <QString>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
-#include <memory>
 
 #include "core/grid/occupancy_grid.h"
 

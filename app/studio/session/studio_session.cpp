@@ -1,8 +1,8 @@
 #include "app/studio/session/studio_session.h"
 
+#include <unistd.h>
 #include <QCryptographicHash>
 #include <QStandardPaths>
-#include <unistd.h>
 
 #include "app/studio/label_editor.h"
 #include "core/common/error.h"
@@ -94,7 +94,8 @@ void StudioSession::open_labels(const fs::path& folder) {
   // wildocc-v1 files carry their own grid (raw os1 frame); they are read into
   // the sequence's grid, the same voxels in the ego frame.
   // A folder without a recorded grid is on the sequence's, never on the last folder's.
-  grid_spec_ = labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid ? *recorded.grid : sequence_grid_spec_;
+  grid_spec_ =
+      labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid ? *recorded.grid : sequence_grid_spec_;
   if (sequence_ && !read_only_reason_) editor_.open(*sequence_, folder, grid_spec_, labels_format_);
   if (read_only_reason_) editor_.close();
   emit labels_opened();
