@@ -49,16 +49,9 @@ class TestStudioFaults : public QObject {
 
  private slots:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QSettings().clear();
-    sequence_ =
-        QString::fromStdString(test::synthesize_plot(tmp_.path().toStdString(), 4, 240, 150).string());
-    SilentProgress quiet;
-    GtConfig gt = GtConfig::paper_depths();
-    gt.depth_ground = 7;
-    gt.depth_non_ground = 8;
-    generated_ = tmp_.path() + "/generated";
-    generate_ground_truth(Sequence::open(sequence_.toStdString()), generated_.toStdString(), gt, quiet);
+    const StudioFixture fixture = make_studio_fixture(tmp_.path(), 4);
+    sequence_ = fixture.sequence;
+    generated_ = fixture.generated;
   }
 
   // The journal cannot be created (a file in its way stops root too): the

@@ -62,15 +62,9 @@ class TestWorkKept : public QObject {
 
  private slots:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(true);
-    QSettings().clear();
-    sequence_ = QString::fromStdString(synthesize_plot(tmp_.path().toStdString(), 6, 240, 150).string());
-    SilentProgress quiet;
-    GtConfig gt = GtConfig::paper_depths();
-    gt.depth_ground = 7;
-    gt.depth_non_ground = 8;
-    generated_ = tmp_.path() + "/generated";
-    generate_ground_truth(Sequence::open(sequence_.toStdString()), generated_.toStdString(), gt, quiet);
+    const StudioFixture fixture = make_studio_fixture(tmp_.path(), 6);
+    sequence_ = fixture.sequence;
+    generated_ = fixture.generated;
   }
 
   // Fault 1, the repro: the studio opened on a damaged scan, stepped
