@@ -1,15 +1,19 @@
 #include "core/editing/edit_history.h"
 
 #include <cstring>
+#include <string_view>
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/fnv1a.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr char kMagic[] = "WILDOCC-HISTORY-1\n";
+constexpr std::string_view kMagic = "WILDOCC-HISTORY-2\n";
+constexpr std::string_view kMagicVersion1 = "WILDOCC-HISTORY-1\n";
+constexpr size_t kChecksumBytes = sizeof(uint64_t);
 constexpr uint32_t kMaxCount = 1u << 28;  // no field of a real history comes near; larger means corrupt
 
 void put(std::string& out, const void* p, size_t n) {
@@ -22,7 +26,7 @@ void put(std::string& out, T value) {
 
 class Reader {
  public:
-  Reader(const std::string& bytes, const fs::path& file) : bytes_(bytes), file_(file) {}
+  Reader(std::string_view bytes, const fs::path& file) : bytes_(bytes), file_(file) {}
   template <typename T>
   T get() {
     T value;
@@ -40,7 +44,7 @@ class Reader {
   }
   std::string text(size_t n) {
     need(n);
-    std::string s = bytes_.substr(at_, n);
+    std::string s(bytes_.substr(at_, n));
     at_ += n;
     return s;
   }
@@ -50,10 +54,57 @@ class Reader {
   void need(size_t n) const {
     if (bytes_.size() - at_ < n) throw DataError(file_, "truncated edit history");
   }
-  const std::string& bytes_;
+  std::string_view bytes_;
   const fs::path& file_;
   size_t at_ = 0;
 };
+
+// The body between the magic and the checksum, once the checksum matches.
+std::string_view checked_body(const std::string& bytes, const fs::path& file) {
+  if (bytes.starts_with(kMagicVersion1))
+    throw DataError(file, "an edit history of version 1 (no checksum) is not read: its undo steps are dropped, "
+                          "the saved labels are not affected");
+  if (!bytes.starts_with(kMagic)) throw DataError(file, "not a WildOcc edit history");
+  if (bytes.size() < kMagic.size() + kChecksumBytes) throw DataError(file, "truncated edit history");
+  const size_t end = bytes.size() - kChecksumBytes;
+  uint64_t recorded;
+  std::memcpy(&recorded, bytes.data() + end, sizeof recorded);
+  if (recorded != fnv1a(bytes.data(), end)) throw DataError(file, "edit history checksum does not match (a damaged file)");
+  return std::string_view(bytes).substr(kMagic.size(), end - kMagic.size());
+}
+
+// The history's steps, read from the body (every count bounded by what is left).
+EditHistory parse_history(std::string_view body, const fs::path& file) {
+  Reader in(body, file);
+  EditHistory history;
+  for (uint32_t n = in.count(12); n > 0; --n) {
+    const auto frame = in.get<uint32_t>();
+    history.saved_hash[frame] = in.get<uint64_t>();
+  }
+  history.steps.resize(in.count(8));
+  for (EditStep& step : history.steps) {
+    step.text = in.text(in.count());
+    step.parts.resize(in.count(8));
+    for (auto& part : step.parts) {
+      part.frame = in.get<uint32_t>();
+      const uint32_t changes = in.count(8);
+      part.edit.changes.resize(changes);
+      part.provenance_before.resize(changes);
+      part.provenance_after.resize(changes);
+      for (uint32_t c = 0; c < changes; ++c) {
+        part.edit.changes[c].index = in.get<uint32_t>();
+        part.edit.changes[c].before = in.get<uint8_t>();
+        part.edit.changes[c].after = in.get<uint8_t>();
+        part.provenance_before[c] = in.get<uint8_t>();
+        part.provenance_after[c] = in.get<uint8_t>();
+      }
+      if (!history.saved_hash.count(part.frame))
+        throw DataError(file, "corrupt edit history (a step on an unrecorded scan)");
+    }
+  }
+  if (!in.done()) throw DataError(file, "corrupt edit history (bytes after the last step)");
+  return history;
+}
 }  // namespace
 
 fs::path edit_history_path(const fs::path& labels_dir) {
@@ -85,42 +136,26 @@ void write_edit_history(const fs::path& file, const EditHistory& history) {
       }
     }
   }
+  put<uint64_t>(out, fnv1a(out.data(), out.size()));
   fs::create_directories(file.parent_path());
   write_file_atomically(file, out);
 }
 
 EditHistory read_edit_history(const fs::path& file) {
   const std::string bytes = read_file(file);
-  if (bytes.compare(0, sizeof kMagic - 1, kMagic) != 0) throw DataError(file, "not a WildOcc edit history");
-  Reader in(bytes, file);
-  in.text(sizeof kMagic - 1);
-  EditHistory history;
-  for (uint32_t n = in.count(12); n > 0; --n) {
-    const auto frame = in.get<uint32_t>();
-    history.saved_hash[frame] = in.get<uint64_t>();
-  }
-  history.steps.resize(in.count(8));
-  for (EditStep& step : history.steps) {
-    step.text = in.text(in.count());
-    step.parts.resize(in.count(8));
-    for (auto& part : step.parts) {
-      part.frame = in.get<uint32_t>();
-      const uint32_t changes = in.count(8);
-      part.edit.changes.resize(changes);
-      part.provenance_before.resize(changes);
-      part.provenance_after.resize(changes);
-      for (uint32_t c = 0; c < changes; ++c) {
-        part.edit.changes[c].index = in.get<uint32_t>();
-        part.edit.changes[c].before = in.get<uint8_t>();
-        part.edit.changes[c].after = in.get<uint8_t>();
-        part.provenance_before[c] = in.get<uint8_t>();
-        part.provenance_after[c] = in.get<uint8_t>();
-      }
-      if (!history.saved_hash.count(part.frame))
-        throw DataError(file, "corrupt edit history (a step on an unrecorded scan)");
-    }
-  }
-  if (!in.done()) throw DataError(file, "corrupt edit history (bytes after the last step)");
+  return parse_history(checked_body(bytes, file), file);
+}
+
+EditHistory read_edit_history(const fs::path& file, size_t voxel_count) {
+  EditHistory history = read_edit_history(file);
+  // A checksum vouches for the bytes, not for the grid they are applied to.
+  for (const EditStep& step : history.steps)
+    for (const auto& part : step.parts)
+      for (const VoxelChange& change : part.edit.changes)
+        if (change.index >= voxel_count)
+          throw DataError(file, "corrupt edit history (voxel " + std::to_string(change.index) + " of scan " +
+                                    std::to_string(part.frame) + " is outside a grid of " + std::to_string(voxel_count) +
+                                    " voxels)");
   return history;
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/folder_lock.h"
+#include "core/editing/edit_history.h"
 #include "core/editing/edited_labels.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/npy.h"
@@ -34,6 +35,22 @@ std::string npy_with_header(const std::string& header, const std::string& data) 
 void claim_member_size(std::string& zip, uint32_t size) {
   for (size_t at = 0; (at = zip.find("PK\x03\x04", at)) != std::string::npos; at += 4) std::memcpy(&zip[at + 22], &size, 4);
   for (size_t at = 0; (at = zip.find("PK\x01\x02", at)) != std::string::npos; at += 4) std::memcpy(&zip[at + 24], &size, 4);
+}
+
+// One saved step on scan 3: voxel `index` painted from empty to grass.
+EditHistory one_step_history(uint32_t index) {
+  EditHistory history;
+  history.saved_hash[3] = 0x0123'4567'89ab'cdefull;
+  EditStep::Part part{3, VoxelEdit{}, {0}, {1}};
+  part.edit.changes = {VoxelChange{index, 0, 1}};
+  history.steps.push_back({"paint", {part}});
+  return history;
+}
+
+// The one change a history of one_step_history holds.
+std::vector<VoxelChange> changes_of(const EditHistory& history) {
+  if (history.steps.size() != 1 || history.steps[0].parts.size() != 1) return {};
+  return history.steps[0].parts[0].edit.changes;
 }
 }  // namespace
 
@@ -109,6 +126,40 @@ class TestReliability : public QObject {
     QCOMPARE(entries, size_t(1));
     write_file_atomically(file, std::string("next"));  // the fault gone, the same write succeeds
     QCOMPARE(test::read_bytes(file), std::string("next"));
+  }
+
+  // Issue 34, fault 11: a damaged history.bin was read as it came, and the
+  // first undo wrote at whatever voxel index the damage made.
+  void a_flipped_byte_in_an_edit_history_is_refused_by_its_checksum() {
+    const fs::path file = path("history/.wildocc/history.bin");
+    write_edit_history(file, one_step_history(0x2a));
+    QCOMPARE(changes_of(read_edit_history(file)), changes_of(one_step_history(0x2a)));
+    std::string bytes = test::read_bytes(file);
+    const size_t at = bytes.find(std::string("\x2a\0\0\0\0\x01", 6));  // the change: index, before, after
+    QVERIFY(at != std::string::npos);
+    bytes[at + 3] = '\x7f';  // index 0x7f00002a: far outside any grid
+    test::write_bytes(file, bytes);
+    WILDOCC_EXPECT_DATA_ERROR(read_edit_history(file), "history.bin: edit history checksum does not match");
+    WILDOCC_EXPECT_DATA_ERROR(read_edit_history(file, 1000), "checksum does not match");
+  }
+
+  void an_edit_history_voxel_outside_the_grid_is_refused() {
+    const fs::path file = path("outside/.wildocc/history.bin");
+    write_edit_history(file, one_step_history(1000));  // a good checksum over a bad index
+    QCOMPARE(changes_of(read_edit_history(file, 1001)), changes_of(one_step_history(1000)));
+    WILDOCC_EXPECT_DATA_ERROR(read_edit_history(file, 1000),
+                              "corrupt edit history (voxel 1000 of scan 3 is outside a grid of 1000 voxels)");
+  }
+
+  // Version 1 had no checksum: refused with its own message (edit_history.h says why).
+  void a_version_1_edit_history_is_refused_with_its_own_message() {
+    const fs::path file = path("v1/.wildocc/history.bin");
+    write_edit_history(file, one_step_history(7));
+    std::string bytes = test::read_bytes(file);
+    bytes.resize(bytes.size() - 8);               // no checksum...
+    bytes.replace(0, 18, "WILDOCC-HISTORY-1\n");  // ...under the old magic
+    test::write_bytes(file, bytes);
+    WILDOCC_EXPECT_DATA_ERROR(read_edit_history(file, 100), "an edit history of version 1 (no checksum) is not read");
   }
 };
 
