@@ -38,9 +38,9 @@ void run_generate(const BenchOptions& o) {
   if (o.mode) config.mode = parse_mode(*o.mode);
   if (o.depth_ground) config.use_depth_ground(*o.depth_ground);
   if (o.depth_non_ground) config.use_depth_non_ground(*o.depth_non_ground);
-  const std::filesystem::path out = o.work / ("gt-" + config.hash());
-  std::filesystem::remove_all(out);  // a benchmark measures a cold run, not a resumed one
   const Sequence seq = Sequence::open(sequence);
+  const std::filesystem::path out = o.work / ("gt-" + config.hash(seq.ontology()));
+  std::filesystem::remove_all(out);  // a benchmark measures a cold run, not a resumed one
   const GenerateReport r = generate_ground_truth(seq, out, config, progress);
   std::printf("\nwildocc generate on %zu synthetic scans (%s, window %d)\n", seq.size(), mode_name(config.mode).c_str(),
               config.window);
@@ -143,7 +143,7 @@ void run_accuracy(const AccuracyOptions& o) {
       for (size_t s = 0; s < settings.size(); ++s) {
         GtConfig config = settings[s].config;
         config.window = o.windows[n];
-        const std::filesystem::path out = sequence.parent_path() / ("gt-" + config.hash());
+        const std::filesystem::path out = sequence.parent_path() / ("gt-" + config.hash(seq.ontology()));
         std::filesystem::remove_all(out);  // cold runs: the time is part of the table
         const GenerateReport r = generate_ground_truth(seq, out, config, progress);
         EvalOptions eval;

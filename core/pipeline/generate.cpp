@@ -264,8 +264,9 @@ void save_aggregate(const AggregatedCloud& cloud, const Ontology& ontology, cons
 
 void write_manifest(const fs::path& out, const GtConfig& c, const Sequence& seq, const GenerateReport& r,
                     std::map<size_t, nlohmann::json> windows_by_first) {
-  for (const auto& w : r.windows) windows_by_first[w.first] = window_entry(w, c.hash());
-  write_sequence_manifest(out, nlohmann::json::parse(c.to_json()), c.hash(), seq.root(),
+  const std::string hash = c.hash(seq.ontology());
+  for (const auto& w : r.windows) windows_by_first[w.first] = window_entry(w, hash);
+  write_sequence_manifest(out, nlohmann::json::parse(c.to_json()), hash, seq.root(),
                           {r.scans_written, r.scans_skipped, r.scans_kept_edited, r.seconds}, windows_by_first);
 }
 }  // namespace
@@ -293,7 +294,7 @@ void write_sequence_manifest(const fs::path& out, const nlohmann::json& config, 
 
 void refuse_other_config(const Sequence& seq, const fs::path& out, const GtConfig& c,
                          const std::optional<std::set<uint32_t>>& frames) {
-  plan_scans(seq, out, c.hash(), {0, seq.size()}, frames, OnConfigChange::Refuse);
+  plan_scans(seq, out, c.hash(seq.ontology()), {0, seq.size()}, frames, OnConfigChange::Refuse);
 }
 
 fs::path vote_side_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + "_vote.npz"); }
@@ -360,7 +361,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   const FolderLock lock =
       FolderLock::acquire(out, "wildocc generate", scope.part ? LockMode::Shared : LockMode::Exclusive);
   record_labels_folder(out, OccupancyFormat::WildOcc, c.grid);
-  const std::string hash = c.hash();
+  const std::string hash = c.hash(seq.ontology());
   std::pair<size_t, size_t> range{0, seq.size()};
   if (only_window_of) {
     const size_t window = static_cast<size_t>(c.window);

@@ -11,7 +11,7 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-void write_run_manifest(const fs::path& out, const DatasetSelection& d, const GtConfig& c,
+void write_run_manifest(const fs::path& out, const DatasetSelection& d, const GtConfig& c, const Ontology& ontology,
                         const DatasetGenerateReport& r) {
   nlohmann::json sequences = nlohmann::json::array();
   for (const auto& s : r.sequences)
@@ -20,7 +20,7 @@ void write_run_manifest(const fs::path& out, const DatasetSelection& d, const Gt
                          {"windows", s.report.windows.size()}, {"seconds", s.report.seconds},
                          {"scans_per_second", s.report.seconds > 0 ? s.report.scans_written / s.report.seconds : 0.0}});
   const nlohmann::json manifest = {{"tool", "wildocc generate"}, {"input", d.text}, {"root", d.root.string()},
-                                   {"split", d.split_file ? d.split_file->string() : ""}, {"config_hash", c.hash()},
+                                   {"split", d.split_file ? d.split_file->string() : ""}, {"config_hash", c.hash(ontology)},
                                    {"config", nlohmann::json::parse(c.to_json())}, {"sequences", sequences},
                                    {"seconds", r.seconds}};
   write_file_atomically(out / "manifest.json", manifest.dump(2));
@@ -43,7 +43,7 @@ DatasetGenerateReport generate_dataset(const DatasetSelection& d, const fs::path
                                     on_change);
     report.sequences.push_back(std::move(s));
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_run_manifest(out, d, config, report);  // after each sequence: an interrupted run says how far it got
+    write_run_manifest(out, d, config, ontology, report);  // after each sequence: an interrupted run says how far it got
   }
   return report;
 }

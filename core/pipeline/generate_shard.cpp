@@ -212,7 +212,7 @@ ShardReport generate_shard(const DatasetSelection& d, const fs::path& out, const
                           d.sequences[s].frames);
   fs::create_directories(out / "parts");
   const FolderLock part_lock = FolderLock::acquire(out, part_program(shard), LockMode::Exclusive, shard.name());
-  const std::string hash = c.hash();
+  const std::string hash = c.hash(ontology);
   const fs::path record = part_file(out, shard);
 
   nlohmann::json part = {{"tool", "wildocc generate"}, {"version", kGenerateVersion}, {"input", d.text},

@@ -5,11 +5,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/fnv1a.h"
 #include "core/ontology/ontology.h"
 
 namespace wildocc {
@@ -158,10 +160,22 @@ std::string GtConfig::to_json() const {
   return j.dump(2);
 }
 
-std::string GtConfig::hash() const {
+std::string ontology_digest_text(const Ontology& ontology) {
   std::ostringstream out;
-  out << std::hex << std::hash<std::string>{}(to_json());
+  for (const RawClass& c : ontology.raw_classes())
+    out << "raw " << c.id << ' ' << c.name << " -> " << int(c.occupancy) << (c.dynamic ? " dynamic" : "") << '\n';
+  for (const OccupancyClass& c : ontology.occupancy_classes())
+    out << "occupancy " << int(c.id) << ' ' << c.name << (c.evaluated ? " evaluated" : "") << '\n';
   return out.str();
+}
+
+std::string GtConfig::hash(const Ontology& ontology) const {
+  // std::hash was used before: its value differs between standard libraries.
+  const std::string json = to_json(), classes = ontology_digest_text(ontology);
+  const uint64_t h = fnv1a(classes.data(), classes.size(), fnv1a(json.data(), json.size()));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 std::vector<uint16_t> GtConfig::ground_raw_ids(const Ontology& ontology) const {

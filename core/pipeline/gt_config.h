@@ -126,8 +126,13 @@ struct GtConfig {
   // used; depth_non_ground: the own meshes' cell too).
   static GtConfig from_yaml_file(const std::filesystem::path& file);
   std::string to_json() const;
-  // Changes whenever a setting that changes the output changes.
-  std::string hash() const;
+  // What a scan's side file and the manifests record of the run that wrote
+  // them: 16 hex digits of FNV-1a (64 bits) over to_json() and the
+  // ontology's classes and mapping (ontology_digest_text), the same on every
+  // machine and standard library. Changes whenever a setting or the ontology
+  // changes what is written, so a rerun or resume with another --ontology
+  // rewrites (or, --no-overwrite, refuses) the first run's scans.
+  std::string hash(const Ontology& ontology) const;
   // Throws Error for a value outside what the pipeline accepts.
   void check() const;
   std::vector<uint16_t> ground_raw_ids(const Ontology& ontology) const;
@@ -140,6 +145,12 @@ struct GtConfig {
   // a ground class.
   std::vector<int> own_mesh_by_raw_id(const Ontology& ontology) const;
 };
+
+// What of an ontology the config hash covers, one line per class: ids,
+// names, the raw → occupancy mapping, the dynamic and evaluated flags. Not
+// the colours or the ontology's name: they change no grid, and a new colour
+// should not send a dataset back through the pipeline.
+std::string ontology_digest_text(const Ontology& ontology);
 
 std::string mode_name(ReconstructionMode mode);
 std::string vote_name(VoteMode mode);

@@ -60,7 +60,7 @@ class TestMeshClasses : public QObject {
     const WindowReport cell = generate_ground_truth(seq, path("own_tree_cell"), own_cell, quiet_).windows.at(0);
     QVERIFY(cell.depths.at("non_ground_tree").second <= 0.5 && cell.depths.at("non_ground_tree").second > 0.25);
     QCOMPARE(cell.depths.at("non_ground").first, c.depth_non_ground);
-    QVERIFY(own_cell.hash() != c.hash());
+    QVERIFY(own_cell.hash(ontology()) != c.hash(ontology()));
     // A harder trim of the rest drops faces of that mesh alone.
     GtConfig harder = c;
     harder.trim_density_quantile_non_ground = 0.5;
@@ -69,8 +69,8 @@ class TestMeshClasses : public QObject {
     QVERIFY2(h.faces < w.faces, (std::to_string(h.faces) + " vs " + std::to_string(w.faces)).c_str());
     QCOMPARE(h.surface_points, w.surface_points);
     // The settings are in the hash only when set, and checked.
-    const std::string plain = GtConfig{}.hash();
-    for (const GtConfig& changed : {c, harder}) QVERIFY(changed.hash() != plain);
+    const std::string plain = GtConfig{}.hash(ontology());
+    for (const GtConfig& changed : {c, harder}) QVERIFY(changed.hash(ontology()) != plain);
     GtConfig bad;
     bad.trim_density_quantile_non_ground = 1.5;
     QVERIFY_EXCEPTION_THROWN(bad.check(), Error);

@@ -160,7 +160,7 @@ class TestMeshPieces : public QObject {
     generate_ground_truth(seq, path("all_pieces"), c, quiet_);
     GtConfig dropping = c;
     dropping.min_piece_faces = 1000000;  // every piece goes: nothing left of the mesh
-    QVERIFY(dropping.hash() != c.hash());
+    QVERIFY(dropping.hash(Ontology::default_ontology()) != c.hash(Ontology::default_ontology()));
     const GenerateReport r = generate_ground_truth(seq, path("no_pieces"), dropping, quiet_);
     QVERIFY(r.windows.at(0).pieces_dropped.at("ground") > 0);
     QCOMPARE(r.windows.at(0).faces, size_t{0});

@@ -223,11 +223,11 @@ class TestPipeline : public QObject {
     QVERIFY(r.cell <= 0.01);
     // A depth-only config keeps its hash; a cell size is a new config.
     GtConfig c = GtConfig::paper_depths();
-    const std::string before = c.hash();
+    const std::string before = c.hash(ontology());
     c.cell_ground = 0.15;
-    QVERIFY(c.hash() != before);
+    QVERIFY(c.hash(ontology()) != before);
     c.cell_ground = 0;
-    QCOMPARE(c.hash(), before);
+    QCOMPARE(c.hash(ontology()), before);
     c.cell_non_ground = -1;
     QVERIFY_EXCEPTION_THROWN(c.check(), Error);
   }
@@ -305,12 +305,12 @@ class TestPipeline : public QObject {
     QVERIFY(together[0].mesh.vertices == whole.mesh.vertices && together[0].mesh.faces == whole.mesh.faces);
     QVERIFY(together[1].mesh.vertices == tiled.mesh.vertices && together[1].mesh.faces == tiled.mesh.faces);
     GtConfig t;
-    const std::string before = t.hash();
+    const std::string before = t.hash(ontology());
     t.tile = 40;
-    QVERIFY(t.hash() != before);
+    QVERIFY(t.hash(ontology()) != before);
     t.tile = 0;
     t.tile_non_ground = 40;
-    QVERIFY(t.hash() != before);
+    QVERIFY(t.hash(ontology()) != before);
     t.tile_non_ground = 0.5;
     QVERIFY_EXCEPTION_THROWN(t.check(), Error);
     t.tile_non_ground = 0;
@@ -323,7 +323,7 @@ class TestPipeline : public QObject {
     QCOMPARE(shipped.to_json(), GtConfig{}.to_json());
     const GtConfig paper = GtConfig::from_yaml_file(WILDOCC_RESOURCE_DIR "/configs/generate-paper-depths.yaml");
     QCOMPARE(paper.to_json(), GtConfig::paper_depths().to_json());
-    QVERIFY(paper.hash() != shipped.hash());
+    QVERIFY(paper.hash(ontology()) != shipped.hash(ontology()));
     // A depth named without its cell is the depth used; the other mesh keeps its cell.
     const fs::path depth_only = path("depth-only.yaml");
     test::write_bytes(depth_only, "depth_non_ground: 9\n");
@@ -465,10 +465,10 @@ class TestPipeline : public QObject {
     QCOMPARE(generate_ground_truth(seq, out, b, quiet_, size_t(0)).scans_written, size_t(3));  // B, "interrupted"
     const auto record_of = [&](int frame, const GtConfig& c) {
       const std::string stem = layout::frame_name(static_cast<uint32_t>(frame));
-      return read_scan_record(out / (stem + ".npy"), out / (stem + "_vote.npz"), c.hash());
+      return read_scan_record(out / (stem + ".npy"), out / (stem + "_vote.npz"), c.hash(ontology()));
     };
     QCOMPARE(int(record_of(4, b).state), int(ScanState::OtherConfig));
-    QCOMPARE(record_of(4, b).config_hash, a.hash());
+    QCOMPARE(record_of(4, b).config_hash, a.hash(ontology()));
     // --no-overwrite: refused before any work, the files as they were.
     WILDOCC_EXPECT_DATA_ERROR(generate_ground_truth(seq, out, b, quiet_, std::nullopt, std::nullopt, OnConfigChange::Refuse),
                               "3 scans were generated with another config");
@@ -480,7 +480,7 @@ class TestPipeline : public QObject {
     for (int frame = 0; frame < 6; ++frame) QCOMPARE(int(record_of(frame, b).state), int(ScanState::Done));
     const auto manifest = nlohmann::json::parse(test::read_bytes(out / "manifest.json"));
     QCOMPARE(manifest.at("windows").size(), size_t(2));
-    for (const auto& w : manifest.at("windows")) QCOMPARE(w.at("config_hash").get<std::string>(), b.hash());
+    for (const auto& w : manifest.at("windows")) QCOMPARE(w.at("config_hash").get<std::string>(), b.hash(ontology()));
     // A pair that does not belong together (a crash between the two writes) is redone.
     test::write_bytes(out / "000002.npy", test::read_bytes(out / "000001.npy"));
     QCOMPARE(int(record_of(2, b).state), int(ScanState::Missing));

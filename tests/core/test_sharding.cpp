@@ -83,7 +83,7 @@ class TestSharding : public QObject {
     QVERIFY(whole == sharded);
     const auto manifest = nlohmann::json::parse(test::read_bytes(path("sharded") / "manifest.json"));
     QCOMPARE(manifest.at("windows").size(), size_t{3});
-    QCOMPARE(manifest.at("config_hash").get<std::string>(), c.hash());
+    QCOMPARE(manifest.at("config_hash").get<std::string>(), c.hash(ontology()));
     QCOMPARE(manifest.at("scans_written").get<size_t>(), size_t{12});
   }
 

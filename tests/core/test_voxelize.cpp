@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "core/ontology/ontology.h"
 #include "core/pipeline/gt_config.h"
 #include "core/pipeline/voxelize.h"
 #include "core/common/error.h"
@@ -53,9 +54,9 @@ class TestVoxelize : public QObject {
     qInfo("%zu voxels expected, %zu marked", expected.size(), marked.size());
     QCOMPARE(marked, expected);
     GtConfig c;
-    const std::string before = c.hash();
+    const std::string before = c.hash(Ontology::default_ontology());
     c.occupy_points = "non_ground";
-    QVERIFY(c.hash() != before);
+    QVERIFY(c.hash(Ontology::default_ontology()) != before);
     c.occupy_points = "ground";
     QVERIFY_EXCEPTION_THROWN(c.check(), Error);
   }

@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::refusal_is_fine([&] {
     const GtConfig c = GtConfig::from_yaml_file(file);
     (void)c.to_json();
-    (void)c.hash();
+    (void)c.hash(Ontology::default_ontology());
     (void)c.ground_raw_ids(Ontology::default_ontology());
     (void)mode_name(c.mode);
     (void)vote_name(c.vote);
