@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "core/common/error.h"
@@ -18,10 +20,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// This machine's name, cut to what may stand in a file name: containers on
+// two nodes give their jobs the same pids, so the pid alone does not tell
+// two writers of one shared folder apart.
+std::string host_for_file_names() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "host";
+  std::string host;
+  for (const char* p = name; *p && host.size() < 32; ++p)
+    host += std::isalnum(static_cast<unsigned char>(*p)) || *p == '-' || *p == '.' ? *p : '_';
+  return host.empty() ? "host" : host;
+}
+
+// Eight random bytes in hex: two containers may share a host name too.
+std::string random_hex() {
+  std::random_device device;
+  const uint64_t value = (uint64_t{device()} << 32) ^ device();
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(value));
+  return hex;
+}
+
+// TARGET.tmp-HOST-PID-RANDOM-N. The cleanup of a killed part and the tests
+// look for ".tmp-" (generate_shard.cpp): keep it.
 fs::path temporary_path_for(const fs::path& target) {
+  static const std::string host = host_for_file_names();
   static std::atomic<unsigned> counter{0};
   fs::path tmp = target;
-  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  tmp += ".tmp-" + host + "-" + std::to_string(::getpid()) + "-" + random_hex() + "-" + std::to_string(counter++);
   return tmp;
 }
 

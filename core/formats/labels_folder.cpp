@@ -26,9 +26,24 @@ LabelsFolder read_labels_folder(const fs::path& dir) {
   return folder;
 }
 
-void record_labels_folder(const fs::path& dir, OccupancyFormat format, const GridSpec& grid) {
+namespace {
+std::string labels_folder_text(OccupancyFormat format, const GridSpec& grid) {
   const GridSpec recorded = format == OccupancyFormat::WildOccV1 ? GridSpec::preset("wildocc-v1") : grid;
-  write_file_atomically(dir / kLabelsFolderFile, "format: " + format_name(format) + "\n" + recorded.to_yaml());
+  return "format: " + format_name(format) + "\n" + recorded.to_yaml();
+}
+}  // namespace
+
+void record_labels_folder(const fs::path& dir, OccupancyFormat format, const GridSpec& grid) {
+  write_file_atomically(dir / kLabelsFolderFile, labels_folder_text(format, grid));
+}
+
+bool record_labels_folder_unless_same(const fs::path& dir, OccupancyFormat format, const GridSpec& grid) {
+  const std::string text = labels_folder_text(format, grid);
+  const fs::path file = dir / kLabelsFolderFile;
+  std::error_code ec;
+  if (fs::is_regular_file(file, ec) && read_file(file) == text) return false;
+  write_file_atomically(file, text);
+  return true;
 }
 
 std::optional<OccupancyFormat> folder_format(const fs::path& dir, const std::optional<OccupancyFormat>& given) {

@@ -360,7 +360,8 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   fs::create_directories(out);
   const FolderLock lock =
       FolderLock::acquire(out, "wildocc generate", scope.part ? LockMode::Shared : LockMode::Exclusive);
-  record_labels_folder(out, OccupancyFormat::WildOcc, c.grid);
+  // Once: the parts of a sharded run share the folder (labels_folder.h).
+  record_labels_folder_unless_same(out, OccupancyFormat::WildOcc, c.grid);
   const std::string hash = c.hash(seq.ontology());
   std::pair<size_t, size_t> range{0, seq.size()};
   if (only_window_of) {

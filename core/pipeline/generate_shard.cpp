@@ -315,8 +315,8 @@ std::string redo_command(const nlohmann::json& any_part, size_t index, size_t co
          std::to_string(count);
 }
 
-// What a killed part left of its atomic writes (TARGET.tmp-PID-N, never
-// renamed into place); called with the folder held exclusively, so no writer
+// What a killed part left of its atomic writes (TARGET.tmp-HOST-PID-RANDOM-N,
+// never renamed into place); called with the folder held exclusively, so no writer
 // is alive to own them.
 void remove_abandoned_temporaries(const fs::path& folder) {
   std::error_code ec;

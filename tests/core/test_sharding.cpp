@@ -4,13 +4,19 @@
 #include <QtTest/QtTest>
 #include <tbb/global_control.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 #include <nlohmann/json.hpp>
 
+#include "core/common/atomic_file.h"
 #include "core/common/error.h"
 #include "core/common/progress.h"
 #include "core/common/thread_budget.h"
+#include "core/formats/labels_folder.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
 #include "core/pipeline/generate_shard.h"
@@ -30,6 +36,22 @@ std::map<std::string, std::string> label_files(const fs::path& dir) {
     if (entry.is_regular_file() && name != "manifest.json") files[name] = test::read_bytes(entry.path());
   }
   return files;
+}
+
+ino_t inode_of(const fs::path& file) {
+  struct stat st {};
+  return ::stat(file.c_str(), &st) == 0 ? st.st_ino : 0;
+}
+
+// `TEST --print-temporary-name TARGET`: this process's pid and the temporary
+// name write_file_atomically gives TARGET (the test of two processes with one pid).
+void print_temporary_name_if_asked(int argc, char** argv) {
+  if (argc != 3 || std::string(argv[1]) != "--print-temporary-name") return;
+  write_file_atomically(argv[2], [](const fs::path& tmp) {
+    std::printf("pid %ld: %s\n", static_cast<long>(::getpid()), tmp.filename().c_str());
+    test::write_bytes(tmp, "x");
+  });
+  std::exit(0);
 }
 
 void set_env(const char* name, const char* value) {
@@ -122,6 +144,47 @@ class TestSharding : public QObject {
     WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("empty")), "no parts");
   }
 
+  // Fault 13: every part rewrote OUT/grid.yaml. Now the first part writes it
+  // and the others leave it (the same file, not a copy renamed over it);
+  // one recording another grid is rewritten.
+  void grid_yaml_is_written_once_by_the_parts() {
+    const DatasetSelection d = selection();
+    const fs::path out = path("grid-once");
+    generate_shard(d, out, config(), ontology(), Shard{0, 3}, quiet_, OnConfigChange::Rewrite, "a");
+    const ino_t first = inode_of(out / kLabelsFolderFile);
+    QVERIFY(first != 0);
+    generate_shard(d, out, config(), ontology(), Shard{1, 3}, quiet_, OnConfigChange::Rewrite, "a");
+    QCOMPARE(inode_of(out / kLabelsFolderFile), first);
+    record_labels_folder(out, OccupancyFormat::WildOcc, GridSpec::preset("wildocc-v2"));
+    generate_shard(d, out, config(), ontology(), Shard{2, 3}, quiet_, OnConfigChange::Rewrite, "a");
+    QVERIFY(read_labels_folder(out).grid->same_geometry(config().grid));
+  }
+
+  // Fault 13: temporary names were TARGET.tmp-PID-N, and containers give
+  // jobs the same pids: two nodes' parts wrote one temporary file. Two
+  // processes here, each pid 1 in a PID namespace of its own, as in containers.
+  void two_processes_with_one_pid_pick_different_temporary_names() {
+    const QString self = QCoreApplication::applicationFilePath(), target = QString::fromStdString(path("names/grid.yaml").string());
+    QStringList names;
+    QString why;
+    for (const QStringList& unshare : {QStringList{"--pid", "--fork"}, QStringList{"--user", "--map-root-user", "--pid", "--fork"}}) {
+      names.clear();
+      for (int n = 0; n < 2; ++n) {
+        const test::ProcessResult r = test::run_process("unshare", unshare + QStringList{self, "--print-temporary-name", target});
+        if (r.code == 0) names << r.output.trimmed();
+        else why = r.output;
+      }
+      if (names.size() == 2) break;
+    }
+    if (names.size() != 2) QSKIP(qPrintable("no PID namespace can be made here (unshare: " + why.trimmed() + ")"));
+    qInfo("%s | %s", qPrintable(names[0]), qPrintable(names[1]));
+    QVERIFY2(names[0].startsWith("pid 1: grid.yaml.tmp-") && names[1].startsWith("pid 1: grid.yaml.tmp-"), qPrintable(names.join(" | ")));
+    QVERIFY2(names[0] != names[1], qPrintable(names.join(" | ")));
+    char host[256] = {};
+    QVERIFY(::gethostname(host, sizeof host - 1) == 0);
+    QVERIFY2(names[0].contains(QString(".tmp-") + host + "-"), qPrintable(names[0]));
+  }
+
   void the_plan_is_balanced_and_the_same_every_time() {
     GtConfig c = config();
     c.window = 2;  // six windows
@@ -187,5 +250,10 @@ class TestSharding : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(TestSharding)
+int main(int argc, char** argv) {
+  print_temporary_name_if_asked(argc, argv);
+  QCoreApplication app(argc, argv);
+  TestSharding test;
+  return QTest::qExec(&test, argc, argv);
+}
 #include "test_sharding.moc"
