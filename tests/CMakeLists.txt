@@ -41,6 +41,7 @@ wildocc_add_test(test_mesh_classes core/test_mesh_classes.cpp)
 wildocc_add_test(test_metrics core/test_metrics.cpp)
 wildocc_add_test(test_mesh_pieces core/test_mesh_pieces.cpp)
 wildocc_add_test(test_sharding core/test_sharding.cpp)
+add_dependencies(test_sharding wildocc)  # its concurrent parts are `wildocc generate --shard` processes
 wildocc_add_test(test_config_hash core/test_config_hash.cpp)
 wildocc_add_test(test_voxel_geometry core/test_voxel_geometry.cpp)
 wildocc_add_test(test_range_normals core/test_range_normals.cpp)

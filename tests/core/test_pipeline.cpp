@@ -446,9 +446,15 @@ class TestPipeline : public QObject {
           r.matrix.miou(ontology().evaluated_ids()));
     QCOMPARE(r.scans, size_t(6));
     QVERIFY(r.matrix.geometry_iou() > 0.8);
-    o.split = seq_.parent_path() / "pt_train.lst";  // 6 scans: 4 train, 1 val, 1 test
-    QCOMPARE(evaluate_folders(seq_ / "wildocc_truth", out, o, ontology(), quiet_).scans, size_t(4));
     QVERIFY(r.matrix.miou(ontology().evaluated_ids()) > 0.6);
+    o.split = seq_.parent_path() / "pt_train.lst";  // 6 scans: 4 train, 1 val, 1 test
+    const EvalResult split = evaluate_folders(seq_ / "wildocc_truth", out, o, ontology(), quiet_);
+    QCOMPARE(split.scans, size_t(4));
+    QVERIFY(split.voxels < r.voxels);  // the split's own sums, not the whole run's
+    qInfo("the 4 training scans: geometry IoU %.3f, mIoU %.3f", split.matrix.geometry_iou(),
+          split.matrix.miou(ontology().evaluated_ids()));
+    QVERIFY(split.matrix.geometry_iou() > 0.8);
+    QVERIFY(split.matrix.miou(ontology().evaluated_ids()) > 0.6);
   }
 
   // Issue 12: run A, then run B stopped after its first window, then B again

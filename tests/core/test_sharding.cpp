@@ -54,6 +54,14 @@ void print_temporary_name_if_asked(int argc, char** argv) {
   std::exit(0);
 }
 
+// `wildocc generate` of the test's world with config()'s settings, and more arguments.
+QStringList generate_args(const fs::path& seq, const fs::path& out, const QStringList& more) {
+  return QStringList{"generate", "-q", QString::fromStdString(seq.string()), "--out", QString::fromStdString(out.string()),
+                     "--config", WILDOCC_RESOURCE_DIR "/configs/generate-paper-depths.yaml", "--window", "4",
+                     "--depth-ground", "6", "--depth-non-ground", "6"} +
+         more;
+}
+
 void set_env(const char* name, const char* value) {
   if (value)
     ::setenv(name, value, 1);
@@ -133,13 +141,22 @@ class TestSharding : public QObject {
     QVERIFY2(lost.missing.front().find("finished") != std::string::npos, lost.missing.front().c_str());
   }
 
+  // Each difference alone: a part of another config cut into the same parts
+  // (the plan is the same), then a part of this config cut otherwise.
   void parts_of_another_run_are_refused() {
     const DatasetSelection d = selection();
     generate_shard(d, path("mixed"), config(), ontology(), Shard{0, 2}, quiet_, OnConfigChange::Rewrite, "a");
     GtConfig other = config();
     other.k = 7;
-    generate_shard(d, path("mixed"), other, ontology(), Shard{1, 3}, quiet_, OnConfigChange::Rewrite, "b");
-    WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("mixed")), "another run");
+    const RunPlan mine = plan_run(d, config(), ontology(), 2), theirs = plan_run(d, other, ontology(), 2);
+    QCOMPARE(theirs.windows.size(), mine.windows.size());
+    for (size_t w = 0; w < mine.windows.size(); ++w)
+      QVERIFY(theirs.windows[w].first == mine.windows[w].first && theirs.windows[w].shard == mine.windows[w].shard);
+    generate_shard(d, path("mixed"), other, ontology(), Shard{1, 2}, quiet_, OnConfigChange::Rewrite, "b");
+    WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("mixed")), "another run (config " + other.hash(ontology()) + ", 2 parts)");
+    generate_shard(d, path("recut"), config(), ontology(), Shard{0, 2}, quiet_, OnConfigChange::Rewrite, "a");
+    generate_shard(d, path("recut"), config(), ontology(), Shard{1, 3}, quiet_, OnConfigChange::Rewrite, "b");
+    WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("recut")), "another run (config " + config().hash(ontology()) + ", 3 parts)");
     fs::create_directories(path("empty"));
     WILDOCC_EXPECT_DATA_ERROR(merge_shards(path("empty")), "no parts");
   }
@@ -183,6 +200,32 @@ class TestSharding : public QObject {
     char host[256] = {};
     QVERIFY(::gethostname(host, sizeof host - 1) == 0);
     QVERIFY2(names[0].contains(QString(".tmp-") + host + "-"), qPrintable(names[0]));
+  }
+
+  // Fault 14: the parts above run one after another in one process, where
+  // the folder lock is shared anyway. Here three `wildocc generate --shard`
+  // processes run at once, then --merge: the bytes of one whole run.
+  void concurrent_part_processes_write_the_bytes_of_one_whole_run() {
+    const QString cli = qEnvironmentVariable("WILDOCC_CLI");
+    QVERIFY2(!cli.isEmpty(), "WILDOCC_CLI is not set");
+    const test::ProcessResult whole = test::run_process(cli, generate_args(seq_, path("cli-whole"), {}));
+    QVERIFY2(whole.code == 0, qPrintable(whole.output));
+    std::vector<std::unique_ptr<QProcess>> parts;
+    for (int index = 0; index < 3; ++index) {
+      parts.push_back(std::make_unique<QProcess>());
+      parts.back()->setProcessChannelMode(QProcess::MergedChannels);
+      parts.back()->start(cli, generate_args(seq_, path("cli-parts"), {"--shard", QString("%1/3").arg(index)}));
+    }
+    for (auto& part : parts) {
+      QVERIFY(part->waitForFinished(-1));
+      QVERIFY2(part->exitStatus() == QProcess::NormalExit && part->exitCode() == 0, part->readAll().constData());
+    }
+    const test::ProcessResult merged = test::run_process(cli, {"generate", "--merge", QString::fromStdString(path("cli-parts").string())});
+    QVERIFY2(merged.code == 0 && merged.output.contains("3 of 3 windows complete"), qPrintable(merged.output));
+    const auto expected = label_files(path("cli-whole")), got = label_files(path("cli-parts"));
+    QCOMPARE(expected.size(), size_t{2 * 12 + 1});
+    for (const auto& [name, bytes] : expected) QVERIFY2(got.count(name) && got.at(name) == bytes, name.c_str());
+    QCOMPARE(got.size(), expected.size());
   }
 
   void the_plan_is_balanced_and_the_same_every_time() {
