@@ -51,6 +51,8 @@ wildocc_add_test(test_edit_safety core/test_edit_safety.cpp)
 wildocc_add_test(test_dataset core/test_dataset.cpp)
 wildocc_add_test(test_reliability core/test_reliability.cpp)
 wildocc_add_test(test_cli cli/test_cli.cpp)
+wildocc_add_test(test_cli_folders cli/test_cli_folders.cpp)
+add_dependencies(test_cli_folders wildocc)
 wildocc_add_test(test_release cli/test_release.cpp)
 add_dependencies(test_release wildocc)
 # Sharded generation on a single-node Slurm cluster started inside the test

@@ -7,6 +7,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/offocc_commands.h"
 #include "core/formats/occupancy_convert.h"
+#include "core/formats/output_folder.h"
 #include "core/common/error.h"
 #include "core/common/progress.h"
 
@@ -41,6 +42,16 @@ std::filesystem::path output_for(const DataSource& source, const std::filesystem
   return source.from_root ? out / source.name : out;
 }
 
+// Every folder the sources will be written to, claimed before any work
+// (output_folder.h): a refusal comes before a minute of learning, and
+// before the first sequence of a root is written.
+std::vector<FolderLock> claim_outputs(const std::vector<DataSource>& sources, const std::filesystem::path& out,
+                                      const std::string& program, bool force) {
+  std::vector<FolderLock> locks;
+  for (const DataSource& source : sources) locks.push_back(claim_output_folder(output_for(source, out), program, force));
+  return locks;
+}
+
 struct TrainCli {
   std::vector<std::string> train, val;
   std::string modality = "lidar", config = "tiny", out;
@@ -49,7 +60,7 @@ struct TrainCli {
   std::optional<int> epochs, batch;
   bool no_distill = false, no_temporal = false, no_lidar_skip = false, no_learned_copy_start = false, no_ego_prior = false,
        depth_prior = false, no_depth_learning = false;
-  bool no_calibrate = false, resume = false, quiet = false;
+  bool no_calibrate = false, resume = false, quiet = false, force = false;
   int threads = 0;
   unsigned seed = 1;
   std::optional<double> class_weight_power, depth_step, depth_max, lr, correction_gain;
@@ -88,8 +99,11 @@ void run_train(const TrainCli& o) {
   t.threads = o.threads;
   t.max_train_scans = o.max_train;
   t.max_val_scans = o.max_val;
-  // In a multi-process run only rank 0 draws progress and the table.
+  // In a multi-process run only rank 0 draws progress and the table, and
+  // only it writes the checkpoint: it alone holds the folder.
   const bool lead = distributed_rank() == 0;
+  std::optional<FolderLock> lock;
+  if (lead) lock = claim_output_folder(t.out, "wildocc train", o.force);
   TerminalProgress progress(!o.quiet && lead);
   const TrainReport r = train_offocc(t, progress);
   if (r.world > 1) {
@@ -292,6 +306,7 @@ void add_offocc(CLI::App& app) {
   train->add_option("--class-weight-power", t->class_weight_power, "cross-entropy class weights (1/ln(1.02+f))^P (1: the usual, 0: none)")
       ->check(CLI::Range(0.0, 4.0));
   train->add_flag("--resume", t->resume, "continue from the checkpoint in --out");
+  train->add_flag("--force", t->force, "write the checkpoint into --out even when it holds scans edited by hand in the studio");
   train->add_option("--max-train-scans", t->max_train, "scans per epoch (0: all)");
   train->add_option("--max-val-scans", t->max_val, "validation scans (0: all)");
   train->add_flag("--quiet", t->quiet, "no progress bar");
@@ -300,7 +315,7 @@ void add_offocc(CLI::App& app) {
   struct InferCli {
     std::string checkpoint, sequence, out, format = "wildocc";
     int threads = 0;
-    bool torchscript = false, quiet = false;
+    bool torchscript = false, quiet = false, force = false;
   };
   auto i = std::make_shared<InferCli>();
   auto* infer = app.add_subcommand("infer", offocc_description("infer"));
@@ -311,9 +326,12 @@ void add_offocc(CLI::App& app) {
       ->check(CLI::IsMember({"wildocc", "wildocc-v1"}))->capture_default_str();
   infer->add_flag("--torchscript", i->torchscript, "CKPT is a TorchScript model (docs/offocc.md: the contract)");
   infer->add_flag("--quiet", i->quiet, "no progress bar");
+  infer->add_flag("--force", i->force, "write even where --out holds scans edited by hand in the studio (NNNNNN_provenance.npz)");
   infer->callback([i] {
     TerminalProgress progress(!i->quiet);
-    for (const DataSource& source : DataSource::parse_all(i->sequence)) {
+    const std::vector<DataSource> all = DataSource::parse_all(i->sequence);
+    const std::vector<FolderLock> held = claim_outputs(all, i->out, "wildocc infer", i->force);
+    for (const DataSource& source : all) {
       const std::filesystem::path out = output_for(source, i->out);
       const InferReport r = i->torchscript ? infer_torchscript(i->checkpoint, source, out, progress, i->threads)
                                            : infer_offocc(i->checkpoint, source, out, progress, i->threads);
@@ -334,7 +352,7 @@ void add_offocc(CLI::App& app) {
     std::vector<std::string> train;
     size_t max_train = 0;
     int intensity_bins = 8;
-    bool quiet = false;
+    bool quiet = false, force = false;
   };
   auto b = std::make_shared<BaselineCli>();
   auto* baseline = app.add_subcommand("baseline", offocc_description("baseline"));
@@ -351,9 +369,12 @@ void add_offocc(CLI::App& app) {
   baseline->add_option("--max-train-scans", b->max_train, "lidar, prior: training scans learned from, spread evenly (0: all)");
   baseline->add_option("--intensity-bins", b->intensity_bins, "lidar: intensity bins of the rule (quantiles)")->check(CLI::Range(1, 64));
   baseline->add_flag("--quiet", b->quiet, "no progress bar");
+  baseline->add_flag("--force", b->force, "write even where --out holds scans edited by hand in the studio (NNNNNN_provenance.npz)");
   baseline->callback([b] {
     const GridSpec grid = GridSpec::paper_default();
     TerminalProgress progress(!b->quiet);
+    const std::vector<DataSource> targets = DataSource::parse_all(b->sequence);
+    const std::vector<FolderLock> held = claim_outputs(targets, b->out, "wildocc baseline", b->force);
     std::vector<uint8_t> layers;
     std::optional<LidarCopyRule> rule;
     if (b->kind == "height") {
@@ -370,7 +391,7 @@ void add_offocc(CLI::App& app) {
                   prior->threshold, 100 * prior->train_iou);
     }
     const std::string name = b->kind == "lidar" ? (rule ? "LiDAR copy (learned labels)" : "LiDAR copy (grass)") : b->kind;
-    for (const DataSource& source : DataSource::parse_all(b->sequence)) {
+    for (const DataSource& source : targets) {
       const std::filesystem::path out = output_for(source, b->out);
       const size_t n = b->kind == "lidar"   ? write_lidar_copy(source, rule ? &*rule : nullptr, grid, out, progress)
                        : b->kind == "prior" ? write_ego_prior(source, *prior, grid, out)

@@ -7,6 +7,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/folder_lock.h"
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
@@ -57,6 +58,7 @@ size_t write_fixed_grid(const DataSource& source, const OccupancyGrid& g, const 
   unlabelled.labels.reset();
   const OffoccDataset data = lidar_only_dataset({unlabelled}, grid);
   fs::create_directories(out);
+  const FolderLock lock = FolderLock::acquire(out, "wildocc baseline");  // one writer per folder (output_folder.h)
   record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   for (size_t i = 0; i < data.size(); ++i) {
     const Sequence& seq = data.sequence_of(i);
@@ -243,6 +245,7 @@ size_t write_lidar_copy(const DataSource& source, const LidarCopyRule* rule, con
   const uint8_t grass = grass_id();
   const size_t voxels = static_cast<size_t>(grid.voxel_count());
   fs::create_directories(out);
+  const FolderLock lock = FolderLock::acquire(out, "wildocc baseline");  // one writer per folder (output_folder.h)
   record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   progress.begin("writing the LiDAR copy", data.size());
   for (size_t i = 0; i < data.size(); ++i) {

@@ -21,6 +21,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/folder_lock.h"
 #include "core/formats/labels_folder.h"
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
@@ -511,6 +512,7 @@ InferReport infer_offocc(const fs::path& checkpoint, const DataSource& source, c
   const GridSpec grid = source.labels ? grid_of_labels(*source.labels) : GridSpec::paper_default();
   const OffoccDataset data({unlabelled}, l.config, grid);
   fs::create_directories(out);
+  const FolderLock lock = FolderLock::acquire(out, "wildocc infer");  // one writer per folder (output_folder.h)
   record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   InferReport r;
   double ms = 0;

@@ -12,6 +12,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/folder_lock.h"
 #include "core/formats/labels_folder.h"
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
@@ -67,6 +68,7 @@ InferReport infer_torchscript(const fs::path& model_file, const DataSource& sour
   unlabelled.labels.reset();
   const OffoccDataset data({unlabelled}, config, grid);
   fs::create_directories(out);
+  const FolderLock lock = FolderLock::acquire(out, "wildocc infer");  // one writer per folder (output_folder.h)
   record_labels_folder(out, OccupancyFormat::WildOcc, grid);
   InferReport r;
   double ms = 0;

@@ -1,0 +1,89 @@
+// The CLI and the folders it writes (issue 34): `infer`, `baseline` and
+// `train --out` take the folder lock and leave hand-edited scans alone
+// unless forced (fault 5).
+#include <QtTest/QtTest>
+
+#include "core/formats/labels_folder.h"
+#include "core/formats/npy.h"
+#include "core/grid/grid_spec.h"
+#include "tests/support/test_support.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+namespace {
+QString q(const fs::path& p) { return QString::fromStdString(p.string()); }
+
+// A labels folder as the studio leaves it: scan 0's grid, edited by hand (its provenance beside it).
+void write_hand_edited_folder(const fs::path& dir) {
+  write_npy(dir / "000000.npy", make_npy("<i8", {1, 4}, std::vector<int64_t>{1, 2, 3, 1}));
+  write_npy(dir / "000000_provenance.npz", make_npy("|u1", {1}, std::vector<uint8_t>{1}));  // only its name matters here
+  record_labels_folder(dir, OccupancyFormat::WildOcc, GridSpec::paper_default());
+}
+}  // namespace
+
+class TestCliFolders : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
+  using Result = test::ProcessResult;
+  static Result run(const QStringList& args) { return test::run_cli(args); }
+
+ private slots:
+  void initTestCase() {
+    QVERIFY2(!qEnvironmentVariable("WILDOCC_CLI").isEmpty(), "WILDOCC_CLI is not set");
+    // The baselines read each scan's image too: a small synthetic sequence, two scans.
+    const Result synth = run({"synth", "-q", "--out", q(path("world")), "--scans", "2", "--columns", "512", "--image-size",
+                              "160x96", "--no-truth"});
+    QVERIFY2(synth.code == 0, qPrintable(synth.output));
+    fs::create_directories(path("seq-labels"));  // never read: the folders are refused first
+  }
+
+  // Fault 5: a mistyped --out replaced every NNNNNN.npy of a labels folder.
+  void infer_baseline_and_train_refuse_a_folder_of_hand_edited_scans() {
+    const fs::path labels = path("edited");
+    write_hand_edited_folder(labels);
+    const std::string before = test::read_bytes(labels / "000000.npy");
+    test::write_bytes(path("ckpt/checkpoint.json"), "{}");  // never read: the folder is refused first
+    const QStringList commands[] = {
+        {"baseline", "empty", q(path("world/00000")), "--out", q(labels), "--quiet"},
+        {"infer", q(path("ckpt")), q(path("world/00000")), "--out", q(labels), "--quiet"},
+        {"train", "--train", q(path("world/00000")) + ":" + q(path("seq-labels")), "--out", q(labels), "--quiet"},
+    };
+    for (const QStringList& args : commands) {
+      const Result r = run(args);
+      QVERIFY2(r.code == 1 && r.output.contains("error: " + q(labels) + ": holds 1 scan edited by hand in the studio "
+                                                "(000000_provenance.npz)"),
+               qPrintable(args.join(' ') + " →\n" + r.output));
+      QCOMPARE(test::read_bytes(labels / "000000.npy"), before);
+    }
+    const Result forced = run({"baseline", "empty", q(path("world/00000")), "--out", q(labels), "--quiet", "--force"});
+    QVERIFY2(forced.code == 0 && forced.output.contains("2 scans of the empty baseline"), qPrintable(forced.output));
+    QVERIFY(test::read_bytes(labels / "000000.npy") != before);
+  }
+
+  void infer_and_baseline_wait_their_turn_for_a_held_folder() {
+    const fs::path out = path("held");
+    fs::create_directories(out);
+    const auto other = test::start_lock_holder(out);
+    const Result baseline = run({"baseline", "empty", q(path("world/00000")), "--out", q(out), "--quiet"});
+    QVERIFY2(baseline.code == 1 && baseline.output.contains("in use by wildocc generate (pid " + QString::number(other->processId())),
+             qPrintable(baseline.output));
+    QVERIFY(!fs::exists(out / "000000.npy"));
+    test::write_bytes(path("ckpt2/checkpoint.json"), "{}");
+    const Result infer = run({"infer", q(path("ckpt2")), q(path("world/00000")), "--out", q(out), "--quiet"});
+    QVERIFY2(infer.code == 1 && infer.output.contains("in use by wildocc generate"), qPrintable(infer.output));
+    other->kill();
+    QVERIFY(other->waitForFinished(-1));
+    const Result after = run({"baseline", "empty", q(path("world/00000")), "--out", q(out), "--quiet"});
+    QVERIFY2(after.code == 0, qPrintable(after.output));
+  }
+};
+
+int main(int argc, char** argv) {
+  test::hold_lock_if_asked(argc, argv);
+  QCoreApplication app(argc, argv);
+  TestCliFolders test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "test_cli_folders.moc"
