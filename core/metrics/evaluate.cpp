@@ -82,10 +82,31 @@ std::set<std::string> split_stems_for_folder(const fs::path& list, const SplitFr
                             " holds is not clear (evaluate the dataset folders instead)");
 }
 
+// The grid a folder's grid.yaml records, when it has one and is not read as
+// wildocc-v1 (that folder records its own preset, and its files read into
+// any aligned grid).
+std::optional<GridSpec> recorded_grid(const fs::path& dir, const std::optional<OccupancyFormat>& given) {
+  const LabelsFolder folder = read_labels_folder(dir);
+  if (given.value_or(folder.format.value_or(OccupancyFormat::WildOcc)) == OccupancyFormat::WildOccV1) return std::nullopt;
+  return folder.grid;
+}
+
+// EvalOptions::grid's rule for one pair of folders.
+GridSpec pair_grid(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o) {
+  if (o.grid) return *o.grid;
+  const auto truth = recorded_grid(truth_dir, o.truth_format), pred = recorded_grid(pred_dir, o.prediction_format);
+  if (truth && pred && !truth->same_geometry(*pred))
+    throw DataError(pred_dir / kLabelsFolderFile, "records the grid " + pred->describe() + ", the truth's " +
+                                                      (truth_dir / kLabelsFolderFile).string() + " " + truth->describe() +
+                                                      ": the two cannot be scored voxel by voxel (pass --grid to read both on one)");
+  return truth ? *truth : pred ? *pred : GridSpec::paper_default();
+}
+
 EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                          const std::optional<std::set<std::string>>& stems, const Ontology& ontology, Progress& progress) {
   const auto truth_format = folder_format(truth_dir, o.truth_format);
   const auto pred_format = folder_format(pred_dir, o.prediction_format);
+  const GridSpec grid = pair_grid(truth_dir, pred_dir, o);
   auto truths = grid_files(truth_dir, truth_format);
   auto preds = grid_files(pred_dir, pred_format);
   if (stems) {
@@ -116,8 +137,8 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
     tbb::parallel_for(begin, end, [&](size_t n) {
       const auto& [stem, pred_file] = pairs[n];
       const fs::path& truth_file = truths.at(stem);
-      const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), o.grid, ontology);
-      const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), o.grid, ontology);
+      const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), grid, ontology);
+      const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), grid, ontology);
       const std::vector<uint8_t>* mask = nullptr;
       if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
       ScanSums& scan = sums[n - begin];

@@ -23,7 +23,12 @@ struct EvalOptions {
   // A split list (pt_test.lst: "SCAN_PATH LABEL_PATH" lines): only its frames
   // are scored. Empty: every paired file.
   std::filesystem::path split;
-  GridSpec grid;
+  // Set: every folder is read on this grid (--grid). Empty: on the grid the
+  // truth's grid.yaml records, else the prediction's, else the paper grid; a
+  // pair whose grid.yaml files record two different grids is refused. A
+  // wildocc-v1 folder records its own preset and reads into any aligned
+  // grid, so it leaves the choice to the other folder.
+  std::optional<GridSpec> grid;
   // Attribute every wrong voxel to a cause (error_causes.h); needs the
   // truth's mask_lidar, which the synthetic world's truth carries.
   bool causes = false;

@@ -1,6 +1,7 @@
-// The CLI and the folders it writes (issue 34): `infer`, `baseline` and
-// `train --out` take the folder lock and leave hand-edited scans alone
-// unless forced (fault 5).
+// The CLI and the folders it reads and writes (issue 34): `infer`,
+// `baseline` and `train --out` take the folder lock and leave hand-edited
+// scans alone unless forced (fault 5); `eval` reads each folder on the grid
+// its grid.yaml records (fault 15).
 #include <QtTest/QtTest>
 
 #include "core/formats/labels_folder.h"
@@ -19,6 +20,12 @@ void write_hand_edited_folder(const fs::path& dir) {
   write_npy(dir / "000000.npy", make_npy("<i8", {1, 4}, std::vector<int64_t>{1, 2, 3, 1}));
   write_npy(dir / "000000_provenance.npz", make_npy("|u1", {1}, std::vector<uint8_t>{1}));  // only its name matters here
   record_labels_folder(dir, OccupancyFormat::WildOcc, GridSpec::paper_default());
+}
+
+// One scan, voxel (150, 5, 5) grass: inside a 40 m grid, outside the paper's 20 m.
+void write_long_grid_folder(const fs::path& dir, const GridSpec& grid) {
+  write_npy(dir / "000000.npy", make_npy("<i8", {2, 4}, std::vector<int64_t>{150, 5, 5, 1, 3, 4, 5, 2}));
+  record_labels_folder(dir, OccupancyFormat::WildOcc, grid);
 }
 }  // namespace
 
@@ -77,6 +84,26 @@ class TestCliFolders : public QObject {
     QVERIFY(other->waitForFinished(-1));
     const Result after = run({"baseline", "empty", q(path("world/00000")), "--out", q(out), "--quiet"});
     QVERIFY2(after.code == 0, qPrintable(after.output));
+  }
+
+  // Fault 15: eval read only the format from grid.yaml and scored on the
+  // paper grid unless --grid named another.
+  void eval_reads_each_folder_on_the_grid_its_grid_yaml_records() {
+    const GridSpec longer = GridSpec::from_range({0, -10, -2, 40, 10, 6}, 0.2);
+    write_long_grid_folder(path("long-truth"), longer);
+    write_long_grid_folder(path("long-pred"), longer);
+    const Result r = run({"eval", "-q", "--gt", q(path("long-truth")), "--pred", q(path("long-pred"))});
+    QVERIFY2(r.code == 0 && r.output.contains("1 scans, 800000 voxels scored") && r.output.contains("geometry IoU  100.00"),
+             qPrintable(r.output));
+    // --grid still decides: on the paper grid voxel 150 is outside.
+    const Result paper = run({"eval", "-q", "--gt", q(path("long-truth")), "--pred", q(path("long-pred")), "--grid", "paper"});
+    QVERIFY2(paper.code == 1 && paper.output.contains("000000.npy"), qPrintable(paper.output));
+    // Two folders on two grids cannot be scored voxel by voxel.
+    write_long_grid_folder(path("wide-pred"), GridSpec::from_range({0, -20, -2, 40, 20, 6}, 0.2));
+    const Result two = run({"eval", "-q", "--gt", q(path("long-truth")), "--pred", q(path("wide-pred"))});
+    QVERIFY2(two.code == 1 && two.output.contains("wide-pred/grid.yaml: records the grid") &&
+                 two.output.contains("cannot be scored voxel by voxel"),
+             qPrintable(two.output));
   }
 };
 
