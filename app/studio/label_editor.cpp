@@ -259,18 +259,13 @@ void LabelEditor::write_history() {
 QString LabelEditor::restore_history() {
   if (!dir_ || !sequence_ || !fs::exists(edit_history_path(*dir_))) return {};
   try {
-    const EditHistory history = read_edit_history(edit_history_path(*dir_));
+    const EditHistory history =
+        read_edit_history(edit_history_path(*dir_), spec_.voxel_count());  // checksum, indices in the grid
     for (const auto& [frame, hash] : history.saved_hash) {
       const auto scan = sequence_->index_of_frame(frame);
       if (!scan || grid_hash(state(*scan).saved) != hash)
         return tr("undo history of this folder not restored: scan %1 changed since it was saved").arg(frame);
     }
-    const size_t voxels = spec_.voxel_count();
-    for (const EditStep& step : history.steps)
-      for (const auto& p : step.parts)
-        for (const auto& c : p.edit.changes)
-          if (c.index >= voxels)
-            return tr("undo history of this folder not restored: voxel %1 is outside the grid").arg(c.index);
     for (const EditStep& step : history.steps) {
       std::vector<EditCommand::Part> parts;
       for (const auto& p : step.parts)
