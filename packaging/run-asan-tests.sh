@@ -15,8 +15,8 @@ mode=${1:-core}
 # CI's share (docs/reliability.md, "Sanitizers"): the slow core and CLI tests
 # (pipeline, CLI, synth, dataset, release, OFFOcc) take 1,900 s under ASan on
 # 2 cores, more than CI's budget; they run with `core`.
-ci_tests='^(test_ontology|test_rellis_io|test_occupancy_formats|test_cloud_io|test_grid_diff|test_editing|test_voxel_geometry|test_reliability|fuzz_.*)$'
-ci_targets="test_ontology test_rellis_io test_occupancy_formats test_cloud_io test_grid_diff test_editing test_voxel_geometry test_reliability"
+ci_tests='^(test_ontology|test_rellis_io|test_occupancy_formats|test_cloud_io|test_grid_diff|test_editing|test_edit_safety|test_config_hash|test_voxel_geometry|test_reliability|fuzz_.*)$'
+ci_targets="test_ontology test_rellis_io test_occupancy_formats test_cloud_io test_grid_diff test_editing test_edit_safety test_config_hash test_voxel_geometry test_reliability"
 case "$mode" in
   ci) preset=asan-core ;;
   core) preset=asan-core ;;
