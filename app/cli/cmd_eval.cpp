@@ -15,7 +15,7 @@ struct EvalCliOptions {
   std::string mask;
   std::optional<std::string> grid;
   std::optional<std::filesystem::path> ontology, json, csv, split;
-  bool quiet = false, causes = false;
+  bool quiet = false, causes = false, allow_missing = false;
 };
 
 void run(const EvalCliOptions& o) {
@@ -24,6 +24,7 @@ void run(const EvalCliOptions& o) {
   if (o.prediction_format) options.prediction_format = parse_format(*o.prediction_format);
   options.mask = o.mask;
   if (o.split) options.split = *o.split;
+  options.allow_missing = o.allow_missing;
   if (o.grid) options.grid = grid_from(o.grid);  // else each folder's grid.yaml (EvalOptions::grid)
   options.causes = o.causes;
   const Ontology& ontology = ontology_from(o.ontology);
@@ -44,7 +45,10 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--gt-format", o->truth_format, "truth format (default: the folder's grid.yaml, else the extension)")->check(formats);
   cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: the folder's grid.yaml, else the extension)")->check(formats);
   cmd->add_option("--mask", o->mask, "score only voxels of this truth mask (e.g. mask_lidar, mask_camera)");
-  cmd->add_option("--split", o->split, "score only the frames of a split list (e.g. ROOT/pt_test.lst)")->check(CLI::ExistingFile);
+  cmd->add_option("--split", o->split, "score only the frames of a split list (e.g. ROOT/pt_test.lst); every frame "
+                                       "it names needs a truth grid and a prediction")->check(CLI::ExistingFile);
+  cmd->add_flag("--allow-missing", o->allow_missing,
+                "with --split: leave out (and count) its frames or sequences without a truth grid or a prediction");
   cmd->add_option("--grid", o->grid, "read both folders on this grid: paper, wildocc-v1, wildocc-v2 or a grid YAML file "
                                      "(default: the grid their grid.yaml records, else paper)");
   cmd->add_option("--ontology", o->ontology, "ontology YAML")->check(CLI::ExistingFile);

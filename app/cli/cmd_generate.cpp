@@ -10,6 +10,7 @@
 #include "core/pipeline/generate.h"
 #include "core/pipeline/generate_dataset.h"
 #include "core/pipeline/generate_shard.h"
+#include "core/pipeline/reconstruct.h"
 #include "core/rellis/dataset.h"
 #include "core/rellis/sequence.h"
 
@@ -76,6 +77,8 @@ void print_windows(const GenerateReport& r) {
                   points == w.surface_points.end() ? size_t{0} : points->second,
                   count > 1 ? (" (deepest of " + std::to_string(count) + " tiles)").c_str() : "");
     }
+    for (const auto& [mesh, points] : w.meshes_skipped)
+      std::printf("  %-22s not reconstructed: %zu points, fewer than %zu\n", mesh.c_str(), points, kFewestSurfacePoints);
     for (const auto& [stage, seconds] : w.seconds) std::printf("  %-22s %8.2f s\n", stage.c_str(), seconds);
   }
 }

@@ -71,15 +71,56 @@ std::set<std::string> stems_of(const std::set<uint32_t>& frames) {
   return stems;
 }
 
-// The split frames for a plain folder: the split's only sequence, or the one
-// named like the folder (SEQ/ or SEQ/wildocc_truth/).
-std::set<std::string> split_stems_for_folder(const fs::path& list, const SplitFrames& split, const fs::path& dir) {
-  if (split.size() == 1) return stems_of(split.begin()->second);
+// The names a folder of one sequence's grids goes by: its own, and its
+// parent's for SEQ/wildocc_truth/ (or any SEQ/FOLDER/).
+std::vector<std::string> sequence_names_of(const fs::path& dir) {
   const fs::path absolute = fs::absolute(dir).lexically_normal();
-  for (const fs::path& candidate : {absolute.filename(), absolute.parent_path().filename()})
-    if (auto it = split.find(candidate.string()); it != split.end()) return stems_of(it->second);
-  throw DataError(list, "names several sequences; which one " + dir.string() +
-                            " holds is not clear (evaluate the dataset folders instead)");
+  return {absolute.filename().string(), absolute.parent_path().filename().string()};
+}
+
+// The split frames for a pair of plain folders: those of the split's sequence
+// named like the truth or the prediction folder (SEQ/, SEQ/wildocc_truth/).
+// A split of one sequence used to be applied to any folder whatever its name.
+std::set<std::string> split_stems_for_folders(const fs::path& list, const SplitFrames& split,
+                                              const fs::path& truth_dir, const fs::path& pred_dir) {
+  for (const fs::path& dir : {truth_dir, pred_dir})
+    for (const std::string& name : sequence_names_of(dir))
+      if (auto it = split.find(name); it != split.end()) return stems_of(it->second);
+  std::string named;
+  for (const auto& [name, frames] : split) named += (named.empty() ? "" : ", ") + name;
+  throw DataError(list, "names sequence" + std::string(split.size() > 1 ? "s " : " ") + named + "; neither " +
+                            truth_dir.string() + " nor " + pred_dir.string() +
+                            " is named after one (SEQ/ or SEQ/wildocc_truth/): evaluate the dataset folders instead");
+}
+
+// "000004, 000007 and 3 more".
+std::string some_stems(const std::vector<std::string>& stems) {
+  std::string text;
+  for (size_t n = 0; n < std::min<size_t>(stems.size(), 5); ++n) text += (n ? ", " : "") + stems[n];
+  if (stems.size() > 5) text += " and " + std::to_string(stems.size() - 5) + " more";
+  return text;
+}
+
+// The split's frames without a truth grid or a prediction: refused, or (allow_missing) left out and counted.
+template <typename Files>
+size_t check_split_frames(const std::set<std::string>& stems, Files& truths, Files& preds, const fs::path& truth_dir,
+                          const fs::path& pred_dir, const EvalOptions& o) {
+  std::vector<std::string> no_truth, no_prediction;
+  for (const std::string& stem : stems) {
+    if (!truths.count(stem)) no_truth.push_back(stem);
+    else if (!preds.count(stem)) no_prediction.push_back(stem);
+  }
+  if (!o.allow_missing && !no_truth.empty())
+    throw DataError(o.split, std::to_string(no_truth.size()) + " of its " + std::to_string(stems.size()) +
+                                 " frames have no truth grid in " + truth_dir.string() + ": " + some_stems(no_truth) +
+                                 " (--allow-missing scores the others)");
+  if (!o.allow_missing && !no_prediction.empty())
+    throw DataError(o.split, std::to_string(no_prediction.size()) + " of its " + std::to_string(stems.size()) +
+                                 " frames have no prediction in " + pred_dir.string() + ": " +
+                                 some_stems(no_prediction) + " (--allow-missing scores the others)");
+  for (const auto& stem : no_truth) preds.erase(stem);
+  for (const auto& stem : no_prediction) truths.erase(stem);
+  return no_truth.size() + no_prediction.size();
 }
 
 // The grid a folder's grid.yaml records, when it has one and is not read as
@@ -109,16 +150,19 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
   const GridSpec grid = pair_grid(truth_dir, pred_dir, o);
   auto truths = grid_files(truth_dir, truth_format);
   auto preds = grid_files(pred_dir, pred_format);
+  size_t missing = 0;
   if (stems) {
     keep_only(truths, *stems);
     keep_only(preds, *stems);
     if (preds.empty() && truths.empty()) throw DataError(o.split, "no grid of the split in " + pred_dir.string());
+    missing = check_split_frames(*stems, truths, preds, truth_dir, pred_dir, o);
   }
   for (const auto& [stem, file] : preds)
     if (!truths.count(stem)) throw DataError(file, "no truth grid with stem " + stem + " in " + truth_dir.string());
   for (const auto& [stem, file] : truths)
     if (!preds.count(stem)) throw DataError(file, "no prediction with stem " + stem + " in " + pred_dir.string());
   EvalResult result;
+  result.split_frames_missing = missing;
   progress.begin("eval " + pred_dir.filename().string(), preds.size());
   // Scans are read and counted a few at a time (reading dominates: 80 scans
   // took 0.24 s on one core against numpy's 0.55 s); the per-scan sums are
@@ -193,7 +237,7 @@ std::map<std::string, fs::path> sequence_grid_folders(const fs::path& dir) {
 EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                             const Ontology& ontology, Progress& progress) {
   std::optional<std::set<std::string>> stems;
-  if (!o.split.empty()) stems = split_stems_for_folder(o.split, read_split_list(o.split), pred_dir);
+  if (!o.split.empty()) stems = split_stems_for_folders(o.split, read_split_list(o.split), truth_dir, pred_dir);
   return evaluate_pair(truth_dir, pred_dir, o, stems, ontology, progress);
 }
 
@@ -214,13 +258,26 @@ DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pr
                         " holds grids itself: name the matching sequence folder");
   std::optional<SplitFrames> split;
   if (!o.split.empty()) split = read_split_list(o.split);
+  if (split)  // a sequence of the split that neither folder holds is not scored by leaving it out
+    for (const auto& [name, frames] : *split) {
+      if (truths.count(name) && preds.count(name)) continue;
+      if (!o.allow_missing)
+        throw DataError(o.split, "names sequence " + name + " (" + std::to_string(frames.size()) +
+                                     " frames), which " + (truths.count(name) ? pred_dir : truth_dir).string() +
+                                     " does not hold (--allow-missing scores the others)");
+      result.overall.split_frames_missing += frames.size();
+    }
   for (const auto& [name, folder] : preds) {
     if (split && !split->count(name)) continue;
-    if (!truths.count(name)) throw DataError(folder, "no truth for sequence " + name + " in " + truth_dir.string());
+    if (!truths.count(name) && !(split && o.allow_missing))
+      throw DataError(folder, "no truth for sequence " + name + " in " + truth_dir.string());
   }
   for (const auto& [name, folder] : truths) {
     if (split && !split->count(name)) continue;
-    if (!preds.count(name)) throw DataError(folder, "no prediction for sequence " + name + " in " + pred_dir.string());
+    if (!preds.count(name)) {
+      if (split && o.allow_missing) continue;  // counted above
+      throw DataError(folder, "no prediction for sequence " + name + " in " + pred_dir.string());
+    }
     std::optional<std::set<std::string>> stems;
     if (split) stems = stems_of(split->at(name));
     EvalResult r = evaluate_pair(folder, preds.at(name), o, stems, ontology, progress);
@@ -228,6 +285,7 @@ DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pr
     result.overall.causes.merge(r.causes);
     result.overall.scans += r.scans;
     result.overall.voxels += r.voxels;
+    result.overall.split_frames_missing += r.split_frames_missing;
     result.sequences.emplace_back(name, std::move(r));
   }
   if (result.sequences.empty()) throw DataError(o.split, "names no sequence of " + pred_dir.string());
@@ -237,6 +295,8 @@ DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pr
 std::string format_eval_table(const EvalResult& r, const Ontology& ontology) {
   std::ostringstream out;
   out << r.scans << " scans, " << r.voxels << " voxels scored\n";
+  if (r.split_frames_missing > 0)
+    out << r.split_frames_missing << " frames of the split left out (no truth or no prediction; --allow-missing)\n";
   out << "geometry IoU  " << percent(r.matrix.geometry_iou()) << "\n";
   out << "mIoU          " << percent(r.matrix.miou(ontology.evaluated_ids())) << "\n\n";
   out << "class      IoU %    truth voxels    predicted\n";

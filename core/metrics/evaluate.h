@@ -23,6 +23,10 @@ struct EvalOptions {
   // A split list (pt_test.lst: "SCAN_PATH LABEL_PATH" lines): only its frames
   // are scored. Empty: every paired file.
   std::filesystem::path split;
+  // Every frame a split names must have a truth grid and a prediction: a
+  // missing one is an error listing them (a subset scored silently reads as a
+  // result on the whole split). Set: those frames are left out and counted.
+  bool allow_missing = false;
   // Set: every folder is read on this grid (--grid). Empty: on the grid the
   // truth's grid.yaml records, else the prediction's, else the paper grid; a
   // pair whose grid.yaml files record two different grids is refused. A
@@ -39,6 +43,7 @@ struct EvalResult {
   ErrorCauseTable causes;  // filled with EvalOptions::causes
   size_t scans = 0;
   uint64_t voxels = 0;
+  size_t split_frames_missing = 0;  // frames of the split without a truth or a prediction (allow_missing)
 };
 
 // Throws DataError for a missing folder, a prediction without truth (or the

@@ -44,8 +44,13 @@ struct Candidate {
 };
 
 // Ground and non-ground thin separately: the ground bit keeps their cells apart.
-uint64_t cell_key(const Eigen::Vector3f& p, double size, bool ground) {
-  return (static_cast<uint64_t>(ground) << 63) | thinning_cell(p, size);
+// Size 0 is no thinning: every point its own key (its scan and index), which
+// no cell of its group can share since the whole group is unthinned. (A 0 used
+// to divide by zero and send a whole window's non-ground into one cell.)
+uint64_t cell_key(const Eigen::Vector3f& p, double size, bool ground, uint32_t scan, uint32_t point) {
+  const uint64_t group = static_cast<uint64_t>(ground) << 63;
+  if (size == 0) return group | (static_cast<uint64_t>(scan) << 24) | point;
+  return group | thinning_cell(p, size);
 }
 
 }  // namespace
@@ -95,7 +100,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
       if ((w.array() < lo_f.array()).any() || (w.array() > hi_f.array()).any()) continue;
       const bool ground = std::find(ground_ids.begin(), ground_ids.end(), label) != ground_ids.end();
       const double thin = ground ? config.thin_ground : config.thin_non_ground;
-      const uint64_t cell = cell_key(w, thin, ground);
+      const uint64_t cell = cell_key(w, thin, ground, static_cast<uint32_t>(i), static_cast<uint32_t>(p));
       if (!cells_of_scan.insert(cell).second) continue;
       out.push_back({cell, 0, w, label, q.intensity, static_cast<uint32_t>(i), static_cast<uint32_t>(p), ground});
     }

@@ -218,7 +218,10 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
     const bool always = m.name == "ground" || m.name == "scene";
     size_t taken = 0;
     for (size_t i = 0; i < cloud.size() && !always && taken < kFewestSurfacePoints; ++i) taken += m.takes(i);
-    if (!always && taken < kFewestSurfacePoints) continue;
+    if (!always && taken < kFewestSurfacePoints) {
+      report.meshes_skipped[m.name] = taken;
+      continue;
+    }
     parts.push_back(split(m.takes, m.surface_thin));
     report.surface_points[m.name] = parts.back().points.size();
     solved.push_back(std::move(m));

@@ -35,6 +35,9 @@ struct WindowReport {
   std::map<std::string, size_t> surface_points;            // per mesh: points given to Poisson
   std::map<std::string, size_t> tiles;                   // per mesh: reconstructions run (1 untiled)
   std::map<std::string, size_t> pieces_dropped;          // per mesh: small pieces dropped (min_piece_faces)
+  // Non-ground meshes not solved: fewer than kFewestSurfacePoints of the window's points were theirs
+  // (their count here). Said in the run's output, never silent: their classes then come from points only.
+  std::map<std::string, size_t> meshes_skipped;
   double peak_rss_gb = 0;
 };
 

@@ -97,28 +97,43 @@ void GtConfig::check() const {
   const auto require = [](bool ok, const std::string& what) {
     if (!ok) throw Error("config: " + what);
   };
-  require(window >= 1, "window must be at least 1 scan");
+  require(window >= 1 && window <= 100000, "window must be 1–100000 scans");
+  // 0: no thinning (every point kept). The floor keeps a cell's 21-bit index
+  // (aggregate.cpp's thinning_cell) from wrapping within 10 km of the origin.
+  for (double thin : {thin_ground, thin_non_ground})
+    require(std::isfinite(thin) && (thin == 0 || (thin >= 0.005 && thin <= 10)),
+            "thin_ground and thin_non_ground must be 0 (no thinning) or 0.005–10 m");
+  for (double half : self_box)
+    require(std::isfinite(half) && half >= 0 && half <= 50, "self_box half-sizes must be 0–50 m");
   for (int depth : {depth_ground, depth_non_ground, depth_single}) require(depth >= 1 && depth <= 16, "Poisson depths must be 1–16");
   require(k >= 1 && k <= 1000 && normal_k >= 1 && normal_k <= 1000, "k and normal_k must be 1–1000");
   require(trim == "distance" || trim == "density" || trim == "both" || trim == "none", "trim must be distance, density, both or none");
-  for (double d : {trim_distance_ground, trim_distance_non_ground, crop_margin, memory_cap_gb})
-    require(std::isfinite(d) && d >= 0, "trim distances, crop_margin and memory_cap_gb must be finite and not negative");
+  for (double d : {trim_distance_ground, trim_distance_non_ground})
+    require(std::isfinite(d) && (d == 0 || (d >= 0.01 && d <= 100)),
+            "trim distances must be 0 (no distance trim) or 0.01–100 m");
+  require(std::isfinite(crop_margin) && crop_margin >= 0 && crop_margin <= 1000, "crop_margin must be 0–1000 m");
+  require(std::isfinite(memory_cap_gb) && memory_cap_gb >= 0 && memory_cap_gb <= 1e6,
+          "memory_cap_gb must be 0 (70 % of the memory available) to 1000000");
   for (double cell : {cell_ground, cell_non_ground, cell_single, cell_own_mesh})
-    require(std::isfinite(cell) && cell >= 0 && (cell == 0 || cell >= 0.001), "cell sizes must be 0 (use the depth) or at least 0.001 m");
+    require(std::isfinite(cell) && (cell == 0 || (cell >= 0.001 && cell <= 100)),
+            "cell sizes must be 0 (use the depth) or 0.001–100 m");
   auto thin_ok = [](double thin) { return std::isfinite(thin) && (thin == 0 || (thin >= 0.01 && thin <= 10)); };
   for (double thin : {surface_thin_ground, surface_thin_non_ground})
     require(thin_ok(thin), "surface_thin_* must be 0 (no further thinning) or 0.01–10 m");
   for (const auto& [name, thin] : surface_thin_classes)
     require(thin_ok(thin), "surface_thin_classes: " + name + " must be 0 (no further thinning) or 0.01–10 m");
   for (double side : {tile, tile_non_ground})
-    require(std::isfinite(side) && (side == 0 || side >= 1), "tile and tile_non_ground must be 0 (no tiles) or at least 1 m");
+    require(std::isfinite(side) && (side == 0 || (side >= 1 && side <= 100000)),
+            "tile and tile_non_ground must be 0 (no tiles) or 1–100000 m");
   require(std::isfinite(tile_margin) && tile_margin >= 0 && tile_margin <= 100, "tile_margin must be 0–100 m");
   require(normals == "knn" || normals == "range_image", "normals must be knn or range_image");
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
           "occupy_points must be none, non_ground or all");
-  require(trim_density_quantile >= 0 && trim_density_quantile <= 1, "trim_density_quantile must be within [0, 1]");
-  require(trim_density_quantile_non_ground == -1 || (trim_density_quantile_non_ground >= 0 && trim_density_quantile_non_ground <= 1),
-          "trim_density_quantile_non_ground must be -1 (as trim_density_quantile) or within [0, 1]");
+  // Above 0.9 the trim takes nearly all of every mesh (at 1, all but its densest faces).
+  require(trim_density_quantile >= 0 && trim_density_quantile <= 0.9, "trim_density_quantile must be within [0, 0.9]");
+  require(trim_density_quantile_non_ground == -1 ||
+              (trim_density_quantile_non_ground >= 0 && trim_density_quantile_non_ground <= 0.9),
+          "trim_density_quantile_non_ground must be -1 (as trim_density_quantile) or within [0, 0.9]");
   require(min_piece_faces >= 0 && min_piece_faces <= 1000000, "min_piece_faces must be 0 (keep every piece) to 1000000");
 }
 

@@ -159,7 +159,8 @@ std::vector<uint8_t> faces_to_keep(const open3d::geometry::TriangleMesh& mesh, c
       for (int c = 0; c < 3; ++c)
         if (densities[static_cast<size_t>(mesh.triangles_[f][c])] < threshold) keep[f] = 0;
   }
-  if (s.trim == "distance" || s.trim == "both") {
+  // A distance of 0 is no distance trim (it would drop every face not centred on an input point).
+  if ((s.trim == "distance" || s.trim == "both") && s.trim_distance > 0) {
     const PointIndex index(points);
     const float limit = static_cast<float>(s.trim_distance * s.trim_distance);
     tbb::parallel_for(size_t{0}, keep.size(), [&](size_t f) {
