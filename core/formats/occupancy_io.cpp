@@ -185,6 +185,12 @@ OccupancyGrid read_semantic_kitti(const fs::path& file, const GridSpec& spec, co
   for (const char* mask : {"invalid", "occluded"})
     if (const fs::path f = fs::path(stem).replace_extension(std::string(".") + mask); fs::exists(f))
       grid.set_mask(mask, unpack_bits(f, n));
+  // SemanticKITTI's .invalid voxels are left out of its evaluation: they read
+  // as ignore (255), as the published WildOcc noise does. (They used to keep
+  // their labels and be scored.)
+  if (const auto* invalid = grid.mask("invalid"))
+    for (size_t v = 0; v < n; ++v)
+      if ((*invalid)[v]) grid.labels()[v] = kIgnore;
   return grid;
 }
 

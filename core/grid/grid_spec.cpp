@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/rigid.h"
 
 namespace wildocc {
 
@@ -123,6 +124,10 @@ GridSpec GridSpec::from_yaml_file(const std::filesystem::path& file) {
       if (m.size() != 12) throw DataError(file, "grid: 'sensor_to_ego' needs 12 numbers (row-major 3×4)");
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) spec.sensor_to_ego.matrix()(r, c) = m[static_cast<size_t>(r * 4 + c)].as<double>();
+      if (const auto problem = rotation_problem(spec.sensor_to_ego.linear()))
+        throw DataError(file, "grid: 'sensor_to_ego' rotation is " + *problem);
+      if (!spec.sensor_to_ego.translation().allFinite())
+        throw DataError(file, "grid: 'sensor_to_ego' translation is not finite");
     }
     return spec;
   } catch (const YAML::Exception& e) {

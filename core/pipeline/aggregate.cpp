@@ -77,6 +77,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
   progress.begin("aggregate", last - first);
   std::atomic<size_t> done{0};
   std::mutex progress_mutex;
+  const Eigen::Isometry3f sensor_to_ego = config.grid.sensor_to_ego.cast<float>();
   tbb::parallel_for(first, last, [&](size_t i) {
     if (progress.cancelled()) return;
     const Scan scan = seq.load_scan(i);
@@ -91,8 +92,12 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
     cells_of_scan.reserve(scan.points.size());
     for (size_t p = 0; p < scan.points.size(); ++p) {
       const auto& q = scan.points[p];
-      if (std::abs(q.x) <= config.self_box[0] && std::abs(q.y) <= config.self_box[1] && std::abs(q.z) <= config.self_box[2])
-        continue;  // the robot itself
+      // The robot itself: the self box is in the ego frame (SPEC), not the sensor's (the same while
+      // sensor_to_ego has no translation, as by default).
+      const Eigen::Vector3f e = sensor_to_ego * Eigen::Vector3f(q.x, q.y, q.z);
+      if (std::abs(e.x()) <= config.self_box[0] && std::abs(e.y()) <= config.self_box[1] &&
+          std::abs(e.z()) <= config.self_box[2])
+        continue;
       const uint16_t label = scan.labelled ? scan.labels[p] : 0;
       const RawClass* cls = ontology.find_raw(label);
       if (cls && cls->dynamic) continue;  // moving things smear across a window

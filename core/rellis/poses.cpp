@@ -5,6 +5,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/common/rigid.h"
 #include "core/rellis/text_numbers.h"
 
 namespace wildocc {
@@ -33,6 +34,8 @@ Poses read_poses(const std::filesystem::path& file) {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) pose.matrix()(r, c) = v[static_cast<size_t>(r * 4 + c)];
+    if (const auto problem = rotation_problem(pose.linear()))
+      throw DataError(file, "line " + std::to_string(line_number) + ": the pose's rotation is " + *problem);
     poses.push_back(pose);
   }
   return poses;

@@ -95,7 +95,10 @@ class TestOccupancyFormats : public QObject {
     kitti.set_mask("invalid", a);
     kitti.set_mask("occluded", b);
     write_occupancy(path("k/000001.label"), kitti, OccupancyFormat::SemanticKitti, spec, ontology());
-    QCOMPARE(read_occupancy(path("k/000001.bin"), OccupancyFormat::SemanticKitti, spec, ontology()), kitti);
+    OccupancyGrid expected = kitti;  // the invalid voxels read as ignore (SemanticKITTI leaves them out)
+    for (size_t v = 0; v < expected.size(); ++v)
+      if (a[v]) expected.labels()[v] = kIgnore;
+    QCOMPARE(read_occupancy(path("k/000001.bin"), OccupancyFormat::SemanticKitti, spec, ontology()), expected);
   }
 
   void nuscenes_rows_are_z_first_and_semantickitti_bits_msb_first() {
