@@ -33,6 +33,7 @@
 #include "core/pipeline/scan_record.h"
 #include "core/pipeline/voxelize.h"
 #include "core/pipeline/vote.h"
+#include "core/pipeline/window_blocks.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
 
@@ -309,7 +310,7 @@ std::optional<fs::path> intermediate_folder(const fs::path& out, const Sequence&
     const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
     const size_t window = manifest.at("config").at("window");
     if (window == 0 || scan >= seq.size()) return std::nullopt;
-    const size_t first = scan / window * window;
+    const size_t first = window_block_of(seq.size(), window, scan).first;
     const fs::path folder = out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first)));
     if (fs::is_directory(folder)) return folder;
   } catch (const std::exception&) {
@@ -323,9 +324,8 @@ std::pair<size_t, size_t> window_of_scan(const fs::path& out, const Sequence& se
     window = nlohmann::json::parse(read_file(out / "manifest.json")).at("config").at("window");
   } catch (const std::exception&) {
   }
-  window = std::max<size_t>(window, 1);
-  const size_t first = scan / window * window;
-  return {first, std::min(seq.size(), first + window)};
+  const WindowBlock block = window_block_of(seq.size(), std::max<size_t>(window, 1), scan);
+  return {block.first, block.last};
 }
 
 double peak_rss_gb() {
@@ -367,13 +367,14 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   record_labels_folder_unless_same(out, OccupancyFormat::WildOcc, c.grid);
   const std::string hash = c.hash(seq.ontology());
   std::pair<size_t, size_t> range{0, seq.size()};
-  if (only_window_of) {
-    const size_t window = static_cast<size_t>(c.window);
-    range.first = *only_window_of / window * window;
-    range.second = std::min(seq.size(), range.first + window);
-  }
   const size_t window_size = static_cast<size_t>(c.window);
-  const auto in_scope = [&](size_t scan) { return !scope.windows || scope.windows->count(scan / window_size * window_size); };
+  if (only_window_of) {
+    const WindowBlock block = window_block_of(seq.size(), window_size, *only_window_of);
+    range = {block.first, block.last};
+  }
+  const auto in_scope = [&](size_t scan) {
+    return !scope.windows || scope.windows->count(window_block_of(seq.size(), window_size, scan).first);
+  };
   const ScanPlan plan = plan_scans(seq, out, hash, range, frames, scope.on_change, in_scope);
   const auto recorded_windows = previous_windows(out);
   const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
@@ -389,8 +390,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     std::vector<size_t> todo;
   };
   std::vector<PlannedWindow> windows;
-  for (size_t first = 0; first < seq.size(); first += static_cast<size_t>(c.window)) {
-    const size_t last = std::min(seq.size(), first + static_cast<size_t>(c.window));
+  for (const auto [first, last] : window_blocks(seq.size(), window_size)) {
     if (only_window_of && (*only_window_of < first || *only_window_of >= last)) continue;
     if (!in_scope(first)) continue;
     std::vector<size_t> todo;

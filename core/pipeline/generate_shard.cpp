@@ -15,6 +15,7 @@
 #include "core/editing/edited_labels.h"
 #include "core/pipeline/generate_manifest.h"
 #include "core/pipeline/scan_record.h"
+#include "core/pipeline/window_blocks.h"
 #include "core/rellis/dataset.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
@@ -182,12 +183,12 @@ RunPlan plan_run(const DatasetSelection& d, const GtConfig& c, const Ontology& o
     const Sequence seq = d.open(s, ontology);
     const std::vector<size_t> selected = d.scans_of(s, seq);
     const std::set<size_t> chosen(selected.begin(), selected.end());
-    for (size_t first = 0; first < seq.size(); first += window) {
+    for (const WindowBlock& block : window_blocks(seq.size(), window)) {
       PlannedWindow w;
       w.sequence = d.whole_root ? d.sequences[s].name : "";
       w.sequence_root = seq.root();
-      w.first = first;
-      w.last = std::min(seq.size(), first + window);
+      w.first = block.first;
+      w.last = block.last;
       for (size_t i = w.first; i < w.last; ++i)
         if (chosen.count(i)) w.frames.push_back(seq.frame(i));
       if (w.frames.empty()) continue;  // a split can leave a window with nothing to write
