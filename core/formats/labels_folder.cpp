@@ -2,8 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/grid/grid_remap.h"
+#include "core/ontology/ontology.h"
 
 namespace wildocc {
 namespace fs = std::filesystem;
@@ -49,6 +53,57 @@ bool record_labels_folder_unless_same(const fs::path& dir, OccupancyFormat forma
 std::optional<OccupancyFormat> folder_format(const fs::path& dir, const std::optional<OccupancyFormat>& given) {
   if (given) return given;
   return read_labels_folder(dir).format;
+}
+
+std::optional<GridSpec> recorded_grid(const fs::path& dir, const std::optional<OccupancyFormat>& given) {
+  const LabelsFolder folder = read_labels_folder(dir);
+  if (given.value_or(folder.format.value_or(OccupancyFormat::WildOcc)) == OccupancyFormat::WildOccV1) return std::nullopt;
+  return folder.grid;
+}
+
+void check_requested_grid(const fs::path& dir, const std::optional<OccupancyFormat>& given, const GridSpec& requested,
+                          const std::string& flag) {
+  const auto recorded = recorded_grid(dir, given);
+  if (recorded && !recorded->same_geometry(requested))
+    throw DataError(dir / kLabelsFolderFile, "records the grid " + recorded->describe() + ", but " + flag + " names " +
+                                                 requested.describe() + ": the files lie on the recorded grid (leave " +
+                                                 flag + " out to read them on it)");
+}
+
+FolderGridReader::FolderGridReader(const GridSpec& source, const GridSpec& target)
+    : source_(source), target_(target), remaps_(!source.same_geometry(target)) {
+  if (!remaps_) return;
+  if (!grids_aligned(source, target))
+    throw Error("the grids " + source.describe() + " and " + target.describe() +
+                " do not share voxels (other voxel size or offset): reading one on the other would resample");
+  // Which target voxels a source voxel lands on: remap a grid of all ones.
+  OccupancyGrid ones(source.dims);
+  std::fill(ones.labels().begin(), ones.labels().end(), uint8_t{1});
+  const RemapResult covered = remap_grid(ones, source, target);
+  for (size_t v = 0; v < covered.grid.size(); ++v)
+    if (covered.grid.labels()[v] == kEmpty) uncovered_.push_back(v);
+}
+
+OccupancyGrid FolderGridReader::read(const fs::path& file, OccupancyFormat format, const Ontology& ontology,
+                                     const OccupancyIoOptions& options) const {
+  OccupancyGrid grid = read_occupancy(file, format, source_, ontology, options);
+  if (!remaps_) return grid;
+  RemapResult moved = remap_grid(grid, source_, target_);
+  if (moved.occupied_outside > 0)
+    throw DataError(file, std::to_string(moved.occupied_outside) + " occupied voxels of its grid " + source_.describe() +
+                              " fall outside the grid " + target_.describe());
+  for (size_t v : uncovered_) moved.grid.labels()[v] = kIgnore;
+  return std::move(moved.grid);
+}
+
+FolderGridReader folder_grid_reader(const fs::path& dir, const std::optional<OccupancyFormat>& given,
+                                    const GridSpec& target, const std::string& purpose) {
+  const GridSpec source = recorded_grid(dir, given).value_or(target);
+  if (!source.same_geometry(target) && !grids_aligned(source, target))
+    throw DataError(dir / kLabelsFolderFile, "records the grid " + source.describe() + ", which is not aligned with " +
+                                                 purpose + " " + target.describe() +
+                                                 " (other voxel size or offset): its voxels cannot be moved into it without resampling");
+  return FolderGridReader(source, target);
 }
 
 }  // namespace wildocc

@@ -123,23 +123,19 @@ size_t check_split_frames(const std::set<std::string>& stems, Files& truths, Fil
   return no_truth.size() + no_prediction.size();
 }
 
-// The grid a folder's grid.yaml records, when it has one and is not read as
-// wildocc-v1 (that folder records its own preset, and its files read into
-// any aligned grid).
-std::optional<GridSpec> recorded_grid(const fs::path& dir, const std::optional<OccupancyFormat>& given) {
-  const LabelsFolder folder = read_labels_folder(dir);
-  if (given.value_or(folder.format.value_or(OccupancyFormat::WildOcc)) == OccupancyFormat::WildOccV1) return std::nullopt;
-  return folder.grid;
-}
-
 // EvalOptions::grid's rule for one pair of folders.
 GridSpec pair_grid(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o) {
-  if (o.grid) return *o.grid;
+  if (o.grid) {
+    // The files lie on the grids their grid.yaml files record: a --grid naming another is refused (issue 35).
+    check_requested_grid(truth_dir, o.truth_format, *o.grid);
+    check_requested_grid(pred_dir, o.prediction_format, *o.grid);
+    return *o.grid;
+  }
   const auto truth = recorded_grid(truth_dir, o.truth_format), pred = recorded_grid(pred_dir, o.prediction_format);
   if (truth && pred && !truth->same_geometry(*pred))
     throw DataError(pred_dir / kLabelsFolderFile, "records the grid " + pred->describe() + ", the truth's " +
                                                       (truth_dir / kLabelsFolderFile).string() + " " + truth->describe() +
-                                                      ": the two cannot be scored voxel by voxel (pass --grid to read both on one)");
+                                                      ": the two cannot be scored voxel by voxel (convert one onto the other's grid: convert --to-grid)");
   return truth ? *truth : pred ? *pred : GridSpec::paper_default();
 }
 

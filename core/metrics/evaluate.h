@@ -27,11 +27,13 @@ struct EvalOptions {
   // missing one is an error listing them (a subset scored silently reads as a
   // result on the whole split). Set: those frames are left out and counted.
   bool allow_missing = false;
-  // Set: every folder is read on this grid (--grid). Empty: on the grid the
-  // truth's grid.yaml records, else the prediction's, else the paper grid; a
-  // pair whose grid.yaml files record two different grids is refused. A
-  // wildocc-v1 folder records its own preset and reads into any aligned
-  // grid, so it leaves the choice to the other folder.
+  // Empty: every pair is read on the grid the truth's grid.yaml records,
+  // else the prediction's, else the paper grid; a pair whose grid.yaml files
+  // record two different grids is refused. Set (--grid): the grid of folders
+  // without a record; a folder whose grid.yaml records another is refused
+  // (its files lie on the recorded one). A wildocc-v1 folder records its own
+  // preset and reads into any aligned grid, so it leaves the choice to the
+  // other folder (or to --grid) and never contradicts it.
   std::optional<GridSpec> grid;
   // Attribute every wrong voxel to a cause (error_causes.h); needs the
   // truth's mask_lidar, which the synthetic world's truth carries.

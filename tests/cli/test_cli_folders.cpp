@@ -1,7 +1,8 @@
 // The CLI and the folders it reads and writes (issue 34): `infer`,
 // `baseline` and `train --out` take the folder lock and leave hand-edited
 // scans alone unless forced (fault 5); `eval` reads each folder on the grid
-// its grid.yaml records (fault 15).
+// its grid.yaml records (fault 15) and refuses a --grid that contradicts it
+// (issue 35, item 3).
 #include <QtTest/QtTest>
 
 #include "core/formats/labels_folder.h"
@@ -27,6 +28,12 @@ void write_long_grid_folder(const fs::path& dir, const GridSpec& grid) {
   write_npy(dir / "000000.npy", make_npy("<i8", {2, 4}, std::vector<int64_t>{150, 5, 5, 1, 3, 4, 5, 2}));
   record_labels_folder(dir, OccupancyFormat::WildOcc, grid);
 }
+// One scan on the wildocc-v1 grid in our format (as `generate --grid wildocc-v1` writes it): voxel (1, 2, 3) grass.
+void write_v1_grid_folder(const fs::path& dir) {
+  write_npy(dir / "000000.npy", make_npy("<i8", {1, 4}, std::vector<int64_t>{1, 2, 3, 1}));
+  record_labels_folder(dir, OccupancyFormat::WildOcc, GridSpec::preset("wildocc-v1"));
+}
+
 }  // namespace
 
 class TestCliFolders : public QObject {
@@ -95,15 +102,40 @@ class TestCliFolders : public QObject {
     const Result r = run({"eval", "-q", "--gt", q(path("long-truth")), "--pred", q(path("long-pred"))});
     QVERIFY2(r.code == 0 && r.output.contains("1 scans, 800000 voxels scored") && r.output.contains("geometry IoU  100.00"),
              qPrintable(r.output));
-    // --grid still decides: on the paper grid voxel 150 is outside.
+    // A --grid naming another grid than the record is refused (issue 35: it used to override it).
     const Result paper = run({"eval", "-q", "--gt", q(path("long-truth")), "--pred", q(path("long-pred")), "--grid", "paper"});
-    QVERIFY2(paper.code == 1 && paper.output.contains("000000.npy"), qPrintable(paper.output));
+    QVERIFY2(paper.code == 1 && paper.output.contains("long-truth/grid.yaml: records the grid"), qPrintable(paper.output));
     // Two folders on two grids cannot be scored voxel by voxel.
     write_long_grid_folder(path("wide-pred"), GridSpec::from_range({0, -20, -2, 40, 20, 6}, 0.2));
     const Result two = run({"eval", "-q", "--gt", q(path("long-truth")), "--pred", q(path("wide-pred"))});
     QVERIFY2(two.code == 1 && two.output.contains("wide-pred/grid.yaml: records the grid") &&
                  two.output.contains("cannot be scored voxel by voxel"),
              qPrintable(two.output));
+  }
+
+  // Issue 35, item 3: --grid used to decide silently. On wildocc-v1 and the
+  // paper grid (100×100×40 both) the scans read mirrored without an error.
+  void eval_refuses_a_grid_that_contradicts_a_folders_record() {
+    write_v1_grid_folder(path("v1-truth"));
+    write_v1_grid_folder(path("v1-pred"));
+    const Result ok = run({"eval", "-q", "--gt", q(path("v1-truth")), "--pred", q(path("v1-pred"))});
+    QVERIFY2(ok.code == 0 && ok.output.contains("geometry IoU  100.00"), qPrintable(ok.output));
+    const Result paper = run({"eval", "-q", "--gt", q(path("v1-truth")), "--pred", q(path("v1-pred")), "--grid", "paper"});
+    QVERIFY2(paper.code == 1 && paper.output.contains("v1-truth/grid.yaml: records the grid") &&
+                 paper.output.contains("--grid names") &&
+                 paper.output.contains(QString::fromStdString(GridSpec::preset("wildocc-v1").describe())) &&
+                 paper.output.contains(QString::fromStdString(GridSpec::paper_default().describe())),
+             qPrintable(paper.output));
+    // The same --grid as the record is no contradiction.
+    const Result same = run({"eval", "-q", "--gt", q(path("v1-truth")), "--pred", q(path("v1-pred")), "--grid", "wildocc-v1"});
+    QVERIFY2(same.code == 0, qPrintable(same.output));
+    // A folder in the published wildocc-v1 format records its own preset and reads into any aligned grid.
+    for (const char* name : {"pub-truth", "pub-pred"}) {
+      write_npy(path(name) / "000000.npy", make_npy("<i8", {1, 4}, std::vector<int64_t>{1, 2, 3, 3}));  // raw 3: grass
+      record_labels_folder(path(name), OccupancyFormat::WildOccV1, GridSpec::paper_default());
+    }
+    const Result published = run({"eval", "-q", "--gt", q(path("pub-truth")), "--pred", q(path("pub-pred")), "--grid", "paper"});
+    QVERIFY2(published.code == 0 && published.output.contains("geometry IoU  100.00"), qPrintable(published.output));
   }
 };
 
