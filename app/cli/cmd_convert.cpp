@@ -13,7 +13,7 @@ namespace {
 struct ConvertOptions {
   std::filesystem::path input, output;
   std::optional<std::string> from, to;
-  std::optional<std::string> grid;
+  std::optional<std::string> grid, to_grid;
   std::optional<std::filesystem::path> ontology;
   int occ3d_free = 17;
   bool quiet = false;
@@ -21,7 +21,8 @@ struct ConvertOptions {
 
 void run(const ConvertOptions& o) {
   OccupancyConversion conversion;
-  conversion.grid = grid_from(o.grid);
+  if (o.grid) conversion.grid = grid_from(o.grid);  // else a folder's grid.yaml, else paper
+  if (o.to_grid) conversion.to_grid = grid_from(o.to_grid);
   conversion.options.occ3d_free_label = o.occ3d_free;
   if (o.from) conversion.from = parse_format(*o.from);
   if (o.to) conversion.to = parse_format(*o.to);
@@ -39,7 +40,12 @@ void add_convert(CLI::App& app) {
   const auto formats = CLI::IsMember(format_names());
   cmd->add_option("--from", o->from, "input format (default: the folder's grid.yaml, else the extension; .npy is wildocc)")->check(formats);
   cmd->add_option("--to", o->to, "output format (default: from the extension)")->check(formats);
-  cmd->add_option("--grid", o->grid, kGridHelp);
+  cmd->add_option("--grid", o->grid,
+                  "the input's grid: paper (default), wildocc-v1, wildocc-v2 or a grid YAML file; a folder is read on "
+                  "the grid its grid.yaml records, and a --grid naming another is refused");
+  cmd->add_option("--to-grid", o->to_grid,
+                  "the grid written (default: the input's): the voxels are moved into it when the grids are aligned, "
+                  "refused otherwise");
   cmd->add_option("--ontology", o->ontology, "ontology YAML (default: built-in RELLIS-3D)")->check(CLI::ExistingFile);
   cmd->add_option("--occ3d-free", o->occ3d_free, "label Occ3D files use for free voxels")->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");

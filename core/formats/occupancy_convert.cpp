@@ -48,6 +48,19 @@ std::vector<fs::path> inputs_in(const fs::path& dir, OccupancyFormat format) {
   return {files.begin(), files.end()};
 }
 
+// The reader from the input's grid into the one written; `where` is named when they are not aligned.
+FolderGridReader conversion_reader(const GridSpec& source, const OccupancyConversion& c, const fs::path& where) {
+  const GridSpec target = c.to_grid.value_or(source);
+  try {
+    return FolderGridReader(source, target);
+  } catch (const DataError&) {
+    throw;
+  } catch (const Error&) {
+    throw DataError(where, "the input's grid " + source.describe() + " is not aligned with --to-grid " +
+                               target.describe() + " (other voxel size or offset): converting would resample");
+  }
+}
+
 size_t convert_folder(const fs::path& in, const fs::path& out, const OccupancyConversion& c, const Ontology& ontology,
                       Progress& progress) {
   if (!c.to) throw DataError(in, "converting a folder needs --to");
@@ -70,18 +83,23 @@ size_t convert_folder(const fs::path& in, const fs::path& out, const OccupancyCo
                                : "no grid.yaml records the format here or in sub-folders: pass --from");
     return total;
   }
+  // The files lie on the grid grid.yaml records (issue 35): a --grid naming another is refused.
+  const auto recorded = recorded_grid(in, from);
+  if (recorded && c.grid) check_requested_grid(in, from, *c.grid);
+  const FolderGridReader reader = conversion_reader(recorded.value_or(c.grid.value_or(GridSpec::paper_default())), c,
+                                                    recorded ? in / kLabelsFolderFile : in);
   fs::create_directories(out);
   const FolderLock lock = FolderLock::acquire(out, "wildocc convert");  // one writer per folder (issue 12)
   progress.begin("convert " + in.filename().string(), files.size());
   for (size_t n = 0; n < files.size(); ++n) {
     progress.check_cancelled();
     const fs::path target = out / (files[n].stem().string() + format_extension(*c.to));
-    write_occupancy(target, read_occupancy(files[n], *from, c.grid, ontology, c.options), *c.to, c.grid, ontology,
+    write_occupancy(target, reader.read(files[n], *from, ontology, c.options), *c.to, reader.target(), ontology,
                     c.options);
     progress.advance(n + 1);
   }
   progress.end();
-  if (*c.to != OccupancyFormat::Ply && *c.to != OccupancyFormat::Pcd) record_labels_folder(out, *c.to, c.grid);
+  if (*c.to != OccupancyFormat::Ply && *c.to != OccupancyFormat::Pcd) record_labels_folder(out, *c.to, reader.target());
   return files.size();
 }
 
@@ -91,7 +109,8 @@ size_t convert_occupancy(const fs::path& in, const fs::path& out, const Occupanc
                          Progress& progress) {
   if (!fs::is_directory(in)) {
     const OccupancyFormat from = resolve(c.from, in, "input"), to = resolve(c.to, out, "output");
-    write_occupancy(out, read_occupancy(in, from, c.grid, ontology, c.options), to, c.grid, ontology, c.options);
+    const FolderGridReader reader = conversion_reader(c.grid.value_or(GridSpec::paper_default()), c, in);
+    write_occupancy(out, reader.read(in, from, ontology, c.options), to, reader.target(), ontology, c.options);
     return 1;
   }
   return convert_folder(in, out, c, ontology, progress);

@@ -1,13 +1,14 @@
 // The CLI and the folders it reads and writes (issue 34): `infer`,
 // `baseline` and `train --out` take the folder lock and leave hand-edited
 // scans alone unless forced (fault 5); `eval` reads each folder on the grid
-// its grid.yaml records (fault 15) and refuses a --grid that contradicts it
-// (issue 35, item 3).
+// its grid.yaml records (fault 15); `convert` and `eval --grid` honour the
+// recorded grid (issue 35, item 3).
 #include <QtTest/QtTest>
 
 #include "core/formats/labels_folder.h"
 #include "core/formats/npy.h"
 #include "core/grid/grid_spec.h"
+#include "core/ontology/ontology.h"
 #include "tests/support/test_support.h"
 
 using namespace wildocc;
@@ -34,6 +35,14 @@ void write_v1_grid_folder(const fs::path& dir) {
   record_labels_folder(dir, OccupancyFormat::WildOcc, GridSpec::preset("wildocc-v1"));
 }
 
+// The occupied voxels of a wildocc-format grid file read on `grid`.
+std::vector<VoxelIndex> occupied(const fs::path& file, OccupancyFormat format, const GridSpec& grid) {
+  const OccupancyGrid g = read_occupancy(file, format, grid, Ontology::default_ontology());
+  std::vector<VoxelIndex> out;
+  for (size_t v = 0; v < g.size(); ++v)
+    if (g.labels()[v] != kEmpty && g.labels()[v] != kIgnore) out.push_back(grid.unravel(v));
+  return out;
+}
 }  // namespace
 
 class TestCliFolders : public QObject {
@@ -136,6 +145,43 @@ class TestCliFolders : public QObject {
     }
     const Result published = run({"eval", "-q", "--gt", q(path("pub-truth")), "--pred", q(path("pub-pred")), "--grid", "paper"});
     QVERIFY2(published.code == 0 && published.output.contains("geometry IoU  100.00"), qPrintable(published.output));
+  }
+
+  // Issue 35, item 3: convert read a folder on the paper grid (or --grid)
+  // whatever its grid.yaml recorded, and recorded that grid in the output.
+  void convert_reads_a_folder_on_the_grid_its_grid_yaml_records() {
+    const GridSpec v1 = GridSpec::preset("wildocc-v1"), paper = GridSpec::paper_default();
+    write_v1_grid_folder(path("conv-in"));
+    const Result same = run({"convert", "-q", q(path("conv-in")), q(path("conv-same")), "--to", "wildocc"});
+    QVERIFY2(same.code == 0, qPrintable(same.output));
+    const auto recorded = read_labels_folder(path("conv-same")).grid;
+    QVERIFY2(recorded && recorded->same_geometry(v1), recorded ? recorded->describe().c_str() : "no grid.yaml");
+    QCOMPARE(occupied(path("conv-same/000000.npy"), OccupancyFormat::WildOcc, v1), (std::vector<VoxelIndex>{{1, 2, 3}}));
+    // Into the paper grid, aligned with it: the voxel moves (i = 99 − i_v1, j = 99 − j_v1).
+    const Result moved = run({"convert", "-q", q(path("conv-in")), q(path("conv-paper")), "--to", "wildocc", "--to-grid", "paper"});
+    QVERIFY2(moved.code == 0, qPrintable(moved.output));
+    QVERIFY(read_labels_folder(path("conv-paper")).grid->same_geometry(paper));
+    QCOMPARE(occupied(path("conv-paper/000000.npy"), OccupancyFormat::WildOcc, paper), (std::vector<VoxelIndex>{{98, 97, 3}}));
+  }
+
+  void convert_refuses_a_contradicting_grid_and_an_unaligned_one() {
+    write_v1_grid_folder(path("conv-in2"));
+    const Result paper = run({"convert", "-q", q(path("conv-in2")), q(path("conv-out2")), "--to", "wildocc", "--grid", "paper"});
+    QVERIFY2(paper.code == 1 && paper.output.contains("error: ") &&
+                 paper.output.contains("conv-in2/grid.yaml: records the grid " +
+                                       QString::fromStdString(GridSpec::preset("wildocc-v1").describe())) &&
+                 paper.output.contains("--grid names " + QString::fromStdString(GridSpec::paper_default().describe())),
+             qPrintable(paper.output));
+    QVERIFY(!fs::exists(path("conv-out2/000000.npy")));
+    // Half a voxel off: no voxel of one is a voxel of the other.
+    const GridSpec shifted = GridSpec::from_range({0.1, -10, -2, 20.1, 10, 6}, 0.2);
+    test::write_bytes(path("shifted.yaml"), shifted.to_yaml());
+    const Result off = run({"convert", "-q", q(path("conv-in2")), q(path("conv-out3")), "--to", "wildocc", "--to-grid",
+                            q(path("shifted.yaml"))});
+    QVERIFY2(off.code == 1 && off.output.contains("error: ") && off.output.contains("conv-in2/grid.yaml: the input's grid") &&
+                 off.output.contains("is not aligned with --to-grid"),
+             qPrintable(off.output));
+    QVERIFY(!fs::exists(path("conv-out3/000000.npy")));
   }
 };
 
