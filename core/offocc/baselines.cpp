@@ -74,11 +74,12 @@ std::vector<uint8_t> per_height_majority(const std::vector<DataSource>& train, c
   for (auto& c : counts) c.fill(0);
   for (const auto& source : train) {
     if (!source.labels) throw Error(source.sequence.string() + ": the baseline needs a labels folder (SEQ:LABELS)");
+    const FolderGridReader reader = folder_grid_reader(*source.labels, source.labels_format, grid, "the baseline's grid");
     for (const auto& entry : fs::directory_iterator(*source.labels)) {
       const fs::path p = entry.path();
       const std::string stem = p.stem().string();
       if (p.extension() != ".npy" || stem.size() != 6 || !std::all_of(stem.begin(), stem.end(), ::isdigit)) continue;
-      const OccupancyGrid g = read_occupancy(p, OccupancyFormat::WildOcc, grid, Ontology::default_ontology());
+      const OccupancyGrid g = reader.read(p, source.labels_format, Ontology::default_ontology());
       for (size_t v = 0; v < g.size(); ++v) ++counts[static_cast<size_t>(grid.unravel(v)[2])][g.labels()[v]];
     }
   }

@@ -75,6 +75,9 @@ OffoccDataset::OffoccDataset(const std::vector<DataSource>& sources, const Offoc
     sequences_.push_back(std::make_unique<Sequence>(Sequence::open(sources[s].sequence, Ontology::default_ontology(),
                                                                    sources[s].open_options)));
     const Sequence& seq = *sequences_.back();
+    labels_readers_.push_back(sources[s].labels ? std::optional(folder_grid_reader(*sources[s].labels, sources[s].labels_format,
+                                                                                   grid, "the model's grid"))
+                                                : std::nullopt);
     frustums_.push_back(std::make_shared<const std::vector<int64_t>>(frustum_voxels(seq, config, volume_)));
     for (size_t i = 0; i < seq.size(); ++i) {
       if (sources[s].frames && !sources[s].frames->count(seq.frame(i))) continue;
@@ -250,7 +253,7 @@ std::vector<uint8_t> OffoccDataset::labels_of(size_t i) const {
   if (!labels) return {};
   const Sequence& seq = *sequences_[source];
   const fs::path file = *labels / (layout::frame_name(seq.frame(scan)) + ".npy");
-  return read_occupancy(file, sources_[source].labels_format, grid_, seq.ontology()).labels();
+  return labels_readers_[source]->read(file, sources_[source].labels_format, seq.ontology()).labels();
 }
 
 std::vector<double> OffoccDataset::class_frequency(size_t scans) const {
@@ -261,8 +264,8 @@ std::vector<double> OffoccDataset::class_frequency(size_t scans) const {
     const auto& labels = sources_[source].labels;
     if (!labels) continue;
     const Sequence& seq = *sequences_[source];
-    const auto grid = read_occupancy(*labels / (layout::frame_name(seq.frame(scan)) + ".npy"), sources_[source].labels_format,
-                                     grid_, seq.ontology());
+    const auto grid = labels_readers_[source]->read(*labels / (layout::frame_name(seq.frame(scan)) + ".npy"),
+                                                    sources_[source].labels_format, seq.ontology());
     for (uint8_t l : grid.labels())
       if (l < counts.size()) counts[l] += 1;
   }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/formats/labels_folder.h"
 #include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
 #include "core/rellis/sequence.h"
@@ -56,6 +57,9 @@ struct DataSource {
 
 class OffoccDataset {
  public:
+  // Each labels folder is read on the grid its grid.yaml records, moved into
+  // `grid` (the model's) when the two are aligned; throws DataError naming
+  // the folder's grid.yaml, with both grids, when they are not (issue 35).
   OffoccDataset(const std::vector<DataSource>& sources, const OffoccConfig& config, const GridSpec& grid);
   ~OffoccDataset();
   size_t size() const { return items_.size(); }
@@ -81,6 +85,7 @@ class OffoccDataset {
   GridSpec grid_, volume_;
   std::vector<std::unique_ptr<Sequence>> sequences_;
   std::vector<DataSource> sources_;
+  std::vector<std::optional<FolderGridReader>> labels_readers_;  // per source: its labels into grid_
   std::vector<std::shared_ptr<const std::vector<int64_t>>> frustums_;
   std::vector<std::pair<size_t, size_t>> items_;  // (source, scan)
 };

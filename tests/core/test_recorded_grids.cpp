@@ -1,6 +1,8 @@
 // A folder's grid.yaml records the grid its files lie on, and every reader
 // honours it (issue 35, item 3): `convert` reads the folder on it and moves
-// the voxels into an aligned output grid. A folder written with `generate
+// the voxels into an aligned output grid; the OFFOcc dataset (train, infer,
+// the baselines) moves its labels into the model's grid, or refuses a labels
+// folder whose grid is not aligned with it. A folder written with `generate
 // --grid wildocc-v1` has the paper grid's dimensions: read index by index on
 // the paper grid it came out mirrored in i and j, without an error.
 #include <QtTest/QtTest>
@@ -14,6 +16,10 @@
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "tests/support/test_support.h"
+#ifdef WILDOCC_HAVE_TORCH
+#include "core/offocc/dataset.h"
+#include "core/rellis/sequence.h"
+#endif
 
 using namespace wildocc;
 namespace fs = std::filesystem;
@@ -89,6 +95,28 @@ class TestRecordedGrids : public QObject {
                               "grid.yaml: records the grid");
   }
 
+#ifdef WILDOCC_HAVE_TORCH
+  // train, infer and the baselines read their labels through the dataset.
+  void the_offocc_dataset_reads_labels_on_their_recorded_grid() {
+    const fs::path sequence = test::synthesize_plot(path("world"), 2, 240, 150);
+    const Sequence seq = Sequence::open(sequence);
+    std::vector<std::string> stems;
+    for (size_t i = 0; i < seq.size(); ++i) stems.push_back(layout::frame_name(seq.frame(i)));
+    const GridSpec paper = GridSpec::paper_default(), v1 = GridSpec::preset("wildocc-v1");
+    write_folder(path("labels-v1-grid"), v1, stems);
+    const OffoccConfig config = OffoccConfig::tiny();
+    const OffoccDataset data({DataSource{sequence, path("labels-v1-grid"), std::nullopt}}, config, paper);
+    QVERIFY(data.size() > 0);
+    const std::vector<uint8_t> labels = data.labels_of(0);
+    QCOMPARE(labels[paper_voxel_of_v1(1, 2, 3)], uint8_t(1));
+    QCOMPARE(labels[paper_voxel_of_v1(4, 5, 6)], uint8_t(2));
+    QCOMPARE(labels[paper.linear_index(1, 2, 3)], kEmpty);
+    // A labels folder on a grid whose voxels are not the model's is refused.
+    write_folder(path("labels-shifted"), GridSpec::from_range({0.1, -10, -2, 20.1, 10, 6}, 0.2), stems);
+    WILDOCC_EXPECT_DATA_ERROR(OffoccDataset({DataSource{sequence, path("labels-shifted"), std::nullopt}}, config, paper),
+                              "labels-shifted/grid.yaml: records the grid");
+  }
+#endif
 };
 
 QTEST_GUILESS_MAIN(TestRecordedGrids)
