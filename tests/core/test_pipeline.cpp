@@ -562,7 +562,13 @@ class TestPipeline : public QObject {
     WILDOCC_EXPECT_DATA_ERROR(evaluate_folders(seq_ / "wildocc_truth", path("lonely"), o, ontology(), quiet_),
                               "no truth grid with stem 000099");
     o.grid = GridSpec::from_range({0, -10, -2, 20, 10, 4}, 0.2);
+    // Folders that record their grid: a --grid that contradicts it is refused before any file is read.
     WILDOCC_EXPECT_DATA_ERROR(evaluate_folders(seq_ / "wildocc_truth", path("gt"), o, ontology(), quiet_),
+                              "but --grid names 100×100×30");
+    // Files with no grid.yaml beside them: the file's own shape is checked against the grid.
+    for (const char* bare : {"bare_truth", "bare_pred"})
+      test::write_bytes(path(bare) / "000001.npz", test::read_bytes(seq_ / "wildocc_truth" / "000001.npz"));
+    WILDOCC_EXPECT_DATA_ERROR(evaluate_folders(path("bare_truth"), path("bare_pred"), o, ontology(), quiet_),
                               "shape is (100, 100, 40), the grid is (100, 100, 30)");
   }
 };
