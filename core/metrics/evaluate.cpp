@@ -141,6 +141,9 @@ GridSpec pair_grid(const fs::path& truth_dir, const fs::path& pred_dir, const Ev
 
 EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                          const std::optional<std::set<std::string>>& stems, const Ontology& ontology, Progress& progress) {
+  if (o.mask == "invalid")  // a mask selects what is scored; the invalid voxels already read as ignore
+    throw Error("--mask invalid would score only SemanticKITTI's invalid voxels, which are ignored; "
+                "a mask names what to score (mask_lidar, mask_camera, occluded)");
   const auto truth_format = folder_format(truth_dir, o.truth_format);
   const auto pred_format = folder_format(pred_dir, o.prediction_format);
   const GridSpec grid = pair_grid(truth_dir, pred_dir, o);
@@ -180,9 +183,6 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
       const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), grid, ontology);
       const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), grid, ontology);
       const std::vector<uint8_t>* mask = nullptr;
-      if (o.mask == "invalid")  // a mask selects what is scored; the invalid voxels already read as ignore
-        throw Error("--mask invalid would score only SemanticKITTI's invalid voxels, which are ignored; "
-                    "a mask names what to score (mask_lidar, mask_camera, occluded)");
       if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
       ScanSums& scan = sums[n - begin];
       if (o.causes) {

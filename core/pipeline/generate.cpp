@@ -372,9 +372,12 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     const WindowBlock block = window_block_of(seq.size(), window_size, *only_window_of);
     range = {block.first, block.last};
   }
-  const auto in_scope = [&](size_t scan) {
-    return !scope.windows || scope.windows->count(window_block_of(seq.size(), window_size, scan).first);
-  };
+  // The first scan of each scan's window, cut once (in_scope runs for every scan).
+  std::vector<size_t> window_first(seq.size());
+  for (const WindowBlock& b : window_blocks(seq.size(), window_size))
+    std::fill(window_first.begin() + static_cast<std::ptrdiff_t>(b.first),
+              window_first.begin() + static_cast<std::ptrdiff_t>(b.last), b.first);
+  const auto in_scope = [&](size_t scan) { return !scope.windows || scope.windows->count(window_first[scan]); };
   const ScanPlan plan = plan_scans(seq, out, hash, range, frames, scope.on_change, in_scope);
   const auto recorded_windows = previous_windows(out);
   const double cap = c.memory_cap_gb > 0 ? c.memory_cap_gb * 1e9 : 0.7 * available_memory_bytes();
