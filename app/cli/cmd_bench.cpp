@@ -69,12 +69,28 @@ struct AccuracyOptions {
   double cell_ground = 0.15, cell_non_ground = 0.08, tile = 0;
   std::vector<std::filesystem::path> configs;  // more rows: generate config files
   std::optional<std::filesystem::path> table;
+  double void_share = synth::LidarConfig{}.void_share;  // the worlds' unlabelled returns
+  std::vector<std::string> unlabelled;  // each row once per unlabelled_points value; empty: the row's own
 };
 
 struct AccuracySetting {
   std::string name;
   GtConfig config;
 };
+
+// Each row once per way of treating unlabelled returns (GtConfig::unlabelled_points).
+std::vector<AccuracySetting> each_unlabelled_mode(const std::vector<AccuracySetting>& rows, const std::vector<std::string>& modes) {
+  if (modes.empty()) return rows;
+  std::vector<AccuracySetting> out;
+  for (const AccuracySetting& row : rows)
+    for (const std::string& mode : modes) {
+      AccuracySetting r = row;
+      r.config.unlabelled_points = mode;
+      r.name += ", unlabelled: " + mode;
+      out.push_back(r);
+    }
+  return out;
+}
 
 std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
   // The paper's pipeline as published: no point occupies a voxel by itself.
@@ -107,12 +123,16 @@ std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
     chosen.push_back(row);
   }
   for (const auto& file : o.configs) chosen.push_back({"config " + file.filename().string(), GtConfig::from_yaml_file(file)});
-  return chosen;
+  return each_unlabelled_mode(chosen, o.unlabelled);
 }
 
-// One world of `scans` scans (its observed mask over the same window), kept for reruns.
+// One world of `scans` scans (its observed mask over the same window), kept
+// for reruns. Worlds without unlabelled returns keep the folder name they had
+// before there were any, so the tables measured on them rerun on them.
 std::filesystem::path accuracy_world(const AccuracyOptions& o, uint64_t seed, int scans, Progress& progress) {
-  const std::filesystem::path root = o.work / ("world-s" + std::to_string(seed) + "-n" + std::to_string(scans));
+  char void_part[32] = "";
+  if (o.void_share > 0) std::snprintf(void_part, sizeof void_part, "-void%g", o.void_share);
+  const std::filesystem::path root = o.work / ("world-s" + std::to_string(seed) + "-n" + std::to_string(scans) + void_part);
   const std::filesystem::path sequence = root / "00000";
   if (!std::filesystem::exists(sequence / "synth.yaml")) {
     synth::SynthConfig config = synth::SynthConfig::preset("small");
@@ -120,6 +140,7 @@ std::filesystem::path accuracy_world(const AccuracyOptions& o, uint64_t seed, in
     config.scans = scans;
     config.window = scans;
     config.image_every = 0;  // the pipeline reads no image
+    config.lidar.void_share = o.void_share;
     synth::synthesize(root, config, Ontology::default_ontology(), progress);
   }
   return sequence;
@@ -127,7 +148,24 @@ std::filesystem::path accuracy_world(const AccuracyOptions& o, uint64_t seed, in
 
 struct AccuracyCell {
   std::vector<double> iou, miou, iou_observed, miou_observed, seconds;
+  // 255 written where the truth is occupied (share of those voxels, observed), and the
+  // observed geometry IoU with 255 counted occupied: what the unlabelled_points rows differ in.
+  std::vector<double> ignore_share_observed, iou_ignore_occupied_observed;
 };
+
+// The unlabelled_points rows' own table: how much of the occupied truth each leaves 255.
+std::string unlabelled_table(const std::vector<int>& windows, const std::vector<AccuracySetting>& settings,
+                             const std::vector<std::vector<AccuracyCell>>& cells) {
+  std::ostringstream table;
+  table << "| window | setting | occupied voxels written 255, observed | IoU, observed, 255 counted occupied |\n|---|---|---|---|\n";
+  for (size_t n = 0; n < windows.size(); ++n)
+    for (size_t s = 0; s < settings.size(); ++s) {
+      const AccuracyCell& c = cells[n][s];
+      table << "| " << windows[n] << " scans | " << settings[s].name << " | " << format_spread(seed_spread(c.ignore_share_observed), 100)
+            << " | " << format_spread(seed_spread(c.iou_ignore_occupied_observed), 100) << " |\n";
+    }
+  return table.str();
+}
 
 void run_accuracy(const AccuracyOptions& o) {
   const Ontology& ontology = Ontology::default_ontology();
@@ -157,6 +195,8 @@ void run_accuracy(const AccuracyOptions& o) {
         cell.iou_observed.push_back(observed.matrix.geometry_iou());
         cell.miou_observed.push_back(observed.matrix.miou(ontology.evaluated_ids()));
         cell.seconds.push_back(r.seconds);
+        cell.ignore_share_observed.push_back(observed.matrix.ignore_share_of_occupied());
+        cell.iou_ignore_occupied_observed.push_back(observed.matrix.geometry_iou_ignore_occupied());
         std::printf("world seed %llu, %d scans, %s: IoU %.2f / mIoU %.2f, observed %.2f / %.2f, %.1f s\n",
                     static_cast<unsigned long long>(seed), o.windows[n], settings[s].name.c_str(), 100 * cell.iou.back(),
                     100 * cell.miou.back(), 100 * cell.iou_observed.back(), 100 * cell.miou_observed.back(), r.seconds);
@@ -177,7 +217,13 @@ void run_accuracy(const AccuracyOptions& o) {
   std::printf("\nground truth against the synthetic truth, %d worlds (seeds %llu..%llu), mean ± sample std, %%:\n%s",
               o.worlds, static_cast<unsigned long long>(o.first_seed),
               static_cast<unsigned long long>(o.first_seed + static_cast<uint64_t>(o.worlds) - 1), table.str().c_str());
-  if (o.table) write_file_atomically(*o.table, table.str());
+  std::string tables = table.str();
+  if (!o.unlabelled.empty()) {
+    const std::string extra = unlabelled_table(o.windows, settings, cells);
+    std::printf("\nunlabelled returns (worlds with --void-share %g):\n%s", o.void_share, extra.c_str());
+    tables += "\n" + extra;
+  }
+  if (o.table) write_file_atomically(*o.table, tables);
 }
 }  // namespace
 
@@ -212,6 +258,12 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--config", a->configs, "more rows: generate config files (e.g. resources/configs/generate-paper-depths.yaml), each a row named by its file")
       ->check(CLI::ExistingFile);
   accuracy->add_option("--table", a->table, "also write the table (markdown) to this file");
+  accuracy->add_option("--void-share", a->void_share, "the worlds' share of returns left unlabelled (synth --void-share; 0: none)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  accuracy->add_option("--unlabelled", a->unlabelled,
+                       "each row once per way of treating unlabelled returns (generate --unlabelled-points), e.g. geometry,drop,vote; "
+                       "adds a table of the voxels written 255")
+      ->check(CLI::IsMember({"geometry", "drop", "vote"}))->delimiter(',');
   accuracy->callback([a] { run_accuracy(*a); });
 }
 

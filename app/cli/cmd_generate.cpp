@@ -23,7 +23,7 @@ struct GenerateOptions {
   std::vector<std::filesystem::path> calib_roots;
   std::optional<std::filesystem::path> config, ontology;
   std::optional<std::string> grid;
-  std::optional<std::string> mode, vote, trim, voxelize, occupy_points, normals;
+  std::optional<std::string> mode, vote, trim, voxelize, occupy_points, unlabelled_points, normals;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single, min_piece_faces;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, cell_own_mesh, tile, tile_margin, tile_non_ground;
@@ -56,6 +56,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.tile_margin) c.tile_margin = *o.tile_margin;
   if (o.tile_non_ground) c.tile_non_ground = *o.tile_non_ground;
   if (o.occupy_points) c.occupy_points = *o.occupy_points;
+  if (o.unlabelled_points) c.unlabelled_points = *o.unlabelled_points;
   if (o.normals) c.normals = *o.normals;
   if (o.memory_cap_gb) c.memory_cap_gb = *o.memory_cap_gb;
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
@@ -253,6 +254,10 @@ void add_generate(CLI::App& app, int argc, char** argv) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--occupy-points", o->occupy_points, "also occupy the voxels holding a window point: none (the paper), non_ground or all (default all)")
       ->check(CLI::IsMember({"none", "non_ground", "all"}));
+  cmd->add_option("--unlabelled-points", o->unlabelled_points,
+                  "returns of an ignore class (void, sky): geometry (meshes only, the vote skips them), drop (left out), "
+                  "vote (meshes and vote; a voxel ignore wins is written 255)")
+      ->check(CLI::IsMember({"geometry", "drop", "vote"}));
   cmd->add_option("--normals", o->normals, "normal estimation: knn (the window's nearest points) or range_image (each scan's beam and column neighbours; default knn)")
       ->check(CLI::IsMember({"knn", "range_image"}));
   cmd->add_option("--trim", o->trim, "mesh trimming (default both)")->check(CLI::IsMember({"distance", "density", "both", "none"}));

@@ -87,6 +87,10 @@ void add_synth(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--boundary-width", o->lidar.boundary_width, "how near a boundary counts, metres")->capture_default_str();
   cmd->add_option("--random-noise", o->lidar.random_noise, "chance a point takes a random class")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--void-share", o->lidar.void_share,
+                  "share of returns left unlabelled (raw 0, void) as in the real scans (~19 %): far, foliage edges, grazing "
+                  "surfaces; 0 for none")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--window", o->window, "scans per observed-mask window")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--no-truth", o->no_truth, "skip the truth grids");
   cmd->add_option("--layout", o->layout,

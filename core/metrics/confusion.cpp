@@ -23,6 +23,7 @@ void ConfusionMatrix::add(const OccupancyGrid& truth, const OccupancyGrid& predi
   for (size_t v = 0; v < t.size(); ++v) {
     const uint8_t tv = t[v];
     if (tv == kIgnore || (mask && !(*mask)[v])) continue;
+    if (p[v] == kIgnore) ++ignored_[tv];
     const uint8_t pv = p[v] == kIgnore ? kEmpty : p[v];
     if ((tv | pv) == 0) {
       ++both_empty;
@@ -38,22 +39,53 @@ void ConfusionMatrix::unmerge(const ConfusionMatrix& other) {
     if (other.cm_[n] > cm_[n]) throw Error("confusion matrix: taking back counts that were never added");
     cm_[n] -= other.cm_[n];
   }
+  for (size_t t = 0; t < ignored_.size(); ++t) {
+    if (other.ignored_[t] > ignored_[t]) throw Error("confusion matrix: taking back counts that were never added");
+    ignored_[t] -= other.ignored_[t];
+  }
 }
 
 uint64_t ConfusionMatrix::total() const { return std::accumulate(cm_.begin(), cm_.end(), uint64_t{0}); }
 
-double ConfusionMatrix::geometry_iou() const {
+namespace {
+struct GeometryCounts {
   uint64_t tp = 0, fp = 0, fn = 0;
+};
+GeometryCounts geometry_counts(const std::vector<uint64_t>& cm) {
+  GeometryCounts g;
   for (int t = 0; t < 256; ++t)
     for (int p = 0; p < 256; ++p) {
-      const uint64_t n = cm_[index(static_cast<uint8_t>(t), static_cast<uint8_t>(p))];
+      const uint64_t n = cm[static_cast<size_t>(t) * 256 + static_cast<size_t>(p)];
       const bool to = t != kEmpty, po = p != kEmpty;
-      tp += (to && po) ? n : 0;
-      fp += (!to && po) ? n : 0;
-      fn += (to && !po) ? n : 0;
+      g.tp += (to && po) ? n : 0;
+      g.fp += (!to && po) ? n : 0;
+      g.fn += (to && !po) ? n : 0;
     }
-  const uint64_t denominator = tp + fp + fn;
-  return denominator ? static_cast<double>(tp) / static_cast<double>(denominator) : std::numeric_limits<double>::quiet_NaN();
+  return g;
+}
+double ratio(uint64_t a, uint64_t b) {
+  return b ? static_cast<double>(a) / static_cast<double>(b) : std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
+double ConfusionMatrix::geometry_iou() const {
+  const GeometryCounts g = geometry_counts(cm_);
+  return ratio(g.tp, g.tp + g.fp + g.fn);
+}
+
+double ConfusionMatrix::ignore_share_of_occupied() const {
+  const GeometryCounts g = geometry_counts(cm_);
+  uint64_t ignored = 0;
+  for (int t = 1; t < 256; ++t) ignored += ignored_[static_cast<size_t>(t)];
+  return ratio(ignored, g.tp + g.fn);
+}
+
+double ConfusionMatrix::geometry_iou_ignore_occupied() const {
+  GeometryCounts g = geometry_counts(cm_);
+  uint64_t ignored_occupied = 0;
+  for (int t = 1; t < 256; ++t) ignored_occupied += ignored_[static_cast<size_t>(t)];
+  g.tp += ignored_occupied, g.fn -= ignored_occupied, g.fp += ignored_[kEmpty];
+  return ratio(g.tp, g.tp + g.fp + g.fn);
 }
 
 double ConfusionMatrix::class_iou(uint8_t c) const {

@@ -66,6 +66,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
     throw DataError(seq.root(), "empty window [" + std::to_string(first) + ", " + std::to_string(last) + ")");
   const Ontology& ontology = seq.ontology();
   const auto ground_ids = config.ground_raw_ids(ontology);
+  const bool drop_unlabelled = config.unlabelled_points == "drop";
   const auto [lo, hi] = window_bounds(seq, first, last, config.grid, config.crop_margin);
   const Eigen::Vector3f lo_f = lo.cast<float>(), hi_f = hi.cast<float>();
 
@@ -101,6 +102,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
       const uint16_t label = scan.labelled ? scan.labels[p] : 0;
       const RawClass* cls = ontology.find_raw(label);
       if (cls && cls->dynamic) continue;  // moving things smear across a window
+      if (drop_unlabelled && ontology.to_occupancy(label) == kIgnore) continue;
       const Eigen::Vector3f w = pose * Eigen::Vector3f(q.x, q.y, q.z);
       if ((w.array() < lo_f.array()).any() || (w.array() > hi_f.array()).any()) continue;
       const bool ground = std::find(ground_ids.begin(), ground_ids.end(), label) != ground_ids.end();

@@ -441,7 +441,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     w.faces = mesh.mesh().faces.size();
     const PointTileIndex occupying(points_that_occupy(cloud, c.occupy_points));
     t = Clock::now();
-    const LabelledPoints labelled(cloud, seq.ontology());
+    const LabelledPoints labelled(cloud, seq.ontology(), c.unlabelled_points == "vote");
     w.seconds["vote_index"] = since(t);
 
     progress.begin("grids " + std::to_string(first) + "-" + std::to_string(last - 1), todo.size());

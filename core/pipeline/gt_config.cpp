@@ -70,6 +70,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     get("tile_margin", c.tile_margin);
     get("tile_non_ground", c.tile_non_ground);
     get("occupy_points", c.occupy_points);
+    get("unlabelled_points", c.unlabelled_points);
     get("trim", c.trim);
     get("trim_distance_ground", c.trim_distance_ground);
     get("trim_distance_non_ground", c.trim_distance_non_ground);
@@ -129,6 +130,8 @@ void GtConfig::check() const {
   require(normals == "knn" || normals == "range_image", "normals must be knn or range_image");
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
           "occupy_points must be none, non_ground or all");
+  require(unlabelled_points == "geometry" || unlabelled_points == "drop" || unlabelled_points == "vote",
+          "unlabelled_points must be geometry, drop or vote");
   // Above 0.9 the trim takes nearly all of every mesh (at 1, all but its densest faces).
   require(trim_density_quantile >= 0 && trim_density_quantile <= 0.9, "trim_density_quantile must be within [0, 0.9]");
   require(trim_density_quantile_non_ground == -1 ||
@@ -162,6 +165,7 @@ std::string GtConfig::to_json() const {
   if (cell_single > 0) j["cell_single"] = cell_single;
   if (cell_own_mesh > 0) j["cell_own_mesh"] = cell_own_mesh;
   if (occupy_points != "none") j["occupy_points"] = occupy_points;
+  if (unlabelled_points != "geometry") j["unlabelled_points"] = unlabelled_points;
   if (surface_thin_ground > 0) j["surface_thin_ground"] = surface_thin_ground;
   if (surface_thin_non_ground > 0) j["surface_thin_non_ground"] = surface_thin_non_ground;
   if (!surface_thin_classes.empty()) j["surface_thin_classes"] = surface_thin_classes;

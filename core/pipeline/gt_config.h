@@ -86,6 +86,13 @@ struct GtConfig {
   // the synthetic truth (+3.9 IoU at 80 scans, +4.6 at 400, docs/ground-truth-
   // pipeline.md); `none` is the paper's pipeline. (In the JSON when not none.)
   std::string occupy_points = "all";
+  // Returns of a class the ontology maps to ignore (void, sky: what a
+  // labeller left unlabelled). geometry: kept for the meshes and
+  // occupy_points, left out of the vote, so their voxels take the nearest
+  // labelled class however far; drop: left out of everything; vote: kept
+  // for geometry and voting as ignore, a voxel whose vote ignore wins is
+  // written 255. (In the JSON when not geometry.)
+  std::string unlabelled_points = "geometry";
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;

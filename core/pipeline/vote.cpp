@@ -11,10 +11,10 @@
 
 namespace wildocc {
 
-LabelledPoints::LabelledPoints(const AggregatedCloud& cloud, const Ontology& ontology) {
+LabelledPoints::LabelledPoints(const AggregatedCloud& cloud, const Ontology& ontology, bool vote_ignore) {
   for (size_t i = 0; i < cloud.size(); ++i) {
     const uint8_t cls = ontology.to_occupancy(cloud.labels[i]);
-    if (cls == kIgnore || cls == kEmpty) continue;
+    if ((cls == kIgnore && !vote_ignore) || cls == kEmpty) continue;
     points_.push_back(cloud.points[i]);
     classes_.push_back(cls);
   }

@@ -16,10 +16,12 @@ namespace wildocc {
 struct AggregatedCloud;
 class Ontology;
 
-// The labelled points of a window (ignored classes left out), indexed.
+// The labelled points of a window, indexed. Points of an ignored class are
+// left out, or with `vote_ignore` kept as voters of class 255 (kIgnore), so a
+// voxel whose vote they win is written ignore (GtConfig::unlabelled_points).
 class LabelledPoints {
  public:
-  LabelledPoints(const AggregatedCloud& cloud, const Ontology& ontology);
+  LabelledPoints(const AggregatedCloud& cloud, const Ontology& ontology, bool vote_ignore = false);
   size_t size() const { return points_.size(); }
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
   const std::vector<uint8_t>& classes() const { return classes_; }

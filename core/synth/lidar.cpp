@@ -52,7 +52,50 @@ uint16_t noisy_label(const Scene& scene, const LidarConfig& c, const Eigen::Vect
   return label;
 }
 
+bool is_foliage(uint16_t raw_class) { return raw_class == raw::kTree || raw_class == raw::kBush; }
+
+// Foliage whose return lies within 0.3 m of matter of another class (a point
+// drawn at that distance in a random direction): the ragged edge of a crown
+// or a bush, where labellers stop painting.
+bool near_other_class(const Scene& scene, const Eigen::Vector3d& p, uint16_t raw_class, Rng& rng) {
+  const double jz = rng.normal(), jy = rng.normal(), jx = rng.normal();
+  Eigen::Vector3d offset(jx, jy, jz);
+  offset *= 0.3 / (offset.norm() + 1e-12);
+  const auto neighbour = scene.class_at(p + offset, 0.1);
+  return neighbour && *neighbour != raw_class;
+}
+
+// The scale s with Σ min(1, s·wᵢ) = share · n: each return's chance of being
+// left unlabelled is min(1, s·wᵢ), so the scan's expected void share is the
+// setting whatever its mix of ranges and surfaces.
+double void_scale(const std::vector<float>& weights, double share) {
+  size_t n = 0;
+  double total = 0;
+  for (float w : weights)
+    if (w > 0) ++n, total += w;
+  if (n == 0 || share <= 0) return 0;
+  if (share >= 1) return HUGE_VAL;
+  const double target = share * static_cast<double>(n);
+  double lo = 0, hi = target / total;
+  const auto expected = [&](double s) {
+    double sum = 0;
+    for (float w : weights)
+      if (w > 0) sum += std::min(1.0, s * w);
+    return sum;
+  };
+  while (expected(hi) < target) hi *= 2;
+  for (int step = 0; step < 60; ++step) (expected(0.5 * (lo + hi)) < target ? lo : hi) = 0.5 * (lo + hi);
+  return hi;
+}
+
 }  // namespace
+
+double void_weight(double range, bool foliage_edge, double incidence_cosine) {
+  double w = 1.0 + (range / 20.0) * (range / 20.0);
+  if (foliage_edge) w *= 3.0;
+  if (incidence_cosine < 0.26) w *= 2.0;
+  return w;
+}
 
 Eigen::Vector3d beam_direction(const LidarConfig& c, int beam, int column) {
   const double span = c.fov_up_deg - c.fov_down_deg;
@@ -94,6 +137,11 @@ SimulatedScan simulate_lidar(const Scene& scene, const Eigen::Isometry3d& world_
   const Eigen::Vector3d origin = world_from_sensor.translation();
   const Eigen::Matrix3d rotation = world_from_sensor.linear();
   const AzimuthIndex index(scene, origin, c.max_range);
+  // Leaving returns unlabelled draws from a stream of its own, so the
+  // returns and their labels are those of the same seed without it.
+  const bool with_void = c.void_share > 0;
+  std::vector<float> void_weights(with_void ? n : 0, 0.0f);
+  std::vector<double> void_draws(with_void ? n : 0, 1.0);
   tbb::parallel_for(tbb::blocked_range<int>(0, c.beams), [&](const tbb::blocked_range<int>& beams) {
     for (int beam = beams.begin(); beam != beams.end(); ++beam)
       for (int column = 0; column < c.columns; ++column) {
@@ -117,8 +165,19 @@ SimulatedScan simulate_lidar(const Scene& scene, const Eigen::Isometry3d& world_
         out.true_labels[record] = hit->raw_class;
         out.labels[record] = noisy_label(scene, c, origin + dir * hit->t, hit->raw_class, rng);
         world[record] = p_world.cast<float>();
+        if (with_void) {
+          Rng void_rng(seed, (1ull << 40) + scan_index, record);
+          const bool edge = is_foliage(hit->raw_class) && near_other_class(scene, origin + dir * hit->t, hit->raw_class, void_rng);
+          void_weights[record] = static_cast<float>(void_weight(range, edge, incidence));
+          void_draws[record] = void_rng.uniform();
+        }
       }
   });
+  if (with_void) {
+    const double scale = void_scale(void_weights, c.void_share);
+    for (size_t record = 0; record < n; ++record)
+      if (void_weights[record] > 0 && void_draws[record] < std::min(1.0, scale * void_weights[record])) out.labels[record] = 0;
+  }
   out.world_points.reserve(n);
   for (const auto& p : world)
     if (!std::isnan(p.x())) out.world_points.push_back(p);

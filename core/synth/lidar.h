@@ -21,7 +21,22 @@ struct LidarConfig {
   double boundary_noise = 0.3;   // chance a point near a class boundary takes the neighbour's class
   double boundary_width = 0.15;  // metres: how near counts as near
   double random_noise = 0.005;   // chance a point takes a random class of the scene
+  // Share of a scan's returns shipped unlabelled (raw 0, void), as a labeller
+  // leaves them: the real RELLIS-3D scan the issue measured has 19 % void
+  // (14,920 of 77,708 returns). Placed where real void falls, by a weight
+  // per return (void_weight): far returns, foliage edges, grazing surfaces.
+  // Only the shipped labels change; the truth and the returns stay as they
+  // are, and 0 leaves a world exactly as it was before this setting existed.
+  double void_share = 0.19;
 };
+
+// How much likelier than a near, square-on return of a solid surface a return
+// is to be left unlabelled: (1 + (range / 20 m)²) — five times as likely at
+// 40 m —, × 3 on foliage within 0.3 m of another class, × 2 when the beam
+// meets the surface at under 15° (|cos| < 0.26). The factors are this
+// generator's choice (no real scan here to fit them to), documented in
+// docs/synthetic-world.md.
+double void_weight(double range, bool foliage_edge, double incidence_cosine);
 
 // Unit direction of (beam, column) in the os1 frame. Beam 0 is the highest;
 // column 0 looks along +X and columns advance clockwise seen from above.
@@ -40,7 +55,7 @@ class AzimuthIndex {
 
 struct SimulatedScan {
   std::vector<LidarPoint> records;    // beams × columns, zero records for no return
-  std::vector<uint16_t> labels;       // noisy raw labels, what the dataset ships
+  std::vector<uint16_t> labels;       // noisy raw labels, what the dataset ships (0: left unlabelled)
   std::vector<uint16_t> true_labels;  // the class of the surface actually hit
   std::vector<Eigen::Vector3f> world_points;  // the returns in the world frame
 };

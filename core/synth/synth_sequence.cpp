@@ -42,7 +42,7 @@ std::string describe(const SynthConfig& c, const SynthReport& r) {
       << "\n  fov_deg: [" << c.lidar.fov_down_deg << ", " << c.lidar.fov_up_deg << "]\n  max_range_m: " << c.lidar.max_range
       << "\n  range_noise_m: " << c.lidar.range_noise << "\n  dropout: " << c.lidar.dropout
       << "\n  boundary_label_noise: " << c.lidar.boundary_noise << "\n  boundary_width_m: " << c.lidar.boundary_width
-      << "\n  random_label_noise: " << c.lidar.random_noise << "\ncamera:\n  width: " << c.image_width
+      << "\n  random_label_noise: " << c.lidar.random_noise << "\n  void_share: " << c.lidar.void_share << "\ncamera:\n  width: " << c.image_width
       << "\n  height: " << c.image_height << "\n  every: " << c.image_every << "\nwindow: " << c.window << "\n";
   if (c.scene.close_pairs_per_100m > 0) out << "close_pairs_per_100m: " << c.scene.close_pairs_per_100m << "\n";
   return out.str();
