@@ -66,10 +66,23 @@ GtConfig make_config(const GenerateOptions& o) {
   return c;
 }
 
-void print_windows(const GenerateReport& r) {
+// "grass 1,204, tree 310, ..., ignore 12": what the window's scans were written with.
+std::string voxels_by_class(const WindowReport& w, const Ontology& ontology) {
+  std::string out;
+  for (const auto& [id, count] : w.voxels_by_class) {
+    const OccupancyClass* cls = ontology.find_occupancy(static_cast<uint8_t>(id));
+    out += (out.empty() ? "" : ", ") + (cls ? cls->name : std::to_string(id)) + " " + std::to_string(count);
+  }
+  return out;
+}
+
+void print_windows(const GenerateReport& r, const GtConfig& config, const Ontology& ontology) {
   for (const auto& w : r.windows) {
     std::printf("window %zu-%zu: %zu points (%zu raw), %zu ground / %zu non-ground, %zu faces, peak %.2f GB\n", w.first,
                 w.last - 1, w.points, w.raw_points, w.ground_points, w.non_ground_points, w.faces, w.peak_rss_gb);
+    std::printf("  unlabelled returns     %zu in the window's grids (unlabelled_points: %s)\n", w.unlabelled_points,
+                config.unlabelled_points.c_str());
+    if (!w.voxels_by_class.empty()) std::printf("  voxels written         %s\n", voxels_by_class(w, ontology).c_str());
     for (const auto& [mesh, depth] : w.depths) {
       const auto tiles = w.tiles.find(mesh);
       const size_t count = tiles == w.tiles.end() ? 1 : tiles->second;
@@ -150,7 +163,7 @@ void run_shard(const GenerateOptions& o, const GtConfig& config, const DatasetSe
   const ShardReport r = generate_shard(d, o.out, config, ontology, shard, progress, on_change, o.command);
   GenerateReport g;
   g.windows = r.windows;
-  print_windows(g);
+  print_windows(g, config, ontology);
   std::printf("part %zu of %zu: %zu windows, %zu scans written, %zu skipped, %.1f s\n", shard.index, shard.count,
               r.windows_planned, r.scans_written, r.scans_skipped, r.seconds);
 }
@@ -180,7 +193,7 @@ void run(const GenerateOptions& o) {
     const DatasetGenerateReport r = generate_dataset(d, o.out, config, ontology, progress, on_change);
     for (const auto& s : r.sequences) {
       std::printf("%s:\n", s.name.c_str());
-      print_windows(s.report);
+      print_windows(s.report, config, ontology);
     }
     print_dataset(r);
     return;
@@ -188,7 +201,7 @@ void run(const GenerateOptions& o) {
   const Sequence seq = d.open(0, ontology);
   d.scans_of(0, seq);  // a split naming a frame the sequence lacks is an error before any work
   const GenerateReport r = generate_ground_truth(seq, o.out, config, progress, std::nullopt, d.sequences[0].frames, on_change);
-  print_windows(r);
+  print_windows(r, config, seq.ontology());
   print_totals(r);
 }
 }  // namespace

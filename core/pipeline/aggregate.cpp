@@ -74,7 +74,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
   cloud.first_scan = first;
   cloud.last_scan = last;
   std::vector<std::vector<Candidate>> per_scan(last - first);
-  std::vector<size_t> raw(last - first, 0);
+  std::vector<size_t> raw(last - first, 0), unlabelled(last - first, 0);
   progress.begin("aggregate", last - first);
   std::atomic<size_t> done{0};
   std::mutex progress_mutex;
@@ -102,9 +102,12 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
       const uint16_t label = scan.labelled ? scan.labels[p] : 0;
       const RawClass* cls = ontology.find_raw(label);
       if (cls && cls->dynamic) continue;  // moving things smear across a window
-      if (drop_unlabelled && ontology.to_occupancy(label) == kIgnore) continue;
       const Eigen::Vector3f w = pose * Eigen::Vector3f(q.x, q.y, q.z);
       if ((w.array() < lo_f.array()).any() || (w.array() > hi_f.array()).any()) continue;
+      if (ontology.to_occupancy(label) == kIgnore) {
+        ++unlabelled[i - first];
+        if (drop_unlabelled) continue;
+      }
       const bool ground = std::find(ground_ids.begin(), ground_ids.end(), label) != ground_ids.end();
       const double thin = ground ? config.thin_ground : config.thin_non_ground;
       const uint64_t cell = cell_key(w, thin, ground, static_cast<uint32_t>(i), static_cast<uint32_t>(p));
@@ -129,6 +132,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
     std::vector<Candidate>().swap(v);
   }
   for (size_t r : raw) cloud.raw_points += r;
+  for (size_t u : unlabelled) cloud.unlabelled_points += u;
   if (all.empty()) throw DataError(seq.root(), "no point of scans " + std::to_string(first) + "–" + std::to_string(last - 1) +
                                                    " falls inside their grids: check the grid and the poses");
   // Thinning: one point per cell, the first seen (deterministic).

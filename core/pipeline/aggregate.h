@@ -23,6 +23,7 @@ struct AggregatedCloud {
   std::vector<Eigen::Vector3f> sensor_origin_of_scan;  // indexed by scan − first_scan
   size_t first_scan = 0, last_scan = 0;                // [first, last)
   size_t raw_points = 0;                               // before crop and thinning
+  size_t unlabelled_points = 0;  // in the crop, of a class mapped to ignore (void, sky); dropped or not
 
   size_t size() const { return points.size(); }
   Eigen::Vector3f sensor_origin(size_t point) const { return sensor_origin_of_scan[scan[point] - first_scan]; }

@@ -281,6 +281,10 @@ nlohmann::json window_entry(const WindowReport& w, const std::string& config_has
           {"scans_written", w.scans_written}, {"seconds", w.seconds}, {"peak_rss_gb", w.peak_rss_gb},
           {"config_hash", config_hash}};
   if (!w.pieces_dropped.empty()) entry["pieces_dropped"] = w.pieces_dropped;
+  entry["unlabelled_points"] = w.unlabelled_points;
+  nlohmann::json by_class = nlohmann::json::object();  // occupancy id → voxels written
+  for (const auto& [id, count] : w.voxels_by_class) by_class[std::to_string(id)] = count;
+  entry["voxels_by_class"] = by_class;
   return entry;
 }
 
@@ -428,6 +432,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       });
     w.raw_points = cloud.raw_points;
     w.points = cloud.size();
+    w.unlabelled_points = cloud.unlabelled_points;
     for (uint8_t g : cloud.ground) (g ? w.ground_points : w.non_ground_points)++;
     if (!intermediate.empty()) save_aggregate(cloud, seq.ontology(), intermediate / "aggregated.ply");
 
@@ -474,6 +479,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
         vote_sum += this_vote_seconds;
         write_sum += write_seconds;
         voxels += vote.voxels.size();
+        for (uint8_t label : vote.labels) ++w.voxels_by_class[label];
         ++w.scans_written;
         progress.advance(++finished);
       }

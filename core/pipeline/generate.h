@@ -38,6 +38,9 @@ struct WindowReport {
   // Non-ground meshes not solved: fewer than kFewestSurfacePoints of the window's points were theirs
   // (their count here). Said in the run's output, never silent: their classes then come from points only.
   std::map<std::string, size_t> meshes_skipped;
+  size_t unlabelled_points = 0;  // AggregatedCloud::unlabelled_points
+  // Voxels written per occupancy class (255: ignore), summed over the window's scans written.
+  std::map<int, size_t> voxels_by_class;
   double peak_rss_gb = 0;
 };
 
