@@ -13,6 +13,7 @@
 #include "core/common/error.h"
 #include "core/common/fnv1a.h"
 #include "core/ontology/ontology.h"
+#include "core/pipeline/generate_manifest.h"
 
 namespace wildocc {
 
@@ -188,10 +189,14 @@ std::string ontology_digest_text(const Ontology& ontology) {
   return out.str();
 }
 
-std::string GtConfig::hash(const Ontology& ontology) const {
+std::string GtConfig::hash(const Ontology& ontology) const { return hash(ontology, kGenerateVersion); }
+
+std::string GtConfig::hash(const Ontology& ontology, std::string_view version) const {
   // std::hash was used before: its value differs between standard libraries.
+  // The version goes in last, named as the manifests name the tool.
   const std::string json = to_json(), classes = ontology_digest_text(ontology);
-  const uint64_t h = fnv1a(classes.data(), classes.size(), fnv1a(json.data(), json.size()));
+  const std::string tool = "wildocc generate " + std::string(version);
+  const uint64_t h = fnv1a(tool.data(), tool.size(), fnv1a(classes.data(), classes.size(), fnv1a(json.data(), json.size())));
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;

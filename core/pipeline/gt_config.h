@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/grid/grid_spec.h"
@@ -134,12 +135,17 @@ struct GtConfig {
   static GtConfig from_yaml_file(const std::filesystem::path& file);
   std::string to_json() const;
   // What a scan's side file and the manifests record of the run that wrote
-  // them: 16 hex digits of FNV-1a (64 bits) over to_json() and the
-  // ontology's classes and mapping (ontology_digest_text), the same on every
-  // machine and standard library. Changes whenever a setting or the ontology
-  // changes what is written, so a rerun or resume with another --ontology
-  // rewrites (or, --no-overwrite, refuses) the first run's scans.
+  // them: 16 hex digits of FNV-1a (64 bits) over to_json(), the ontology's
+  // classes and mapping (ontology_digest_text) and the pipeline's version
+  // (kGenerateVersion, generate_manifest.h), the same on every machine and
+  // standard library. Changes whenever a setting, the ontology or the
+  // pipeline's version changes what is written, so a rerun or resume with
+  // another --ontology or another version of wildocc rewrites (or,
+  // --no-overwrite, refuses) the first run's scans.
   std::string hash(const Ontology& ontology) const;
+  // The same for the pipeline version `version` (hash(ontology) passes
+  // kGenerateVersion).
+  std::string hash(const Ontology& ontology, std::string_view version) const;
   // Throws Error for a value outside what the pipeline accepts.
   void check() const;
   std::vector<uint16_t> ground_raw_ids(const Ontology& ontology) const;

@@ -1,7 +1,7 @@
 // The config hash that scans and manifests record (issue 34, fault 7): the
-// same value on every machine and standard library, and the ontology in it,
-// so a rerun or resume with another --ontology never keeps the first run's
-// scans as done.
+// same value on every machine and standard library, and the ontology and the
+// pipeline's version in it (issue 35), so a rerun or resume with another
+// --ontology or another version never keeps the first run's scans as done.
 #include <QtTest/QtTest>
 
 #include "core/common/error.h"
@@ -10,6 +10,7 @@
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
+#include "core/pipeline/generate_manifest.h"
 #include "core/pipeline/gt_config.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
@@ -82,13 +83,27 @@ class TestConfigHash : public QObject {
              std::string("raw 0 void -> 255\nraw 3 grass -> 1\noccupancy 0 empty\noccupancy 1 grass evaluated\n"
                          "occupancy 255 ignore\n"));
     const GtConfig paper = GtConfig::paper_depths();
-    const std::string json = paper.to_json(), classes = ontology_digest_text(tiny);
+    const std::string json = paper.to_json(), classes = ontology_digest_text(tiny), tool = "wildocc generate 0.1.0";
     char expected[17];
     std::snprintf(expected, sizeof expected, "%016llx",
-                  static_cast<unsigned long long>(fnv1a(classes.data(), classes.size(), fnv1a(json.data(), json.size()))));
-    QCOMPARE(paper.hash(tiny), std::string(expected));
-    // Computed apart from this code (Python, over the same bytes): 881 bytes of JSON and classes.
-    QCOMPARE(QString::fromStdString(paper.hash(tiny)), QString("40d77c782674034b"));
+                  static_cast<unsigned long long>(
+                      fnv1a(tool.data(), tool.size(), fnv1a(classes.data(), classes.size(), fnv1a(json.data(), json.size())))));
+    QCOMPARE(paper.hash(tiny, "0.1.0"), std::string(expected));
+    // Computed apart from this code (Python, over the same bytes): 903 bytes of JSON, classes and
+    // version. Before the version was in the hash (issue 35), the 881 bytes without it gave 40d77c782674034b.
+    QCOMPARE(QString::fromStdString(paper.hash(tiny, "0.1.0")), QString("382fc51eef0556de"));
+    QCOMPARE(QString::fromStdString(paper.hash(tiny, "0.2.0")), QString("511c361efcd61faf"));
+  }
+
+  // Another version of the pipeline may write other grids from the same
+  // config: its scans must not pass for this version's finished work (issue 35).
+  void the_pipeline_version_is_in_the_hash() {
+    const Ontology& shipped = Ontology::default_ontology();
+    const GtConfig c;
+    QCOMPARE(c.hash(shipped), c.hash(shipped, kGenerateVersion));
+    QVERIFY(c.hash(shipped, "0.1.0") != c.hash(shipped, "0.1.1"));
+    QVERIFY(c.hash(shipped, kGenerateVersion) != c.hash(shipped, std::string(kGenerateVersion) + "-next"));
+    QVERIFY(GtConfig::paper_depths().hash(shipped, "0.1.0") != c.hash(shipped, "0.1.0"));  // the config still counts
   }
 
   void the_ontology_is_in_the_hash_and_its_colours_are_not() {
