@@ -93,10 +93,14 @@ std::vector<AccuracySetting> each_unlabelled_mode(const std::vector<AccuracySett
 }
 
 std::vector<AccuracySetting> accuracy_settings(const AccuracyOptions& o) {
-  // The paper's pipeline as published: no point occupies a voxel by itself.
+  // The paper's pipeline as published, which is also the pipeline the docs'
+  // bench tables of 2026-12-17/18 measured (f6bece1, 5ffed01, d38452a): each
+  // default added since is switched off here, so these rows keep scoring what
+  // those tables say. Its JSON is the whole default config of f6bece1.
   GtConfig published = GtConfig::paper_depths();
-  published.occupy_points = "none";
-  published.surface_thin_non_ground = 0;  // every aggregated point into Poisson
+  published.occupy_points = "none";       // no point occupies a voxel by itself (default all since ba0807c)
+  published.surface_thin_non_ground = 0;  // every aggregated point into Poisson (0.12 m since f12909f)
+  published.min_piece_faces = 0;          // every mesh piece kept (50 since f9f431b)
   AccuracySetting paper{"c2f, depth 8 / 10 (paper preset)", published};
   AccuracySetting single{"single, depth 10", published};
   single.config.mode = ReconstructionMode::Single;
@@ -247,7 +251,7 @@ void add_bench(CLI::App& app) {
   accuracy->add_option("--windows", a->windows, "window lengths in scans (one world of each length per seed)")
       ->check(CLI::PositiveNumber)->delimiter(',')->capture_default_str();
   accuracy->add_option("--settings", a->settings,
-                       "rows: paper (c2f, depths 8 / 10, every point into Poisson), single (depth 10), size (c2f by cell size), default (generate with no flags); NAME+points: the same with "
+                       "rows: paper (the published pipeline: c2f, depths 8 / 10, every point into Poisson, every mesh piece kept, no point occupancy), single (the same, one mesh at depth 10), size (the same, c2f by cell size), default (generate with no flags); NAME+points: the same with "
                        "the window's points occupying their voxels")
       ->check(CLI::IsMember({"paper", "single", "size", "paper+points", "single+points", "size+points", "default"}))
       ->delimiter(',')
