@@ -1,5 +1,6 @@
 #include "core/metrics/confusion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -108,6 +109,10 @@ double ConfusionMatrix::miou(const std::vector<uint8_t>& classes) const {
       ++n;
     }
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+size_t ConfusionMatrix::miou_class_count(const std::vector<uint8_t>& classes) const {
+  return static_cast<size_t>(std::count_if(classes.begin(), classes.end(), [&](uint8_t c) { return !std::isnan(class_iou(c)); }));
 }
 
 }  // namespace wildocc

@@ -34,7 +34,12 @@ class ConfusionMatrix {
 
   double geometry_iou() const;
   double class_iou(uint8_t cls) const;  // NaN when the class is absent from truth and prediction
-  double miou(const std::vector<uint8_t>& classes) const;  // mean over classes with a defined IoU
+  // The mean IoU over those of `classes` with a defined IoU, i.e. present in
+  // the truth or the prediction (a NaN-mean, numpy's nanmean: tests/bench/eval_numpy.py):
+  // a class in neither leaves the mean, it does not count as 0. NaN when none is.
+  double miou(const std::vector<uint8_t>& classes) const;
+  // How many of `classes` that mean is taken over.
+  size_t miou_class_count(const std::vector<uint8_t>& classes) const;
   // Voxels of truth class `truth` predicted 255 (counted as empty above).
   uint64_t predicted_ignore(uint8_t truth) const { return ignored_[truth]; }
   // Truth-occupied voxels predicted 255, over all truth-occupied voxels.

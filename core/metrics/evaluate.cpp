@@ -55,6 +55,15 @@ std::string percent(double v) {
   return buf;
 }
 
+// The mIoU is a NaN-mean (confusion.h): when an evaluated class is in neither
+// the truth nor the prediction it leaves the mean, and this says so.
+std::string miou_classes_note(const ConfusionMatrix& m, const Ontology& ontology) {
+  const std::vector<uint8_t> evaluated = ontology.evaluated_ids();
+  const size_t present = m.miou_class_count(evaluated);
+  if (present == evaluated.size()) return "";
+  return "  (over " + std::to_string(present) + " of the " + std::to_string(evaluated.size()) + " evaluated classes)";
+}
+
 }  // namespace
 
 template <typename Map>
@@ -297,7 +306,8 @@ std::string format_eval_table(const EvalResult& r, const Ontology& ontology) {
   if (r.split_frames_missing > 0)
     out << r.split_frames_missing << " frames of the split left out (no truth or no prediction; --allow-missing)\n";
   out << "geometry IoU  " << percent(r.matrix.geometry_iou()) << "\n";
-  out << "mIoU          " << percent(r.matrix.miou(ontology.evaluated_ids())) << "\n\n";
+  out << "mIoU          " << percent(r.matrix.miou(ontology.evaluated_ids())) << miou_classes_note(r.matrix, ontology)
+      << "\n\n";
   out << "class      IoU %    truth voxels    predicted\n";
   for (const auto& cls : ontology.occupancy_classes()) {
     if (cls.id == kEmpty || cls.id == kIgnore) continue;
@@ -329,7 +339,8 @@ std::string eval_json(const EvalResult& r, const Ontology& ontology) {
     matrix.push_back(row);
   }
   return nlohmann::json{{"scans", r.scans}, {"voxels", r.voxels}, {"geometry_iou", number(r.matrix.geometry_iou())},
-                        {"miou", number(r.matrix.miou(ontology.evaluated_ids()))}, {"class_iou", classes},
+                        {"miou", number(r.matrix.miou(ontology.evaluated_ids()))},
+                        {"miou_classes", r.matrix.miou_class_count(ontology.evaluated_ids())}, {"class_iou", classes},
                         {"confusion_ids", ids}, {"confusion", matrix}}
       .dump(2);
 }
@@ -353,10 +364,10 @@ std::string format_dataset_eval_table(const DatasetEvalResult& r, const Ontology
   out << "sequence   scans        voxels  geometry IoU    mIoU\n";
   for (const auto& [name, s] : r.sequences) {
     char line[160];
-    std::snprintf(line, sizeof line, "%-9s %6zu %13llu  %s        %s\n", name.c_str(), s.scans,
+    std::snprintf(line, sizeof line, "%-9s %6zu %13llu  %s        %s", name.c_str(), s.scans,
                   static_cast<unsigned long long>(s.voxels), percent(s.matrix.geometry_iou()).c_str(),
                   percent(s.matrix.miou(ontology.evaluated_ids())).c_str());
-    out << line;
+    out << line << miou_classes_note(s.matrix, ontology) << '\n';
   }
   out << "\noverall: " << format_eval_table(r.overall, ontology) << causes;
   return out.str();

@@ -2,6 +2,7 @@
 // folder of generated grids against the synthetic truth.
 #include <QtTest/QtTest>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include "core/common/progress.h"
@@ -67,6 +68,31 @@ class TestMetrics : public QObject {
     ConfusionMatrix ignored;
     ignored.add(t, p);
     QCOMPARE(ignored.total(), uint64_t(1));  // the ignored voxel is dropped
+  }
+
+  // The mIoU is a NaN-mean over the evaluated classes present in the truth or
+  // the prediction (SPEC section 5 does not say): a class in neither leaves
+  // the mean, and the table and JSON say over how many it was taken.
+  void a_miou_over_fewer_classes_says_over_how_many() {
+    ConfusionMatrix m;
+    m.add(1, 1, 8);
+    m.add(2, 2, 4);
+    m.add(2, 1, 4);  // tree called grass
+    m.add(0, 0, 80);
+    const std::vector<uint8_t> evaluated = ontology().evaluated_ids();
+    QCOMPARE(evaluated.size(), size_t(7));
+    QCOMPARE(m.miou_class_count(evaluated), size_t(2));
+    QVERIFY(std::abs(m.miou(evaluated) - (8.0 / 12 + 4.0 / 8) / 2) < 1e-12);  // not over 7
+    m.add(0, 6, 1);                                                              // a barrier predicted, none true: IoU 0, counted
+    QCOMPARE(m.miou_class_count(evaluated), size_t(3));
+    EvalResult r;
+    r.matrix = m;
+    const std::string table = format_eval_table(r, ontology());
+    QVERIFY2(table.find("(over 3 of the 7 evaluated classes)") != std::string::npos, table.c_str());
+    QCOMPARE(nlohmann::json::parse(eval_json(r, ontology())).at("miou_classes").get<size_t>(), size_t(3));
+    for (uint8_t c : evaluated) r.matrix.add(c, c, 1);
+    QVERIFY(format_eval_table(r, ontology()).find("evaluated classes") == std::string::npos);  // all there: no note
+    QCOMPARE(nlohmann::json::parse(eval_json(r, ontology())).at("miou_classes").get<size_t>(), size_t(7));
   }
 
   // eval reads and counts scans several at a time (issue 16): its sums equal
