@@ -268,8 +268,8 @@ void add_generate(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--occupy-points", o->occupy_points, "also occupy the voxels holding a window point: none (the paper), non_ground or all (default all)")
       ->check(CLI::IsMember({"none", "non_ground", "all"}));
   cmd->add_option("--unlabelled-points", o->unlabelled_points,
-                  "returns of an ignore class (void, sky): geometry (meshes only, the vote skips them), drop (left out), "
-                  "vote (meshes and vote; a voxel ignore wins is written 255)")
+                  "returns of an ignore class (void, sky): drop (left out; the default), geometry (meshes only, the vote skips "
+                  "them), vote (meshes and vote; a voxel ignore wins is written 255)")
       ->check(CLI::IsMember({"geometry", "drop", "vote"}));
   cmd->add_option("--normals", o->normals, "normal estimation: knn (the window's nearest points) or range_image (each scan's beam and column neighbours; default knn)")
       ->check(CLI::IsMember({"knn", "range_image"}));

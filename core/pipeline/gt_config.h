@@ -88,12 +88,20 @@ struct GtConfig {
   // pipeline.md); `none` is the paper's pipeline. (In the JSON when not none.)
   std::string occupy_points = "all";
   // Returns of a class the ontology maps to ignore (void, sky: what a
-  // labeller left unlabelled). geometry: kept for the meshes and
-  // occupy_points, left out of the vote, so their voxels take the nearest
-  // labelled class however far; drop: left out of everything; vote: kept
-  // for geometry and voting as ignore, a voxel whose vote ignore wins is
-  // written 255. (In the JSON when not geometry.)
-  std::string unlabelled_points = "geometry";
+  // labeller left unlabelled). drop: left out of everything; geometry (the
+  // pipeline before issue 35): kept for the meshes and occupy_points, left
+  // out of the vote, so their voxels take the nearest labelled class however
+  // far; vote: kept for geometry and voting as ignore, a voxel whose vote
+  // ignore wins is written 255. On three worlds with 19 % of their returns
+  // void (synth --void-share), drop scored +0.9 geometry IoU over geometry
+  // (94.46 vs 93.53, all voxels; 96.32 vs 95.60 observed) at the same mIoU
+  // (81.08 vs 81.05) in two thirds of the time: void points are not ground
+  // classes, so on the ground they went into the fine non-ground mesh. vote
+  // wrote 255 on 73 % of the occupied voxels: the void points, thinned as
+  // non-ground (0.04 m), outnumber the ground's (0.10 m) wherever the ground
+  // is void (docs/ground-truth-pipeline.md, "Unlabelled returns").
+  // (In the JSON when not geometry.)
+  std::string unlabelled_points = "drop";
   std::string trim = "both";              // distance | density | both | none
   double trim_distance_ground = 0.30, trim_distance_non_ground = 0.15;
   double trim_density_quantile = 0.10;
@@ -120,8 +128,9 @@ struct GtConfig {
 
   // The defaults before resolution by size (issue 14): the paper's depths
   // 8 / 10, one non-ground mesh, one density quantile; the rest as the
-  // defaults. Its hash is that of the defaults of then (resources/configs/
-  // generate-paper-depths.yaml writes it out).
+  // defaults of today (resources/configs/generate-paper-depths.yaml writes
+  // it out). Its hash is no longer that of the defaults of then: the
+  // pipeline's version and later keys went into the hash.
   static GtConfig paper_depths();
   // A depth asked for is the depth used: each sets its mesh's cell to 0
   // (the non-ground depth the own meshes' cell too), the config file's and

@@ -22,6 +22,7 @@ tile_non_ground: 0          # > 0: tile the non-ground mesh alone, tiles of this
 tile_margin: 3.0            # each tile also takes its neighbours' points this far around it (m)
 own_mesh_classes: [tree]    # raw non-ground classes reconstructed as a Poisson mesh of their own
 occupy_points: all          # none (the paper) | non_ground | all: voxels holding a window point are occupied besides the mesh's
+unlabelled_points: drop     # returns of an ignore class (void, sky): drop | geometry (meshes only, not the vote) | vote (255 where they win)
 trim: both                  # distance | density | both | none (both scored best against the truth)
 trim_distance_ground: 0.30  # drop faces whose centroid is farther than this from every input point (m)
 trim_distance_non_ground: 0.15

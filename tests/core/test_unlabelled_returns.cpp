@@ -114,12 +114,14 @@ class TestUnlabelledReturns : public QObject {
     const std::vector<LidarPoint> records = {{5, 0, -1, 0.01f}, {6, 1, -1, 0.01f}, {-7, 2, 0, 0.01f}, {-8, 2, 3, 0.01f}};
     writer.write_scan(0, records, {3, 0, 19, 7});  // grass, void, bush, sky
     writer.write_poses({Eigen::Isometry3d::Identity()});
-    GtConfig c;
+    GtConfig c;  // the default drops them: it scored best (docs/ground-truth-pipeline.md)
     c.grid = GridSpec::from_range({-10, -10, -3, 10, 10, 4}, 0.2);
     const Sequence seq = Sequence::open(root);
+    const AggregatedCloud dropped = aggregate_window(seq, 0, 1, c, quiet_);
+    QCOMPARE(dropped.labels, (std::vector<uint16_t>{3, 19}));
+    QCOMPARE(dropped.unlabelled_points, size_t(2));  // counted all the same
+    c.unlabelled_points = "geometry";
     QCOMPARE(aggregate_window(seq, 0, 1, c, quiet_).labels, (std::vector<uint16_t>{3, 0, 19, 7}));
-    c.unlabelled_points = "drop";
-    QCOMPARE(aggregate_window(seq, 0, 1, c, quiet_).labels, (std::vector<uint16_t>{3, 19}));
     c.unlabelled_points = "ignore";
     try {
       c.check();
