@@ -29,28 +29,16 @@
 #include "core/synth/synth_sequence.h"
 #include "core/rellis/layout.h"
 #include <nlohmann/json.hpp>
+#include "tests/support/cloud_along_x.h"
 #include "tests/support/test_support.h"
 
 using namespace wildocc;
+using test::cloud_along_x;
 namespace fs = std::filesystem;
 
 namespace {
 GridSpec small_grid() { return GridSpec::from_range({-2, -2, -1, 2, 2, 1}, 0.2); }
 
-// Labelled points at (x, 0.1, 0.1), all seen from one scan at the origin.
-AggregatedCloud cloud_along_x(std::initializer_list<std::pair<float, uint16_t>> points) {
-  AggregatedCloud cloud;
-  cloud.first_scan = 0;
-  cloud.last_scan = 1;
-  cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
-  for (const auto& [x, raw] : points) {
-    cloud.points.emplace_back(x, 0.1f, 0.1f);
-    cloud.labels.push_back(raw);
-    cloud.scan.push_back(0);
-    cloud.ground.push_back(0);
-  }
-  return cloud;
-}
 
 double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
   size_t both = 0, either = 0;

@@ -16,9 +16,11 @@
 #include "core/rellis/sequence.h"
 #include "core/rellis/sequence_writer.h"
 #include "core/synth/synth_sequence.h"
+#include "tests/support/cloud_along_x.h"
 #include "tests/support/test_support.h"
 
 using namespace wildocc;
+using test::cloud_along_x;
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,20 +34,6 @@ synth::SynthConfig plot(double void_share) {
   return c;
 }
 
-// Labelled points at (x, 0.1, 0.1), all seen from one scan at the origin.
-AggregatedCloud cloud_along_x(std::initializer_list<std::pair<float, uint16_t>> points) {
-  AggregatedCloud cloud;
-  cloud.first_scan = 0;
-  cloud.last_scan = 1;
-  cloud.sensor_origin_of_scan = {Eigen::Vector3f::Zero()};
-  for (const auto& [x, raw] : points) {
-    cloud.points.emplace_back(x, 0.1f, 0.1f);
-    cloud.labels.push_back(raw);
-    cloud.scan.push_back(0);
-    cloud.ground.push_back(0);
-  }
-  return cloud;
-}
 }  // namespace
 
 class TestUnlabelledReturns : public QObject {
