@@ -96,23 +96,34 @@ void PointTileIndex::mark_voxels(const Eigen::Isometry3d& ego_from_world, const 
   });
 }
 
+namespace {
+// Whether the triangle's projections p0..p2 on axis u miss the box's [-r, r]
+// (the box centred at 0). The box is half-open, so touching it is a miss
+// where the touched side is an upper boundary of the box: at +r when u has a
+// positive component, at -r when it has a negative one (SAT on the boxes
+// [c - h, c + h - e] as e -> 0).
+bool separated_on(const Eigen::Vector3d& u, double r, double p0, double p1, double p2) {
+  const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
+  const bool up = (u.array() > 0).any(), down = (u.array() < 0).any();
+  return lo > r || hi < -r || (up && lo >= r) || (down && hi <= -r);
+}
+}  // namespace
+
 bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& h, const Eigen::Vector3d& a_in,
                            const Eigen::Vector3d& b_in, const Eigen::Vector3d& c_in) {
   const Eigen::Vector3d v[3] = {a_in - centre, b_in - centre, c_in - centre};
-  for (int axis = 0; axis < 3; ++axis) {  // box normals
-    const double lo = std::min({v[0][axis], v[1][axis], v[2][axis]}), hi = std::max({v[0][axis], v[1][axis], v[2][axis]});
-    if (lo > h[axis] || hi < -h[axis]) return false;
-  }
+  const auto separated = [&](const Eigen::Vector3d& u) {
+    return separated_on(u, h.dot(u.cwiseAbs()), u.dot(v[0]), u.dot(v[1]), u.dot(v[2]));
+  };
+  for (int axis = 0; axis < 3; ++axis)  // box normals
+    if (separated(Eigen::Vector3d::Unit(axis))) return false;
   const Eigen::Vector3d e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
-  const Eigen::Vector3d normal = e[0].cross(e[1]);  // triangle normal
-  if (std::abs(normal.dot(v[0])) > h.dot(normal.cwiseAbs())) return false;
-  for (const auto& edge : e)  // edge × box axis
+  if (separated(e[0].cross(e[1]))) return false;  // triangle normal
+  for (const auto& edge : e)                      // edge × box axis
     for (int axis = 0; axis < 3; ++axis) {
       const Eigen::Vector3d sep = Eigen::Vector3d::Unit(axis).cross(edge);
       if (sep.squaredNorm() < 1e-18) continue;
-      const double p0 = sep.dot(v[0]), p1 = sep.dot(v[1]), p2 = sep.dot(v[2]);
-      const double r = h.dot(sep.cwiseAbs());
-      if (std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r) return false;
+      if (separated(sep)) return false;
     }
   return true;
 }
@@ -136,7 +147,6 @@ void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_wor
   const auto [lo, hi] = grid_footprint(ego_from_world, g);
   const std::vector<uint32_t> faces = index.faces_in(lo, hi);
   const TriangleMesh& mesh = index.mesh();
-  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.voxel_size);
   tbb::parallel_for(size_t{0}, faces.size(), [&](size_t n) {
     const auto& face = mesh.faces[faces[n]];
     const Eigen::Vector3d a = ego_from_world * vertex(mesh, face[0]), b = ego_from_world * vertex(mesh, face[1]),
@@ -146,27 +156,35 @@ void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_wor
         if (auto v = g.voxel_of(*p)) mark(occupied, g.linear_index((*v)[0], (*v)[1], (*v)[2]));
       return;
     }
-    const Eigen::Vector3d lo3 = a.cwiseMin(b).cwiseMin(c), hi3 = a.cwiseMax(b).cwiseMax(c);
+    // In voxel units from the grid's corner, computed as GridSpec::voxel_of
+    // computes them: voxel (i, j, k) is then [i, i+1) × [j, j+1) × [k, k+1)
+    // with exact bounds, and a face on a boundary goes where a point there goes.
+    const Eigen::Vector3d qa = (a - g.min) / g.voxel_size, qb = (b - g.min) / g.voxel_size,
+                          qc = (c - g.min) / g.voxel_size;
+    const Eigen::Vector3d lowest = qa.cwiseMin(qb).cwiseMin(qc).array().floor(),
+                          highest = qa.cwiseMax(qb).cwiseMax(qc).array().floor();
+    // Outside the grid; compared as doubles, so a far face never overflows an int.
+    for (int axis = 0; axis < 3; ++axis)
+      if (!(highest[axis] >= 0 && lowest[axis] < g.dims[static_cast<size_t>(axis)])) return;
+    // Every corner in one voxel: the face is inside it. Most faces of a fine
+    // mesh are smaller than a voxel, and this skips their 13-axis test.
+    if (lowest == highest) {
+      const Eigen::Vector3i v = lowest.cast<int>();
+      mark(occupied, g.linear_index(v[0], v[1], v[2]));
+      return;
+    }
     VoxelIndex first, last;
     for (int axis = 0; axis < 3; ++axis) {
       const auto s = static_cast<size_t>(axis);
-      first[s] = std::max(0, static_cast<int>(std::floor((lo3[axis] - g.min[axis]) / g.voxel_size)));
-      last[s] = std::min(g.dims[s] - 1, static_cast<int>(std::floor((hi3[axis] - g.min[axis]) / g.voxel_size)));
-      if (first[s] > last[s]) return;
+      first[s] = static_cast<int>(std::max(lowest[axis], 0.0));
+      last[s] = static_cast<int>(std::min(highest[axis], static_cast<double>(g.dims[s] - 1)));
     }
-    // A face inside one voxel's bounds overlaps it: most faces of a fine mesh
-    // are smaller than a voxel, and this skips their 13-axis test.
-    if (first == last) {
-      const Eigen::Vector3d c = g.center(first[0], first[1], first[2]);
-      if (((lo3 - c).array() >= -half.array()).all() && ((hi3 - c).array() <= half.array()).all()) {
-        mark(occupied, g.linear_index(first[0], first[1], first[2]));
-        return;
-      }
-    }
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5);
     for (int i = first[0]; i <= last[0]; ++i)
       for (int j = first[1]; j <= last[1]; ++j)
         for (int k = first[2]; k <= last[2]; ++k)
-          if (triangle_overlaps_box(g.center(i, j, k), half, a, b, c)) mark(occupied, g.linear_index(i, j, k));
+          if (triangle_overlaps_box(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), half, qa, qb, qc))
+            mark(occupied, g.linear_index(i, j, k));
   });
 }
 

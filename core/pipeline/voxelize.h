@@ -47,13 +47,18 @@ class PointTileIndex {
   std::vector<size_t> tile_begin_;       // nx·ny + 1 offsets into points_
 };
 
-// Exact overlap of a triangle with an axis-aligned box (separating axes:
-// box normals, triangle normal, 9 edge cross products).
+// Exact overlap of a triangle with the half-open axis-aligned box
+// [centre - half, centre + half) (separating axes: box normals, triangle
+// normal, 9 edge cross products). A triangle that only touches the box's
+// upper faces, edges or corners misses it: those points are the next
+// voxel's (SPEC §2), as GridSpec::voxel_of says for a point.
 bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, const Eigen::Vector3d& a,
                            const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 // Sets occupied[v] = 1 for every voxel the mesh touches (faces) or holds a
 // vertex of (vertices). `ego_from_world` maps the mesh into the grid's frame.
+// Faces are tested in voxel units, (p - min) / s as voxel_of computes them,
+// so a face lying in a boundary plane marks the voxels its points are in.
 void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_world, const GridSpec& grid,
                    VoxelizeMode mode, std::vector<uint8_t>& occupied);
 
