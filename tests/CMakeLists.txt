@@ -27,6 +27,7 @@ endfunction()
 
 wildocc_add_test(test_ontology core/test_ontology.cpp)
 wildocc_add_test(test_rellis_io core/test_rellis_io.cpp)
+wildocc_add_test(test_kitti_tr core/test_kitti_tr.cpp)
 wildocc_add_test(test_occupancy_formats core/test_occupancy_formats.cpp)
 # test_cloud_io reads what PCL's own writers make in every encoding (ASCII,
 # binary, LZF-compressed PCD), so it links PCL's io module.

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -129,6 +130,26 @@ std::map<std::string, std::array<double, 12>> read_kitti_calib(const fs::path& f
     calib[line.substr(0, colon)] = m;
   }
   return calib;
+}
+
+void check_kitti_tr_is_identity(const std::map<std::string, std::array<double, 12>>& calib, const fs::path& file) {
+  const auto tr = calib.find("Tr");
+  if (tr == calib.end()) return;
+  const std::array<double, 12> identity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  double largest = 0;
+  bool is_identity = true;
+  for (size_t n = 0; n < identity.size(); ++n) {
+    const double off = std::abs(tr->second[n] - identity[n]);
+    is_identity = is_identity && off <= 1e-6;  // false for a NaN too
+    largest = std::max(largest, off);
+  }
+  if (is_identity) return;
+  std::ostringstream off;
+  off << std::setprecision(6) << largest;
+  throw DataError(file, "Tr is not identity (an entry is " + off.str() +
+                            " off): poses.txt is read as os1 → world, as RELLIS-3D gives it with Tr identity, and "
+                            "Tr is not applied; a KITTI Tr (Velodyne → camera 0, the poses camera 0's) needs the "
+                            "poses written as scan → world (pose · Tr) and Tr as identity");
 }
 
 void write_camera_info(const fs::path& camera_info, const fs::path& distortion_file, const CameraModel& camera) {

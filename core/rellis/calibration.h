@@ -60,6 +60,15 @@ CameraModel read_camera_info(const std::filesystem::path& camera_info,
                              const std::optional<std::filesystem::path>& distortion_file);
 Eigen::Isometry3d read_transform_yaml(const std::filesystem::path& file, const std::string& key);
 std::map<std::string, std::array<double, 12>> read_kitti_calib(const std::filesystem::path& file);
+// Throws DataError(file, …) unless calib.txt's Tr (read from `file`) is
+// absent or identity, each entry within 1e-6. Refused, not applied: poses.txt
+// is read as os1 → world, as RELLIS-3D gives it (its Tr is identity). In KITTI,
+// Tr is Velodyne → camera 0 and the poses are camera 0's, so a scan's pose
+// would be pose · Tr; but the frames every other setting names (sensor_to_ego,
+// transforms.yaml, the beam order) are os1's, so such a sequence would be
+// wrong elsewhere even with its poses composed.
+void check_kitti_tr_is_identity(const std::map<std::string, std::array<double, 12>>& calib,
+                                const std::filesystem::path& file);
 
 // An empty `distortion_file` writes none (the release has none).
 void write_camera_info(const std::filesystem::path& camera_info, const std::filesystem::path& distortion_file,

@@ -199,7 +199,8 @@ void Sequence::read_calibration() {
     calibration_.camera_to_lidar = *t;
     calibration_.has_camera_transform = true;
   }
-  // Nothing in WildOcc reads the Velodyne scans, nor calib.txt (identity in the release).
+  // Nothing in WildOcc reads the Velodyne scans; calib.txt only for its Tr,
+  // which must be identity (check_kitti_tr_is_identity says why).
   if (const auto t = find_calibration<Eigen::Isometry3d>(
           layout::kVelodyneTransform, "velodyne_to_lidar", "",
           [](const fs::path& f) { return read_transform_yaml(f, layout::kVelodyneTransformKey); }, same_transform)) {
@@ -209,8 +210,10 @@ void Sequence::read_calibration() {
   using Kitti = std::map<std::string, std::array<double, 12>>;
   if (const auto k = find_calibration<Kitti>(
           layout::kKittiCalib, "kitti_calib", "", [](const fs::path& f) { return read_kitti_calib(f); },
-          [](const Kitti& a, const Kitti& b) { return a == b; }))
+          [](const Kitti& a, const Kitti& b) { return a == b; })) {
     calibration_.kitti = *k;
+    check_kitti_tr_is_identity(calibration_.kitti, calibration_.sources["kitti_calib"]);
+  }
 }
 
 std::optional<size_t> Sequence::index_of_frame(uint32_t frame) const {

@@ -27,8 +27,9 @@ struct SequenceOpenOptions {
 class Sequence {
  public:
   // Throws DataError for a missing folder or scans folder, an unreadable or
-  // malformed poses.txt, a pose count different from the scan count, or a
-  // malformed calibration file. Labels, images and calibration are optional.
+  // malformed poses.txt, a pose count different from the scan count, a
+  // malformed calibration file, or a calib.txt whose Tr is not identity
+  // (check_kitti_tr_is_identity). Labels, images and calibration are optional.
   static Sequence open(const std::filesystem::path& root, const Ontology& ontology,
                        const SequenceOpenOptions& options = {});
   static Sequence open(const std::filesystem::path& root);  // default ontology
