@@ -47,6 +47,7 @@ wildocc_add_test(test_window_blocks core/test_window_blocks.cpp)
 wildocc_add_test(test_unlabelled_returns core/test_unlabelled_returns.cpp)
 wildocc_add_test(test_voxel_traversal core/test_voxel_traversal.cpp)
 wildocc_add_test(test_mesh_pieces core/test_mesh_pieces.cpp)
+wildocc_add_test(test_tile_seams core/test_tile_seams.cpp)
 wildocc_add_test(test_sharding core/test_sharding.cpp)
 add_dependencies(test_sharding wildocc)  # its concurrent parts are `wildocc generate --shard` processes
 wildocc_add_test(test_config_hash core/test_config_hash.cpp)

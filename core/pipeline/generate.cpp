@@ -166,7 +166,8 @@ TriangleMesh reconstruct_window(const AggregatedCloud& cloud, const std::vector<
     if (c.min_piece_faces > 1) {
       const auto t = std::chrono::steady_clock::now();
       size_t pieces = 0;
-      r.mesh = without_small_pieces(r.mesh, static_cast<size_t>(c.min_piece_faces), &pieces);
+      r.mesh = without_small_pieces(r.mesh, static_cast<size_t>(c.min_piece_faces), &pieces, nullptr,
+                                    r.seam_links);
       report.pieces_dropped[name] = pieces;
       report.seconds["pieces"] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     }

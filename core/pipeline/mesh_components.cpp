@@ -83,6 +83,22 @@ MeshPieces ranked_pieces(const std::vector<uint32_t>& piece_in_face_order, size_
   return result;
 }
 
+// Joins, for each link, the pieces of a face using each of its vertices.
+void join_links(const TriangleMesh& mesh, const VertexLinks& links, std::vector<uint32_t>& parent) {
+  if (links.empty()) return;
+  constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> face_of(mesh.vertices.size(), kNone);
+  for (uint32_t f = 0; f < mesh.faces.size(); ++f)
+    for (uint32_t v : mesh.faces[f])
+      if (face_of[v] == kNone) face_of[v] = f;
+  for (const auto& [a, b] : links) {
+    if (a >= face_of.size() || b >= face_of.size())
+      throw Error("vertex link " + std::to_string(a) + "-" + std::to_string(b) + " outside the mesh's " +
+                  std::to_string(face_of.size()) + " vertices");
+    if (face_of[a] != kNone && face_of[b] != kNone) join(parent, face_of[a], face_of[b]);
+  }
+}
+
 }  // namespace
 
 // Our own pass, not CGAL's connected_components: CGAL needs a halfedge mesh,
@@ -91,7 +107,7 @@ MeshPieces ranked_pieces(const std::vector<uint32_t>& piece_in_face_order, size_
 // 101's 400-scan window that took 2.8 s (orient) + 0.8 s (build) + 0.05 s
 // (components); sorting the edges here takes about 0.1 s, and gives the same
 // pieces (test_mesh_pieces compares the two on a generated mesh).
-MeshPieces mesh_pieces(const TriangleMesh& mesh) {
+MeshPieces mesh_pieces(const TriangleMesh& mesh, const VertexLinks& links) {
   if (mesh.faces.empty()) return {};
   check_vertex_indices(mesh);
   if (mesh.faces.size() > std::numeric_limits<uint32_t>::max()) throw Error("mesh has too many faces to split into pieces");
@@ -110,6 +126,7 @@ MeshPieces mesh_pieces(const TriangleMesh& mesh) {
   std::iota(parent.begin(), parent.end(), 0u);
   for (size_t i = 1; i < edges.size(); ++i)
     if (edges[i].first == edges[i - 1].first) join(parent, edges[i - 1].second, edges[i].second);
+  join_links(mesh, links, parent);
   std::vector<uint32_t> piece(mesh.faces.size());
   std::vector<uint32_t> piece_of_root(mesh.faces.size(), std::numeric_limits<uint32_t>::max());
   uint32_t count = 0;
@@ -132,11 +149,12 @@ MeshPieces mesh_pieces_by_cgal(const TriangleMesh& mesh) {
   return ranked_pieces(piece, count);
 }
 
-TriangleMesh without_small_pieces(const TriangleMesh& mesh, size_t min_faces, size_t* removed_pieces, size_t* removed_faces) {
+TriangleMesh without_small_pieces(const TriangleMesh& mesh, size_t min_faces, size_t* removed_pieces,
+                                  size_t* removed_faces, const VertexLinks& links) {
   if (removed_pieces) *removed_pieces = 0;
   if (removed_faces) *removed_faces = 0;
   if (min_faces <= 1 || mesh.faces.empty()) return mesh;
-  const MeshPieces pieces = mesh_pieces(mesh);
+  const MeshPieces pieces = mesh_pieces(mesh, links);
   TriangleMesh out;
   std::vector<int64_t> remap(mesh.vertices.size(), -1);
   std::vector<uint8_t> used(mesh.vertices.size(), 0);

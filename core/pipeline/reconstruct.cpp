@@ -14,6 +14,7 @@
 #include <fstream>
 #include <functional>
 #include <numeric>
+#include <unordered_map>
 #include <cstdio>
 
 #include "core/common/error.h"
@@ -230,6 +231,100 @@ std::vector<Tile> cut_into_tiles(const std::vector<Eigen::Vector3f>& points, dou
   return tiles;
 }
 
+// The vertices on an edge that only one face uses.
+std::vector<uint32_t> open_edge_vertices(const TriangleMesh& m) {
+  std::vector<uint64_t> edges;
+  edges.reserve(3 * m.faces.size());
+  for (const auto& f : m.faces)
+    for (size_t e = 0; e < 3; ++e) {
+      const uint32_t a = f[e], b = f[(e + 1) % 3];
+      if (a != b) edges.push_back((uint64_t{std::min(a, b)} << 32) | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<uint32_t> open;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j == i + 1)
+      open.insert(open.end(), {static_cast<uint32_t>(edges[i] >> 32), static_cast<uint32_t>(edges[i])});
+    i = j;
+  }
+  std::sort(open.begin(), open.end());
+  open.erase(std::unique(open.begin(), open.end()), open.end());
+  return open;
+}
+
+// One tile's mesh in the assembled one: its vertices from `first`, its
+// open-edge vertices (assembled numbering), its finest cell.
+struct TilePart {
+  uint32_t first = 0;
+  std::vector<uint32_t> open;
+  double cell = 0;
+};
+
+// The tiles' open-edge vertices hashed by cubes of side `side` (the largest
+// reach), to find each one's nearest of another tile.
+class OpenEdgeHash {
+ public:
+  OpenEdgeHash(const TriangleMesh& mesh, const std::vector<TilePart>& parts, double side)
+      : mesh_(mesh), parts_(parts), side_(side) {
+    for (uint32_t n = 0; n < parts.size(); ++n)
+      for (uint32_t v : parts[n].open) cubes_[key(cube_of(at(v)))].emplace_back(v, n);
+  }
+
+  // The nearest open-edge vertex of another tile than `part` within
+  // kSeamReach cells of the finer of the two tiles (ties: the lower index);
+  // `v` itself when there is none.
+  uint32_t nearest_across(uint32_t v, uint32_t part) const {
+    const Eigen::Vector3d p = at(v);
+    const Eigen::Vector3i c = cube_of(p);
+    double best = HUGE_VAL;
+    uint32_t nearest = v;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto found = cubes_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (found == cubes_.end()) continue;
+          for (const auto& [w, m] : found->second) {
+            const double d = (at(w) - p).norm();
+            if (m == part || d > kSeamReach * std::min(parts_[part].cell, parts_[m].cell)) continue;
+            if (d < best || (d == best && w < nearest)) best = d, nearest = w;
+          }
+        }
+    return nearest;
+  }
+
+ private:
+  Eigen::Vector3d at(uint32_t v) const {
+    return Eigen::Vector3d(mesh_.vertices[v][0], mesh_.vertices[v][1], mesh_.vertices[v][2]);
+  }
+  Eigen::Vector3i cube_of(const Eigen::Vector3d& p) const { return (p / side_).array().floor().cast<int>(); }
+  // 21 bits an axis: cubes 2^21 apart share a key, kilometres away at any reach used.
+  static uint64_t key(const Eigen::Vector3i& c) {
+    const auto bits = [](int x) { return static_cast<uint64_t>(static_cast<uint32_t>(x) & 0x1fffff); };
+    return bits(c.x()) << 42 | bits(c.y()) << 21 | bits(c.z());
+  }
+
+  const TriangleMesh& mesh_;
+  const std::vector<TilePart>& parts_;
+  double side_;
+  std::unordered_map<uint64_t, std::vector<std::pair<uint32_t, uint32_t>>> cubes_;  // (vertex, part)
+};
+
+// SurfaceResult::seam_links of the assembled `mesh`: each open-edge vertex
+// linked to its nearest of another tile.
+VertexLinks seam_links(const TriangleMesh& mesh, const std::vector<TilePart>& parts) {
+  double largest = 0;
+  for (const TilePart& p : parts) largest = std::max(largest, kSeamReach * p.cell);
+  if (parts.size() < 2 || !(largest > 0)) return {};
+  const OpenEdgeHash hash(mesh, parts, largest);
+  VertexLinks links;
+  for (uint32_t n = 0; n < parts.size(); ++n)
+    for (uint32_t v : parts[n].open)
+      if (const uint32_t w = hash.nearest_across(v, n); w != v) links.push_back({v, w});
+  return links;
+}
+
 void append_mesh(TriangleMesh& into, const TriangleMesh& part) {
   const auto offset = static_cast<uint32_t>(into.vertices.size());
   into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
@@ -359,6 +454,7 @@ SurfaceResult assemble(const SurfaceJob& job, const PreparedJob& p, std::vector<
   result.input_points = job.points.size();
   result.seconds_normals = p.seconds_normals;
   result.tiles = 0;
+  std::vector<TilePart> parts;
   for (size_t n = 0; n < p.tiles.size(); ++n) {
     const Tile& tile = p.tiles[n];
     if (p.tile_points[n].size() < kFewestSurfacePoints) {
@@ -369,6 +465,10 @@ SurfaceResult assemble(const SurfaceJob& job, const PreparedJob& p, std::vector<
     const SurfaceResult part = trimmed(solves[next_solve++], p.tile_points[n], p.tile_depth[n], job.settings,
                                        [&tile](const Eigen::Vector3d& q) { return tile.in_core(q); });
     ++result.tiles;
+    TilePart placed{static_cast<uint32_t>(result.mesh.vertices.size()), open_edge_vertices(part.mesh),
+                    part.cell};
+    for (uint32_t& v : placed.open) v += placed.first;
+    parts.push_back(std::move(placed));
     append_mesh(result.mesh, part.mesh);
     result.faces_untrimmed += part.faces_untrimmed;
     if (part.depth > result.depth) {
@@ -379,6 +479,7 @@ SurfaceResult assemble(const SurfaceJob& job, const PreparedJob& p, std::vector<
     result.seconds_trim += part.seconds_trim;
     result.estimated_bytes = std::max(result.estimated_bytes, p.tile_bytes[n]);
   }
+  result.seam_links = seam_links(result.mesh, parts);
   return result;
 }
 
