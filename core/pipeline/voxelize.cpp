@@ -97,41 +97,49 @@ void PointTileIndex::mark_voxels(const Eigen::Isometry3d& ego_from_world, const 
 }
 
 namespace {
-// Whether the projections p0..p2 of the triangle on an axis miss the box's
-// [-r, r] there (the box centred at 0). The box is half-open, so touching it
-// is a miss where the touched side is an upper boundary of the box: at +r
-// when the axis has a positive component (`up`), at -r when it has a
-// negative one (`down`) (SAT on the boxes [c - h, c + h - e] as e -> 0).
-bool separated_on(bool up, bool down, double r, double p0, double p1, double p2) {
-  const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
-  // Bitwise, not short-circuit: the signs are as good as random, and branches on them mispredict.
-  return (lo > r) | (hi < -r) | (up & (lo >= r)) | (down & (hi <= -r));
-}
-
-// The same on the axis u, for the box of half sizes h.
-bool separated_on(const Eigen::Vector3d& u, const Eigen::Vector3d& h, double p0, double p1, double p2) {
-  const bool up = (u.x() > 0) | (u.y() > 0) | (u.z() > 0), down = (u.x() < 0) | (u.y() < 0) | (u.z() < 0);
-  return separated_on(up, down, h.dot(u.cwiseAbs()), p0, p1, p2);
-}
-}  // namespace
-
-bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& h, const Eigen::Vector3d& a_in,
-                           const Eigen::Vector3d& b_in, const Eigen::Vector3d& c_in) {
-  const Eigen::Vector3d v[3] = {a_in - centre, b_in - centre, c_in - centre};
-  for (int axis = 0; axis < 3; ++axis)  // box normals: each points up its axis
-    if (separated_on(true, false, h[axis], v[0][axis], v[1][axis], v[2][axis])) return false;
+// The separating-axis test (box normals, triangle normal, 9 edge × box axis)
+// on v, the triangle's corners relative to the box centre, and the box of
+// half sizes h: closed, or half-open (kHalfOpen). There, touching the box is a
+// miss where the touched side is an upper boundary: at +r when the axis has a
+// positive component, at -r when it has a negative one (SAT on the boxes
+// [c - h, c + h - e] as e -> 0). The closed test sets `touched` when some
+// projection meets the box's exactly: only then can the two differ.
+template <bool kHalfOpen>
+bool overlaps(const Eigen::Vector3d v[3], const Eigen::Vector3d& h, bool& touched) {
+  const auto separated = [&](const Eigen::Vector3d& u, double r, double p0, double p1, double p2) -> bool {
+    const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
+    if constexpr (kHalfOpen) {
+      const bool up = (u.x() > 0) | (u.y() > 0) | (u.z() > 0), down = (u.x() < 0) | (u.y() < 0) | (u.z() < 0);
+      return (lo > r) | (hi < -r) | (up & (lo >= r)) | (down & (hi <= -r));
+    }
+    touched |= (lo == r) | (hi == -r);
+    return lo > r || hi < -r;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    if (separated(Eigen::Vector3d::Unit(axis), h[axis], v[0][axis], v[1][axis], v[2][axis])) return false;
   const Eigen::Vector3d e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
-  // The triangle normal: every corner projects to the same point on it.
+  // Every corner projects to the same point on the triangle normal.
   const Eigen::Vector3d normal = e[0].cross(e[1]);
   const double on_normal = normal.dot(v[0]);
-  if (separated_on(normal, h, on_normal, on_normal, on_normal)) return false;
-  for (const auto& edge : e)  // edge × box axis
+  if (separated(normal, h.dot(normal.cwiseAbs()), on_normal, on_normal, on_normal)) return false;
+  for (const auto& edge : e)
     for (int axis = 0; axis < 3; ++axis) {
       const Eigen::Vector3d sep = Eigen::Vector3d::Unit(axis).cross(edge);
       if (sep.squaredNorm() < 1e-18) continue;
-      if (separated_on(sep, h, sep.dot(v[0]), sep.dot(v[1]), sep.dot(v[2]))) return false;
+      if (separated(sep, h.dot(sep.cwiseAbs()), sep.dot(v[0]), sep.dot(v[1]), sep.dot(v[2]))) return false;
     }
   return true;
+}
+}  // namespace
+
+// The closed test first: exact touches are rare, and it skips the signs.
+bool triangle_overlaps_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& h,
+                           const Eigen::Vector3d& a_in, const Eigen::Vector3d& b_in,
+                           const Eigen::Vector3d& c_in) {
+  const Eigen::Vector3d v[3] = {a_in - centre, b_in - centre, c_in - centre};
+  bool touched = false;
+  if (!overlaps<false>(v, h, touched)) return false;
+  return !touched || overlaps<true>(v, h, touched);
 }
 
 std::pair<Eigen::Vector2d, Eigen::Vector2d> grid_footprint(const Eigen::Isometry3d& ego_from_world, const GridSpec& g) {
