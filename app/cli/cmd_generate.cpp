@@ -27,7 +27,7 @@ struct GenerateOptions {
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single, min_piece_faces;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, cell_own_mesh, tile, tile_margin, tile_non_ground;
-  bool save_intermediate = false, quiet = false, no_overwrite = false;
+  bool save_intermediate = false, quiet = false, no_overwrite = false, no_masks = false;
   std::optional<std::string> shard;
   std::optional<std::filesystem::path> merge;
   bool plan = false;
@@ -62,6 +62,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
   if (o.min_piece_faces) c.min_piece_faces = *o.min_piece_faces;
+  if (o.no_masks) c.masks = false;
   c.save_intermediate = o.save_intermediate;
   return c;
 }
@@ -247,6 +248,8 @@ void add_generate(CLI::App& app, int argc, char** argv) {
       ->check(CLI::IsMember({"knn", "nearest", "in_voxel"}));
   cmd->add_option("--k", o->k, "neighbours in the vote (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--window", o->window, "scans reconstructed at once (default 400)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-masks", o->no_masks,
+                "write no NNNNNN_masks.npz (mask_lidar: the voxels the window's LiDAR rays passed through or ended in)");
   cmd->add_option("--depth-ground", o->depth_ground, "Poisson depth of the coarse ground mesh (the paper: 8; replaces the default --cell-ground)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (the paper: 13, measured: 10; replaces the default --cell-non-ground)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-single", o->depth_single, "Poisson depth in single mode (default 10)")->check(CLI::Range(4, 14));

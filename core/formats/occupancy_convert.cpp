@@ -40,7 +40,7 @@ std::vector<fs::path> inputs_in(const fs::path& dir, OccupancyFormat format) {
     const fs::path& p = entry.path();
     if (format == OccupancyFormat::SemanticKitti) {
       if (p.extension() == ".label" || p.extension() == ".bin") files.insert(fs::path(p).replace_extension());
-    } else if (p.extension() == format_extension(format) && !p.stem().string().ends_with("_vote") &&
+    } else if (p.extension() == format_extension(format) && !p.stem().string().ends_with("_vote") && !p.stem().string().ends_with("_masks") &&
                !p.stem().string().ends_with("_provenance") && !p.stem().string().ends_with(".auto")) {
       files.insert(p);
     }

@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // stem → file of a grid format; SemanticKITTI's four files count once, and
-// the pipeline's *_vote.npz side files are not grids.
+// the pipeline's *_vote.npz and *_masks.npz side files are not grids.
 std::map<std::string, fs::path> grid_files(const fs::path& dir, const std::optional<OccupancyFormat>& format) {
   if (!fs::is_directory(dir)) throw DataError(dir, "folder does not exist");
   std::map<std::string, fs::path> files;
@@ -33,7 +33,7 @@ std::map<std::string, fs::path> grid_files(const fs::path& dir, const std::optio
     const std::string stem = p.stem().string();
     // Side files of generate and of the studio's editing (NNNNNN.auto.npy is
     // the automatic grid a hand-edited NNNNNN.npy replaced).
-    if (!entry.is_regular_file() || stem.ends_with("_vote") || stem.ends_with("_provenance") || stem.ends_with(".auto"))
+    if (!entry.is_regular_file() || stem.ends_with("_vote") || stem.ends_with("_masks") || stem.ends_with("_provenance") || stem.ends_with(".auto"))
       continue;
     const auto guessed = guess_format(p);
     if (!guessed || *guessed == OccupancyFormat::Ply || *guessed == OccupancyFormat::Pcd) continue;

@@ -27,6 +27,7 @@
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate_manifest.h"
+#include "core/pipeline/lidar_masks.h"
 #include "core/pipeline/mesh_components.h"
 #include "core/pipeline/range_normals.h"
 #include "core/pipeline/reconstruct.h"
@@ -58,9 +59,10 @@ std::map<size_t, nlohmann::json> previous_windows(const fs::path& out) {
   return windows;
 }
 
-// The .npy first, then the side file that vouches for it (scan_record.h).
+// The .npy first, then the masks (when asked for), then the side file that
+// vouches for both (scan_record.h).
 void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& vote, const GridSpec& grid,
-                        const std::string& config_hash) {
+                        const std::string& config_hash, const std::vector<uint8_t>* mask_lidar) {
   std::vector<int64_t> rows;
   rows.reserve(vote.voxels.size() * 4);
   for (size_t q = 0; q < vote.voxels.size(); ++q) {
@@ -68,13 +70,27 @@ void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& v
     rows.insert(rows.end(), {i, j, k, vote.labels[q]});
   }
   const std::string grid_bytes = serialize_npy(make_npy("<i8", {vote.voxels.size(), 4}, rows));
+  // A scan rewritten without masks keeps none of a config before (a reader
+  // would take them for this grid's).
+  if (!mask_lidar) fs::remove(masks_path(out, frame));
   write_file_atomically(label_path(out, frame), grid_bytes);
   const std::vector<uint8_t> hash(config_hash.begin(), config_hash.end());
   const std::vector<uint64_t> digest{fnv1a(grid_bytes.data(), grid_bytes.size())};
-  write_npz(vote_side_path(out, frame), {{"confidence", make_npy("<f4", {vote.confidence.size()}, vote.confidence)},
-                                         {"nearest_distance", make_npy("<f4", {vote.nearest_distance.size()}, vote.nearest_distance)},
-                                         {kConfigHashMember, make_npy("|u1", {hash.size()}, hash)},
-                                         {kGridDigestMember, make_npy("<u8", {1}, digest)}});
+  std::map<std::string, NpyArray> side{{"confidence", make_npy("<f4", {vote.confidence.size()}, vote.confidence)},
+                                       {"nearest_distance", make_npy("<f4", {vote.nearest_distance.size()}, vote.nearest_distance)},
+                                       {kConfigHashMember, make_npy("|u1", {hash.size()}, hash)},
+                                       {kGridDigestMember, make_npy("<u8", {1}, digest)}};
+  if (mask_lidar) {
+    const fs::path file = masks_path(out, frame);
+    const std::vector<size_t> shape{static_cast<size_t>(grid.dims[0]), static_cast<size_t>(grid.dims[1]),
+                                    static_cast<size_t>(grid.dims[2])};
+    write_npz(file, {{kMaskLidar, make_npy("|u1", shape, *mask_lidar)}});
+    // The file as it lies on disk (read back from the page cache: write_npz
+    // writes through libzip, and its bytes are what a resume digests).
+    const std::string bytes = read_file(file);
+    side[kMasksDigestMember] = make_npy("<u8", {1}, std::vector<uint64_t>{fnv1a(bytes.data(), bytes.size())});
+  }
+  write_npz(vote_side_path(out, frame), side);
 }
 
 // What each selected scan needs; refuses before any work when `on_change` is
@@ -450,6 +466,14 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     const LabelledPoints labelled(cloud, seq.ontology(), c.unlabelled_points == "vote");
     w.seconds["vote_index"] = since(t);
 
+    // The window's rays, every return of every scan, traversed once (lidar_masks.h).
+    std::unique_ptr<WorldVisibility> visibility;
+    if (c.masks) {
+      t = Clock::now();
+      visibility = window_visibility(seq, first, last, todo, c, progress);
+      w.seconds["masks"] = since(t);  // the per-scan carry-over adds its share below
+    }
+
     progress.begin("grids " + std::to_string(first) + "-" + std::to_string(last - 1), todo.size());
     // Scans are independent given the window's mesh and points: several at a
     // time (each one's voxelize and vote are parallel too, but leave a core
@@ -457,7 +481,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     // Each scan's files depend on that scan alone, whatever the order.
     std::mutex report_mutex;
     size_t voxels = 0, finished = 0;
-    double voxelize_sum = 0, vote_sum = 0, write_sum = 0;  // summed over scans, some at once
+    double voxelize_sum = 0, vote_sum = 0, write_sum = 0, masks_sum = 0;  // summed over scans, some at once
     const auto t_grids = Clock::now();
     tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t n = range.begin(); n != range.end(); ++n) {
@@ -473,9 +497,14 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
         const VoteResult vote = vote_labels(labelled, occupied, world_from_ego, c.grid, c.vote, c.k);
         const double this_vote_seconds = since(t_scan);
         t_scan = Clock::now();
-        write_scan_outputs(out, seq.frame(i), vote, c.grid, hash);
+        std::vector<uint8_t> mask_lidar;
+        if (visibility) mask_lidar = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
+        const double mask_seconds = since(t_scan);
+        t_scan = Clock::now();
+        write_scan_outputs(out, seq.frame(i), vote, c.grid, hash, visibility ? &mask_lidar : nullptr);
         const double write_seconds = since(t_scan);
         const std::lock_guard lock(report_mutex);
+        masks_sum += mask_seconds;
         voxelize_sum += voxelize_seconds;
         vote_sum += this_vote_seconds;
         write_sum += write_seconds;
@@ -488,7 +517,8 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     progress.end();
     // The stages' shares of the loop's wall time, so a window's stages still
     // add up to its wall time.
-    const double grids_wall = since(t_grids), summed = std::max(voxelize_sum + vote_sum + write_sum, 1e-12);
+    const double grids_wall = since(t_grids), summed = std::max(voxelize_sum + vote_sum + write_sum + masks_sum, 1e-12);
+    if (visibility) w.seconds["masks"] += grids_wall * masks_sum / summed;
     w.seconds["voxelize"] = grids_wall * voxelize_sum / summed;
     w.seconds["vote"] = grids_wall * vote_sum / summed;
     w.seconds["write"] = grids_wall * write_sum / summed;

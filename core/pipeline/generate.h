@@ -2,11 +2,12 @@
 // `wildocc generate`: the ground-truth pipeline over a sequence, one world-
 // frame reconstruction per window, every scan's grid derived from it.
 //   OUT/NNNNNN.npy         WildOcc rows [i, j, k, label] (SPEC §3)
+//   OUT/NNNNNN_masks.npz   mask_lidar: the voxels the window's LiDAR rays saw (lidar_masks.h; --no-masks: none)
 //   OUT/NNNNNN_vote.npz    per row: confidence (winning votes / k), nearest_distance (m)
 //   OUT/grid.yaml, OUT/manifest.json (config, version, hash, per-window stage timings)
 //   OUT/intermediate/window_FFFFFF/  aggregated.ply and the meshes (--save-intermediate)
 // Resumable: a scan whose own side file records this config's hash (and the
-// digest of its .npy, scan_record.h) is skipped, and a window with nothing
+// digests of its .npy and masks file, scan_record.h) is skipped, and a window with nothing
 // left to do is not reconstructed. A scan of another config is rewritten, or,
 // with OnConfigChange::Refuse, the run stops before any work. The manifest
 // lists every window written so far with the config hash that wrote it.

@@ -81,6 +81,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     if (y["voxelize"]) c.voxelize = y["voxelize"].as<std::string>() == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
     if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
     get("k", c.k);
+    get("masks", c.masks);
     get("memory_cap_gb", c.memory_cap_gb);
     if (y["grid"]) c.grid = GridSpec::from_yaml_file(file);
     c.check();
@@ -177,6 +178,7 @@ std::string GtConfig::to_json() const {
   if (tile > 0) j["tile"] = tile;
   if (tile_non_ground > 0) j["tile_non_ground"] = tile_non_ground;
   if (tile > 0 || tile_non_ground > 0) j["tile_margin"] = tile_margin;
+  if (masks) j["masks"] = std::vector<std::string>{"mask_lidar"};
   return j.dump(2);
 }
 

@@ -122,6 +122,14 @@ struct GtConfig {
   VoxelizeMode voxelize = VoxelizeMode::Faces;
   VoteMode vote = VoteMode::Knn;
   int k = 15;
+  // Per scan, NNNNNN_masks.npz beside the labels: mask_lidar, the voxels
+  // some LiDAR ray of the window passed through or ended in (docs/
+  // conventions.md, "Visibility masks"). In the JSON only when on, as the
+  // list of the arrays the file holds: a run without masks writes what runs
+  // wrote before there were any, under the same hash, and a run with them
+  // has another hash, so the scans of one never pass for the other's on a
+  // resume (--no-masks on the command line).
+  bool masks = true;
   double memory_cap_gb = 0;               // 0: 70 % of the memory available at start
   bool save_intermediate = false;
   GridSpec grid;

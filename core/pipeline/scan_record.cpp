@@ -7,6 +7,10 @@
 namespace wildocc {
 namespace fs = std::filesystem;
 
+fs::path masks_file_of(const fs::path& grid_file) {
+  return grid_file.parent_path() / (grid_file.stem().string() + "_masks.npz");
+}
+
 ScanRecord read_scan_record(const fs::path& grid_file, const fs::path& side_file, const std::string& config_hash) {
   ScanRecord record;
   std::error_code ec;
@@ -24,6 +28,14 @@ ScanRecord read_scan_record(const fs::path& grid_file, const fs::path& side_file
     }
     const std::string grid = read_file(grid_file);
     if (fnv1a(grid.data(), grid.size()) != *digest->second.as<uint64_t>()) return record;  // interrupted pair
+    // Masks recorded: the file must be there and be the one recorded.
+    if (const auto masks = side.find(kMasksDigestMember); masks != side.end()) {
+      if (masks->second.dtype != "<u8" || masks->second.data.size() != 8) return record;
+      const fs::path masks_file = masks_file_of(grid_file);
+      if (!fs::exists(masks_file, ec)) return record;
+      const std::string bytes = read_file(masks_file);
+      if (fnv1a(bytes.data(), bytes.size()) != *masks->second.as<uint64_t>()) return record;
+    }
     record.state = record.config_hash == config_hash ? ScanState::Done : ScanState::OtherConfig;
   } catch (const std::exception&) {
     record.state = ScanState::Missing;

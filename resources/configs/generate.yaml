@@ -32,4 +32,5 @@ min_piece_faces: 50         # after trimming, drop mesh pieces of fewer faces th
 voxelize: faces             # faces: exact triangle-box rasterization; vertices: SurroundOcc's binning
 vote: knn                   # knn: majority of the k nearest labelled points; nearest: SurroundOcc
 k: 15
+masks: true                 # NNNNNN_masks.npz per scan: mask_lidar, the voxels the window's LiDAR rays passed through or ended in (--no-masks)
 memory_cap_gb: 0            # 0: 70 % of the memory available at start

@@ -26,7 +26,7 @@ flags=(--window 4 --depth-ground 6 --depth-non-ground 7)
 # Compares every label file of two outputs (manifests hold timings; parts/ and .wildocc/ are bookkeeping).
 same_files() {
   local a="$1" b="$2" n=0
-  for f in "$a"/*.npy "$a"/*_vote.npz "$a"/grid.yaml; do
+  for f in "$a"/*.npy "$a"/*_vote.npz "$a"/*_masks.npz "$a"/grid.yaml; do
     cmp -s "$f" "$b/$(basename "$f")" || fail "$(basename "$f") differs between $a and $b"
     n=$((n + 1))
   done

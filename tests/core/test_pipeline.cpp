@@ -347,7 +347,8 @@ class TestPipeline : public QObject {
     size_t compared = 0;
     bool tiles_changed_something = false;
     for (uint32_t frame = 0; frame < seq.size(); ++frame)
-      for (const std::string& name : {layout::frame_name(frame) + ".npy", layout::frame_name(frame) + "_vote.npz"}) {
+      for (const std::string& name : {layout::frame_name(frame) + ".npy", layout::frame_name(frame) + "_vote.npz",
+                                      layout::frame_name(frame) + "_masks.npz"}) {
         const std::string one = read_file(path("threads1") / name);
         QVERIFY2(one == read_file(path("threads_all") / name), name.c_str());
         QVERIFY2(one == read_file(path("threads_all_again") / name), name.c_str());
@@ -356,7 +357,7 @@ class TestPipeline : public QObject {
         tiles_changed_something |= tiles_one != one;
         ++compared;
       }
-    QCOMPARE(compared, 2 * seq.size());
+    QCOMPARE(compared, 3 * seq.size());
     QVERIFY(tiles_changed_something);  // the tiled run did reconstruct differently
   }
 

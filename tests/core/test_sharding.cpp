@@ -109,7 +109,7 @@ class TestSharding : public QObject {
     QVERIFY(merged.complete());
     QCOMPARE(merged.scans_done, size_t{12});
     const auto whole = label_files(path("whole")), sharded = label_files(path("sharded"));
-    QCOMPARE(whole.size(), size_t{2 * 12 + 1});  // NNNNNN.npy, NNNNNN_vote.npz, grid.yaml
+    QCOMPARE(whole.size(), size_t{3 * 12 + 1});  // NNNNNN.npy, NNNNNN_masks.npz, NNNNNN_vote.npz, grid.yaml
     QVERIFY(whole == sharded);
     const auto manifest = nlohmann::json::parse(test::read_bytes(path("sharded") / "manifest.json"));
     QCOMPARE(manifest.at("windows").size(), size_t{3});
@@ -223,7 +223,7 @@ class TestSharding : public QObject {
     const test::ProcessResult merged = test::run_process(cli, {"generate", "--merge", QString::fromStdString(path("cli-parts").string())});
     QVERIFY2(merged.code == 0 && merged.output.contains("3 of 3 windows complete"), qPrintable(merged.output));
     const auto expected = label_files(path("cli-whole")), got = label_files(path("cli-parts"));
-    QCOMPARE(expected.size(), size_t{2 * 12 + 1});
+    QCOMPARE(expected.size(), size_t{3 * 12 + 1});  // labels, masks and vote side files, grid.yaml
     for (const auto& [name, bytes] : expected) QVERIFY2(got.count(name) && got.at(name) == bytes, name.c_str());
     QCOMPARE(got.size(), expected.size());
   }

@@ -1,0 +1,258 @@
+#include "core/grid/ray_visibility.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "core/common/error.h"
+#include "core/grid/voxel_traversal.h"
+
+namespace wildocc {
+
+namespace {
+#ifndef WILDOCC_BLOCK_BITS
+#define WILDOCC_BLOCK_BITS 3
+#endif
+constexpr int kBlockBits = WILDOCC_BLOCK_BITS;  // blocks of 8 × 8 × 8 cells: 512 bits, 8 words, one cache line
+constexpr int kBlockSide = 1 << kBlockBits;
+constexpr int kBlockMask = kBlockSide - 1;
+constexpr size_t kBlockWords = size_t{1} << (3 * kBlockBits - 6);
+// The word and bit of cell (i, j, k) of a block (each in [0, side)).
+inline size_t word_of(int i, int j, int k) { return static_cast<size_t>(i | (j << kBlockBits) | (k << (2 * kBlockBits))) >> 6; }
+inline uint64_t bit_of(int i, int j, int k) { return uint64_t{1} << ((i | (j << kBlockBits) | (k << (2 * kBlockBits))) & 63); }
+// A block's state: none kept there, kept and open (while rays are added),
+// every cell traversed; after finish(), open ones are empty or partial.
+constexpr uint8_t kNone = 0, kOpen = 1, kFull = 2, kEmpty = 3, kPartial = 4;
+// The dense table of blocks over the grids' bounding box: 4 bytes a block
+// (0.5 m³ at 0.1 m cells), 1 GiB at most, about a 4 km × 4 km × 30 m window.
+constexpr size_t kMaxBlockTable = size_t(1) << 28;
+
+// Calls at(i, j, k, world centre) for every voxel of the grid placed by world_from_ego.
+template <class At>
+void for_each_centre(const GridSpec& grid, const Eigen::Isometry3d& world_from_ego, int i, At&& at) {
+  const Eigen::Matrix3d step = world_from_ego.linear() * grid.voxel_size;
+  const Eigen::Vector3d row = world_from_ego * grid.center(i, 0, 0);
+  for (int j = 0; j < grid.dims[1]; ++j) {
+    const Eigen::Vector3d column = row + step.col(1) * j;
+    for (int k = 0; k < grid.dims[2]; ++k) at(i, j, k, Eigen::Vector3d(column + step.col(2) * k));
+  }
+}
+}  // namespace
+
+WorldVisibility::WorldVisibility(const GridSpec& grid, const std::vector<Eigen::Isometry3d>& world_from_ego, double cell)
+    : cell_(cell) {
+  if (!(cell > 0) || !std::isfinite(cell)) throw Error("visibility: the cell size must be positive");
+  if (world_from_ego.empty()) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& pose : world_from_ego)
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d c((corner & 1) ? grid.max().x() : grid.min.x(), (corner & 2) ? grid.max().y() : grid.min.y(),
+                              (corner & 4) ? grid.max().z() : grid.min.z());
+      const Eigen::Vector3d w = pose * c;
+      lo = lo.cwiseMin(w);
+      hi = hi.cwiseMax(w);
+    }
+  // Blocks aligned to multiples of their side in the world, a block of room
+  // on each side (a centre never lies on the box's surface).
+  const double block = cell * kBlockSide;
+  size_t table = 1;
+  for (int a = 0; a < 3; ++a) {
+    const double first = std::floor(lo[a] / block) - 1, last = std::floor(hi[a] / block) + 1;
+    const double count = last - first + 1;
+    if (!(count > 0) || count * kBlockSide > std::numeric_limits<int>::max() / 2)
+      throw Error("visibility: the window's grids span too far for cells of " + std::to_string(cell) + " m");
+    origin_[a] = first * block;
+    block_dims_[static_cast<size_t>(a)] = static_cast<int>(count);
+    cells_[static_cast<size_t>(a)] = static_cast<int>(count) * kBlockSide;
+    table *= static_cast<size_t>(count);
+  }
+  if (table > kMaxBlockTable) throw Error("visibility: the window's grids span too far for cells of " + std::to_string(cell) + " m");
+  // Which blocks hold a voxel centre of some grid: a flag each, set from
+  // several threads (every writer stores the same 1).
+  std::vector<uint8_t> needed(table, 0);
+  const Eigen::Vector3d inverse_block = Eigen::Vector3d::Constant(1.0 / block);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, world_from_ego.size() * static_cast<size_t>(grid.dims[0])),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t n = r.begin(); n != r.end(); ++n) {
+                        const size_t g = n / static_cast<size_t>(grid.dims[0]);
+                        const int i = static_cast<int>(n % static_cast<size_t>(grid.dims[0]));
+                        for_each_centre(grid, world_from_ego[g], i, [&](int, int, int, const Eigen::Vector3d& w) {
+                          const Eigen::Vector3d b = ((w - origin_).array() * inverse_block.array()).floor();
+                          const size_t index = (static_cast<size_t>(b.x()) * static_cast<size_t>(block_dims_[1]) +
+                                                static_cast<size_t>(b.y())) * static_cast<size_t>(block_dims_[2]) +
+                                               static_cast<size_t>(b.z());
+                          std::atomic_ref<uint8_t>(needed[index]).store(1, std::memory_order_relaxed);
+                        });
+                      }
+                    });
+  block_table_.assign(table, 0);
+  for (size_t b = 0; b < table; ++b)
+    if (needed[b]) block_table_[b] = static_cast<uint32_t>(++blocks_);
+  for (uint8_t& state : needed) state = state ? kOpen : kNone;
+  block_state_ = std::move(needed);
+  words_ = std::make_unique<uint64_t[]>(blocks_ * kBlockWords);  // zeroed
+}
+
+WorldVisibility::~WorldVisibility() = default;
+
+uint32_t WorldVisibility::block_of(int i, int j, int k) const {
+  return block_table_[(static_cast<size_t>(i >> kBlockBits) * static_cast<size_t>(block_dims_[1]) +
+                       static_cast<size_t>(j >> kBlockBits)) * static_cast<size_t>(block_dims_[2]) +
+                      static_cast<size_t>(k >> kBlockBits)];
+}
+
+size_t WorldVisibility::add(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  if (blocks_ == 0) return 0;
+  // Two levels: the blocks the segment crosses (its cell-unit coordinates / 8,
+  // exact in floating point), then its cells in each block kept that is not
+  // yet full. Near the sensors most blocks soon are: every cell in them
+  // traversed, nothing left for a ray to add (a union: the cells marked do
+  // not depend on which rays came first).
+  const Eigen::Vector3d a = (from - origin_) / cell_, b = (to - origin_) / cell_;
+  const VoxelSegment coarse{a / kBlockSide, b / kBlockSide};
+  size_t stepped = 0;
+  traverse_voxels(block_dims_, coarse, [&](int bx, int by, int bz) {
+    const size_t index = (static_cast<size_t>(bx) * static_cast<size_t>(block_dims_[1]) + static_cast<size_t>(by)) *
+                             static_cast<size_t>(block_dims_[2]) + static_cast<size_t>(bz);
+    // The state table is small enough to stay in cache; the block's own words are not.
+    std::atomic_ref<uint8_t> state(block_state_[index]);
+    if (state.load(std::memory_order_relaxed) != kOpen) return;
+    uint64_t* words = &words_[(block_table_[index] - 1) * kBlockWords];
+    const Eigen::Vector3d corner = kBlockSide * Eigen::Vector3d(bx, by, bz);
+    stepped += traverse_voxels(VoxelIndex{kBlockSide, kBlockSide, kBlockSide}, VoxelSegment{a - corner, b - corner},
+                               [&](int i, int j, int k) {
+                                 std::atomic_ref<uint64_t> word(words[word_of(i, j, k)]);
+                                 const uint64_t bit = bit_of(i, j, k);
+                                 // Read before writing: most cells are crossed by many rays.
+                                 if (!(word.load(std::memory_order_relaxed) & bit)) word.fetch_or(bit, std::memory_order_relaxed);
+                               });
+    uint64_t all = ~uint64_t{0};
+    for (size_t w = 0; w < kBlockWords; ++w) all &= std::atomic_ref<uint64_t>(words[w]).load(std::memory_order_relaxed);
+    if (all == ~uint64_t{0}) state.store(kFull, std::memory_order_relaxed);
+  });
+  return stepped;
+}
+
+bool WorldVisibility::traversed(const Eigen::Vector3d& world) const {
+  if (blocks_ == 0) return false;
+  const Eigen::Vector3d u = ((world - origin_) / cell_).array().floor();
+  for (int a = 0; a < 3; ++a)
+    if (!(u[a] >= 0 && u[a] < cells_[static_cast<size_t>(a)])) return false;
+  const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
+  const uint32_t b = block_of(i, j, k);
+  if (b == 0) return false;
+  const int x = i & kBlockMask, y = j & kBlockMask, z = k & kBlockMask;
+  return (words_[(b - 1) * kBlockWords + word_of(x, y, z)] & bit_of(x, y, z)) != 0;
+}
+
+void WorldVisibility::finish() {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, block_state_.size()), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t index = r.begin(); index != r.end(); ++index) {
+      if (block_state_[index] == kNone) continue;
+      const uint64_t* words = &words_[(block_table_[index] - 1) * kBlockWords];
+      uint64_t all = ~uint64_t{0}, any = 0;
+      for (size_t w = 0; w < kBlockWords; ++w) all &= words[w], any |= words[w];
+      block_state_[index] = all == ~uint64_t{0} ? kFull : any ? kPartial : kEmpty;
+    }
+  });
+  finished_ = true;
+}
+
+std::vector<uint8_t> WorldVisibility::mask(const GridSpec& grid, const Eigen::Isometry3d& world_from_ego, int samples) const {
+  if (!finished_) throw Error("visibility: mask() before finish()");
+  std::vector<uint8_t> mask(grid.voxel_count(), 0);
+  if (blocks_ == 0) return mask;
+  // In cell units of the world grid: the samples' offsets from a voxel's
+  // centre, and the half-extent of a voxel's bounding box.
+  std::vector<Eigen::Vector3d> offsets;
+  const Eigen::Matrix3d axes = world_from_ego.linear() * (grid.voxel_size / cell_);
+  const auto at = [&](int m) { return (m + 0.5) / samples - 0.5; };
+  for (int a = 0; a < samples; ++a)
+    for (int b = 0; b < samples; ++b)
+      for (int c = 0; c < samples; ++c) offsets.push_back(axes * Eigen::Vector3d(at(a), at(b), at(c)));
+  const Eigen::Vector3d reach = 0.5 * axes.cwiseAbs().rowwise().sum();
+  const auto index_of = [&](int bx, int by, int bz) {
+    return (static_cast<size_t>(bx) * static_cast<size_t>(block_dims_[1]) + static_cast<size_t>(by)) *
+               static_cast<size_t>(block_dims_[2]) + static_cast<size_t>(bz);
+  };
+  const auto sample = [&](const Eigen::Vector3d& u) {
+    const Eigen::Vector3d f = u.array().floor();
+    const int i = static_cast<int>(f.x()), j = static_cast<int>(f.y()), k = static_cast<int>(f.z());
+    const size_t index = index_of(i >> kBlockBits, j >> kBlockBits, k >> kBlockBits);
+    const uint8_t state = block_state_[index];
+    if (state == kFull) return true;
+    if (state != kPartial) return false;
+    const int x = i & kBlockMask, y = j & kBlockMask, z = k & kBlockMask;
+    return (words_[(block_table_[index] - 1) * kBlockWords + word_of(x, y, z)] & bit_of(x, y, z)) != 0;
+  };
+  const Eigen::Vector3d inverse_cell = Eigen::Vector3d::Constant(1.0 / cell_);
+  tbb::parallel_for(0, grid.dims[0], [&](int i) {
+    for_each_centre(grid, world_from_ego, i, [&](int i_, int j, int k, const Eigen::Vector3d& w) {
+      const Eigen::Vector3d u = (w - origin_).cwiseProduct(inverse_cell);
+      // The blocks the voxel's box meets (one or two along each axis; every
+      // voxel centre lies in a kept block, and a block of room surrounds them):
+      // all full, observed; none traversed, not; else the samples decide.
+      const Eigen::Vector3d lo = ((u - reach) / kBlockSide).array().floor(), hi = ((u + reach) / kBlockSide).array().floor();
+      bool all_full = true, any_traversed = false;
+      for (int bx = static_cast<int>(lo.x()); bx <= static_cast<int>(hi.x()); ++bx)
+        for (int by = static_cast<int>(lo.y()); by <= static_cast<int>(hi.y()); ++by)
+          for (int bz = static_cast<int>(lo.z()); bz <= static_cast<int>(hi.z()); ++bz) {
+            const uint8_t state = block_state_[index_of(bx, by, bz)];
+            all_full = all_full && state == kFull;
+            any_traversed = any_traversed || state == kFull || state == kPartial;
+          }
+      bool observed = all_full;
+      if (!all_full && any_traversed)
+        for (const Eigen::Vector3d& o : offsets)
+          if (sample(u + o)) {
+            observed = true;
+            break;
+          }
+      if (observed) mask[grid.linear_index(i_, j, k)] = 1;
+    });
+  });
+  return mask;
+}
+
+size_t WorldVisibility::bytes() const {
+  return block_table_.size() * (sizeof(uint32_t) + 1) + blocks_ * kBlockWords * sizeof(uint64_t);
+}
+
+size_t WorldVisibility::cells_traversed() const {
+  size_t n = 0;
+  for (size_t w = 0; w < blocks_ * kBlockWords; ++w) n += static_cast<size_t>(std::popcount(words_[w]));
+  return n;
+}
+
+std::vector<uint8_t> exact_lidar_mask(const std::vector<LidarRay>& rays, const GridSpec& grid,
+                                      const Eigen::Isometry3d& world_from_ego) {
+  const Eigen::Isometry3d ego_from_world = world_from_ego.inverse();
+  tbb::enumerable_thread_specific<std::vector<uint8_t>> masks([&] { return std::vector<uint8_t>(grid.voxel_count(), 0); });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<uint8_t>& mask = masks.local();
+    for (size_t n = r.begin(); n != r.end(); ++n)
+      traverse_voxels(grid, ego_from_world * rays[n].from.cast<double>(), ego_from_world * rays[n].to.cast<double>(),
+                      [&](int i, int j, int k) { mask[grid.linear_index(i, j, k)] = 1; });
+  });
+  std::vector<uint8_t> mask(grid.voxel_count(), 0);
+  for (const auto& part : masks)
+    for (size_t v = 0; v < mask.size(); ++v) mask[v] |= part[v];
+  return mask;
+}
+
+double mask_iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  if (a.size() != b.size()) throw Error("mask IoU: the masks differ in size");
+  size_t both = 0, either = 0;
+  for (size_t v = 0; v < a.size(); ++v) {
+    both += a[v] && b[v];
+    either += a[v] || b[v];
+  }
+  return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
+}
+
+}  // namespace wildocc

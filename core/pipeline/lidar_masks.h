@@ -1,0 +1,57 @@
+#pragma once
+// `wildocc generate`'s visibility masks (docs/conventions.md, "Visibility
+// masks"; docs/formats.md): per scan, OUT/NNNNNN_masks.npz beside NNNNNN.npy
+// with a uint8 array mask_lidar shaped like the grid, C order (i, j, k),
+// 1 = observed: some LiDAR ray of the scan's window, from its sweep's sensor
+// origin to its return, passes through the voxel or ends in it.
+//
+// The window's rays are traversed once into a world-aligned grid of cells of
+// kMaskCellPerVoxel voxels (ray_visibility.h), and each scan's grid takes a
+// voxel as observed when its centre's cell was traversed; measured against
+// exact traversal in each grid in docs/ground-truth-pipeline.md.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "core/grid/ray_visibility.h"
+#include "core/pipeline/gt_config.h"
+
+namespace wildocc {
+
+class Sequence;
+class Progress;
+struct Scan;
+
+// The carry-over: world cells of a quarter voxel, and a voxel observed when
+// the cell of any of 4 × 4 × 4 points spread inside it was traversed. Against
+// exact traversal in each grid: IoU 0.991 on 80-scan windows, where half-voxel
+// cells gave 0.94 (centre alone) to 0.976 (8 points), and quarter-voxel cells
+// with 2³ points 0.969, 3³ 0.989 (docs/ground-truth-pipeline.md).
+inline constexpr double kMaskCellPerVoxel = 0.25;
+inline constexpr int kMaskSamplesPerAxis = 4;
+inline constexpr const char* kMaskLidar = "mask_lidar";
+
+std::filesystem::path masks_path(const std::filesystem::path& out, uint32_t frame);
+
+// The rays of one scan (world frame), appended to `rays`: one per return,
+// from the sensor origin (world_from_sensor's translation) to the return,
+// less the returns in the self box, exactly as aggregate_window drops them
+// (ego frame). Records with no return are not in a Scan. Dynamic classes and
+// unlabelled returns are rays too: they saw the space in front of them.
+void append_scan_rays(const Scan& scan, const Eigen::Isometry3d& world_from_sensor, const GtConfig& config,
+                      std::vector<LidarRay>& rays);
+// Every ray of scans [first, last) of the sequence (read from their .bin files).
+std::vector<LidarRay> window_rays(const Sequence& sequence, size_t first, size_t last, const GtConfig& config);
+
+// Each scan's grid in the world: its pose · sensor_to_ego⁻¹.
+Eigen::Isometry3d world_from_ego(const Sequence& sequence, size_t scan, const GridSpec& grid);
+
+// The rays of scans [first, last) traversed, in parallel, into cells kept for
+// the grids of `grid_scans` (sequence indices). Reads the scans' .bin files
+// again (the aggregation keeps no rays: it thins and crops).
+std::unique_ptr<WorldVisibility> window_visibility(const Sequence& sequence, size_t first, size_t last,
+                                                   const std::vector<size_t>& grid_scans, const GtConfig& config,
+                                                   Progress& progress);
+
+}  // namespace wildocc

@@ -1,0 +1,274 @@
+// Visibility masks (issue 36): mask_lidar, the voxels some LiDAR ray of the
+// window passed through or ended in — exact in one grid (exact_lidar_mask),
+// carried over from a world-aligned grid of finer cells (WorldVisibility), and
+// written by generate beside each scan's labels (NNNNNN_masks.npz).
+#include <QtTest/QtTest>
+
+#include <cmath>
+#include <random>
+
+#include "core/common/atomic_file.h"
+#include "core/common/progress.h"
+#include "core/formats/npz.h"
+#include "core/grid/ray_visibility.h"
+#include "core/ontology/ontology.h"
+#include "core/pipeline/generate.h"
+#include "core/pipeline/lidar_masks.h"
+#include "core/pipeline/scan_record.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
+#include "core/rellis/sequence_writer.h"
+#include "tests/support/test_support.h"
+
+using namespace wildocc;
+namespace fs = std::filesystem;
+
+namespace {
+// 6 × 4 × 2 m ahead of the sensor, 0.2 m voxels (30 × 20 × 10), the default
+// sensor_to_ego (a 180° yaw: ego (x, y, z) is os1 (−x, −y, z)).
+GridSpec wall_grid() { return GridSpec::from_range({0, -2, -1, 6, 2, 1}, 0.2); }
+
+// The wall: returns on the plane ego x = 4.1 over |y| ≤ 1.5, |z| ≤ 0.8, 1 cm apart.
+constexpr double kWallX = 4.1, kWallY = 1.5, kWallZ = 0.8;
+
+std::vector<LidarPoint> wall_records() {
+  std::vector<LidarPoint> records;
+  for (int a = 0; a <= 300; ++a)
+    for (int b = 0; b <= 160; ++b) {
+      const double y = -kWallY + 0.01 * a, z = -kWallZ + 0.01 * b;
+      records.push_back({static_cast<float>(-kWallX), static_cast<float>(-y), static_cast<float>(z), 0.01f});
+    }
+  return records;
+}
+
+// Where a voxel lies against the rays from the ego origin to the wall, by its
+// corners and with a margin: wholly inside the cone before the wall, wholly
+// outside it (or behind the wall), or neither (its visibility depends on
+// where exactly the rays fall; not checked).
+enum class Side { Inside, Outside, Edge };
+Side side_of(const GridSpec& g, int i, int j, int k) {
+  constexpr double margin = 0.03;
+  bool all_in = true;
+  bool out_y_low = true, out_y_high = true, out_z_low = true, out_z_high = true, behind = true;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d p = g.min + g.voxel_size * Eigen::Vector3d(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+    const double y_reach = kWallY * p.x() / kWallX, z_reach = kWallZ * p.x() / kWallX;
+    all_in = all_in && p.x() > margin && p.x() < kWallX - 0.1 - margin && std::abs(p.y()) < y_reach - margin &&
+             std::abs(p.z()) < z_reach - margin;
+    out_y_low = out_y_low && p.y() < -y_reach - margin;
+    out_y_high = out_y_high && p.y() > y_reach + margin;
+    out_z_low = out_z_low && p.z() < -z_reach - margin;
+    out_z_high = out_z_high && p.z() > z_reach + margin;
+    behind = behind && p.x() > kWallX + margin;
+  }
+  if (all_in) return Side::Inside;
+  if (out_y_low || out_y_high || out_z_low || out_z_high || behind) return Side::Outside;
+  return Side::Edge;
+}
+
+size_t count(const std::vector<uint8_t>& m) {
+  size_t n = 0;
+  for (uint8_t v : m) n += v != 0;
+  return n;
+}
+}  // namespace
+
+class TestMasks : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+  SilentProgress quiet_;
+  fs::path path(const std::string& name) { return fs::path(tmp_.path().toStdString()) / name; }
+  const Ontology& ontology() { return Ontology::default_ontology(); }
+
+  // The cheap pipeline of the other tests: what is written matters, not how good it is.
+  static GtConfig cheap_config() {
+    GtConfig c = GtConfig::paper_depths();
+    c.depth_ground = 6;
+    c.depth_non_ground = 6;
+    c.depth_single = 6;
+    return c;
+  }
+
+ private slots:
+  // A ray along a voxel edge (y = 0 and z = 0 are voxel boundaries) belongs
+  // to the voxels on the upper side of both planes, as its points do; it
+  // ends in the voxel holding its end.
+  void an_exact_ray_along_a_voxel_edge_takes_the_voxels_above_it() {
+    const GridSpec g = wall_grid();
+    const std::vector<LidarRay> ray{{Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(4.1f, 0, 0)}};
+    const std::vector<uint8_t> mask = exact_lidar_mask(ray, g, Eigen::Isometry3d::Identity());
+    for (int i = 0; i < g.dims[0]; ++i) {
+      QCOMPARE(int(mask[g.linear_index(i, 10, 5)]), i <= 20 ? 1 : 0);  // x = 4.1 lies in voxel 20
+      QCOMPARE(int(mask[g.linear_index(i, 9, 5)]), 0);
+      QCOMPARE(int(mask[g.linear_index(i, 10, 4)]), 0);
+      QCOMPARE(int(mask[g.linear_index(i, 9, 4)]), 0);
+    }
+    QCOMPARE(count(mask), size_t(21));
+    // Carried over from world cells, the same ray marks only voxels that touch
+    // it, and along its whole length.
+    WorldVisibility world(g, {Eigen::Isometry3d::Identity()}, kMaskCellPerVoxel * g.voxel_size);
+    world.add(ray[0]);
+    world.finish();
+    const std::vector<uint8_t> carried = world.mask(g, Eigen::Isometry3d::Identity(), kMaskSamplesPerAxis);
+    for (size_t v = 0; v < carried.size(); ++v) {
+      const auto [i, j, k] = g.unravel(v);
+      if (carried[v]) QVERIFY(i <= 20 && (j == 9 || j == 10) && (k == 4 || k == 5));
+    }
+    for (int i = 0; i <= 20; ++i)
+      QVERIFY(carried[g.linear_index(i, 9, 4)] || carried[g.linear_index(i, 10, 4)] || carried[g.linear_index(i, 9, 5)] ||
+              carried[g.linear_index(i, 10, 5)]);
+  }
+
+  // When the world's cells are the grid's own voxels (an aligned grid, cells
+  // of one voxel, the centre sampled), the carry-over is exact traversal:
+  // the two-level traversal and its skipping of full blocks lose no cell.
+  void on_an_aligned_grid_the_world_traversal_is_the_exact_one() {
+    const GridSpec g = wall_grid();
+    std::mt19937 rng(7);
+    std::normal_distribution<double> direction;
+    std::uniform_real_distribution<double> length(0.05, 2.5);
+    std::vector<LidarRay> rays;
+    // From three origins, up to 2.5 m in every direction: dense near each
+    // (blocks fill and are skipped), sparse at their reach, none beyond.
+    for (const Eigen::Vector3d o : {Eigen::Vector3d(0.3, 0.1, 0.05), Eigen::Vector3d(2.05, -1.3, 0.4), Eigen::Vector3d(5.5, 1.7, -0.9)})
+      for (int n = 0; n < 20000; ++n) {
+        const Eigen::Vector3d d = Eigen::Vector3d(direction(rng), direction(rng), direction(rng)).normalized();
+        rays.push_back({o.cast<float>(), (o + length(rng) * d).cast<float>()});
+      }
+    WorldVisibility world(g, {Eigen::Isometry3d::Identity()}, g.voxel_size);
+    for (const LidarRay& r : rays) world.add(r);
+    world.finish();
+    const std::vector<uint8_t> exact = exact_lidar_mask(rays, g, Eigen::Isometry3d::Identity());
+    const std::vector<uint8_t> carried = world.mask(g, Eigen::Isometry3d::Identity(), 1);
+    qInfo("%zu of %zu voxels observed", count(exact), exact.size());
+    QVERIFY(count(exact) > 1000 && count(exact) < 5000);
+    size_t differ = 0;
+    for (size_t v = 0; v < exact.size(); ++v) differ += exact[v] != carried[v];
+    QCOMPARE(differ, size_t(0));
+  }
+
+  // A tilted grid (yaw, pitch, roll, an offset off the cells): the carry-over
+  // keeps close to exact traversal in that grid.
+  void on_a_tilted_grid_the_carry_over_stays_close_to_exact() {
+    const GridSpec g = wall_grid();
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = (Eigen::AngleAxisd(0.37, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitX())).toRotationMatrix();
+    pose.translation() = Eigen::Vector3d(10.013, -3.471, 0.229);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> x(0, 6), y(-2, 2), z(-1, 1);
+    std::vector<LidarRay> rays;
+    const Eigen::Vector3d origin = pose * Eigen::Vector3d(0.2, 0.05, 0.3);
+    for (int n = 0; n < 30000; ++n) rays.push_back({origin.cast<float>(), (pose * Eigen::Vector3d(x(rng), y(rng), z(rng))).cast<float>()});
+    WorldVisibility world(g, {pose}, kMaskCellPerVoxel * g.voxel_size);
+    for (const LidarRay& r : rays) world.add(r);
+    world.finish();
+    const double iou = mask_iou(exact_lidar_mask(rays, g, pose), world.mask(g, pose, kMaskSamplesPerAxis));
+    qInfo("carry-over against exact: IoU %.4f", iou);
+    QVERIFY(iou > 0.995);
+  }
+
+  // The issue's scene: returns on a wall, a post behind it. Voxels wholly in
+  // the cone from the sensor to the wall are observed, the wall's own voxels
+  // too; the post, everything behind the wall and beside the cone are not —
+  // in the exact traversal and in what generate's carry-over writes.
+  void a_post_behind_a_wall_is_unobserved_and_the_space_before_it_observed() {
+    const fs::path root = path("wall");
+    SequenceWriter writer(root);
+    const std::vector<LidarPoint> records = wall_records();
+    writer.write_scan(0, records, std::vector<uint16_t>(records.size(), 3));
+    writer.write_poses({Eigen::Isometry3d::Identity()});
+    const Sequence seq = Sequence::open(root);
+    GtConfig c;
+    c.grid = wall_grid();
+    const std::vector<LidarRay> rays = window_rays(seq, 0, 1, c);
+    QCOMPARE(rays.size(), records.size());  // none in the self box (3 m): the wall is 4.1 m away
+    const Eigen::Isometry3d pose = world_from_ego(seq, 0, c.grid);
+    const std::vector<uint8_t> exact = exact_lidar_mask(rays, c.grid, pose);
+    const std::vector<uint8_t> carried = window_visibility(seq, 0, 1, {0}, c, quiet_)->mask(c.grid, pose, kMaskSamplesPerAxis);
+    const GridSpec& g = c.grid;
+    for (const auto* mask : {&exact, &carried}) {
+      const char* which = mask == &exact ? "exact" : "carried";
+      size_t inside = 0, outside = 0;
+      for (int i = 0; i < g.dims[0]; ++i)
+        for (int j = 0; j < g.dims[1]; ++j)
+          for (int k = 0; k < g.dims[2]; ++k) {
+            const int m = (*mask)[g.linear_index(i, j, k)];
+            const Side s = side_of(g, i, j, k);
+            const QString where = QString("%1: (%2, %3, %4)").arg(which).arg(i).arg(j).arg(k);
+            if (s == Side::Inside) {
+              QVERIFY2(m == 1, qPrintable(where + " in the cone"));
+              ++inside;
+            } else if (s == Side::Outside) {
+              QVERIFY2(m == 0, qPrintable(where + " outside"));
+              ++outside;
+            }
+          }
+      qInfo("%s: %zu voxels wholly in the cone, %zu wholly outside", which, inside, outside);
+      QVERIFY(inside > 300 && outside > 2000);
+      // The wall: the voxels holding its returns (x in [4.0, 4.2)), away from its rim.
+      for (int j = 4; j < 16; ++j)
+        for (int k = 2; k < 8; ++k) QVERIFY2((*mask)[g.linear_index(20, j, k)] == 1, which);
+      // The post, 1 m behind the wall: a column of 0.4 × 0.4 m, floor to ceiling.
+      for (int i = 25; i < 27; ++i)
+        for (int j = 9; j < 11; ++j)
+          for (int k = 0; k < g.dims[2]; ++k) QVERIFY2((*mask)[g.linear_index(i, j, k)] == 0, which);
+    }
+    const double iou = mask_iou(exact, carried);
+    qInfo("carried against exact on the wall: IoU %.4f", iou);
+    QVERIFY(iou > 0.98);
+  }
+
+  // generate writes NNNNNN_masks.npz (uint8 mask_lidar, the grid's shape) for
+  // every scan, the carry-over of its window's rays; a scan whose masks file
+  // is lost or another one is redone on resume; --no-masks writes none under
+  // another config hash.
+  void generate_writes_each_scans_masks_and_resumes_on_them() {
+    const fs::path seq_root = test::synthesize_plot(path("world"), 4);
+    const Sequence seq = Sequence::open(seq_root);
+    const GtConfig c = cheap_config();
+    const fs::path out = path("generated");
+    QCOMPARE(generate_ground_truth(seq, out, c, quiet_).scans_written, size_t(4));
+    const auto visibility = window_visibility(seq, 0, 4, {0, 1, 2, 3}, c, quiet_);
+    const std::vector<LidarRay> rays = window_rays(seq, 0, 4, c);
+    for (size_t i = 0; i < 4; ++i) {
+      const auto arrays = read_npz(masks_path(out, seq.frame(i)));
+      QCOMPARE(arrays.size(), size_t(1));
+      const NpyArray& m = arrays.at(kMaskLidar);
+      QCOMPARE(m.dtype, std::string("|u1"));
+      QVERIFY(m.shape == (std::vector<size_t>{100, 100, 40}));
+      const std::vector<uint8_t> written(m.data.begin(), m.data.end());
+      const Eigen::Isometry3d pose = world_from_ego(seq, i, c.grid);
+      QVERIFY(written == visibility->mask(c.grid, pose, kMaskSamplesPerAxis));
+      const double iou = mask_iou(written, exact_lidar_mask(rays, c.grid, pose));
+      qInfo("scan %zu: %zu voxels observed, IoU against exact %.4f", i, count(written), iou);
+      QVERIFY(count(written) > 10000);
+      QVERIFY(iou > 0.95);  // 1024 columns, 4 scans: sparser rays than a real window's
+    }
+    // Resumes: all done; a lost masks file and a changed one are redone, the rest kept.
+    QCOMPARE(generate_ground_truth(seq, out, c, quiet_).scans_written, size_t(0));
+    fs::remove(masks_path(out, seq.frame(1)));
+    const std::string kept = read_file(masks_path(out, seq.frame(0)));
+    write_npz(masks_path(out, seq.frame(2)), {{kMaskLidar, make_npy("|u1", {1}, std::vector<uint8_t>{1})}});
+    const std::string hash = c.hash(ontology());
+    QVERIFY(read_scan_record(out / "000001.npy", vote_side_path(out, 1), hash).state == ScanState::Missing);
+    QVERIFY(read_scan_record(out / "000002.npy", vote_side_path(out, 2), hash).state == ScanState::Missing);
+    QVERIFY(read_scan_record(out / "000003.npy", vote_side_path(out, 3), hash).state == ScanState::Done);
+    QCOMPARE(generate_ground_truth(seq, out, c, quiet_).scans_written, size_t(2));
+    QVERIFY(fs::exists(masks_path(out, seq.frame(1))));
+    QCOMPARE(read_file(masks_path(out, seq.frame(0))), kept);
+    // Without masks: none written, another hash, and the first run's scans are rewritten.
+    GtConfig without = c;
+    without.masks = false;
+    QVERIFY(without.hash(ontology()) != hash);
+    const fs::path bare = path("bare");
+    QCOMPARE(generate_ground_truth(seq, bare, without, quiet_).scans_written, size_t(4));
+    for (size_t i = 0; i < 4; ++i) QVERIFY(!fs::exists(masks_path(bare, seq.frame(i))));
+    // Rewritten without masks, a scan keeps no masks file of the config before.
+    QCOMPARE(generate_ground_truth(seq, out, without, quiet_).scans_written, size_t(4));
+    for (size_t i = 0; i < 4; ++i) QVERIFY(!fs::exists(masks_path(out, seq.frame(i))));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestMasks)
+#include "test_masks.moc"
