@@ -23,12 +23,14 @@ enum class ErrorCause : uint8_t {
   kRight = 6,        // both occupied, same class (not an error; the studio draws it grey)
 };
 inline constexpr int kErrorCauseCount = 7;
-// The truth's "the LiDAR saw this voxel" mask the causes need (core/synth/truth.h writes it).
-inline constexpr const char* kObservedMask = "mask_lidar";
+// The truth's "a return of the window lies in this voxel" mask the causes need
+// (core/synth/truth.h writes it; mask_lidar until issue 36, which gave that
+// name to the voxels rays pass through). The bench's observed columns use it too.
+inline constexpr const char* kObservedMask = "mask_lidar_hits";
 const char* error_cause_name(ErrorCause cause);  // "missing", "unobservable", ...
 
 // One cause per voxel (kNone where both are empty), C order like the grids. `observed` is the truth's
-// per-voxel "the LiDAR saw it" mask (the synthetic truth's mask_lidar). A
+// per-voxel "the LiDAR saw it" mask (the synthetic truth's mask_lidar_hits). A
 // generated 255 counts as empty. Throws Error for grids or a mask of another size.
 std::vector<uint8_t> error_cause_grid(const OccupancyGrid& truth, const OccupancyGrid& generated,
                                       const std::vector<uint8_t>& observed);

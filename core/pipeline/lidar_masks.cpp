@@ -16,18 +16,20 @@ namespace fs = std::filesystem;
 
 fs::path masks_path(const fs::path& out, uint32_t frame) { return out / (layout::frame_name(frame) + "_masks.npz"); }
 
+bool in_self_box(const Eigen::Vector3f& sensor_point, const GtConfig& c) {
+  // In float, as aggregate_window tests it, so a return on the box's surface
+  // is dropped or kept by both alike.
+  const Eigen::Vector3f e = c.grid.sensor_to_ego.cast<float>() * sensor_point;
+  return std::abs(e.x()) <= c.self_box[0] && std::abs(e.y()) <= c.self_box[1] && std::abs(e.z()) <= c.self_box[2];
+}
+
 void append_scan_rays(const Scan& scan, const Eigen::Isometry3d& world_from_sensor, const GtConfig& c,
                       std::vector<LidarRay>& rays) {
-  // In float, as aggregate_window tests the self box, so a return on its
-  // surface is dropped or kept by both alike.
-  const Eigen::Isometry3f sensor_to_ego = c.grid.sensor_to_ego.cast<float>();
   const Eigen::Isometry3f pose = world_from_sensor.cast<float>();
   const Eigen::Vector3f origin = pose.translation();
   for (const LidarPoint& q : scan.points) {
     const Eigen::Vector3f p(q.x, q.y, q.z);
-    const Eigen::Vector3f e = sensor_to_ego * p;
-    if (std::abs(e.x()) <= c.self_box[0] && std::abs(e.y()) <= c.self_box[1] && std::abs(e.z()) <= c.self_box[2]) continue;
-    rays.push_back({origin, pose * p});
+    if (!in_self_box(p, c)) rays.push_back({origin, pose * p});
   }
 }
 

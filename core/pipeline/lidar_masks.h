@@ -34,6 +34,10 @@ inline constexpr const char* kMaskLidar = "mask_lidar";
 
 std::filesystem::path masks_path(const std::filesystem::path& out, uint32_t frame);
 
+// Whether a return (sensor frame) lies in the robot's self box, which the
+// aggregation and the rays leave out (tested in the ego frame, in float).
+bool in_self_box(const Eigen::Vector3f& sensor_point, const GtConfig& config);
+
 // The rays of one scan (world frame), appended to `rays`: one per return,
 // from the sensor origin (world_from_sensor's translation) to the return,
 // less the returns in the self box, exactly as aggregate_window drops them

@@ -134,6 +134,7 @@ SimulatedScan simulate_lidar(const Scene& scene, const Eigen::Isometry3d& world_
   out.labels.assign(n, 0);
   out.true_labels.assign(n, 0);
   std::vector<Eigen::Vector3f> world(n, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  std::vector<Eigen::Vector3f> true_world(n);
   const Eigen::Vector3d origin = world_from_sensor.translation();
   const Eigen::Matrix3d rotation = world_from_sensor.linear();
   const AzimuthIndex index(scene, origin, c.max_range);
@@ -165,6 +166,7 @@ SimulatedScan simulate_lidar(const Scene& scene, const Eigen::Isometry3d& world_
         out.true_labels[record] = hit->raw_class;
         out.labels[record] = noisy_label(scene, c, origin + dir * hit->t, hit->raw_class, rng);
         world[record] = p_world.cast<float>();
+        true_world[record] = (origin + dir * hit->t).cast<float>();
         if (with_void) {
           Rng void_rng(seed, (1ull << 40) + scan_index, record);
           const bool edge = is_foliage(hit->raw_class) && near_other_class(scene, origin + dir * hit->t, hit->raw_class, void_rng);
@@ -179,8 +181,12 @@ SimulatedScan simulate_lidar(const Scene& scene, const Eigen::Isometry3d& world_
       if (void_weights[record] > 0 && void_draws[record] < std::min(1.0, scale * void_weights[record])) out.labels[record] = 0;
   }
   out.world_points.reserve(n);
-  for (const auto& p : world)
-    if (!std::isnan(p.x())) out.world_points.push_back(p);
+  for (size_t record = 0; record < n; ++record)
+    if (!std::isnan(world[record].x())) {
+      out.world_points.push_back(world[record]);
+      out.true_world_points.push_back(true_world[record]);
+      out.record_of_point.push_back(static_cast<uint32_t>(record));
+    }
   return out;
 }
 

@@ -58,6 +58,10 @@ struct SimulatedScan {
   std::vector<uint16_t> labels;       // noisy raw labels, what the dataset ships (0: left unlabelled)
   std::vector<uint16_t> true_labels;  // the class of the surface actually hit
   std::vector<Eigen::Vector3f> world_points;  // the returns in the world frame
+  // Per return (as world_points): the true hit in the world frame, before the
+  // range noise, and the record it was written to.
+  std::vector<Eigen::Vector3f> true_world_points;
+  std::vector<uint32_t> record_of_point;
 };
 
 SimulatedScan simulate_lidar(const Scene& scene, const Eigen::Isometry3d& world_from_sensor, const LidarConfig& config,

@@ -9,6 +9,7 @@
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
+#include "core/pipeline/lidar_masks.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence_writer.h"
 #include "core/synth/camera_render.h"
@@ -92,6 +93,12 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
   for (int w0 = 0; w0 < config.scans; w0 += config.window) {
     const int w1 = std::min(config.scans, w0 + config.window);
     ObservedCells observed;
+    // The window's rays for mask_lidar: each return's beam from the sensor to
+    // its true hit (before the range noise), less the self box as generate
+    // drops it (the default self_box, tested on the return as written).
+    std::vector<LidarRay> lidar_rays;
+    GtConfig self_box;
+    self_box.grid = config.grid;
     for (int i = w0; i < w1; ++i) {
       progress.check_cancelled();
       const auto frame = static_cast<uint32_t>(i);
@@ -101,6 +108,13 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
       writer.write_scan(frame, scan.records, scan.labels);
       report.returns += scan.world_points.size();
       observed.add(scan.world_points);
+      if (config.write_truth) {
+        const Eigen::Vector3f origin = pose.translation().cast<float>();
+        for (size_t p = 0; p < scan.true_world_points.size(); ++p) {
+          const LidarPoint& r = scan.records[scan.record_of_point[p]];
+          if (!in_self_box(Eigen::Vector3f(r.x, r.y, r.z), self_box)) lidar_rays.push_back({origin, scan.true_world_points[p]});
+        }
+      }
       if (config.image_every > 0 && i % config.image_every == 0) {
         const RenderedImage image = render_camera(scene, pose * lidar_from_camera, rays);
         writer.write_image_jpeg(frame, kFirstStamp + i / config.trajectory.rate_hz, encode_jpeg(image, config.jpeg_quality));
@@ -114,7 +128,8 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
       progress.check_cancelled();
       const Eigen::Isometry3d& pose = poses[static_cast<size_t>(i)];
       OccupancyGrid truth = compute_truth(scene, pose, config.grid, ontology);
-      add_observed_mask(truth, observed, pose, config.grid);
+      add_hits_mask(truth, observed, pose, config.grid);
+      add_lidar_mask(truth, lidar_rays, pose, config.grid);
       add_camera_mask(truth, calibration, config.grid);
       write_occupancy(truth_path(report.sequence, static_cast<uint32_t>(i)), truth, OccupancyFormat::Occ3D, config.grid,
                       ontology);

@@ -3,7 +3,7 @@
 // scene, with the exact occupancy truth beside it.
 //   ROOT/SEQ/...                  the sequence (SPEC §1 layout)
 //   ROOT/SEQ/wildocc_truth/       NNNNNN.npz per scan (Occ3D layout: semantics,
-//                                 mask_lidar, mask_camera) and grid.yaml
+//                                 mask_lidar, mask_lidar_hits, mask_camera) and grid.yaml
 //   ROOT/SEQ/synth.yaml           the generator's settings
 //   ROOT/pt_{train,val,test}.lst  split lists
 #include <cstdint>

@@ -192,8 +192,8 @@ OccupancyGrid compute_truth(const Scene& scene, const Eigen::Isometry3d& world_f
   return grid;
 }
 
-void add_observed_mask(OccupancyGrid& grid, const ObservedCells& observed, const Eigen::Isometry3d& world_from_sensor,
-                       const GridSpec& spec) {
+void add_hits_mask(OccupancyGrid& grid, const ObservedCells& observed, const Eigen::Isometry3d& world_from_sensor,
+                   const GridSpec& spec) {
   const GridFrame f = make_frame(world_from_sensor, spec);
   std::vector<uint8_t> mask(grid.size(), 0);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = Eigen::Vector2d::Constant(-1e18);
@@ -226,7 +226,12 @@ void add_observed_mask(OccupancyGrid& grid, const ObservedCells& observed, const
       for (int j = j0; j <= j1; ++j)
         for (int k = k0; k <= k1; ++k) mask[spec.linear_index(i, j, k)] = 1;
   });
-  grid.set_mask("mask_lidar", std::move(mask));
+  grid.set_mask("mask_lidar_hits", std::move(mask));
+}
+
+void add_lidar_mask(OccupancyGrid& grid, const std::vector<LidarRay>& rays, const Eigen::Isometry3d& world_from_sensor,
+                    const GridSpec& spec) {
+  grid.set_mask("mask_lidar", exact_lidar_mask(rays, spec, world_from_sensor * spec.sensor_to_ego.inverse()));
 }
 
 void add_camera_mask(OccupancyGrid& grid, const Calibration& calibration, const GridSpec& spec) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/grid/grid_spec.h"
+#include "core/grid/ray_visibility.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/rellis/calibration.h"
 #include "core/synth/scene.h"
@@ -33,9 +34,16 @@ class ObservedCells {
 // Occupancy ids per voxel of the scan's grid (ego frame = sensor_to_ego · os1).
 OccupancyGrid compute_truth(const Scene& scene, const Eigen::Isometry3d& world_from_sensor, const GridSpec& spec,
                             const Ontology& ontology);
-// mask_lidar: voxels holding at least one return of the window.
-void add_observed_mask(OccupancyGrid& grid, const ObservedCells& observed, const Eigen::Isometry3d& world_from_sensor,
-                       const GridSpec& spec);
+// mask_lidar_hits: voxels holding at least one return of the window (what
+// "observed" meant before issue 36; the accuracy tables' observed columns
+// and eval --causes keep it).
+void add_hits_mask(OccupancyGrid& grid, const ObservedCells& observed, const Eigen::Isometry3d& world_from_sensor,
+                   const GridSpec& spec);
+// mask_lidar: the voxels of the scan's grid that some ray of the window
+// (world frame: sensor origin to true hit) passes through or ends in, by
+// exact traversal in this grid (docs/conventions.md, "Visibility masks").
+void add_lidar_mask(OccupancyGrid& grid, const std::vector<LidarRay>& rays, const Eigen::Isometry3d& world_from_sensor,
+                    const GridSpec& spec);
 // mask_camera: voxel centres inside the camera's field of view (no occlusion test).
 void add_camera_mask(OccupancyGrid& grid, const Calibration& calibration, const GridSpec& spec);
 

@@ -219,6 +219,55 @@ class TestMasks : public QObject {
     QVERIFY(iou > 0.98);
   }
 
+  // The synthetic truth's mask_lidar is the definition evaluated exactly: every
+  // point of every ray of the window short of its return (its beam to the true
+  // hit, range noise 2 cm) lies in an observed voxel of every scan's grid; the
+  // old mask, the voxels holding a return, is mask_lidar_hits; generate's
+  // carry-over comes close to the truth.
+  void the_synthetic_truths_mask_lidar_holds_every_ray_of_the_window() {
+    const fs::path seq_root = test::synthesize_plot(path("truth-world"), 3);
+    const Sequence seq = Sequence::open(seq_root);
+    GtConfig c = cheap_config();
+    const GridSpec& g = c.grid;
+    std::vector<std::vector<uint8_t>> truth(seq.size()), hits(seq.size());
+    for (size_t i = 0; i < seq.size(); ++i) {
+      const auto arrays = read_npz(seq_root / "wildocc_truth" / (layout::frame_name(seq.frame(i)) + ".npz"));
+      const NpyArray& m = arrays.at("mask_lidar");
+      truth[i].assign(m.data.begin(), m.data.end());
+      const NpyArray& h = arrays.at("mask_lidar_hits");
+      hits[i].assign(h.data.begin(), h.data.end());
+      QCOMPARE(truth[i].size(), g.voxel_count());
+      QVERIFY(count(truth[i]) > 5 * count(hits[i]));  // free space seen, not only surfaces
+    }
+    size_t checked = 0;
+    for (size_t j = 0; j < seq.size(); ++j) {
+      const Scan scan = read_scan(seq.scan_path(j), std::nullopt);
+      const Eigen::Isometry3d& world_from_sensor = seq.poses()[j];
+      for (size_t p = 0; p < scan.points.size(); p += 7) {
+        const Eigen::Vector3f q(scan.points[p].x, scan.points[p].y, scan.points[p].z);
+        if (in_self_box(q, c)) continue;
+        const double range = q.cast<double>().norm();
+        for (double f : {0.2, 0.5, 0.8}) {
+          if (f * range > range - 0.1) continue;
+          const Eigen::Vector3d w = world_from_sensor * (f * q.cast<double>());
+          for (size_t i = 0; i < seq.size(); ++i) {
+            const auto v = g.voxel_of(world_from_ego(seq, i, g).inverse() * w);
+            if (!v) continue;
+            QVERIFY2(truth[i][g.linear_index((*v)[0], (*v)[1], (*v)[2])] == 1, qPrintable(QString("scan %1's ray in grid %2").arg(j).arg(i)));
+            ++checked;
+          }
+        }
+      }
+    }
+    QVERIFY(checked > 10000);
+    const auto visibility = window_visibility(seq, 0, seq.size(), {0, 1, 2}, c, quiet_);
+    for (size_t i = 0; i < seq.size(); ++i) {
+      const double iou = mask_iou(truth[i], visibility->mask(g, world_from_ego(seq, i, g), kMaskSamplesPerAxis));
+      qInfo("scan %zu: generate's mask_lidar against the truth's: IoU %.4f", i, iou);
+      QVERIFY(iou > 0.9);
+    }
+  }
+
   // generate writes NNNNNN_masks.npz (uint8 mask_lidar, the grid's shape) for
   // every scan, the carry-over of its window's rays; a scan whose masks file
   // is lost or another one is redone on resume; --no-masks writes none under

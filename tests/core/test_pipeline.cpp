@@ -429,7 +429,7 @@ class TestPipeline : public QObject {
     QCOMPARE(again.scans_written, size_t(0));
     QCOMPARE(again.scans_skipped, size_t(6));
     EvalOptions o;
-    o.mask = "mask_lidar";
+    o.mask = "mask_lidar_hits";  // the voxels holding a return, as the accuracy tables score
     const EvalResult r = evaluate_folders(seq_ / "wildocc_truth", out, o, ontology(), quiet_);
     qInfo("6-scan plot, depth 7/8: geometry IoU %.3f, mIoU %.3f on observed voxels", r.matrix.geometry_iou(),
           r.matrix.miou(ontology().evaluated_ids()));

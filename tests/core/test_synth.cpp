@@ -102,13 +102,13 @@ class TestSynth : public QObject {
           inside, rate, agreement);
     QVERIFY(rate > 0.995);
     QVERIFY(agreement > 0.75);
-    // The observed mask covers every voxel holding a return.
+    // The hits mask covers every voxel holding a return.
     const OccupancyGrid truth = read_occupancy(truth_path(seq.root(), seq.frame(0)), OccupancyFormat::Occ3D, spec, ontology());
-    QVERIFY(truth.mask("mask_lidar") && truth.mask("mask_camera"));
+    QVERIFY(truth.mask("mask_lidar") && truth.mask("mask_lidar_hits") && truth.mask("mask_camera"));
     const Scan scan = seq.load_scan(0);
     for (const auto& q : scan.points)
       if (auto v = spec.voxel_of(spec.sensor_to_ego * Eigen::Vector3d(q.x, q.y, q.z)))
-        QCOMPARE(int((*truth.mask("mask_lidar"))[spec.linear_index((*v)[0], (*v)[1], (*v)[2])]), 1);
+        QCOMPARE(int((*truth.mask("mask_lidar_hits"))[spec.linear_index((*v)[0], (*v)[1], (*v)[2])]), 1);
   }
 
   // --close-pairs: bushes 0.2-0.6 m from a barrier or a thin trunk (the

@@ -103,7 +103,7 @@ class CauseVoxels : public VoxelLayer {
     const auto labels = in.session.read_grid(VoxelSource::Labels);
     if (!truth || !labels) return {{}, tr("the error causes need both the synthetic truth and a labels folder"), {}};
     const std::vector<uint8_t>* observed = truth->mask(kObservedMask);
-    if (!observed) return {{}, tr("the truth has no mask_lidar (the synthetic world's truth has): no causes"), {}};
+    if (!observed) return {{}, tr("the truth has no mask_lidar_hits (the synthetic world's truth has): no causes"), {}};
     OccupancyGrid causes(truth->dims());
     causes.labels() = error_cause_grid(*truth, *labels, *observed);
     std::array<size_t, kErrorCauseCount> count{};
