@@ -160,6 +160,26 @@ void WorldVisibility::finish() {
       block_state_[index] = all == ~uint64_t{0} ? kFull : any ? kPartial : kEmpty;
     }
   });
+  // Over each block and its 26 neighbours (a voxel's box reaches at most one
+  // block beyond its centre's): all full (bit 0), some traversed (bit 1).
+  // Separable: along z, then y, then x; outside the table is neither.
+  std::vector<uint8_t> flags(block_state_.size()), next(block_state_.size());
+  for (size_t b = 0; b < flags.size(); ++b)
+    flags[b] = static_cast<uint8_t>((block_state_[b] == kFull ? 1 : 0) | (block_state_[b] == kFull || block_state_[b] == kPartial ? 2 : 0));
+  const size_t strides[3] = {static_cast<size_t>(block_dims_[1]) * static_cast<size_t>(block_dims_[2]),
+                             static_cast<size_t>(block_dims_[2]), 1};
+  for (int axis = 2; axis >= 0; --axis) {
+    const size_t stride = strides[axis], extent = static_cast<size_t>(block_dims_[static_cast<size_t>(axis)]);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, flags.size()), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t b = r.begin(); b != r.end(); ++b) {
+        const size_t at = (b / stride) % extent;
+        const uint8_t before = at > 0 ? flags[b - stride] : 0, after = at + 1 < extent ? flags[b + stride] : 0;
+        next[b] = static_cast<uint8_t>((before & flags[b] & after & 1) | ((before | flags[b] | after) & 2));
+      }
+    });
+    flags.swap(next);
+  }
+  neighbourhood_ = std::move(flags);
   finished_ = true;
 }
 
@@ -194,6 +214,14 @@ std::vector<uint8_t> WorldVisibility::mask(const GridSpec& grid, const Eigen::Is
   tbb::parallel_for(0, grid.dims[0], [&](int i) {
     for_each_centre(grid, world_from_ego, i, [&](int i_, int j, int k, const Eigen::Vector3d& w) {
       const Eigen::Vector3d u = (w - origin_).cwiseProduct(inverse_cell);
+      // Decided by the centre's block and its neighbours, most voxels are.
+      const uint8_t around = neighbourhood_[index_of(static_cast<int>(u.x()) >> kBlockBits, static_cast<int>(u.y()) >> kBlockBits,
+                                                     static_cast<int>(u.z()) >> kBlockBits)];
+      if (around & 1) {
+        mask[grid.linear_index(i_, j, k)] = 1;
+        return;
+      }
+      if (!(around & 2)) return;
       // The blocks the voxel's box meets (one or two along each axis; every
       // voxel centre lies in a kept block, and a block of room surrounds them):
       // all full, observed; none traversed, not; else the samples decide.

@@ -64,6 +64,7 @@ class WorldVisibility {
   VoxelIndex cells_{0, 0, 0}, block_dims_{0, 0, 0};
   std::vector<uint32_t> block_table_;  // over block_dims_, C order
   std::vector<uint8_t> block_state_;   // the same: none kept, open, full
+  std::vector<uint8_t> neighbourhood_;  // the same, after finish(): 27 blocks all full (1), some traversed (2)
   size_t blocks_ = 0;
   bool finished_ = false;
   std::unique_ptr<uint64_t[]> words_;  // 8 words a block: word z & 7, bit (x & 7) | (y & 7) << 3

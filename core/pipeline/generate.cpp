@@ -466,7 +466,10 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     const LabelledPoints labelled(cloud, seq.ontology(), c.unlabelled_points == "vote");
     w.seconds["vote_index"] = since(t);
 
-    // The window's rays, every return of every scan, traversed once (lidar_masks.h).
+    // The window's rays, every return of every scan, traversed once
+    // (lidar_masks.h). Not beside the reconstruction: tried, it gained
+    // nothing, the Poisson solves keep both cores busy (world 101, 400 scans:
+    // the ground's solve went from 21 to 63 s, the window took 123 s).
     std::unique_ptr<WorldVisibility> visibility;
     if (c.masks) {
       t = Clock::now();
