@@ -43,6 +43,9 @@ constexpr double kPoissonSaturationPoints = 5e6;  // ...this many points
 constexpr double kBaseMemoryGb = 0.50;
 constexpr double kMemoryGbAt13M = 0.28;  // above the base, growing as the square root of the points
 constexpr size_t kBytesPerRawPoint = 16;  // KITTI .bin: x, y, z, intensity as float32
+// The masks stage (issue 36): world 101's 400-scan window (52.4 M records, 24.2 M rays) took 37-38 s
+// more CPU with masks than without (two runs each, a loaded VM), about 19 s of wall on 2 cores.
+constexpr double kMaskSecondsPerRawPoint = 19.0 / 52.4e6;
 
 std::optional<size_t> env_number(const char* name) {
   const char* text = std::getenv(name);
@@ -152,6 +155,7 @@ double estimated_window_seconds(double raw_points, size_t scans) {
   return kSecondsPerWindow + static_cast<double>(scans) * kSecondsPerScan +
          kPoissonSeconds * std::min(1.0, raw_points / kPoissonSaturationPoints);
 }
+double estimated_mask_seconds(double raw_points) { return kMaskSecondsPerRawPoint * std::max(0.0, raw_points); }
 double estimated_window_memory_gb(double raw_points) {
   return kBaseMemoryGb + kMemoryGbAt13M * std::sqrt(std::max(0.0, raw_points) / 13.1e6);
 }
@@ -193,7 +197,7 @@ RunPlan plan_run(const DatasetSelection& d, const GtConfig& c, const Ontology& o
         if (chosen.count(i)) w.frames.push_back(seq.frame(i));
       if (w.frames.empty()) continue;  // a split can leave a window with nothing to write
       w.raw_points = estimated_raw_points(seq, w.first, w.last);
-      w.seconds = estimated_window_seconds(w.raw_points, w.frames.size());
+      w.seconds = estimated_window_seconds(w.raw_points, w.frames.size()) + (c.masks ? estimated_mask_seconds(w.raw_points) : 0.0);
       w.memory_gb = estimated_window_memory_gb(w.raw_points);
       plan.windows.push_back(std::move(w));
     }
