@@ -15,10 +15,9 @@
 namespace wildocc {
 
 namespace {
-#ifndef WILDOCC_BLOCK_BITS
-#define WILDOCC_BLOCK_BITS 3
-#endif
-constexpr int kBlockBits = WILDOCC_BLOCK_BITS;  // blocks of 8 × 8 × 8 cells: 512 bits, 8 words, one cache line
+// Blocks of 8 × 8 × 8 cells: 512 bits, 8 words, one cache line (16³ were
+// slower: 1.5 against 1.1 µs a ray, world 101, 80 scans).
+constexpr int kBlockBits = 3;
 constexpr int kBlockSide = 1 << kBlockBits;
 constexpr int kBlockMask = kBlockSide - 1;
 constexpr size_t kBlockWords = size_t{1} << (3 * kBlockBits - 6);
@@ -100,12 +99,6 @@ WorldVisibility::WorldVisibility(const GridSpec& grid, const std::vector<Eigen::
 
 WorldVisibility::~WorldVisibility() = default;
 
-uint32_t WorldVisibility::block_of(int i, int j, int k) const {
-  return block_table_[(static_cast<size_t>(i >> kBlockBits) * static_cast<size_t>(block_dims_[1]) +
-                       static_cast<size_t>(j >> kBlockBits)) * static_cast<size_t>(block_dims_[2]) +
-                      static_cast<size_t>(k >> kBlockBits)];
-}
-
 size_t WorldVisibility::add(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   if (blocks_ == 0) return 0;
   // Two levels: the blocks the segment crosses (its cell-unit coordinates / 8,
@@ -136,18 +129,6 @@ size_t WorldVisibility::add(const Eigen::Vector3d& from, const Eigen::Vector3d& 
     if (all == ~uint64_t{0}) state.store(kFull, std::memory_order_relaxed);
   });
   return stepped;
-}
-
-bool WorldVisibility::traversed(const Eigen::Vector3d& world) const {
-  if (blocks_ == 0) return false;
-  const Eigen::Vector3d u = ((world - origin_) / cell_).array().floor();
-  for (int a = 0; a < 3; ++a)
-    if (!(u[a] >= 0 && u[a] < cells_[static_cast<size_t>(a)])) return false;
-  const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
-  const uint32_t b = block_of(i, j, k);
-  if (b == 0) return false;
-  const int x = i & kBlockMask, y = j & kBlockMask, z = k & kBlockMask;
-  return (words_[(b - 1) * kBlockWords + word_of(x, y, z)] & bit_of(x, y, z)) != 0;
 }
 
 void WorldVisibility::finish() {

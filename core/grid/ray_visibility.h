@@ -35,15 +35,13 @@ class WorldVisibility {
 
   // Marks every cell the segment passes through or ends in (world frame).
   // Safe to call from several threads at once; the cells marked are the same
-  // whatever the order (a union).
-  // Returns the cells stepped through in blocks kept and not yet full.
+  // whatever the order (a union). Only before finish(). Returns the cells
+  // stepped through in blocks kept and not yet full.
   size_t add(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
   size_t add(const LidarRay& ray) { return add(ray.from.cast<double>(), ray.to.cast<double>()); }
   // After the last add(): sums up each block (none, some or all of its cells
   // traversed) for mask().
   void finish();
-  // Whether the cell holding this world point was traversed (false outside the blocks kept).
-  bool traversed(const Eigen::Vector3d& world) const;
   // The carry-over (after finish()): 1 for each voxel of `grid` (placed by
   // world_from_ego) where the cell holding any of samples³ points spread
   // evenly inside it (at (m + ½) / samples of the voxel along each axis; 1:
@@ -56,9 +54,6 @@ class WorldVisibility {
   size_t cells_traversed() const;
 
  private:
-  // The block index + 1 of cell (i, j, k) of the dense cell box, 0 where none is kept.
-  uint32_t block_of(int i, int j, int k) const;
-
   double cell_;
   Eigen::Vector3d origin_;  // world position of cell (0, 0, 0)'s lower corner
   VoxelIndex cells_{0, 0, 0}, block_dims_{0, 0, 0};
