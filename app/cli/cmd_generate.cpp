@@ -84,6 +84,7 @@ void print_windows(const GenerateReport& r, const GtConfig& config, const Ontolo
     std::printf("  unlabelled returns     %zu in the window's grids (unlabelled_points: %s)\n", w.unlabelled_points,
                 config.unlabelled_points.c_str());
     if (!w.voxels_by_class.empty()) std::printf("  voxels written         %s\n", voxels_by_class(w, ontology).c_str());
+    for (const auto& [mask, what] : w.masks) std::printf("  %-22s %s\n", mask.c_str(), what.c_str());
     for (const auto& [mesh, depth] : w.depths) {
       const auto tiles = w.tiles.find(mesh);
       const size_t count = tiles == w.tiles.end() ? 1 : tiles->second;

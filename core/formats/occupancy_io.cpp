@@ -258,7 +258,20 @@ void write_occ3d(const fs::path& file, const OccupancyGrid& grid, int free_label
   write_npz(file, arrays);
 }
 
+// `wildocc generate`'s visibility masks lie beside its labels: NNNNNN.npy's
+// in NNNNNN_masks.npz (docs/formats.md); each reader takes them from there.
+OccupancyGrid with_masks_beside(OccupancyGrid grid, const fs::path& file, const GridSpec& spec) {
+  const fs::path masks = masks_file_beside(file);
+  if (!fs::exists(masks)) return grid;
+  for (const auto& [name, array] : read_npz(masks))
+    if (name.starts_with("mask")) grid.set_mask(name, dense_u8(array, spec, masks, name));
+  return grid;
+}
 }  // namespace
+
+fs::path masks_file_beside(const fs::path& labels_file) {
+  return labels_file.parent_path() / (labels_file.stem().string() + "_masks.npz");
+}
 
 std::string format_name(OccupancyFormat f) {
   switch (f) {
@@ -300,7 +313,7 @@ OccupancyGrid read_occupancy(const fs::path& file, OccupancyFormat format, const
                              const Ontology& ontology, const OccupancyIoOptions& options) {
   if (format != OccupancyFormat::SemanticKitti && !fs::exists(file)) throw DataError(file, "file does not exist");
   switch (format) {
-    case OccupancyFormat::WildOcc: return read_sparse_rows(file, false, spec, ontology);
+    case OccupancyFormat::WildOcc: return with_masks_beside(read_sparse_rows(file, false, spec, ontology), file, spec);
     case OccupancyFormat::WildOccV1: return read_wildocc_v1(file, spec, ontology);
     case OccupancyFormat::NuScenes: return read_sparse_rows(file, true, spec, ontology);
     case OccupancyFormat::SemanticKitti: return read_semantic_kitti(file, spec, ontology);

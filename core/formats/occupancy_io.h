@@ -36,6 +36,11 @@ struct OccupancyIoOptions {
   int occ3d_free_label = 17;
 };
 
+// NNNNNN.npy → NNNNNN_masks.npz: where `wildocc generate` puts a scan's
+// visibility masks (mask_lidar, mask_camera). A wildocc-format read takes
+// them from there when the file exists.
+std::filesystem::path masks_file_beside(const std::filesystem::path& labels_file);
+
 // Reads a grid of the given dimensions. Throws DataError naming the file for a
 // wrong dtype or shape, indices outside the grid, or class ids the ontology's
 // occupancy classes lack. A label 0 in a WildOcc/nuScenes row means noise → 255.

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "core/grid/grid_spec.h"
 
@@ -28,9 +29,24 @@ inline VoxelSegment to_voxel_units(const GridSpec& g, const Eigen::Vector3d& fro
   return {(from - g.min) / g.voxel_size, (to - g.min) / g.voxel_size};
 }
 
+namespace detail {
+// A visitor may return bool: false stops the walk there (a camera ray at the
+// first occupied voxel); one returning void walks the whole segment.
+template <class Visit>
+bool keep_walking(Visit& visit, int i, int j, int k) {
+  if constexpr (std::is_same_v<std::invoke_result_t<Visit&, int, int, int>, bool>) {
+    return visit(i, j, k);
+  } else {
+    visit(i, j, k);
+    return true;
+  }
+}
+}  // namespace detail
+
 // Calls visit(i, j, k) for each voxel of a dims[0] × dims[1] × dims[2] grid
 // that the segment (voxel units) passes through, from `from` on, the voxel
-// holding `to` last when it lies in the grid. Returns how many it visited.
+// holding `to` last when it lies in the grid, until visit returns false.
+// Returns how many it visited.
 template <class Visit>
 size_t traverse_voxels(const VoxelIndex& dims, const VoxelSegment& s, Visit&& visit) {
   const Eigen::Vector3d d = s.to - s.from;
@@ -69,8 +85,8 @@ size_t traverse_voxels(const VoxelIndex& dims, const VoxelSegment& s, Visit&& vi
   }
   size_t visited = 0;
   for (;;) {
-    visit(v[0], v[1], v[2]);
     ++visited;
+    if (!detail::keep_walking(visit, v[0], v[1], v[2])) break;
     const double next = std::min({t_max[0], t_max[1], t_max[2]});
     if (next > t1) break;
     if (next == t1) {
@@ -81,7 +97,7 @@ size_t traverse_voxels(const VoxelIndex& dims, const VoxelSegment& s, Visit&& vi
       for (int a = 0; a < 3; ++a)
         if (t_max[a] == next && step[a] > 0) v[a] += 1, moved = true;
       if (moved && v[0] < dims[0] && v[1] < dims[1] && v[2] < dims[2]) {
-        visit(v[0], v[1], v[2]);
+        detail::keep_walking(visit, v[0], v[1], v[2]);
         ++visited;
       }
       break;

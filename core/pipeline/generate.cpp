@@ -27,6 +27,7 @@
 #include "core/ontology/ontology.h"
 #include "core/pipeline/aggregate.h"
 #include "core/pipeline/generate_manifest.h"
+#include "core/pipeline/camera_masks.h"
 #include "core/pipeline/lidar_masks.h"
 #include "core/pipeline/mesh_components.h"
 #include "core/pipeline/range_normals.h"
@@ -60,9 +61,9 @@ std::map<size_t, nlohmann::json> previous_windows(const fs::path& out) {
 }
 
 // The .npy first, then the masks (when asked for), then the side file that
-// vouches for both (scan_record.h).
+// vouches for both (scan_record.h). `masks`: name → one byte per voxel.
 void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& vote, const GridSpec& grid,
-                        const std::string& config_hash, const std::vector<uint8_t>* mask_lidar) {
+                        const std::string& config_hash, const std::map<std::string, std::vector<uint8_t>>* masks) {
   std::vector<int64_t> rows;
   rows.reserve(vote.voxels.size() * 4);
   for (size_t q = 0; q < vote.voxels.size(); ++q) {
@@ -72,7 +73,7 @@ void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& v
   const std::string grid_bytes = serialize_npy(make_npy("<i8", {vote.voxels.size(), 4}, rows));
   // A scan rewritten without masks keeps none of a config before (a reader
   // would take them for this grid's).
-  if (!mask_lidar) fs::remove(masks_path(out, frame));
+  if (!masks) fs::remove(masks_path(out, frame));
   write_file_atomically(label_path(out, frame), grid_bytes);
   const std::vector<uint8_t> hash(config_hash.begin(), config_hash.end());
   const std::vector<uint64_t> digest{fnv1a(grid_bytes.data(), grid_bytes.size())};
@@ -80,11 +81,13 @@ void write_scan_outputs(const fs::path& out, uint32_t frame, const VoteResult& v
                                        {"nearest_distance", make_npy("<f4", {vote.nearest_distance.size()}, vote.nearest_distance)},
                                        {kConfigHashMember, make_npy("|u1", {hash.size()}, hash)},
                                        {kGridDigestMember, make_npy("<u8", {1}, digest)}};
-  if (mask_lidar) {
+  if (masks) {
     const fs::path file = masks_path(out, frame);
     const std::vector<size_t> shape{static_cast<size_t>(grid.dims[0]), static_cast<size_t>(grid.dims[1]),
                                     static_cast<size_t>(grid.dims[2])};
-    write_npz(file, {{kMaskLidar, make_npy("|u1", shape, *mask_lidar)}});
+    std::map<std::string, NpyArray> arrays;
+    for (const auto& [name, mask] : *masks) arrays[name] = make_npy("|u1", shape, mask);
+    write_npz(file, arrays);
     // The file as it lies on disk (read back from the page cache: write_npz
     // writes through libzip, and its bytes are what a resume digests).
     const std::string bytes = read_file(file);
@@ -299,6 +302,7 @@ nlohmann::json window_entry(const WindowReport& w, const std::string& config_has
           {"config_hash", config_hash}};
   if (!w.pieces_dropped.empty()) entry["pieces_dropped"] = w.pieces_dropped;
   entry["unlabelled_points"] = w.unlabelled_points;
+  if (!w.masks.empty()) entry["masks"] = w.masks;
   nlohmann::json by_class = nlohmann::json::object();  // occupancy id → voxels written
   for (const auto& [id, count] : w.voxels_by_class) by_class[std::to_string(id)] = count;
   entry["voxels_by_class"] = by_class;
@@ -432,6 +436,11 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   // on a budget of one thread (the reading would be a second one).
   ReadAheadProgress read_ahead_progress(progress);
   std::future<AggregatedCloud> next_cloud;
+  // The camera's rays, the same in every scan's grid (camera_masks.h); none
+  // without its calibration, and the manifest says why.
+  std::optional<CameraMasker> camera;
+  if (c.masks && seq.calibration().camera_ready())
+    camera.emplace(c.grid, seq.calibration(), CameraMasker::pixel_step_for(c.grid, seq.calibration()));
   for (size_t k = 0; k < windows.size(); ++k) {
     const size_t first = windows[k].first, last = windows[k].last;
     const std::vector<size_t>& todo = windows[k].todo;
@@ -474,7 +483,11 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     if (c.masks) {
       t = Clock::now();
       visibility = window_visibility(seq, first, last, todo, c, progress);
-      w.seconds["masks"] = since(t);  // the per-scan carry-over adds its share below
+      w.seconds["masks"] = since(t);  // the per-scan carry-over and the camera add their share below
+      w.masks[kMaskLidar] = "written";
+      w.masks[kMaskCamera] = camera ? "written: pixel step " + std::to_string(camera->pixel_step()) + " along u and v, " +
+                                          std::to_string(camera->rays()) + " rays"
+                                    : "not written: " + seq.calibration().camera_missing();
     }
 
     progress.begin("grids " + std::to_string(first) + "-" + std::to_string(last - 1), todo.size());
@@ -500,11 +513,12 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
         const VoteResult vote = vote_labels(labelled, occupied, world_from_ego, c.grid, c.vote, c.k);
         const double this_vote_seconds = since(t_scan);
         t_scan = Clock::now();
-        std::vector<uint8_t> mask_lidar;
-        if (visibility) mask_lidar = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
+        std::map<std::string, std::vector<uint8_t>> masks;
+        if (visibility) masks[kMaskLidar] = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
+        if (visibility && camera) masks[kMaskCamera] = camera->mask(occupied_voxels(c.grid, vote.voxels));
         const double mask_seconds = since(t_scan);
         t_scan = Clock::now();
-        write_scan_outputs(out, seq.frame(i), vote, c.grid, hash, visibility ? &mask_lidar : nullptr);
+        write_scan_outputs(out, seq.frame(i), vote, c.grid, hash, visibility ? &masks : nullptr);
         const double write_seconds = since(t_scan);
         const std::lock_guard lock(report_mutex);
         masks_sum += mask_seconds;

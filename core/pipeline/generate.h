@@ -42,6 +42,9 @@ struct WindowReport {
   size_t unlabelled_points = 0;  // AggregatedCloud::unlabelled_points
   // Voxels written per occupancy class (255: ignore), summed over the window's scans written.
   std::map<int, size_t> voxels_by_class;
+  // What the masks files hold (with masks on): each array written, or why
+  // not ("mask_camera" → "not written: no camera extrinsics (transforms.yaml)").
+  std::map<std::string, std::string> masks;
   double peak_rss_gb = 0;
 };
 

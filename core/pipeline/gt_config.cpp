@@ -178,7 +178,7 @@ std::string GtConfig::to_json() const {
   if (tile > 0) j["tile"] = tile;
   if (tile_non_ground > 0) j["tile_non_ground"] = tile_non_ground;
   if (tile > 0 || tile_non_ground > 0) j["tile_margin"] = tile_margin;
-  if (masks) j["masks"] = std::vector<std::string>{"mask_lidar"};
+  if (masks) j["masks"] = std::vector<std::string>{"mask_lidar", "mask_camera"};
   return j.dump(2);
 }
 

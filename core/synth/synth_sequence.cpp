@@ -9,6 +9,7 @@
 #include "core/common/progress.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
+#include "core/pipeline/camera_masks.h"
 #include "core/pipeline/lidar_masks.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence_writer.h"
@@ -86,6 +87,8 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
   if (config.write_truth) record_labels_folder(report.sequence / kTruthDir, OccupancyFormat::Occ3D, config.grid);
 
   const PixelRays rays(calibration.camera);
+  // mask_camera's rays: every pixel of the image (camera_masks.h).
+  const CameraMasker camera_masker(config.grid, calibration, 1);
   const Eigen::Isometry3d lidar_from_camera = calibration.camera_to_lidar;
   std::vector<uint32_t> frames;
   progress.begin("synth " + config.sequence_name, static_cast<size_t>(config.scans) * (config.write_truth ? 2 : 1));
@@ -130,7 +133,7 @@ SynthReport synthesize(const fs::path& root, const SynthConfig& config, const On
       OccupancyGrid truth = compute_truth(scene, pose, config.grid, ontology);
       add_hits_mask(truth, observed, pose, config.grid);
       add_lidar_mask(truth, lidar_rays, pose, config.grid);
-      add_camera_mask(truth, calibration, config.grid);
+      add_camera_mask(truth, camera_masker);
       write_occupancy(truth_path(report.sequence, static_cast<uint32_t>(i)), truth, OccupancyFormat::Occ3D, config.grid,
                       ontology);
       progress.advance(++done);

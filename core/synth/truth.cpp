@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/ontology/ontology.h"
+#include "core/pipeline/camera_masks.h"
 
 namespace wildocc::synth {
 
@@ -234,19 +235,10 @@ void add_lidar_mask(OccupancyGrid& grid, const std::vector<LidarRay>& rays, cons
   grid.set_mask("mask_lidar", exact_lidar_mask(rays, spec, world_from_sensor * spec.sensor_to_ego.inverse()));
 }
 
-void add_camera_mask(OccupancyGrid& grid, const Calibration& calibration, const GridSpec& spec) {
-  const Eigen::Isometry3d camera_from_ego = calibration.lidar_to_camera() * spec.sensor_to_ego.inverse();
-  const CameraModel& cam = calibration.camera;
-  std::vector<uint8_t> mask(grid.size(), 0);
-  for (size_t v = 0; v < grid.size(); ++v) {
-    const auto [i, j, k] = spec.unravel(v);
-    const Eigen::Vector3d p = camera_from_ego * spec.center(i, j, k);
-    // Outside the lens's valid cone the distortion polynomial folds back.
-    if (p.z() <= 0.1 || std::hypot(p.x(), p.y()) > 1.2 * p.z()) continue;
-    if (auto px = cam.project(p); px && px->x() >= 0 && px->y() >= 0 && px->x() < cam.width && px->y() < cam.height)
-      mask[v] = 1;
-  }
-  grid.set_mask("mask_camera", std::move(mask));
+void add_camera_mask(OccupancyGrid& grid, const CameraMasker& camera) {
+  std::vector<uint8_t> occupied(grid.size());
+  for (size_t v = 0; v < grid.size(); ++v) occupied[v] = grid.labels()[v] != kEmpty;
+  grid.set_mask(kMaskCamera, camera.mask(occupied));
 }
 
 }  // namespace wildocc::synth

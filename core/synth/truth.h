@@ -12,6 +12,10 @@
 #include "core/rellis/calibration.h"
 #include "core/synth/scene.h"
 
+namespace wildocc {
+class CameraMasker;
+}
+
 namespace wildocc::synth {
 
 // Every LiDAR return of a window of scans, in the world frame, deduplicated
@@ -44,8 +48,10 @@ void add_hits_mask(OccupancyGrid& grid, const ObservedCells& observed, const Eig
 // exact traversal in this grid (docs/conventions.md, "Visibility masks").
 void add_lidar_mask(OccupancyGrid& grid, const std::vector<LidarRay>& rays, const Eigen::Isometry3d& world_from_sensor,
                     const GridSpec& spec);
-// mask_camera: voxel centres inside the camera's field of view (no occlusion test).
-void add_camera_mask(OccupancyGrid& grid, const Calibration& calibration, const GridSpec& spec);
+// mask_camera: the voxels a ray of the camera through any pixel reaches
+// before or at the first truth-occupied voxel (camera_masks.h; the synth
+// gives `camera` every pixel of the image).
+void add_camera_mask(OccupancyGrid& grid, const CameraMasker& camera);
 
 // --- implementation of the template ---------------------------------------
 namespace detail {

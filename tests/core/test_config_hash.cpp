@@ -89,13 +89,14 @@ class TestConfigHash : public QObject {
                   static_cast<unsigned long long>(
                       fnv1a(tool.data(), tool.size(), fnv1a(classes.data(), classes.size(), fnv1a(json.data(), json.size())))));
     QCOMPARE(paper.hash(tiny, "0.1.0"), std::string(expected));
-    // Computed apart from this code (Python, over the same bytes): 969 bytes of JSON, classes and
+    // Computed apart from this code (Python, over the same bytes): 988 bytes of JSON, classes and
     // version. Before the version was in the hash (issue 35), the 881 bytes without it gave
     // 40d77c782674034b; before unlabelled_points (default drop, in the JSON) 903 bytes gave
     // 382fc51eef0556de; before the masks (issue 36, on by default, in the JSON) 934 bytes gave
-    // 0c87f7d78d5f173b, which the same config without masks still gives.
-    QCOMPARE(QString::fromStdString(paper.hash(tiny, "0.1.0")), QString("f075c07e71e13789"));
-    QCOMPARE(QString::fromStdString(paper.hash(tiny, "0.2.0")), QString("f970eb7e770eb86c"));
+    // 0c87f7d78d5f173b, which the same config without masks still gives; with mask_lidar alone,
+    // before mask_camera, 969 bytes gave f075c07e71e13789.
+    QCOMPARE(QString::fromStdString(paper.hash(tiny, "0.1.0")), QString("d4d57547e54be3fd"));
+    QCOMPARE(QString::fromStdString(paper.hash(tiny, "0.2.0")), QString("de3d8047ead60060"));
     GtConfig without_masks = paper;
     without_masks.masks = false;
     QCOMPARE(QString::fromStdString(without_masks.hash(tiny, "0.1.0")), QString("0c87f7d78d5f173b"));

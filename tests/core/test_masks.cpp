@@ -10,8 +10,10 @@
 #include "core/common/atomic_file.h"
 #include "core/common/progress.h"
 #include "core/formats/npz.h"
+#include "core/formats/occupancy_io.h"
 #include "core/grid/ray_visibility.h"
 #include "core/ontology/ontology.h"
+#include "core/pipeline/camera_masks.h"
 #include "core/pipeline/generate.h"
 #include "core/pipeline/lidar_masks.h"
 #include "core/pipeline/scan_record.h"
@@ -64,6 +66,26 @@ Side side_of(const GridSpec& g, int i, int j, int k) {
   if (all_in) return Side::Inside;
   if (out_y_low || out_y_high || out_z_low || out_z_high || behind) return Side::Outside;
   return Side::Edge;
+}
+
+// A camera at the ego origin looking along ego +x (optical z), image x to
+// ego −y, image y to ego −z: `width` × `height` pixels, focal `f`, no
+// distortion, the principal point at the image centre.
+Calibration forward_camera(const GridSpec& g, int width, int height, double f) {
+  Calibration c;
+  c.camera.width = width, c.camera.height = height;
+  c.camera.fx = c.camera.fy = f;
+  c.camera.cx = 0.5 * (width - 1), c.camera.cy = 0.5 * (height - 1);
+  c.camera.distortion.fill(0.0);
+  Eigen::Matrix3d ego_from_optical;
+  ego_from_optical.col(0) = -Eigen::Vector3d::UnitY();
+  ego_from_optical.col(1) = -Eigen::Vector3d::UnitZ();
+  ego_from_optical.col(2) = Eigen::Vector3d::UnitX();
+  Eigen::Isometry3d ego_from_camera = Eigen::Isometry3d::Identity();
+  ego_from_camera.linear() = ego_from_optical;
+  c.camera_to_lidar = g.sensor_to_ego.inverse() * ego_from_camera;
+  c.has_camera_info = c.has_camera_transform = true;
+  return c;
 }
 
 size_t count(const std::vector<uint8_t>& m) {
@@ -268,6 +290,135 @@ class TestMasks : public QObject {
     }
   }
 
+  // The camera on the scene: a wall of occupied voxels 4 m ahead
+  // (i = 20), a post behind it (i = 25-26). Every voxel before the wall
+  // whose centre is in view is seen, the wall's own voxels in view too (the
+  // occluding voxel is visible); the post and all behind the wall are not,
+  // nor anything out of view.
+  void the_camera_sees_up_to_the_wall_and_not_the_post_behind_it() {
+    const GridSpec g = wall_grid();
+    std::vector<uint8_t> occupied(g.voxel_count(), 0);
+    for (int j = 0; j < g.dims[1]; ++j)
+      for (int k = 0; k < g.dims[2]; ++k) occupied[g.linear_index(20, j, k)] = 1;
+    for (int i = 25; i < 27; ++i)
+      for (int j = 9; j < 11; ++j)
+        for (int k = 0; k < g.dims[2]; ++k) occupied[g.linear_index(i, j, k)] = 1;
+    const Calibration calibration = forward_camera(g, 64, 40, 40.0);
+    const CameraMasker camera(g, calibration, 1);
+    QCOMPARE(camera.rays(), size_t(64 * 40));
+    const std::vector<uint8_t> seen = camera.mask(occupied);
+    const Eigen::Isometry3d camera_from_ego = calibration.lidar_to_camera() * g.sensor_to_ego.inverse();
+    size_t in_view = 0, out_of_view = 0;
+    for (int i = 0; i < g.dims[0]; ++i)
+      for (int j = 0; j < g.dims[1]; ++j)
+        for (int k = 0; k < g.dims[2]; ++k) {
+          const int m = seen[g.linear_index(i, j, k)];
+          const QString where = QString("(%1, %2, %3)").arg(i).arg(j).arg(k);
+          if (i > 20) {
+            QVERIFY2(m == 0, qPrintable(where + " behind the wall"));
+            continue;
+          }
+          const Eigen::Vector3d p = camera_from_ego * g.center(i, j, k);
+          const auto px = calibration.camera.project(p);
+          // A margin of 2 pixels: a voxel at the edge of the view may be seen or not.
+          const bool inside = p.z() > 0.3 && px && px->x() > 1.5 && px->y() > 1.5 && px->x() < 62 - 0.5 && px->y() < 38 - 0.5;
+          // Out of view: all 8 corners behind the camera, or beyond one edge of the view.
+          int behind = 0, left = 0, right = 0, above = 0, below = 0;
+          for (int c = 0; c < 8; ++c) {
+            const Eigen::Vector3d q = camera_from_ego * (g.min + g.voxel_size * Eigen::Vector3d(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)));
+            if (q.z() <= 0) {
+              ++behind;
+              continue;
+            }
+            const double u = 40.0 * q.x() / q.z() + 31.5, v = 40.0 * q.y() / q.z() + 19.5;
+            left += u < -2.5, right += u > 65.5, above += v < -2.5, below += v > 41.5;
+          }
+          const bool outside = behind == 8 || left == 8 || right == 8 || above == 8 || below == 8;
+          if (inside) {
+            QVERIFY2(m == 1, qPrintable(where + " in view"));
+            ++in_view;
+          }
+          if (outside) {
+            QVERIFY2(m == 0, qPrintable(where + " out of view"));
+            ++out_of_view;
+          }
+        }
+    qInfo("%zu voxels in view, %zu out of view, %zu seen", in_view, out_of_view, count(seen));
+    QVERIFY(in_view > 2000 && out_of_view > 500);
+    // Pixel steps: fewer rays, never more voxels than every pixel sees.
+    const CameraMasker sparse(g, calibration, 3);
+    QCOMPARE(sparse.rays(), size_t(22 * 14));  // 0, 3, …, 63 and 0, 3, …, 39
+    const std::vector<uint8_t> sparse_seen = sparse.mask(occupied);
+    for (size_t v = 0; v < seen.size(); ++v)
+      if (sparse_seen[v]) QVERIFY(seen[v]);
+  }
+
+  // One pixel, the principal point: its ray runs along the voxel edge
+  // y = 0, z = 0 and takes the voxels above both planes, as a LiDAR ray does,
+  // up to and including the wall's voxel.
+  void a_camera_ray_along_a_voxel_edge_stops_at_the_first_occupied_voxel() {
+    const GridSpec g = wall_grid();
+    std::vector<uint8_t> occupied(g.voxel_count(), 0);
+    for (int j = 0; j < g.dims[1]; ++j)
+      for (int k = 0; k < g.dims[2]; ++k) occupied[g.linear_index(20, j, k)] = 1;
+    const std::vector<uint8_t> seen = CameraMasker(g, forward_camera(g, 1, 1, 10.0), 1).mask(occupied);
+    for (int i = 0; i < g.dims[0]; ++i) QCOMPARE(int(seen[g.linear_index(i, 10, 5)]), i <= 20 ? 1 : 0);
+    QCOMPARE(count(seen), size_t(21));
+  }
+
+  // The synthetic truth's mask_camera: what every pixel sees of the truth's
+  // occupancy. generate's, through its own labels at its pixel step, comes
+  // close; a scan's masks come with its labels when read.
+  void generate_writes_mask_camera_and_readers_take_it() {
+    const fs::path seq_root = test::synthesize_plot(path("camera-world"), 3, 160, 100);
+    const Sequence seq = Sequence::open(seq_root);
+    const GtConfig c = cheap_config();
+    const fs::path out = path("camera-generated");
+    QCOMPARE(generate_ground_truth(seq, out, c, quiet_).scans_written, size_t(3));
+    const int step = CameraMasker::pixel_step_for(c.grid, seq.calibration());
+    qInfo("pixel step %d", step);
+    for (size_t i = 0; i < seq.size(); ++i) {
+      const std::string name = layout::frame_name(seq.frame(i));
+      const OccupancyGrid truth = read_occupancy(seq_root / "wildocc_truth" / (name + ".npz"), OccupancyFormat::Occ3D, c.grid, ontology());
+      const OccupancyGrid generated = read_occupancy(out / (name + ".npy"), OccupancyFormat::WildOcc, c.grid, ontology());
+      QVERIFY(generated.mask(kMaskLidar) && generated.mask(kMaskCamera));
+      const std::vector<uint8_t>& truth_camera = *truth.mask(kMaskCamera);
+      // The truth's: exactly every pixel's walk through the truth's occupancy.
+      std::vector<uint8_t> truth_occupied(truth.size());
+      for (size_t v = 0; v < truth.size(); ++v) truth_occupied[v] = truth.labels()[v] != kEmpty;
+      QVERIFY(truth_camera == CameraMasker(c.grid, seq.calibration(), 1).mask(truth_occupied));
+      // generate's: its pixel step's walk through its own labels.
+      std::vector<uint8_t> generated_occupied(generated.size());
+      for (size_t v = 0; v < generated.size(); ++v) generated_occupied[v] = generated.labels()[v] != kEmpty;
+      QVERIFY(*generated.mask(kMaskCamera) == CameraMasker(c.grid, seq.calibration(), step).mask(generated_occupied));
+      const double iou = mask_iou(truth_camera, *generated.mask(kMaskCamera));
+      qInfo("scan %zu: %zu voxels seen by the camera in the truth, IoU of generate's %.4f", i, count(truth_camera), iou);
+      QVERIFY(count(truth_camera) > 5000);
+      QVERIFY(iou > 0.8);  // depth-6 meshes of 3 scans: coarse labels, their occlusion a little off
+    }
+  }
+
+  // A sequence without camera calibration gets no mask_camera, and the
+  // manifest says why.
+  void without_a_camera_no_mask_camera_and_the_manifest_says_why() {
+    const fs::path root = path("no-camera");
+    SequenceWriter writer(root);
+    const std::vector<LidarPoint> records = wall_records();
+    writer.write_scan(0, records, std::vector<uint16_t>(records.size(), 3));
+    writer.write_poses({Eigen::Isometry3d::Identity()});
+    const Sequence seq = Sequence::open(root);
+    QVERIFY(!seq.calibration().camera_ready());
+    GtConfig c = cheap_config();
+    c.grid = wall_grid();
+    const fs::path out = path("no-camera-out");
+    const GenerateReport report = generate_ground_truth(seq, out, c, quiet_);
+    QCOMPARE(report.windows.at(0).masks.at(kMaskCamera).rfind("not written: no camera", 0), size_t(0));
+    const auto arrays = read_npz(masks_path(out, 0));
+    QVERIFY(arrays.count(kMaskLidar) && !arrays.count(kMaskCamera));
+    const std::string manifest = read_file(out / "manifest.json");
+    QVERIFY2(manifest.find("not written: no camera") != std::string::npos, manifest.c_str());
+  }
+
   // generate writes NNNNNN_masks.npz (uint8 mask_lidar, the grid's shape) for
   // every scan, the carry-over of its window's rays; a scan whose masks file
   // is lost or another one is redone on resume; --no-masks writes none under
@@ -282,7 +433,7 @@ class TestMasks : public QObject {
     const std::vector<LidarRay> rays = window_rays(seq, 0, 4, c);
     for (size_t i = 0; i < 4; ++i) {
       const auto arrays = read_npz(masks_path(out, seq.frame(i)));
-      QCOMPARE(arrays.size(), size_t(1));
+      QCOMPARE(arrays.size(), size_t(2));  // mask_lidar, mask_camera
       const NpyArray& m = arrays.at(kMaskLidar);
       QCOMPARE(m.dtype, std::string("|u1"));
       QVERIFY(m.shape == (std::vector<size_t>{100, 100, 40}));
