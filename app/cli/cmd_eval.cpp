@@ -2,15 +2,21 @@
 
 #include "app/cli/commands.h"
 #include "core/common/atomic_file.h"
+#include "core/common/error.h"
 #include "core/common/progress.h"
 #include "core/metrics/evaluate.h"
+#include "core/metrics/lidar_consistency.h"
 #include "core/ontology/ontology.h"
+#include "core/rellis/sequence.h"
 
 namespace wildocc::cli {
 
 namespace {
 struct EvalCliOptions {
-  std::filesystem::path truth, prediction;
+  std::optional<std::filesystem::path> truth, lidar;
+  std::vector<std::filesystem::path> predictions;
+  std::optional<size_t> window, hold_out_every;
+  bool held_out = false;
   std::optional<std::string> truth_format, prediction_format;
   std::string mask;
   std::optional<std::string> grid;
@@ -18,7 +24,28 @@ struct EvalCliOptions {
   bool quiet = false, causes = false, allow_missing = false;
 };
 
+// eval --lidar: each --pred folder against the sequence's own LiDAR.
+void run_lidar(const EvalCliOptions& o) {
+  const Sequence seq = Sequence::open(*o.lidar, ontology_from(o.ontology));
+  LidarConsistencyOptions options;
+  if (o.prediction_format) options.format = parse_format(*o.prediction_format);
+  options.window = o.window;
+  options.held_out = o.held_out;
+  options.hold_out_every = o.hold_out_every;
+  TerminalProgress progress(!o.quiet);
+  std::vector<std::pair<std::string, LidarConsistency>> results;
+  for (const auto& pred : o.predictions) {
+    results.emplace_back(pred.string(), evaluate_lidar_consistency(seq, pred, options, progress));
+    std::fputs(format_lidar_table(results.back().second, pred.string(), seq.ontology()).c_str(), stdout);
+  }
+  if (o.json) write_file_atomically(*o.json, lidar_json(results, seq.ontology()));
+}
+
 void run(const EvalCliOptions& o) {
+  if (o.lidar) return run_lidar(o);
+  if (!o.truth) throw Error("eval: give --gt TRUTH (scored against a truth) or --lidar SEQ (against the sequence's LiDAR)");
+  if (o.predictions.size() != 1) throw Error("eval --gt: give one --pred folder");
+  if (o.held_out || o.window || o.hold_out_every) throw Error("eval: --held-out, --window and --hold-out-every go with --lidar");
   EvalOptions options;
   if (o.truth_format) options.truth_format = parse_format(*o.truth_format);
   if (o.prediction_format) options.prediction_format = parse_format(*o.prediction_format);
@@ -29,7 +56,7 @@ void run(const EvalCliOptions& o) {
   options.causes = o.causes;
   const Ontology& ontology = ontology_from(o.ontology);
   TerminalProgress progress(!o.quiet);
-  const DatasetEvalResult result = evaluate_dataset(o.truth, o.prediction, options, ontology, progress);
+  const DatasetEvalResult result = evaluate_dataset(*o.truth, o.predictions.front(), options, ontology, progress);
   std::fputs(format_dataset_eval_table(result, ontology).c_str(), stdout);
   if (o.json) write_file_atomically(*o.json, dataset_eval_json(result, ontology));
   if (o.csv) write_file_atomically(*o.csv, eval_csv(result.overall, ontology));
@@ -38,9 +65,22 @@ void run(const EvalCliOptions& o) {
 
 void add_eval(CLI::App& app) {
   auto o = std::make_shared<EvalCliOptions>();
-  auto* cmd = app.add_subcommand("eval", "Score predicted occupancy against ground truth: geometry IoU, per-class IoU, mIoU");
-  cmd->add_option("--gt", o->truth, "folder of truth grids, or a dataset's (one per sequence: <seq>/ or <seq>/wildocc_truth/)")->required();
-  cmd->add_option("--pred", o->prediction, "folder of predicted grids (or one per sequence), paired with the truth by sequence and file stem")->required();
+  auto* cmd = app.add_subcommand("eval", "Score predicted occupancy against ground truth (geometry IoU, per-class IoU, mIoU), "
+                                         "or against the sequence's own LiDAR where no truth exists (--lidar)");
+  auto* gt = cmd->add_option("--gt", o->truth, "folder of truth grids, or a dataset's (one per sequence: <seq>/ or <seq>/wildocc_truth/)");
+  auto* lidar = cmd->add_option("--lidar", o->lidar,
+                                "no truth: score each --pred folder against this sequence's own LiDAR (surface recall, "
+                                "free-space violation, one score in [0, 1]; docs/ground-truth-pipeline.md)")
+                    ->check(CLI::ExistingDirectory);
+  gt->excludes(lidar);
+  cmd->add_option("--pred", o->predictions, "folder of predicted grids (or one per sequence), paired with the truth by sequence "
+                                            "and file stem; with --lidar, one or more folders of the sequence's grids")
+      ->required();
+  cmd->add_flag("--held-out", o->held_out, "with --lidar: only the scans generate --hold-out-every kept out of the aggregation");
+  cmd->add_option("--window", o->window, "with --lidar: scans per window (default: the folder's manifest.json, else 400)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--hold-out-every", o->hold_out_every, "with --lidar --held-out: N of generate --hold-out-every "
+                                                         "(default: the folder's manifest.json)");
   const auto formats = CLI::IsMember(format_names());
   cmd->add_option("--gt-format", o->truth_format, "truth format (default: the folder's grid.yaml, else the extension)")->check(formats);
   cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: the folder's grid.yaml, else the extension)")->check(formats);

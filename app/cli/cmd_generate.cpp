@@ -24,6 +24,7 @@ struct GenerateOptions {
   std::optional<std::filesystem::path> config, ontology;
   std::optional<std::string> grid;
   std::optional<std::string> mode, vote, trim, voxelize, occupy_points, unlabelled_points, normals;
+  std::optional<size_t> hold_out_every;
   std::optional<int> k, window, depth_ground, depth_non_ground, depth_single, min_piece_faces;
   std::optional<double> memory_cap_gb, trim_distance_ground, trim_distance_non_ground;
   std::optional<double> cell_ground, cell_non_ground, cell_single, cell_own_mesh, tile, tile_margin, tile_non_ground;
@@ -62,6 +63,7 @@ GtConfig make_config(const GenerateOptions& o) {
   if (o.trim_distance_ground) c.trim_distance_ground = *o.trim_distance_ground;
   if (o.trim_distance_non_ground) c.trim_distance_non_ground = *o.trim_distance_non_ground;
   if (o.min_piece_faces) c.min_piece_faces = *o.min_piece_faces;
+  if (o.hold_out_every) c.hold_out_every = *o.hold_out_every;
   if (o.no_masks) c.masks = false;
   c.save_intermediate = o.save_intermediate;
   return c;
@@ -250,7 +252,11 @@ void add_generate(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--k", o->k, "neighbours in the vote (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--window", o->window, "scans reconstructed at once (default 400)")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-masks", o->no_masks,
-                "write no NNNNNN_masks.npz (mask_lidar: the voxels the window's LiDAR rays passed through or ended in)");
+                "write no NNNNNN_masks.npz (mask_lidar: the voxels the window's LiDAR rays passed through or ended in; "
+                "mask_camera: those the scan's camera saw up to the first occupied one)");
+  cmd->add_option("--hold-out-every", o->hold_out_every,
+                  "keep every N-th scan of each window (its scans N-1, 2N-1, ...) out of the aggregation, its grid still "
+                  "written, for eval --lidar --held-out (N >= 2; default 0: none)");
   cmd->add_option("--depth-ground", o->depth_ground, "Poisson depth of the coarse ground mesh (the paper: 8; replaces the default --cell-ground)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the fine non-ground mesh (the paper: 13, measured: 10; replaces the default --cell-non-ground)")->check(CLI::Range(4, 14));
   cmd->add_option("--depth-single", o->depth_single, "Poisson depth in single mode (default 10)")->check(CLI::Range(4, 14));

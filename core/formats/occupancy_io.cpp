@@ -270,7 +270,10 @@ OccupancyGrid with_masks_beside(OccupancyGrid grid, const fs::path& file, const 
 }  // namespace
 
 fs::path masks_file_beside(const fs::path& labels_file) {
-  return labels_file.parent_path() / (labels_file.stem().string() + "_masks.npz");
+  // The frame's name, before any dot: the studio keeps generate's grid of an
+  // edited scan as NNNNNN.auto.npy, and both grids were seen alike.
+  const std::string name = labels_file.filename().string();
+  return labels_file.parent_path() / (name.substr(0, name.find('.')) + "_masks.npz");
 }
 
 std::string format_name(OccupancyFormat f) {

@@ -36,9 +36,9 @@ struct OccupancyIoOptions {
   int occ3d_free_label = 17;
 };
 
-// NNNNNN.npy → NNNNNN_masks.npz: where `wildocc generate` puts a scan's
-// visibility masks (mask_lidar, mask_camera). A wildocc-format read takes
-// them from there when the file exists.
+// NNNNNN.npy (and the studio's NNNNNN.auto.npy) → NNNNNN_masks.npz: where
+// `wildocc generate` puts a scan's visibility masks (mask_lidar,
+// mask_camera). A wildocc-format read takes them from there when it exists.
 std::filesystem::path masks_file_beside(const std::filesystem::path& labels_file);
 
 // Reads a grid of the given dimensions. Throws DataError naming the file for a

@@ -80,7 +80,7 @@ AggregatedCloud aggregate_window(const Sequence& seq, size_t first, size_t last,
   std::mutex progress_mutex;
   const Eigen::Isometry3f sensor_to_ego = config.grid.sensor_to_ego.cast<float>();
   tbb::parallel_for(first, last, [&](size_t i) {
-    if (progress.cancelled()) return;
+    if (progress.cancelled() || config.held_out(i - first)) return;
     const Scan scan = seq.load_scan(i);
     const Eigen::Isometry3f pose = seq.poses()[i].cast<float>();
     auto& out = per_scan[i - first];

@@ -82,6 +82,7 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
     get("k", c.k);
     get("masks", c.masks);
+    get("hold_out_every", c.hold_out_every);
     get("memory_cap_gb", c.memory_cap_gb);
     if (y["grid"]) c.grid = GridSpec::from_yaml_file(file);
     c.check();
@@ -132,6 +133,7 @@ void GtConfig::check() const {
   require(normals == "knn" || normals == "range_image", "normals must be knn or range_image");
   require(occupy_points == "none" || occupy_points == "non_ground" || occupy_points == "all",
           "occupy_points must be none, non_ground or all");
+  require(hold_out_every != 1, "hold_out_every must be 0 (none) or at least 2 (1 would hold out every scan)");
   require(unlabelled_points == "geometry" || unlabelled_points == "drop" || unlabelled_points == "vote",
           "unlabelled_points must be geometry, drop or vote");
   // Above 0.9 the trim takes nearly all of every mesh (at 1, all but its densest faces).
@@ -179,6 +181,7 @@ std::string GtConfig::to_json() const {
   if (tile_non_ground > 0) j["tile_non_ground"] = tile_non_ground;
   if (tile > 0 || tile_non_ground > 0) j["tile_margin"] = tile_margin;
   if (masks) j["masks"] = std::vector<std::string>{"mask_lidar", "mask_camera"};
+  if (hold_out_every > 0) j["hold_out_every"] = hold_out_every;
   return j.dump(2);
 }
 

@@ -130,6 +130,15 @@ struct GtConfig {
   // has another hash, so the scans of one never pass for the other's on a
   // resume (--no-masks on the command line).
   bool masks = true;
+  // ≥ 2: every hold_out_every-th scan of each window (the window's scans
+  // N − 1, 2N − 1, …) stays out of its aggregation, its grid still written,
+  // so that `eval --lidar --held-out` scores against returns the pipeline
+  // never saw (docs/ground-truth-pipeline.md, "Quality without a truth").
+  // 0: none. (In the JSON when set.)
+  size_t hold_out_every = 0;
+  bool held_out(size_t index_in_window) const {
+    return hold_out_every > 0 && index_in_window % hold_out_every == hold_out_every - 1;
+  }
   double memory_cap_gb = 0;               // 0: 70 % of the memory available at start
   bool save_intermediate = false;
   GridSpec grid;
