@@ -16,6 +16,7 @@
 #include "core/common/progress.h"
 #include "core/formats/labels_folder.h"
 #include "core/grid/ray_visibility.h"
+#include "core/grid/voxel_traversal.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/gt_config.h"
 #include "core/pipeline/lidar_masks.h"
@@ -153,6 +154,41 @@ bool occupied_or_face_neighbour(const GridSpec& g, const std::vector<uint8_t>& l
          occupied(i, j + 1, k) || occupied(i, j, k - 1) || occupied(i, j, k + 1);
 }
 
+// Where a ray (voxel units, from + t·d) enters voxel (i, j, k): t at its box.
+double entry_t(const Eigen::Vector3d& from, const Eigen::Vector3d& d, int i, int j, int k) {
+  double t = 0;
+  const int v[3] = {i, j, k};
+  for (int a = 0; a < 3; ++a)
+    if (d[a] != 0) t = std::max(t, std::min((v[a] - from[a]) / d[a], (v[a] + 1 - from[a]) / d[a]));
+  return t;
+}
+
+// The scan's own returns rendered through its labels: each ray from the
+// sensor walked to kDepthTolerance past its return; the first occupied voxel
+// met is where the grid puts the surface that ray saw.
+void render_own_sweep(const OccupancyGrid& grid, const GridSpec& g, const std::vector<LidarRay>& rays_in_ego,
+                      const std::vector<uint8_t>& ray_class, std::map<int, LidarCounts>& counts) {
+  for (size_t r = 0; r < rays_in_ego.size(); ++r) {
+    const Eigen::Vector3d from = rays_in_ego[r].from.cast<double>(), to = rays_in_ego[r].to.cast<double>();
+    if (!g.voxel_of(to)) continue;
+    const double range = (to - from).norm();
+    if (range <= 0) continue;
+    const Eigen::Vector3d dir = (to - from) / range;
+    const VoxelSegment s = to_voxel_units(g, from, from + (range + kDepthTolerance) * dir);
+    const Eigen::Vector3d d = s.to - s.from;
+    double hit = -1;
+    traverse_voxels(g.dims, s, [&](int i, int j, int k) {
+      if (grid.labels()[g.linear_index(i, j, k)] == kEmpty) return true;
+      hit = entry_t(s.from, d, i, j, k) * (range + kDepthTolerance);
+      return false;
+    });
+    LidarCounts& n = counts[ray_class[r]];
+    n.rendered += 1;
+    if (hit < 0) n.missed += 1;
+    else if (hit < range - kDepthTolerance) n.early += 1;
+  }
+}
+
 // One scan's grid against the window's returns and rays.
 std::map<int, LidarCounts> score_grid(const OccupancyGrid& grid, const GridSpec& g, const Eigen::Isometry3d& world_from_ego,
                                       const WindowReturns& returns, const WorldVisibility& seen_free) {
@@ -175,6 +211,7 @@ std::map<int, LidarCounts> score_grid(const OccupancyGrid& grid, const GridSpec&
     LidarCounts& n = counts[c.occupancy];
     n.returns += c.count;
     if (occupied_or_face_neighbour(g, grid.labels(), i, j, k)) n.recalled += c.count;
+    if (grid.labels()[g.linear_index(i, j, k)] != kEmpty) n.recalled_in_voxel += c.count;
   });
   const std::vector<uint8_t> near = dilated(g, holds_return);
   const std::vector<uint8_t> seen = seen_free.mask(g, world_from_ego, kMaskSamplesPerAxis);
@@ -189,10 +226,7 @@ std::map<int, LidarCounts> score_grid(const OccupancyGrid& grid, const GridSpec&
 }
 }  // namespace
 
-double LidarConsistency::score() const {
-  const double r = all.recall(), kept = 1.0 - all.free_violation();
-  return r + kept > 0 ? 2 * r * kept / (r + kept) : 0.0;
-}
+double LidarConsistency::score() const { return all.depth_agreement(); }
 
 LidarConsistency evaluate_lidar_consistency(const Sequence& seq, const fs::path& dir, const LidarConsistencyOptions& o,
                                             Progress& progress) {
@@ -260,6 +294,21 @@ LidarConsistency evaluate_lidar_consistency(const Sequence& seq, const fs::path&
       if (progress.cancelled()) return;
       const OccupancyGrid labels = reader.read(files[n], format, ontology);
       per_scan[n] = score_grid(labels, grid, grids[n], returns, seen_free);
+      if (std::binary_search(reference.begin(), reference.end(), scored[n])) {
+        const Scan scan = seq.load_scan(scored[n]);
+        std::vector<LidarRay> rays;
+        std::vector<uint8_t> ray_class;
+        const Eigen::Isometry3f ego_from_sensor = grid.sensor_to_ego.cast<float>();
+        for (size_t p = 0; p < scan.points.size(); ++p) {
+          const Eigen::Vector3f q(scan.points[p].x, scan.points[p].y, scan.points[p].z);
+          const uint16_t label = scan.labelled ? scan.labels[p] : 0;
+          const RawClass* cls = ontology.find_raw(label);
+          if (in_self_box(q, c) || (cls && cls->dynamic)) continue;
+          rays.push_back({ego_from_sensor.translation(), ego_from_sensor * q});
+          ray_class.push_back(ontology.to_occupancy(label));
+        }
+        render_own_sweep(labels, grid, rays, ray_class, per_scan[n]);
+      }
       const std::lock_guard lock(merge);
       progress.advance(++done);
     });
@@ -285,14 +334,16 @@ std::string format_lidar_table(const LidarConsistency& r, const std::string& nam
   std::snprintf(line, sizeof line, "%s: %zu scans in %zu windows of %zu, %zu rays%s\n", name.c_str(), r.scans, r.windows,
                 r.window, r.rays, r.held_out ? (", held-out scans only (every " + std::to_string(r.hold_out_every) + "th)").c_str() : "");
   out += line;
-  std::snprintf(line, sizeof line, "  score %.4f   surface recall %.4f   free-space violation %.4f\n", r.score(),
-                r.all.recall(), r.all.free_violation());
+  std::snprintf(line, sizeof line, "  score %.4f   surface recall %.4f (in the voxel itself %.4f)   free-space violation %.4f   depth agreement %.4f\n",
+                r.score(), r.all.recall(), r.all.recall_in_voxel(), r.all.free_violation(), r.all.depth_agreement());
   out += line;
-  out += "  class         returns    recall    occupied   violation\n";
+  out += "  class         returns    recall    occupied   violation    rendered    early   missed\n";
   for (const auto& [id, n] : r.per_class) {
     const OccupancyClass* cls = ontology.find_occupancy(static_cast<uint8_t>(id));
-    std::snprintf(line, sizeof line, "  %-10s %10.0f   %7.4f  %10.0f     %7.4f\n", cls ? cls->name.c_str() : std::to_string(id).c_str(),
-                  n.returns, n.recall(), n.occupied, n.free_violation());
+    std::snprintf(line, sizeof line, "  %-10s %10.0f   %7.4f  %10.0f     %7.4f  %10.0f   %6.4f   %6.4f\n",
+                  cls ? cls->name.c_str() : std::to_string(id).c_str(), n.returns, n.recall(), n.occupied,
+                  n.free_violation(), n.rendered, n.rendered > 0 ? n.early / n.rendered : 0.0,
+                  n.rendered > 0 ? n.missed / n.rendered : 0.0);
     out += line;
   }
   return out;
@@ -306,9 +357,12 @@ nlohmann::json lidar_object(const std::string& pred, const LidarConsistency& r, 
     nlohmann::json entry = {{"returns", n.returns}, {"occupied", n.occupied}};
     if (n.returns > 0) entry["recall"] = n.recall();
     if (n.occupied > 0) entry["free_violation"] = n.free_violation();
+    if (n.rendered > 0) entry["depth_agreement"] = n.depth_agreement();
     per_class[cls ? cls->name : std::to_string(id)] = entry;
   }
   return {{"score", r.score()},     {"recall", r.all.recall()}, {"free_violation", r.all.free_violation()},
+          {"depth_agreement", r.all.depth_agreement()}, {"recall_in_voxel", r.all.recall_in_voxel()}, {"rendered_rays", r.all.rendered},
+          {"early", r.all.early}, {"missed", r.all.missed},
           {"per_class", per_class}, {"rays", r.rays},           {"scans", r.scans},
           {"windows", r.windows},   {"window", r.window},       {"held_out", r.held_out},
           {"hold_out_every", r.hold_out_every}, {"pred", pred}};

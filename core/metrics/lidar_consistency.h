@@ -9,8 +9,17 @@
 //                    passed through (mask_lidar) while no return of the
 //                    window lies in the voxel or its 26 neighbours: matter
 //                    where the LiDAR saw free space;
-//   score            2 R (1 − V) / (R + 1 − V), in [0, 1], higher is better:
-//                    the harmonic mean of the recall and the free space kept.
+//   depth agreement  each scan's own sweep rendered through its grid: of the
+//                    rays whose return lies in the grid, the share whose first
+//                    occupied voxel (where the ray enters it) lies within 1 m
+//                    before or after the return (RayIoU's tightest threshold);
+//                    the others met matter early or none (a hole);
+//   score            the depth agreement, in [0, 1], higher is better. Not the
+//                    recall and the violation: on the synthetic world the
+//                    recall is 1.0000 for every setting (generate occupies the
+//                    voxels holding its points, and every return lies next
+//                    to some) and the violation ranked the settings worse
+//                    (docs/ground-truth-pipeline.md, "Quality without a truth").
 // A return is every record with a return, less the self box (as the
 // aggregation drops it) and the dynamic classes (the ground truth leaves
 // moving things out; their rays still count as seen free space). Returns are
@@ -35,13 +44,23 @@ class Ontology;
 
 struct LidarCounts {
   double returns = 0, recalled = 0;       // returns in a grid; those at an occupied voxel or face neighbour
+  double recalled_in_voxel = 0;           // those whose own voxel is occupied
   double occupied = 0, violating = 0;     // occupied voxels; those seen free with no return near
+  // The scan's own sweep rendered through its grid: rays ending in the grid;
+  // those meeting occupancy more than kDepthTolerance before their return;
+  // those meeting none up to that far past it.
+  double rendered = 0, early = 0, missed = 0;
   double recall() const { return returns > 0 ? recalled / returns : 0.0; }
+  double recall_in_voxel() const { return returns > 0 ? recalled_in_voxel / returns : 0.0; }
   double free_violation() const { return occupied > 0 ? violating / occupied : 0.0; }
+  double depth_agreement() const { return rendered > 0 ? (rendered - early - missed) / rendered : 0.0; }
   void add(const LidarCounts& o) {
-    returns += o.returns, recalled += o.recalled, occupied += o.occupied, violating += o.violating;
+    returns += o.returns, recalled += o.recalled, recalled_in_voxel += o.recalled_in_voxel, occupied += o.occupied, violating += o.violating;
+    rendered += o.rendered, early += o.early, missed += o.missed;
   }
 };
+
+inline constexpr double kDepthTolerance = 1.0;  // metres, RayIoU's tightest threshold
 
 struct LidarConsistency {
   LidarCounts all;

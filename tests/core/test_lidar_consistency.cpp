@@ -114,6 +114,13 @@ class TestLidarConsistency : public QObject {
     QCOMPARE(far.all.free_violation(), 0.0);  // behind the wall: nobody saw it free
     QCOMPARE(empty.all.recall(), 0.0);
     QCOMPARE(empty.score(), 0.0);
+    // The score, the sweep rendered through the grid: every ray meets the
+    // wall within 1 m of its return; the rays through the floating block
+    // meet it 2 m early; in the empty grid every ray misses.
+    QCOMPARE(exact.all.rendered, double(records.size()));
+    QCOMPARE(exact.all.early + exact.all.missed, 0.0);
+    QVERIFY(with_blocks.all.early > 100 && with_blocks.all.missed == 0);
+    QCOMPARE(empty.all.missed, empty.all.rendered);
     qInfo("exact %.4f, floating blocks %.4f (violation %.4f), two voxels off %.4f, empty %.4f", exact.score(),
           with_blocks.score(), with_blocks.all.free_violation(), far.score(), empty.score());
     // The CLI: the table, and the JSON the issue names.

@@ -10,7 +10,9 @@
 #include "core/common/atomic_file.h"
 #include "core/common/progress.h"
 #include "core/formats/npz.h"
+#include "core/formats/occupancy_convert.h"
 #include "core/formats/occupancy_io.h"
+#include "core/metrics/evaluate.h"
 #include "core/grid/ray_visibility.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/camera_masks.h"
@@ -396,6 +398,24 @@ class TestMasks : public QObject {
       QVERIFY(count(truth_camera) > 5000);
       QVERIFY(iou > 0.8);  // depth-6 meshes of 3 scans: coarse labels, their occlusion a little off
     }
+    // convert --to occ3d carries the masks, not all ones; eval scores inside
+    // a generated folder's mask as inside the truth's.
+    OccupancyConversion to_occ3d;
+    to_occ3d.to = OccupancyFormat::Occ3D;
+    const fs::path occ3d = path("camera-occ3d");
+    QCOMPARE(convert_occupancy(out, occ3d, to_occ3d, ontology(), quiet_), size_t(3));
+    size_t camera_voxels = 0;
+    for (size_t i = 0; i < seq.size(); ++i) {
+      const std::string name = layout::frame_name(seq.frame(i));
+      const auto written = read_npz(masks_path(out, seq.frame(i)));
+      const auto converted = read_npz(occ3d / (name + ".npz"));
+      for (const char* mask : {kMaskLidar, kMaskCamera}) QVERIFY(converted.at(mask).data == written.at(mask).data);
+      camera_voxels += count(std::vector<uint8_t>(written.at(kMaskCamera).data.begin(), written.at(kMaskCamera).data.end()));
+    }
+    EvalOptions inside_camera;
+    inside_camera.mask = kMaskCamera;
+    const DatasetEvalResult scored = evaluate_dataset(out, seq_root / "wildocc_truth", inside_camera, ontology(), quiet_);
+    QCOMPARE(size_t(scored.overall.matrix.total()), camera_voxels);
   }
 
   // A sequence without camera calibration gets no mask_camera, and the
