@@ -28,7 +28,8 @@ struct StudioOptions {
   QCommandLineOption labels_format{"labels-format", "read labels folders as wildocc, wildocc-v1 or nuscenes (default: the folder's grid.yaml, else wildocc)", "FORMAT"};
   QCommandLineOption sequence{"sequence", "sequence of a dataset root to open first (default: the first)", "NAME"};
   QCommandLineOption calib_root{"calib-root", "also look for calibration in DIR/<seq>/ (repeatable)", "DIR"};
-  QCommandLineOption layer{"layer", "voxel layer: truth, labels, difference, causes, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER"};
+  QCommandLineOption layer{"layer", "voxel layer: truth, labels, difference, causes, visibility, edits (against the automatic grid), prediction, prediction-diff or none", "LAYER"};
+  QCommandLineOption hide_unobserved{"hide-unobserved", "hide the voxels neither the LiDAR nor the camera saw (the scan's visibility masks)"};
   QCommandLineOption compare{"compare", "show the truth in a second view beside the first, cameras linked"};
   QCommandLineOption compare_labels{"compare-labels", "show this labels folder in the second view instead of the truth", "DIR"};
   QCommandLineOption window_layer{"window-layer", "show a layer of the pipeline's window: aggregate, ground, non-ground, scene (repeatable)", "NAME"};
@@ -42,7 +43,7 @@ struct StudioOptions {
     parser.addVersionOption();
     parser.addPositionalArgument("INPUT", "sequence folder, or a dataset root (a folder of sequences), either [@split]; "
                                           "or a labels folder's manifest.json (opens its sequence with those labels)");
-    parser.addOptions({scan, screenshot, labels, labels_format, sequence, calib_root, layer, compare, compare_labels,
+    parser.addOptions({scan, screenshot, labels, labels_format, sequence, calib_root, layer, hide_unobserved, compare, compare_labels,
                        window_layer, clip, coloring, predictions});
   }
 };
@@ -122,7 +123,7 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   options.declare(parser);
   parser.process(app);
-  const auto& [scan, screenshot, labels, labels_format, sequence, calib_root, layer, compare, compare_labels,
+  const auto& [scan, screenshot, labels, labels_format, sequence, calib_root, layer, hide_unobserved, compare, compare_labels,
                window_layer, clip, coloring, predictions] = options;
 
   wildocc::MainWindow window;
@@ -166,6 +167,7 @@ int main(int argc, char** argv) {
     if (chosen == "labels") window.set_voxel_source(wildocc::VoxelSource::Labels);
     if (chosen == "difference") window.set_voxel_source(wildocc::VoxelSource::Difference);
     if (chosen == "causes") window.set_voxel_source(wildocc::VoxelSource::Causes);
+    if (chosen == "visibility") window.set_voxel_source(wildocc::VoxelSource::Visibility);
     if (chosen == "none") window.set_voxel_source(wildocc::VoxelSource::None);
     if (chosen == "edits") window.set_voxel_source(wildocc::VoxelSource::Edits);
     if (parser.isSet(predictions)) {
@@ -180,6 +182,7 @@ int main(int argc, char** argv) {
     }
     if (chosen == "prediction") window.set_voxel_source(wildocc::VoxelSource::Prediction);
     if (chosen == "prediction-diff") window.set_voxel_source(wildocc::VoxelSource::PredictionDiff);
+    if (parser.isSet(hide_unobserved)) window.set_hide_unobserved(true);
     if (parser.isSet(compare)) window.set_compare(true);
     if (parser.isSet(compare_labels))
       if (auto error = window.open_compare_labels(parser.value(compare_labels), !batch)) {

@@ -27,6 +27,7 @@
 #include "app/studio/panels/sequence_panel.h"
 #include "app/studio/session/scan_cache.h"
 #include "app/studio/session/studio_session.h"
+#include "core/grid/observed_voxels.h"
 #include "core/rellis/projection.h"
 #include "widgets/jobs/background_job.h"
 #include "widgets/views/image_view.h"
@@ -224,14 +225,42 @@ void MainWindow::load_grid() {
   } catch (const std::exception& e) {
     view.status = QString::fromStdString(e.what());
   }
+  find_masks(view);
   show_layer(view, layer);
   if (compare_) show_compare_grid();
   update_legend();
 }
 
+void MainWindow::find_masks(const LayerView& view) {
+  masks_.reset();
+  try {
+    if (view.grid && !view.grid->masks().empty() && !voxel_layer(source_).shows_kinds()) {
+      masks_ = *view.grid;
+    } else if (auto labels = session_->read_grid(VoxelSource::Labels); labels && !labels->masks().empty()) {
+      masks_ = std::move(*labels);
+    }
+  } catch (const std::exception&) {
+    // No masks known: nothing hidden, Properties says nothing of them. The layer reported its own read.
+  }
+}
+
+// Only with the toggle on, and only for a grid of the scan's cells (not a
+// layer's grid the masks do not fit).
+void MainWindow::hide_unobserved_voxels() {
+  if (!hide_unobserved_ || !grid_loaded_ || !masks_ || masks_->size() != grid_.size()) return;
+  if (const auto observed = observed_voxels(*masks_)) hide_unobserved(grid_, *observed);
+}
+
+void MainWindow::set_hide_unobserved(bool on) {
+  hide_unobserved_ = on;
+  if (QAction* a = actions_->find("view.hide_unobserved")) a->setChecked(on);
+  if (session_->has_scan()) load_grid();
+}
+
 void MainWindow::show_layer(const LayerView& view, const VoxelLayer& layer) {
   grid_loaded_ = view.grid.has_value();
   if (view.grid) grid_ = *view.grid;
+  hide_unobserved_voxels();
   vote_ = view.vote;
   if (!view.status.isEmpty()) status_->setText(view.status);
   if (vote_ && sequence())
@@ -243,8 +272,9 @@ void MainWindow::show_layer(const LayerView& view, const VoxelLayer& layer) {
   if (layer.shows_kinds()) filter.visible = VoxelFilter{}.visible;  // the legend filters classes, not kinds
   scene_view_->set_voxel_filter(filter, false);
   const Palette palette =
-      layer.shows_causes()  ? error_cause_palette()
-      : layer.shows_kinds() ? difference_palette()
+      layer.shows_causes()       ? error_cause_palette()
+      : layer.shows_visibility() ? visibility_palette()
+      : layer.shows_kinds()      ? difference_palette()
                             : occupancy_palette(sequence()->ontology());
   scene_view_->show_voxels(grid_loaded_ ? &grid_ : nullptr, session_->grid_spec(), palette);
 }
@@ -408,6 +438,8 @@ void MainWindow::pick_voxel(const VoxelIndex& v) {
       text += tr("\nvote confidence %1\nnearest point %2 m")
                   .arg(vote_->confidence[static_cast<size_t>(r)], 0, 'f', 2)
                   .arg(vote_->nearest_distance[static_cast<size_t>(r)], 0, 'f', 3);
+  if (masks_ && masks_->size() == grid_.size())
+    text += tr("\nobserved by %1").arg(QString::fromStdString(observed_by(*masks_, spec.linear_index(v[0], v[1], v[2]))));
   properties_->setText(text);
 }
 

@@ -82,6 +82,10 @@ class MainWindow : public QMainWindow {
   void pick_voxel(const VoxelIndex& voxel);
   // A second 3D view beside the first, showing the truth, with a shared camera.
   void set_compare(bool on);
+  // View › Hide unobserved voxels: every layer shows only voxels the scan's
+  // visibility masks (mask_lidar or mask_camera) say were seen.
+  void set_hide_unobserved(bool on);
+  bool hides_unobserved() const { return hide_unobserved_; }
   // 0 aggregated cloud, 1 ground mesh, 2 non-ground mesh, 3 whole-scene mesh.
   void set_window_layer(int layer, bool on);
   SceneView* compare_view() const { return compare_view_; }
@@ -221,6 +225,12 @@ class MainWindow : public QMainWindow {
   OccupancyGrid grid_, compare_grid_;
   bool grid_loaded_ = false;
   std::optional<VoteSideFile> vote_;
+  // The current scan's visibility masks: the shown grid's own, else the
+  // labels folder's (NNNNNN_masks.npz); empty: none known.
+  std::optional<OccupancyGrid> masks_;
+  bool hide_unobserved_ = false;
+  void find_masks(const LayerView& view);
+  void hide_unobserved_voxels();
   bool compare_ = false;
   bool overlay_ = true;
   std::unique_ptr<ScanCache> scan_cache_;

@@ -262,6 +262,14 @@ void MainWindow::declare_view_actions() {
                  {},
                  true},
                 [this](bool on) { set_compare(on); });
+  actions_->add({"view.hide_unobserved",
+                 view,
+                 tr("Hide &unobserved voxels (neither the LiDAR nor the camera saw them: the scan's masks)"),
+                 {key(Qt::SHIFT | Qt::Key_I)},
+                 {},
+                 {},
+                 true},
+                [this](bool on) { set_hide_unobserved(on); });
   actions_->add({"view.reset_camera", view, tr("&Reset camera"), {key(Qt::Key_R)}, {}, "zoom-fit-best"},
                 [this] { scene_view_->reset_camera(); });
   actions_->add({"view.clip", view, tr("Clip to &box (see the Clipping box panel)"), {key(Qt::Key_B)}},

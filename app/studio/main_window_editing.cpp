@@ -143,10 +143,11 @@ void MainWindow::on_edited(size_t scan) {
     if (source_ == VoxelSource::Labels) {
       grid_ = editor_->grid(scan);  // a copy: the view keeps a pointer to grid_
       grid_loaded_ = true;
+      hide_unobserved_voxels();
       scene_view_->show_voxels(&grid_, session_->grid_spec(), occupancy_palette(sequence()->ontology()));
       update_legend();
     } else if (source_ == VoxelSource::Edits || source_ == VoxelSource::Difference || source_ == VoxelSource::Causes ||
-               source_ == VoxelSource::PredictionDiff) {  // the diff's labels (or reference) changed
+               source_ == VoxelSource::PredictionDiff || source_ == VoxelSource::Visibility) {  // the diff's labels (or reference) changed
       load_grid();
     }
   } catch (const std::exception& e) {

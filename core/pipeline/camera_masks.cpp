@@ -38,6 +38,12 @@ Eigen::Isometry3d ego_from_camera(const GridSpec& grid, const Calibration& calib
 }
 }  // namespace
 
+std::string camera_mask_unavailable(const Calibration& calibration) {
+  if (!calibration.camera_ready()) return calibration.camera_missing();
+  if (!calibration.has_image_size) return "no camera image to take the image size from (camera_info.txt holds none)";
+  return "";
+}
+
 CameraMasker::CameraMasker(const GridSpec& grid, const Calibration& calibration, int pixel_step)
     : grid_(grid), pixel_step_(std::max(1, pixel_step)) {
   const Eigen::Isometry3d camera = ego_from_camera(grid, calibration);

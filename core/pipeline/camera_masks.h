@@ -10,6 +10,7 @@
 // grid: they are built once and each scan walks them through its own labels.
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/grid/grid_spec.h"
@@ -22,7 +23,12 @@ inline constexpr const char* kMaskCamera = "mask_camera";
 // The pixel step generate samples at: a voxel at the grid's far corner still
 // spans this many sampled rays along each image axis (measured against every
 // pixel in docs/ground-truth-pipeline.md, "Visibility masks").
-inline constexpr double kCameraRaysPerVoxel = 4.0;
+inline constexpr double kCameraRaysPerVoxel = 2.0;
+
+// Why generate writes no mask_camera for a sequence of this calibration
+// ("no camera extrinsics (transforms.yaml)", "no camera image: ..."); empty
+// when it does.
+std::string camera_mask_unavailable(const Calibration& calibration);
 
 class CameraMasker {
  public:
@@ -32,7 +38,7 @@ class CameraMasker {
   CameraMasker(const GridSpec& grid, const Calibration& calibration, int pixel_step);
 
   // The largest step at which a voxel at the grid corner farthest from the
-  // camera spans kCameraRaysPerVoxel rays: floor(f · voxel / distance / 4),
+  // camera spans kCameraRaysPerVoxel rays: floor(f · voxel / distance / 2),
   // f the smaller focal length in pixels; at least 1.
   static int pixel_step_for(const GridSpec& grid, const Calibration& calibration);
 

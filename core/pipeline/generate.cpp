@@ -439,7 +439,8 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
   // The camera's rays, the same in every scan's grid (camera_masks.h); none
   // without its calibration, and the manifest says why.
   std::optional<CameraMasker> camera;
-  if (c.masks && seq.calibration().camera_ready())
+  const std::string no_camera_mask = camera_mask_unavailable(seq.calibration());
+  if (c.masks && no_camera_mask.empty())
     camera.emplace(c.grid, seq.calibration(), CameraMasker::pixel_step_for(c.grid, seq.calibration()));
   for (size_t k = 0; k < windows.size(); ++k) {
     const size_t first = windows[k].first, last = windows[k].last;
@@ -487,7 +488,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       w.masks[kMaskLidar] = "written";
       w.masks[kMaskCamera] = camera ? "written: pixel step " + std::to_string(camera->pixel_step()) + " along u and v, " +
                                           std::to_string(camera->rays()) + " rays"
-                                    : "not written: " + seq.calibration().camera_missing();
+                                    : "not written: " + no_camera_mask;
     }
 
     progress.begin("grids " + std::to_string(first) + "-" + std::to_string(last - 1), todo.size());

@@ -30,6 +30,9 @@ struct CameraModel {
 struct Calibration {
   CameraModel camera;
   bool has_camera_info = false;
+  // camera_info.txt holds no image size: it comes from the sequence's first
+  // image. Without images the size is CameraModel's default, a guess.
+  bool has_image_size = false;
   // transforms.yaml: the camera pose in the os1 frame (camera → LiDAR).
   Eigen::Isometry3d camera_to_lidar = Eigen::Isometry3d::Identity();
   bool has_camera_transform = false;

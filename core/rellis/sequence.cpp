@@ -189,7 +189,10 @@ void Sequence::read_calibration() {
     // camera_info.txt holds no image size: take it from the first image.
     for (size_t i = 0; i < frames_.size(); ++i)
       if (auto image = image_path(i)) {
-        if (auto size = jpeg_size(*image)) std::tie(calibration_.camera.width, calibration_.camera.height) = *size;
+        if (auto size = jpeg_size(*image)) {
+          std::tie(calibration_.camera.width, calibration_.camera.height) = *size;
+          calibration_.has_image_size = true;
+        }
         break;
       }
   }

@@ -27,6 +27,7 @@ Calibration make_calibration(const SynthConfig& config) {
   Calibration calibration;
   calibration.camera = CameraModel::rellis().scaled_to(config.image_width, config.image_height);
   calibration.has_camera_info = true;
+  calibration.has_image_size = true;
   calibration.camera_to_lidar = config.camera_to_lidar;
   calibration.has_camera_transform = true;
   calibration.velodyne_to_lidar = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));

@@ -453,7 +453,8 @@ class TestMasks : public QObject {
     const std::vector<LidarRay> rays = window_rays(seq, 0, 4, c);
     for (size_t i = 0; i < 4; ++i) {
       const auto arrays = read_npz(masks_path(out, seq.frame(i)));
-      QCOMPARE(arrays.size(), size_t(2));  // mask_lidar, mask_camera
+      // mask_lidar only: a world without camera images has no image size, so no mask_camera.
+      QCOMPARE(arrays.size(), size_t(1));
       const NpyArray& m = arrays.at(kMaskLidar);
       QCOMPARE(m.dtype, std::string("|u1"));
       QVERIFY(m.shape == (std::vector<size_t>{100, 100, 40}));
@@ -465,6 +466,7 @@ class TestMasks : public QObject {
       QVERIFY(count(written) > 10000);
       QVERIFY(iou > 0.95);  // 1024 columns, 4 scans: sparser rays than a real window's
     }
+    QVERIFY(read_file(out / "manifest.json").find("not written: no camera image") != std::string::npos);
     // Resumes: all done; a lost masks file and a changed one are redone, the rest kept.
     QCOMPARE(generate_ground_truth(seq, out, c, quiet_).scans_written, size_t(0));
     fs::remove(masks_path(out, seq.frame(1)));

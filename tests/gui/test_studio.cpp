@@ -8,6 +8,7 @@
 #include <set>
 
 #include "app/studio/main_window.h"
+#include "app/studio/session/studio_session.h"
 #include "widgets/views/opengl_setup.h"
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
@@ -61,6 +62,68 @@ class TestStudio : public QObject {
     QCOMPARE(window.scene_view()->voxel_face_count(), label_faces);
     window.set_voxel_source(VoxelSource::None);
     QCOMPARE(window.scene_view()->voxel_face_count(), size_t(0));
+  }
+
+  // The Visibility layer: the labels' voxels by what generate's masks say
+  // was seen; the toggle hides the unobserved voxels of any layer; the
+  // Properties panel says who saw the voxel clicked.
+  void shows_what_was_observed_and_hides_the_rest() {
+    MainWindow window;
+    window.show();
+    QApplication::setActiveWindow(&window);
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(!window.open_sequence(sequence_, false));
+    QVERIFY(!window.open_labels(labels_, false));
+    const OccupancyGrid labels = *window.shown_grid();
+    QVERIFY(labels.mask("mask_lidar") && labels.mask("mask_camera"));  // read from NNNNNN_masks.npz
+    const size_t label_faces = window.scene_view()->voxel_face_count();
+    window.set_voxel_source(VoxelSource::Visibility);
+    const OccupancyGrid* kinds = window.shown_grid();
+    QVERIFY(kinds);
+    std::array<size_t, 4> count{};
+    for (uint8_t k : kinds->labels()) ++count[std::min<size_t>(k, 3)];
+    qInfo("occupied observed %zu, occupied unobserved %zu, observed free %zu", count[1], count[2], count[3]);
+    QVERIFY(count[1] > 1000 && count[2] > 100 && count[3] > 10 * count[1]);
+    for (size_t v = 0; v < labels.size(); ++v) {
+      const bool occupied = labels.labels()[v] != kEmpty;
+      const bool seen = (*labels.mask("mask_lidar"))[v] || (*labels.mask("mask_camera"))[v];
+      QCOMPARE(int(kinds->labels()[v]), occupied ? (seen ? 1 : 2) : (seen ? 3 : 0));
+    }
+    QVERIFY2(window.status_text().contains("occupied but unobserved"), qPrintable(window.status_text()));
+    QVERIFY(window.scene_view()->voxel_face_count() > 0);
+    window.scene_view()->grab_frame().save(tmp_.path() + "/visibility.png");
+
+    // Hide unobserved (Shift+I) on the labels layer: exactly the unobserved voxels go.
+    window.set_voxel_source(VoxelSource::Labels);
+    QTest::keyClick(&window, Qt::Key_I, Qt::ShiftModifier);
+    QVERIFY(window.hides_unobserved());
+    const OccupancyGrid* shown = window.shown_grid();
+    size_t hidden = 0;
+    for (size_t v = 0; v < labels.size(); ++v) {
+      const bool seen = (*labels.mask("mask_lidar"))[v] || (*labels.mask("mask_camera"))[v];
+      QCOMPARE(shown->labels()[v], seen ? labels.labels()[v] : kEmpty);
+      hidden += !seen && labels.labels()[v] != kEmpty;
+    }
+    QCOMPARE(hidden, count[2]);
+    QVERIFY(window.scene_view()->voxel_face_count() < label_faces);
+    window.set_hide_unobserved(false);
+    QCOMPARE(window.scene_view()->voxel_face_count(), label_faces);
+
+    // Properties: who saw the voxel (one seen by both, one by neither).
+    for (size_t w = 0; w < labels.size(); ++w)
+      if (labels.labels()[w] != kEmpty && (*labels.mask("mask_lidar"))[w] && (*labels.mask("mask_camera"))[w]) {
+        const auto [i, j, k] = window.session().grid_spec().unravel(w);
+        window.pick_voxel(VoxelIndex{static_cast<int>(i), static_cast<int>(j), static_cast<int>(k)});
+        QVERIFY2(window.properties_text().contains("observed by LiDAR and camera"), qPrintable(window.properties_text()));
+        break;
+      }
+    for (size_t w = 0; w < labels.size(); ++w)
+      if (labels.labels()[w] != kEmpty && !(*labels.mask("mask_lidar"))[w] && !(*labels.mask("mask_camera"))[w]) {
+        const auto [i, j, k] = window.session().grid_spec().unravel(w);
+        window.pick_voxel(VoxelIndex{static_cast<int>(i), static_cast<int>(j), static_cast<int>(k)});
+        QVERIFY2(window.properties_text().contains("observed by neither"), qPrintable(window.properties_text()));
+        break;
+      }
   }
 
   void compares_labels_with_the_truth() {

@@ -43,6 +43,15 @@ Palette difference_palette() {
   return palette;
 }
 
+Palette visibility_palette() {
+  Palette palette;
+  palette.fill({128, 128, 128});
+  palette[1] = {70, 170, 90};    // occupied, observed
+  palette[2] = {215, 50, 200};   // occupied, unobserved
+  palette[3] = {160, 210, 245};  // observed free
+  return palette;
+}
+
 Palette error_cause_palette() {
   Palette palette;
   palette.fill({128, 128, 128});

@@ -25,6 +25,9 @@ Palette difference_palette();
 // right grey, missing red, unobservable violet, extra beside cyan, extra away
 // blue, wrong class yellow (core/metrics/error_causes.h)
 Palette error_cause_palette();
+// VisibilityKind (core/grid/observed_voxels.h): occupied and observed green,
+// occupied but unobserved magenta, observed free light blue.
+Palette visibility_palette();
 
 class SceneLayers {
  public:

@@ -4,6 +4,7 @@
 
 #include "app/studio/label_editor.h"
 #include "app/studio/session/studio_session.h"
+#include "core/grid/observed_voxels.h"
 #include "core/metrics/error_causes.h"
 #include "core/metrics/grid_diff.h"
 #include "core/ontology/ontology.h"
@@ -102,8 +103,13 @@ class CauseVoxels : public VoxelLayer {
     const auto truth = in.session.read_grid(VoxelSource::Truth);
     const auto labels = in.session.read_grid(VoxelSource::Labels);
     if (!truth || !labels) return {{}, tr("the error causes need both the synthetic truth and a labels folder"), {}};
+    // The truth's own record of what was observed, else the generated mask_lidar (generate's NNNNNN_masks.npz).
     const std::vector<uint8_t>* observed = truth->mask(kObservedMask);
-    if (!observed) return {{}, tr("the truth has no mask_lidar_hits (the synthetic world's truth has): no causes"), {}};
+    QString observed_from;
+    if (!observed && (observed = labels->mask("mask_lidar")))
+      observed_from = tr(" (observed: the generated mask_lidar; the truth has no mask_lidar_hits)");
+    if (!observed)
+      return {{}, tr("neither the truth's mask_lidar_hits nor a generated mask_lidar says what was observed: no causes"), {}};
     OccupancyGrid causes(truth->dims());
     causes.labels() = error_cause_grid(*truth, *labels, *observed);
     std::array<size_t, kErrorCauseCount> count{};
@@ -117,7 +123,38 @@ class CauseVoxels : public VoxelLayer {
                       .arg(count[static_cast<int>(ErrorCause::kUnobservable)])
                       .arg(count[static_cast<int>(ErrorCause::kExtraBeside)])
                       .arg(count[static_cast<int>(ErrorCause::kExtraAway)])
-                      .arg(count[static_cast<int>(ErrorCause::kWrongClass)]);
+                      .arg(count[static_cast<int>(ErrorCause::kWrongClass)]) +
+                  observed_from;
+    return view;
+  }
+};
+
+// What the visibility masks say of the labels (else the truth): occupied
+// and seen, occupied and never seen, seen free.
+class VisibilityVoxels : public VoxelLayer {
+ public:
+  VoxelSource source() const override { return VoxelSource::Visibility; }
+  QString id() const override { return "visibility"; }
+  QString name() const override {
+    return tr("Voxels: v&isibility (occupied and observed green, occupied unobserved magenta, observed free light blue)");
+  }
+  QKeySequence key() const override { return QKeySequence(Qt::SHIFT | Qt::Key_V); }
+  bool shows_kinds() const override { return true; }
+  bool shows_visibility() const override { return true; }
+  LayerView build(const LayerInputs& in) const override {
+    auto grid = in.session.read_grid(VoxelSource::Labels);
+    if (!grid || grid->masks().empty()) grid = in.session.read_grid(VoxelSource::Truth);
+    if (!grid) return {{}, tr("the visibility needs a labels folder (or the synthetic truth)"), {}};
+    const auto observed = observed_voxels(*grid);
+    if (!observed)
+      return {{}, tr("no visibility masks for this scan: generate writes NNNNNN_masks.npz (not with --no-masks)"), {}};
+    VisibilityCounts counts;
+    LayerView view{visibility_grid(*grid, *observed, &counts), {}, {}};
+    view.status = tr("visibility (LiDAR or camera): %1 occupied and observed (green), %2 occupied but unobserved "
+                     "(magenta), %3 observed free (light blue)")
+                      .arg(counts.occupied_observed)
+                      .arg(counts.occupied_unobserved)
+                      .arg(counts.observed_free);
     return view;
   }
 };
@@ -197,6 +234,7 @@ const std::vector<std::unique_ptr<VoxelLayer>>& voxel_layers() {
     all.push_back(std::make_unique<LabelVoxels>());
     all.push_back(std::make_unique<DifferenceVoxels>());
     all.push_back(std::make_unique<CauseVoxels>());
+    all.push_back(std::make_unique<VisibilityVoxels>());
     all.push_back(std::make_unique<NoVoxels>());
     all.push_back(std::make_unique<EditVoxels>());
     all.push_back(std::make_unique<PredictionVoxels>());

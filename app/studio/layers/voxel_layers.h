@@ -26,7 +26,10 @@ class StudioSession;
 // negative, false positive, wrong class.
 // Causes: the labels' wrong voxels by cause (core/metrics/error_causes.h),
 // with the synthetic truth.
-enum class VoxelSource { None, Labels, Truth, Difference, Edits, Prediction, PredictionDiff, Causes };
+// Visibility: the labels' voxels by what the masks say was seen
+// (core/grid/observed_voxels.h): occupied and observed, occupied but
+// unobserved, observed free.
+enum class VoxelSource { None, Labels, Truth, Difference, Edits, Prediction, PredictionDiff, Causes, Visibility };
 
 // What a layer may read when it builds.
 struct LayerInputs {
@@ -54,6 +57,8 @@ class VoxelLayer {
   virtual bool shows_kinds() const { return false; }
   // true (with shows_kinds): the kinds are error causes (their palette).
   virtual bool shows_causes() const { return false; }
+  // true (with shows_kinds): the kinds are VisibilityKinds (their palette).
+  virtual bool shows_visibility() const { return false; }
   // Throws DataError / std::exception on unreadable input; the caller reports it.
   virtual LayerView build(const LayerInputs& in) const = 0;
 };
