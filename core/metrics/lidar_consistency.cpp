@@ -177,8 +177,10 @@ void render_own_sweep(const OccupancyGrid& grid, const GridSpec& g, const std::v
     const VoxelSegment s = to_voxel_units(g, from, from + (range + kDepthTolerance) * dir);
     const Eigen::Vector3d d = s.to - s.from;
     double hit = -1;
+    uint8_t hit_label = kEmpty;
     traverse_voxels(g.dims, s, [&](int i, int j, int k) {
-      if (grid.labels()[g.linear_index(i, j, k)] == kEmpty) return true;
+      hit_label = grid.labels()[g.linear_index(i, j, k)];
+      if (hit_label == kEmpty) return true;
       hit = entry_t(s.from, d, i, j, k) * (range + kDepthTolerance);
       return false;
     });
@@ -186,6 +188,7 @@ void render_own_sweep(const OccupancyGrid& grid, const GridSpec& g, const std::v
     n.rendered += 1;
     if (hit < 0) n.missed += 1;
     else if (hit < range - kDepthTolerance) n.early += 1;
+    else if (ray_class[r] == kIgnore || hit_label == ray_class[r]) n.agreeing_class += 1;
   }
 }
 
@@ -357,11 +360,12 @@ nlohmann::json lidar_object(const std::string& pred, const LidarConsistency& r, 
     nlohmann::json entry = {{"returns", n.returns}, {"occupied", n.occupied}};
     if (n.returns > 0) entry["recall"] = n.recall();
     if (n.occupied > 0) entry["free_violation"] = n.free_violation();
-    if (n.rendered > 0) entry["depth_agreement"] = n.depth_agreement();
+    if (n.rendered > 0) entry["depth_agreement"] = n.depth_agreement(), entry["class_agreement"] = n.class_agreement();
     per_class[cls ? cls->name : std::to_string(id)] = entry;
   }
   return {{"score", r.score()},     {"recall", r.all.recall()}, {"free_violation", r.all.free_violation()},
-          {"depth_agreement", r.all.depth_agreement()}, {"recall_in_voxel", r.all.recall_in_voxel()}, {"rendered_rays", r.all.rendered},
+          {"depth_agreement", r.all.depth_agreement()}, {"recall_in_voxel", r.all.recall_in_voxel()},
+          {"class_agreement", r.all.class_agreement()}, {"rendered_rays", r.all.rendered},
           {"early", r.all.early}, {"missed", r.all.missed},
           {"per_class", per_class}, {"rays", r.rays},           {"scans", r.scans},
           {"windows", r.windows},   {"window", r.window},       {"held_out", r.held_out},

@@ -50,13 +50,15 @@ struct LidarCounts {
   // those meeting occupancy more than kDepthTolerance before their return;
   // those meeting none up to that far past it.
   double rendered = 0, early = 0, missed = 0;
+  double agreeing_class = 0;  // met within kDepthTolerance at a voxel of the return's own class (unlabelled: any)
   double recall() const { return returns > 0 ? recalled / returns : 0.0; }
   double recall_in_voxel() const { return returns > 0 ? recalled_in_voxel / returns : 0.0; }
   double free_violation() const { return occupied > 0 ? violating / occupied : 0.0; }
   double depth_agreement() const { return rendered > 0 ? (rendered - early - missed) / rendered : 0.0; }
+  double class_agreement() const { return rendered > 0 ? agreeing_class / rendered : 0.0; }
   void add(const LidarCounts& o) {
     returns += o.returns, recalled += o.recalled, recalled_in_voxel += o.recalled_in_voxel, occupied += o.occupied, violating += o.violating;
-    rendered += o.rendered, early += o.early, missed += o.missed;
+    rendered += o.rendered, early += o.early, missed += o.missed, agreeing_class += o.agreeing_class;
   }
 };
 

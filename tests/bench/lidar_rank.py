@@ -55,7 +55,7 @@ def main():
             t = json.loads(pathlib.Path(args.truth_pattern.replace("{}", e["pred"])).read_text())
             geo, miou = t["geometry_iou"], t["miou"]
         rows.append((name, geo, miou, e))
-    measures = ["score", "recall", "free_violation", "depth_agreement"]
+    measures = [m for m in ("score", "recall", "free_violation", "depth_agreement", "class_agreement") if m in entries[0]]
     print(f"{'setting':24s} {'geo IoU':>8s} {'mIoU':>8s} " + " ".join(f"{m:>16s}" for m in measures))
     for name, geo, miou, e in rows:
         print(f"{name:24s} {100 * geo:8.2f} {100 * miou:8.2f} " + " ".join(f"{e[m]:16.4f}" for m in measures))

@@ -121,6 +121,14 @@ class TestLidarConsistency : public QObject {
     QCOMPARE(exact.all.early + exact.all.missed, 0.0);
     QVERIFY(with_blocks.all.early > 100 && with_blocks.all.missed == 0);
     QCOMPARE(empty.all.missed, empty.all.rendered);
+    // The class at the voxel met: the wall labelled tree agrees in depth, not in class.
+    OccupancyGrid tree_wall = wall;
+    for (uint8_t& l : tree_wall.labels())
+      if (l != kEmpty) l = ontology().find_occupancy("tree")->id;
+    const LidarConsistency relabelled = score("tree-wall", tree_wall);
+    QCOMPARE(exact.all.class_agreement(), 1.0);
+    QCOMPARE(relabelled.all.depth_agreement(), 1.0);
+    QCOMPARE(relabelled.all.class_agreement(), 0.0);
     qInfo("exact %.4f, floating blocks %.4f (violation %.4f), two voxels off %.4f, empty %.4f", exact.score(),
           with_blocks.score(), with_blocks.all.free_violation(), far.score(), empty.score());
     // The CLI: the table, and the JSON the issue names.
