@@ -225,30 +225,34 @@ void MainWindow::load_grid() {
   } catch (const std::exception& e) {
     view.status = QString::fromStdString(e.what());
   }
-  find_masks(view);
+  labels_masks_.reset();
+  labels_masks_read_ = false;
   show_layer(view, layer);
   if (compare_) show_compare_grid();
   update_legend();
 }
 
-void MainWindow::find_masks(const LayerView& view) {
-  masks_.reset();
-  try {
-    if (view.grid && !view.grid->masks().empty() && !voxel_layer(source_).shows_kinds()) {
-      masks_ = *view.grid;
-    } else if (auto labels = session_->read_grid(VoxelSource::Labels); labels && !labels->masks().empty()) {
-      masks_ = std::move(*labels);
+const OccupancyGrid* MainWindow::scan_masks() {
+  if (grid_loaded_ && !grid_.masks().empty() && !voxel_layer(source_).shows_kinds()) return &grid_;
+  if (!labels_masks_read_) {
+    labels_masks_read_ = true;
+    try {
+      if (auto labels = session_->read_grid(VoxelSource::Labels); labels && !labels->masks().empty())
+        labels_masks_ = std::move(*labels);
+    } catch (const std::exception&) {
+      // No masks known: nothing hidden, Properties says nothing of them. The layer reported its own read.
     }
-  } catch (const std::exception&) {
-    // No masks known: nothing hidden, Properties says nothing of them. The layer reported its own read.
   }
+  return labels_masks_ ? &*labels_masks_ : nullptr;
 }
 
 // Only with the toggle on, and only for a grid of the scan's cells (not a
 // layer's grid the masks do not fit).
 void MainWindow::hide_unobserved_voxels() {
-  if (!hide_unobserved_ || !grid_loaded_ || !masks_ || masks_->size() != grid_.size()) return;
-  if (const auto observed = observed_voxels(*masks_)) hide_unobserved(grid_, *observed);
+  if (!hide_unobserved_ || !grid_loaded_) return;
+  const OccupancyGrid* masks = scan_masks();
+  if (!masks || masks->size() != grid_.size()) return;
+  if (const auto observed = observed_voxels(*masks)) hide_unobserved(grid_, *observed);
 }
 
 void MainWindow::set_hide_unobserved(bool on) {
@@ -438,8 +442,8 @@ void MainWindow::pick_voxel(const VoxelIndex& v) {
       text += tr("\nvote confidence %1\nnearest point %2 m")
                   .arg(vote_->confidence[static_cast<size_t>(r)], 0, 'f', 2)
                   .arg(vote_->nearest_distance[static_cast<size_t>(r)], 0, 'f', 3);
-  if (masks_ && masks_->size() == grid_.size())
-    text += tr("\nobserved by %1").arg(QString::fromStdString(observed_by(*masks_, spec.linear_index(v[0], v[1], v[2]))));
+  if (const OccupancyGrid* masks = scan_masks(); masks && masks->size() == grid_.size())
+    text += tr("\nobserved by %1").arg(QString::fromStdString(observed_by(*masks, spec.linear_index(v[0], v[1], v[2]))));
   properties_->setText(text);
 }
 

@@ -226,10 +226,12 @@ class MainWindow : public QMainWindow {
   bool grid_loaded_ = false;
   std::optional<VoteSideFile> vote_;
   // The current scan's visibility masks: the shown grid's own, else the
-  // labels folder's (NNNNNN_masks.npz); empty: none known.
-  std::optional<OccupancyGrid> masks_;
+  // labels folder's (NNNNNN_masks.npz), read only when asked for (the hide
+  // toggle, a click) and once per scan shown; null: none known.
+  const OccupancyGrid* scan_masks();
+  std::optional<OccupancyGrid> labels_masks_;
+  bool labels_masks_read_ = false;
   bool hide_unobserved_ = false;
-  void find_masks(const LayerView& view);
   void hide_unobserved_voxels();
   bool compare_ = false;
   bool overlay_ = true;

@@ -20,6 +20,7 @@
 #include "core/ontology/ontology.h"
 #include "core/pipeline/gt_config.h"
 #include "core/pipeline/lidar_masks.h"
+#include "core/pipeline/voxelize.h"
 #include "core/pipeline/window_blocks.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/scan.h"
@@ -192,19 +193,27 @@ void render_own_sweep(const OccupancyGrid& grid, const GridSpec& g, const std::v
   }
 }
 
+// A scan's rays in its own grid's frame, with each return's class: the self
+// box and the dynamic classes left out, as the returns above.
+void own_sweep_in_ego(const Scan& scan, const GtConfig& c, const Ontology& ontology, std::vector<LidarRay>& rays,
+                      std::vector<uint8_t>& ray_class) {
+  const Eigen::Isometry3f ego_from_sensor = c.grid.sensor_to_ego.cast<float>();
+  for (size_t p = 0; p < scan.points.size(); ++p) {
+    const Eigen::Vector3f q(scan.points[p].x, scan.points[p].y, scan.points[p].z);
+    const uint16_t label = scan.labelled ? scan.labels[p] : 0;
+    const RawClass* cls = ontology.find_raw(label);
+    if (in_self_box(q, c) || (cls && cls->dynamic)) continue;
+    rays.push_back({ego_from_sensor.translation(), ego_from_sensor * q});
+    ray_class.push_back(ontology.to_occupancy(label));
+  }
+}
+
 // One scan's grid against the window's returns and rays.
 std::map<int, LidarCounts> score_grid(const OccupancyGrid& grid, const GridSpec& g, const Eigen::Isometry3d& world_from_ego,
                                       const WindowReturns& returns, const WorldVisibility& seen_free) {
   std::map<int, LidarCounts> counts;
   const Eigen::Isometry3d ego_from_world = world_from_ego.inverse();
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e18), hi = Eigen::Vector2d::Constant(-1e18);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p((corner & 1) ? g.max().x() : g.min.x(), (corner & 2) ? g.max().y() : g.min.y(),
-                            (corner & 4) ? g.max().z() : g.min.z());
-    const Eigen::Vector3d w = world_from_ego * p;
-    lo = lo.cwiseMin(w.head<2>());
-    hi = hi.cwiseMax(w.head<2>());
-  }
+  const auto [lo, hi] = grid_footprint(ego_from_world, g);
   std::vector<uint8_t> holds_return(g.voxel_count(), 0);
   returns.for_each_in(lo, hi, [&](const ReturnCell& c) {
     const auto v = g.voxel_of(ego_from_world * c.centre);
@@ -240,6 +249,7 @@ LidarConsistency evaluate_lidar_consistency(const Sequence& seq, const fs::path&
   const FolderGridReader reader = folder_grid_reader(dir, format, grid, "the labels' grid");
   GtConfig c = settings.self_box;
   c.grid = grid;
+  c.hold_out_every = settings.hold_out_every;
   const Ontology& ontology = seq.ontology();
   LidarConsistency result;
   result.window = settings.window;
@@ -252,11 +262,8 @@ LidarConsistency evaluate_lidar_consistency(const Sequence& seq, const fs::path&
       if (const auto file = labels_file(dir, seq.frame(i), format)) scored.push_back(i), files.push_back(*file);
     if (scored.empty()) continue;
     std::vector<size_t> reference;
-    for (size_t i = block.first; i < block.last; ++i) {
-      GtConfig hold;
-      hold.hold_out_every = settings.hold_out_every;
-      if (!o.held_out || hold.held_out(i - block.first)) reference.push_back(i);
-    }
+    for (size_t i = block.first; i < block.last; ++i)
+      if (!o.held_out || c.held_out(i - block.first)) reference.push_back(i);
     std::vector<Eigen::Isometry3d> grids;
     for (size_t i : scored) grids.push_back(world_from_ego(seq, i, grid));
     WorldVisibility seen_free(grid, grids, kMaskCellPerVoxel * grid.voxel_size);
@@ -297,19 +304,12 @@ LidarConsistency evaluate_lidar_consistency(const Sequence& seq, const fs::path&
       if (progress.cancelled()) return;
       const OccupancyGrid labels = reader.read(files[n], format, ontology);
       per_scan[n] = score_grid(labels, grid, grids[n], returns, seen_free);
+      // The scan is read again rather than kept from the pass above: a 400-scan
+      // window's sweeps would hold about 1.2 GB.
       if (std::binary_search(reference.begin(), reference.end(), scored[n])) {
-        const Scan scan = seq.load_scan(scored[n]);
         std::vector<LidarRay> rays;
         std::vector<uint8_t> ray_class;
-        const Eigen::Isometry3f ego_from_sensor = grid.sensor_to_ego.cast<float>();
-        for (size_t p = 0; p < scan.points.size(); ++p) {
-          const Eigen::Vector3f q(scan.points[p].x, scan.points[p].y, scan.points[p].z);
-          const uint16_t label = scan.labelled ? scan.labels[p] : 0;
-          const RawClass* cls = ontology.find_raw(label);
-          if (in_self_box(q, c) || (cls && cls->dynamic)) continue;
-          rays.push_back({ego_from_sensor.translation(), ego_from_sensor * q});
-          ray_class.push_back(ontology.to_occupancy(label));
-        }
+        own_sweep_in_ego(seq.load_scan(scored[n]), c, ontology, rays, ray_class);
         render_own_sweep(labels, grid, rays, ray_class, per_scan[n]);
       }
       const std::lock_guard lock(merge);
