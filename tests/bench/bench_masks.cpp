@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <optional>
 
 #include <atomic>
@@ -68,6 +69,18 @@ int main(int argc, char** argv) {
       const std::vector<LidarRay> scan = window_rays(seq, i, i + 1, c);
       rays.insert(rays.end(), scan.begin(), scan.end());
     }
+  if (std::getenv("BENCH_SORT")) {
+    const size_t chunk = std::stoul(std::getenv("BENCH_SORT"));
+    const auto key = [](const LidarRay& r) {
+      const auto q = [](float v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / 0.4f)) + (1 << 20)); };
+      uint64_t x = q(r.to.x()), y = q(r.to.y()), z = q(r.to.z()), m = 0;
+      for (int b = 0; b < 21; ++b) m |= ((x >> b) & 1) << (3 * b) | ((y >> b) & 1) << (3 * b + 1) | ((z >> b) & 1) << (3 * b + 2);
+      return m;
+    };
+    for (size_t s0 = 0; s0 < rays.size(); s0 += chunk)
+      std::sort(rays.begin() + s0, rays.begin() + std::min(rays.size(), s0 + chunk),
+                [&](const LidarRay& p, const LidarRay& q) { return key(p) < key(q); });
+  }
   std::printf("rays: %zu from %zu scans, read in %.2f s\n", rays.size(), window, seconds_since(t));
 
   if (std::getenv("BENCH_MASKS_STEPS")) {  // one thread: the bare traversal against the visibility's

@@ -2,6 +2,7 @@
 // window passed through or ended in — exact in one grid (exact_lidar_mask),
 // carried over from a world-aligned grid of finer cells (WorldVisibility), and
 // written by generate beside each scan's labels (NNNNNN_masks.npz).
+#include <algorithm>
 #include <QtTest/QtTest>
 
 #include <cmath>
@@ -168,6 +169,57 @@ class TestMasks : public QObject {
     QVERIFY(count(exact) > 1000 && count(exact) < 5000);
     size_t differ = 0;
     for (size_t v = 0; v < exact.size(); ++v) differ += exact[v] != carried[v];
+    QCOMPARE(differ, size_t(0));
+  }
+
+  // The same where the walk steps along two or three axes at once: rays
+  // along voxel edges and faces, through voxel corners, up and down, starting
+  // and ending on boundaries (voxels of 0.25 m: every coordinate exact),
+  // against the voxels each ray holds a piece of positive length in (or
+  // starts or ends in), found from the boundaries it crosses.
+  void on_an_aligned_grid_rays_through_edges_and_corners_take_their_voxels() {
+    const GridSpec g = GridSpec::from_range({0, -2, -1, 6, 2, 1}, 0.25);
+    std::vector<LidarRay> rays;
+    for (const float s : {1.0f, -1.0f})
+      for (int n = 0; n < 16; ++n) {
+        const Eigen::Vector3f o(0.25f * n + 1.0f, -1.0f + 0.125f * n, 0.25f * (n % 3) - 0.25f);
+        for (const Eigen::Vector3f d : {Eigen::Vector3f(2.5f, 0, 0), Eigen::Vector3f(1.5f, 1.5f, 0), Eigen::Vector3f(0, 0.75f, 0.75f),
+                                        Eigen::Vector3f(1.0f, -1.0f, 0.5f), Eigen::Vector3f(0.75f, 0.75f, 0.75f), Eigen::Vector3f(0, 0, 0)})
+          rays.push_back({o, o + s * d});
+      }
+    std::vector<uint8_t> expected(g.voxel_count(), 0);
+    for (const LidarRay& r : rays) {
+      const Eigen::Vector3d a = (r.from.cast<double>() - g.min) / g.voxel_size, b = (r.to.cast<double>() - g.min) / g.voxel_size;
+      std::vector<double> cuts{0, 1};
+      for (int x = 0; x < 3; ++x)
+        if (a[x] != b[x])
+          for (int plane = 0; plane <= g.dims[x]; ++plane) {
+            const double t = (plane - a[x]) / (b[x] - a[x]);
+            if (t > 0 && t < 1) cuts.push_back(t);
+          }
+      std::sort(cuts.begin(), cuts.end());
+      const auto take = [&](const Eigen::Vector3d& p) {
+        const Eigen::Vector3d f = p.array().floor();
+        if ((f.array() >= 0).all() && (f.array() < Eigen::Array3d(g.dims[0], g.dims[1], g.dims[2])).all())
+          expected[g.linear_index(int(f.x()), int(f.y()), int(f.z()))] = 1;
+      };
+      take(a), take(b);
+      for (size_t n = 1; n < cuts.size(); ++n)
+        if (cuts[n] - cuts[n - 1] > 1e-9) take(a + 0.5 * (cuts[n - 1] + cuts[n]) * (b - a));
+    }
+    for (const LidarRay& r : rays) {
+      WorldVisibility w1(g, {Eigen::Isometry3d::Identity()}, g.voxel_size);
+      w1.add(r); w1.finish();
+      auto m = w1.mask(g, Eigen::Isometry3d::Identity(), 1);
+      for (size_t v = 0; v < m.size(); ++v) if (m[v] && !expected[v]) { auto [i,j,k]=g.unravel(v); qInfo("ray %f %f %f -> %f %f %f extra %d %d %d", r.from.x(), r.from.y(), r.from.z(), r.to.x(), r.to.y(), r.to.z(), i,j,k); }
+    }
+    WorldVisibility world(g, {Eigen::Isometry3d::Identity()}, g.voxel_size);
+    for (const LidarRay& r : rays) world.add(r);
+    world.finish();
+    const std::vector<uint8_t> carried = world.mask(g, Eigen::Isometry3d::Identity(), 1);
+    QVERIFY(count(expected) > 300);
+    size_t differ = 0;
+    for (size_t v = 0; v < expected.size(); ++v) { differ += expected[v] != carried[v]; if (expected[v] != carried[v]) { auto [i,j,k]=g.unravel(v); qInfo("diff %d %d %d expected %d", i,j,k, expected[v]); } }
     QCOMPARE(differ, size_t(0));
   }
 
