@@ -20,8 +20,8 @@ struct EvalCliOptions {
   std::optional<std::string> truth_format, prediction_format;
   std::string mask;
   std::optional<std::string> grid;
-  std::optional<std::filesystem::path> ontology, json, csv, split;
-  bool quiet = false, causes = false, allow_missing = false;
+  std::optional<std::filesystem::path> ontology, json, csv, split, sequence, per_scan;
+  bool quiet = false, causes = false, allow_missing = false, rayiou = false;
 };
 
 // eval --lidar: each --pred folder against the sequence's own LiDAR.
@@ -49,7 +49,15 @@ void run(const EvalCliOptions& o) {
   EvalOptions options;
   if (o.truth_format) options.truth_format = parse_format(*o.truth_format);
   if (o.prediction_format) options.prediction_format = parse_format(*o.prediction_format);
-  options.mask = o.mask;
+  // "all" or a comma list: every variant in one pass; one name: that mask alone.
+  if (o.mask == "all" || o.mask.find(',') != std::string::npos) options.variants = parse_eval_variants(o.mask);
+  else if (o.mask == "none") options.variants = parse_eval_variants("none");
+  else options.mask = o.mask;
+  if (o.causes && !options.variants.empty()) throw Error("eval --causes takes one mask (or none), not a list");
+  if (o.sequence && !o.rayiou) throw Error("eval: --seq goes with --rayiou (it places RayIoU's ray origins)");
+  options.rayiou = o.rayiou;
+  options.sequence = o.sequence;
+  options.per_scan = o.per_scan.has_value();
   if (o.split) options.split = *o.split;
   options.allow_missing = o.allow_missing;
   if (o.grid) options.grid = grid_from(o.grid);  // else each folder's grid.yaml (EvalOptions::grid)
@@ -60,6 +68,7 @@ void run(const EvalCliOptions& o) {
   std::fputs(format_dataset_eval_table(result, ontology).c_str(), stdout);
   if (o.json) write_file_atomically(*o.json, dataset_eval_json(result, ontology));
   if (o.csv) write_file_atomically(*o.csv, eval_csv(result.overall, ontology));
+  if (o.per_scan) write_file_atomically(*o.per_scan, per_scan_csv(result.overall));
 }
 }  // namespace
 
@@ -84,7 +93,16 @@ void add_eval(CLI::App& app) {
   const auto formats = CLI::IsMember(format_names());
   cmd->add_option("--gt-format", o->truth_format, "truth format (default: the folder's grid.yaml, else the extension)")->check(formats);
   cmd->add_option("--pred-format", o->prediction_format, "prediction format (default: the folder's grid.yaml, else the extension)")->check(formats);
-  cmd->add_option("--mask", o->mask, "score only voxels of this truth mask (e.g. mask_lidar, mask_camera)");
+  cmd->add_option("--mask", o->mask, "score only voxels of this truth mask (e.g. mask_lidar, mask_camera); 'all' scores every "
+                                     "variant in one pass (none, lidar, camera, lidar_and_camera), or give a comma list "
+                                     "(none,mask_lidar,...); each masked one also reports the voxels outside its mask");
+  cmd->add_flag("--rayiou", o->rayiou, "also RayIoU (SparseOcc; the CVPR 2024 challenge's metric) at 1, 2 and 4 m, with query "
+                                       "rays from the LiDAR origins of each scan and its neighbours (docs/evaluation.md)");
+  cmd->add_option("--seq", o->sequence, "with --rayiou: the sequence whose poses place the neighbours' origins (default: the "
+                                        "one holding the truth folder, or named by generate's manifest.json)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--per-scan", o->per_scan, "also write one CSV row per scan (each variant's IoU and mIoU, RayIoU, voxel "
+                                             "counts), to sort scans by how bad they are");
   cmd->add_option("--split", o->split, "score only the frames of a split list (e.g. ROOT/pt_test.lst); every frame "
                                        "it names needs a truth grid and a prediction")->check(CLI::ExistingFile);
   cmd->add_flag("--allow-missing", o->allow_missing,

@@ -46,7 +46,7 @@ std::string read_member(zip_t* archive, zip_uint64_t index, const fs::path& file
 }
 }  // namespace
 
-std::map<std::string, NpyArray> read_npz(const fs::path& file) {
+std::map<std::string, NpyArray> read_npz(const fs::path& file, const std::function<bool(const std::string&)>& wanted) {
   if (!fs::exists(file)) throw DataError(file, "file does not exist");
   int error = 0;
   Archive archive(zip_open(file.c_str(), ZIP_RDONLY, &error));
@@ -57,9 +57,11 @@ std::map<std::string, NpyArray> read_npz(const fs::path& file) {
     const char* raw_name = zip_get_name(archive.get(), static_cast<zip_uint64_t>(i), 0);
     if (!raw_name) throw DataError(file, "zip member " + std::to_string(i) + " has no name");
     std::string name = raw_name;
-    const std::string bytes = read_member(archive.get(), static_cast<zip_uint64_t>(i), file);
-    const fs::path origin = file.string() + ":" + name;
+    const std::string member = name;
     if (name.ends_with(".npy")) name.resize(name.size() - 4);
+    if (wanted && !wanted(name)) continue;
+    const std::string bytes = read_member(archive.get(), static_cast<zip_uint64_t>(i), file);
+    const fs::path origin = file.string() + ":" + member;
     arrays.emplace(name, parse_npy(bytes, origin));
   }
   return arrays;

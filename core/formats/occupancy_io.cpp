@@ -226,8 +226,9 @@ std::vector<uint8_t> dense_u8(const NpyArray& a, const GridSpec& spec, const fs:
   return std::vector<uint8_t>(a.as<uint8_t>(), a.as<uint8_t>() + a.element_count());
 }
 
-OccupancyGrid read_occ3d(const fs::path& file, const GridSpec& spec, const Ontology& ontology, int free_label) {
-  const auto arrays = read_npz(file);
+OccupancyGrid read_occ3d(const fs::path& file, const GridSpec& spec, const Ontology& ontology, const OccupancyIoOptions& options) {
+  const int free_label = options.occ3d_free_label;
+  const auto arrays = read_npz(file, [&](const std::string& name) { return name == "semantics" || (name.starts_with("mask") && options.wants_mask(name)); });
   auto semantics = arrays.find("semantics");
   if (semantics == arrays.end()) throw DataError(file, "no 'semantics' array");
   OccupancyGrid grid(spec.dims);
@@ -260,10 +261,11 @@ void write_occ3d(const fs::path& file, const OccupancyGrid& grid, int free_label
 
 // `wildocc generate`'s visibility masks lie beside its labels: NNNNNN.npy's
 // in NNNNNN_masks.npz (docs/formats.md); each reader takes them from there.
-OccupancyGrid with_masks_beside(OccupancyGrid grid, const fs::path& file, const GridSpec& spec) {
+OccupancyGrid with_masks_beside(OccupancyGrid grid, const fs::path& file, const GridSpec& spec, const OccupancyIoOptions& options) {
+  if (options.masks && options.masks->empty()) return grid;
   const fs::path masks = masks_file_beside(file);
   if (!fs::exists(masks)) return grid;
-  for (const auto& [name, array] : read_npz(masks))
+  for (const auto& [name, array] : read_npz(masks, [&](const std::string& n) { return n.starts_with("mask") && options.wants_mask(n); }))
     if (name.starts_with("mask")) grid.set_mask(name, dense_u8(array, spec, masks, name));
   return grid;
 }
@@ -316,11 +318,11 @@ OccupancyGrid read_occupancy(const fs::path& file, OccupancyFormat format, const
                              const Ontology& ontology, const OccupancyIoOptions& options) {
   if (format != OccupancyFormat::SemanticKitti && !fs::exists(file)) throw DataError(file, "file does not exist");
   switch (format) {
-    case OccupancyFormat::WildOcc: return with_masks_beside(read_sparse_rows(file, false, spec, ontology), file, spec);
+    case OccupancyFormat::WildOcc: return with_masks_beside(read_sparse_rows(file, false, spec, ontology), file, spec, options);
     case OccupancyFormat::WildOccV1: return read_wildocc_v1(file, spec, ontology);
     case OccupancyFormat::NuScenes: return read_sparse_rows(file, true, spec, ontology);
     case OccupancyFormat::SemanticKitti: return read_semantic_kitti(file, spec, ontology);
-    case OccupancyFormat::Occ3D: return read_occ3d(file, spec, ontology, options.occ3d_free_label);
+    case OccupancyFormat::Occ3D: return read_occ3d(file, spec, ontology, options);
     case OccupancyFormat::Ply:
     case OccupancyFormat::Pcd: return voxel_cloud_to_grid(read_point_cloud(file), spec, ontology, file);
   }

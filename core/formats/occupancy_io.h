@@ -9,6 +9,7 @@
 //                  frame); read into, and written from, any aligned grid
 //   ply / pcd      voxel centres as a coloured, labelled point cloud (export only)
 #include <filesystem>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ std::optional<OccupancyFormat> guess_format(const std::filesystem::path& file);
 struct OccupancyIoOptions {
   // Occ3D marks free voxels with its own "free" id (17 in Occ3D-nuScenes).
   int occ3d_free_label = 17;
+  // Which of a grid's masks (mask_lidar, mask_camera, ...) to read: unset,
+  // every one; set, only those named (empty: none). The compressed ones cost
+  // most of a read (an Occ3D .npz: four arrays, one of them the labels).
+  std::optional<std::set<std::string>> masks;
+  bool wants_mask(const std::string& name) const { return !masks || masks->count(name); }
 };
 
 // NNNNNN.npy (and the studio's NNNNNN.auto.npy) → NNNNNN_masks.npz: where

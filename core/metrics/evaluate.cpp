@@ -1,5 +1,6 @@
 #include "core/metrics/evaluate.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -15,11 +16,41 @@
 #include "core/synth/synth_sequence.h"
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
 #include <fstream>
 #include <set>
 
 namespace wildocc {
 namespace fs = std::filesystem;
+
+std::vector<EvalVariant> parse_eval_variants(const std::string& list) {
+  if (list == "all")
+    return {{"none", {}}, {"lidar", {"mask_lidar"}}, {"camera", {"mask_camera"}}, {"lidar_and_camera", {"mask_lidar", "mask_camera"}}};
+  std::vector<EvalVariant> variants;
+  std::stringstream items(list);
+  for (std::string name; std::getline(items, name, ',');) {
+    EvalVariant v;
+    if (name == "none") v = {"none", {}};
+    else if (name == "mask_lidar" || name == "lidar") v = {"lidar", {"mask_lidar"}};
+    else if (name == "mask_camera" || name == "camera") v = {"camera", {"mask_camera"}};
+    else if (name == "lidar_and_camera" || name == "both" || name == "mask_lidar+mask_camera")
+      v = {"lidar_and_camera", {"mask_lidar", "mask_camera"}};
+    else if (name.empty() || name == "all") throw Error("--mask: '" + list + "' holds an empty name or 'all' among others");
+    else v = {name, {name}};
+    for (const EvalVariant& seen : variants)
+      if (seen.key == v.key) throw Error("--mask: '" + name + "' is named twice in '" + list + "'");
+    variants.push_back(std::move(v));
+  }
+  if (variants.empty()) throw Error("--mask: no variant in '" + list + "'");
+  return variants;
+}
+
+void VariantResult::merge(const VariantResult& other) {
+  inside.merge(other.inside);
+  outside.merge(other.outside);
+  if (other.scans_without_mask && missing_mask.empty()) missing_mask = other.missing_mask;
+  scans_without_mask += other.scans_without_mask;
+}
 
 namespace {
 
@@ -148,6 +179,91 @@ GridSpec pair_grid(const fs::path& truth_dir, const fs::path& pred_dir, const Ev
   return truth ? *truth : pred ? *pred : GridSpec::paper_default();
 }
 
+// 1 where `mask` is 0.
+std::vector<uint8_t> inverted(const std::vector<uint8_t>& mask) {
+  std::vector<uint8_t> out(mask.size());
+  for (size_t v = 0; v < mask.size(); ++v) out[v] = mask[v] ? 0 : 1;
+  return out;
+}
+
+// One scan scored for one variant into `into`: inside the product of its
+// masks and outside it; a mask the scan lacks makes it absent, scored nowhere.
+void score_variant(const OccupancyGrid& truth, const OccupancyGrid& pred, VariantResult& into) {
+  const EvalVariant& v = into.variant;
+  if (v.masks.empty()) {
+    into.inside.add(truth, pred);
+    return;
+  }
+  std::vector<uint8_t> inside(truth.size(), 1);
+  for (const std::string& name : v.masks) {
+    const std::vector<uint8_t>* mask = truth.mask(name);
+    if (!mask) {
+      if (into.missing_mask.empty()) into.missing_mask = name;
+      ++into.scans_without_mask;
+      return;
+    }
+    for (size_t n = 0; n < inside.size(); ++n) inside[n] &= (*mask)[n] ? 1 : 0;
+  }
+  into.inside.add(truth, pred, &inside);
+  const std::vector<uint8_t> outside = inverted(inside);
+  into.outside.add(truth, pred, &outside);
+}
+
+// The sequence whose poses place RayIoU's origins: --seq, else the folder
+// holding the truth (SEQ/wildocc_truth/), else the "sequence" that
+// generate's manifest.json (in the truth's folder or the prediction's)
+// names, as given or from beside that folder; none when neither opens.
+std::optional<Sequence> rayiou_sequence(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o) {
+  if (o.sequence) return Sequence::open(*o.sequence);
+  std::vector<fs::path> candidates{fs::absolute(truth_dir).lexically_normal().parent_path()};
+  for (const fs::path& dir : {truth_dir, pred_dir}) {
+    std::ifstream in(dir / "manifest.json");
+    if (!in) continue;
+    try {
+      const auto manifest = nlohmann::json::parse(in);
+      if (!manifest.contains("sequence") || !manifest["sequence"].is_string()) continue;
+      const fs::path named = manifest["sequence"].get<std::string>();
+      candidates.push_back(named);
+      candidates.push_back(fs::absolute(dir).parent_path() / named);
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  for (const fs::path& dir : candidates)
+    if (fs::exists(dir / "poses.txt")) {
+      try {
+        return Sequence::open(dir);
+      } catch (const Error&) {
+      }
+    }
+  return std::nullopt;
+}
+
+// The frame a stem names ("000123"), placed in the sequence.
+std::vector<Eigen::Vector3d> rayiou_origins_for(const std::optional<Sequence>& seq, const std::string& stem, const GridSpec& grid) {
+  if (!seq) return {own_sensor_origin(grid)};
+  uint32_t frame = 0;
+  try {
+    frame = static_cast<uint32_t>(std::stoul(stem));
+  } catch (const std::exception&) {
+    throw DataError(seq->root(), "RayIoU: the grid " + stem + " names no frame number");
+  }
+  const std::optional<size_t> index = seq->index_of_frame(frame);
+  if (!index) throw DataError(seq->root(), "RayIoU: frame " + stem + " is not a scan of this sequence (--seq names another?)");
+  return rayiou_origins(*seq, *index, grid);
+}
+
+// A scan's row of --per-scan.
+void fill_row(ScanRow& row, const std::vector<VariantResult>& variants, const ConfusionMatrix& single, const RayIouCounts& rays,
+              bool rayiou, const OccupancyGrid& truth, const OccupancyGrid& pred, const std::vector<uint8_t>& evaluated) {
+  const auto figures = [&](const ConfusionMatrix& m) { return ScanRow::Figures{m.geometry_iou(), m.miou(evaluated), m.total()}; };
+  if (variants.empty()) row.variants.push_back(figures(single));
+  for (const VariantResult& v : variants)
+    row.variants.push_back(v.absent() ? ScanRow::Figures{std::nan(""), std::nan(""), 0} : figures(v.inside));
+  row.rayiou = rayiou ? rays.rayiou(evaluated) : std::nan("");
+  row.truth_occupied = truth.occupied_count();
+  row.predicted_occupied = pred.occupied_count();
+}
+
 EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                          const std::optional<std::set<std::string>>& stems, const Ontology& ontology, Progress& progress) {
   if (o.mask == "invalid")  // a mask selects what is scored; the invalid voxels already read as ignore
@@ -171,45 +287,111 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
     if (!preds.count(stem)) throw DataError(file, "no prediction with stem " + stem + " in " + pred_dir.string());
   EvalResult result;
   result.split_frames_missing = missing;
+  const bool several = !o.variants.empty();
+  const std::vector<uint8_t> evaluated = ontology.evaluated_ids();
+  // RayIoU's query rays and where they start (ray_iou.h).
+  std::optional<Sequence> sequence;
+  std::vector<Eigen::Vector3f> directions;
+  if (o.rayiou) {
+    directions = rayiou_directions();
+    sequence = rayiou_sequence(truth_dir, pred_dir, o);
+    result.has_rayiou = true;
+    result.rayiou_origins = sequence ? "the scan's and its neighbours' LiDAR origins (" + sequence->root().string() + ")"
+                                     : "the scan's own LiDAR origin only (no sequence found beside the truth: --seq SEQ adds its neighbours')";
+  }
   progress.begin("eval " + pred_dir.filename().string(), preds.size());
-  // Scans are read and counted a few at a time (reading dominates: 80 scans
-  // took 0.24 s on one core against numpy's 0.55 s); the per-scan sums are
-  // integers, merged in stem order, so the totals are the same whatever runs
-  // first. A bad file still stops the run with its own message.
-  struct ScanSums {
-    ConfusionMatrix matrix;
+  // Scans are read and counted a few at a time, each thread into sums of
+  // its own (integers: the totals are the same whatever order scans come
+  // in). A scan's own sums are kept apart only for its --per-scan row.
+  // A bad file still stops the run with its own message.
+  struct Sums {
+    ConfusionMatrix matrix, outside;
     ErrorCauseTable causes;
+    std::vector<VariantResult> variants;
+    RayIouCounts rays;
+    uint64_t voxels = 0;
   };
-  std::vector<std::pair<std::string, fs::path>> pairs(preds.begin(), preds.end());
-  constexpr size_t kBatch = 32;
-  for (size_t begin = 0; begin < pairs.size(); begin += kBatch) {
-    progress.check_cancelled();
-    const size_t end = std::min(pairs.size(), begin + kBatch);
-    std::vector<ScanSums> sums(end - begin);
-    tbb::parallel_for(begin, end, [&](size_t n) {
-      const auto& [stem, pred_file] = pairs[n];
-      const fs::path& truth_file = truths.at(stem);
-      const OccupancyGrid truth = read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), grid, ontology);
-      const OccupancyGrid pred = read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), grid, ontology);
+  const auto fresh_sums = [&] {
+    Sums sums;
+    for (const EvalVariant& v : o.variants) sums.variants.push_back({v, {}, {}, 0, {}});
+    return sums;
+  };
+  // One scan into `into`.
+  const auto score = [&](const std::string& stem, const fs::path& truth_file, const OccupancyGrid& truth, const OccupancyGrid& pred,
+                         Sums& into) {
+    const uint64_t before = (several ? into.variants.front().inside : into.matrix).total();
+    if (several) {
+      for (VariantResult& v : into.variants) score_variant(truth, pred, v);
+    } else {
       const std::vector<uint8_t>* mask = nullptr;
       if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
-      ScanSums& scan = sums[n - begin];
       if (o.causes) {
         const std::vector<uint8_t>* observed = truth.mask(kObservedMask);
         if (!observed)
           throw DataError(truth_file, std::string("has no ") + kObservedMask +
                                           ": --causes needs the synthetic world's truth (SEQ/wildocc_truth/)");
-        scan.causes.add(truth, pred, *observed, mask);
+        into.causes.add(truth, pred, *observed, mask);
       }
-      scan.matrix.add(truth, pred, mask);
-    });
-    for (const ScanSums& scan : sums) {
-      result.matrix.merge(scan.matrix);
-      if (o.causes) result.causes.merge(scan.causes);
-      result.voxels += scan.matrix.total();
-      progress.advance(++result.scans);
+      into.matrix.add(truth, pred, mask);
+      if (mask) {
+        const std::vector<uint8_t> outside = inverted(*mask);
+        into.outside.add(truth, pred, &outside);
+      }
     }
+    if (o.rayiou) into.rays.add(truth, pred, grid, rayiou_origins_for(sequence, stem, grid), directions);
+    into.voxels += (several ? into.variants.front().inside : into.matrix).total() - before;
+  };
+  const auto merge = [&](Sums& into, const Sums& from) {
+    into.matrix.merge(from.matrix);
+    into.outside.merge(from.outside);
+    for (size_t v = 0; v < from.variants.size(); ++v) into.variants[v].merge(from.variants[v]);
+    into.causes.merge(from.causes);
+    into.rays.merge(from.rays);
+    into.voxels += from.voxels;
+  };
+  // Only the masks scored are read (a compressed mask costs about as much as
+  // the labels); a prediction's, never.
+  OccupancyIoOptions truth_reading, prediction_reading;
+  truth_reading.masks.emplace();
+  prediction_reading.masks.emplace();
+  for (const EvalVariant& v : o.variants) truth_reading.masks->insert(v.masks.begin(), v.masks.end());
+  if (!o.mask.empty()) truth_reading.masks->insert(o.mask);
+  if (o.causes) truth_reading.masks->insert(kObservedMask);
+  tbb::enumerable_thread_specific<Sums> thread_sums(fresh_sums);
+  std::vector<std::pair<std::string, fs::path>> pairs(preds.begin(), preds.end());
+  if (o.per_scan) result.rows.resize(pairs.size());
+  constexpr size_t kBatch = 32;
+  for (size_t begin = 0; begin < pairs.size(); begin += kBatch) {
+    progress.check_cancelled();
+    const size_t end = std::min(pairs.size(), begin + kBatch);
+    tbb::parallel_for(begin, end, [&](size_t n) {
+      const auto& [stem, pred_file] = pairs[n];
+      const fs::path& truth_file = truths.at(stem);
+      const OccupancyGrid truth =
+          read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), grid, ontology, truth_reading);
+      const OccupancyGrid pred =
+          read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), grid, ontology, prediction_reading);
+      Sums& sums = thread_sums.local();
+      if (!o.per_scan) return score(stem, truth_file, truth, pred, sums);
+      Sums scan = fresh_sums();
+      score(stem, truth_file, truth, pred, scan);
+      ScanRow& row = result.rows[n];
+      row.stem = stem;
+      fill_row(row, scan.variants, scan.matrix, scan.rays, o.rayiou, truth, pred, evaluated);
+      merge(sums, scan);
+    });
+    result.scans += end - begin;
+    progress.advance(result.scans);
   }
+  Sums total = fresh_sums();
+  for (const Sums& sums : thread_sums) merge(total, sums);
+  result.matrix = several ? total.variants.front().inside : total.matrix;
+  result.outside = total.outside;
+  result.variants = std::move(total.variants);
+  if (o.causes) result.causes = total.causes;
+  result.rays = total.rays;
+  result.voxels = total.voxels;
+  result.has_outside = !several && !o.mask.empty();
   progress.end();
   return result;
 }
@@ -248,6 +430,24 @@ EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir,
   if (!o.split.empty()) stems = split_stems_for_folders(o.split, read_split_list(o.split), truth_dir, pred_dir);
   return evaluate_pair(truth_dir, pred_dir, o, stems, ontology, progress);
 }
+
+namespace {
+// The variants, outside sums, rays and rows of one sequence's result into the dataset's.
+void merge_extras(EvalResult& overall, const EvalResult& r, const std::string& sequence) {
+  overall.outside.merge(r.outside);
+  overall.has_outside = r.has_outside;
+  if (overall.variants.empty())
+    for (const VariantResult& v : r.variants) overall.variants.push_back({v.variant, {}, {}, 0, {}});
+  for (size_t v = 0; v < r.variants.size(); ++v) overall.variants[v].merge(r.variants[v]);
+  overall.rays.merge(r.rays);
+  overall.has_rayiou = r.has_rayiou;
+  if (overall.rayiou_origins.empty()) overall.rayiou_origins = r.rayiou_origins;
+  for (ScanRow row : r.rows) {
+    row.sequence = sequence;
+    overall.rows.push_back(std::move(row));
+  }
+}
+}  // namespace
 
 DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                                    const Ontology& ontology, Progress& progress) {
@@ -289,6 +489,7 @@ DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pr
     std::optional<std::set<std::string>> stems;
     if (split) stems = stems_of(split->at(name));
     EvalResult r = evaluate_pair(folder, preds.at(name), o, stems, ontology, progress);
+    merge_extras(result.overall, r, name);
     result.overall.matrix.merge(r.matrix);
     result.overall.causes.merge(r.causes);
     result.overall.scans += r.scans;
@@ -300,29 +501,128 @@ DatasetEvalResult evaluate_dataset(const fs::path& truth_dir, const fs::path& pr
   return result;
 }
 
-std::string format_eval_table(const EvalResult& r, const Ontology& ontology) {
+namespace {
+// Geometry IoU, mIoU and the per-class table of one confusion matrix.
+std::string matrix_table(const ConfusionMatrix& m, const Ontology& ontology) {
   std::ostringstream out;
-  out << r.scans << " scans, " << r.voxels << " voxels scored\n";
-  if (r.split_frames_missing > 0)
-    out << r.split_frames_missing << " frames of the split left out (no truth or no prediction; --allow-missing)\n";
-  out << "geometry IoU  " << percent(r.matrix.geometry_iou()) << "\n";
-  out << "mIoU          " << percent(r.matrix.miou(ontology.evaluated_ids())) << miou_classes_note(r.matrix, ontology)
-      << "\n\n";
+  out << "geometry IoU  " << percent(m.geometry_iou()) << "\n";
+  out << "mIoU          " << percent(m.miou(ontology.evaluated_ids())) << miou_classes_note(m, ontology) << "\n\n";
   out << "class      IoU %    truth voxels    predicted\n";
   for (const auto& cls : ontology.occupancy_classes()) {
     if (cls.id == kEmpty || cls.id == kIgnore) continue;
     uint64_t row = 0, col = 0;
     for (int o = 0; o < 256; ++o) {
-      row += r.matrix.at(cls.id, static_cast<uint8_t>(o));
-      col += r.matrix.at(static_cast<uint8_t>(o), cls.id);
+      row += m.at(cls.id, static_cast<uint8_t>(o));
+      col += m.at(static_cast<uint8_t>(o), cls.id);
     }
     char line[128];
-    std::snprintf(line, sizeof line, "%-9s %s %15llu %12llu%s\n", cls.name.c_str(), percent(r.matrix.class_iou(cls.id)).c_str(),
+    std::snprintf(line, sizeof line, "%-9s %s %15llu %12llu%s\n", cls.name.c_str(), percent(m.class_iou(cls.id)).c_str(),
                   static_cast<unsigned long long>(row), static_cast<unsigned long long>(col), cls.evaluated ? "" : "  (not in mIoU)");
     out << line;
   }
   return out.str();
 }
+
+std::string outside_line(const ConfusionMatrix& m, const Ontology& ontology) {
+  return "outside the mask (unobserved): geometry IoU " + percent(m.geometry_iou()) + ", mIoU " +
+         percent(m.miou(ontology.evaluated_ids())) + ", " + std::to_string(m.total()) + " voxels\n";
+}
+
+std::string variant_title(const VariantResult& v) {
+  std::string masks;
+  for (const std::string& m : v.variant.masks) masks += (masks.empty() ? "" : " and ") + m;
+  return "variant " + v.variant.key + (masks.empty() ? " (every voxel)" : " (inside " + masks + ")");
+}
+
+std::string rayiou_table(const RayIouCounts& rays, const std::string& origins, const Ontology& ontology) {
+  std::ostringstream out;
+  const std::vector<uint8_t> evaluated = ontology.evaluated_ids();
+  out << "RayIoU        " << percent(rays.rayiou(evaluated)) << "   (" << rays.rays() << " rays the truth stops; from " << origins << ")\n";
+  out << "class     RayIoU@1 RayIoU@2 RayIoU@4   truth rays\n";
+  for (const auto& cls : ontology.occupancy_classes()) {
+    if (!cls.evaluated || cls.id == kEmpty || cls.id == kIgnore) continue;
+    char line[128];
+    std::snprintf(line, sizeof line, "%-9s   %s   %s   %s %12llu\n", cls.name.c_str(), percent(rays.class_iou(0, cls.id)).c_str(),
+                  percent(rays.class_iou(1, cls.id)).c_str(), percent(rays.class_iou(2, cls.id)).c_str(),
+                  static_cast<unsigned long long>(rays.truth_rays(cls.id)));
+    out << line;
+  }
+  char line[128];
+  std::snprintf(line, sizeof line, "mean        %s   %s   %s\n", percent(rays.rayiou(0, evaluated)).c_str(),
+                percent(rays.rayiou(1, evaluated)).c_str(), percent(rays.rayiou(2, evaluated)).c_str());
+  out << line;
+  return out.str();
+}
+}  // namespace
+
+std::string format_eval_table(const EvalResult& r, const Ontology& ontology) {
+  std::ostringstream out;
+  out << r.scans << " scans, " << r.voxels << " voxels scored\n";
+  if (r.split_frames_missing > 0)
+    out << r.split_frames_missing << " frames of the split left out (no truth or no prediction; --allow-missing)\n";
+  if (r.variants.empty()) {
+    out << matrix_table(r.matrix, ontology);
+    if (r.has_outside) out << "\n" << outside_line(r.outside, ontology);
+  }
+  for (const VariantResult& v : r.variants) {
+    out << "\n== " << variant_title(v) << " ==\n";
+    if (v.absent()) {
+      out << "absent: " << v.scans_without_mask << " of the " << r.scans << " truth scans have no " << v.missing_mask << "\n";
+      continue;
+    }
+    out << v.inside.total() << " voxels scored\n" << matrix_table(v.inside, ontology);
+    if (!v.variant.masks.empty()) out << outside_line(v.outside, ontology);
+  }
+  if (r.has_rayiou) out << "\n" << rayiou_table(r.rays, r.rayiou_origins, ontology);
+  return out.str();
+}
+
+namespace {
+nlohmann::json number_or_null(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+// {"iou", "miou", "per_class", "voxels"}: fractions in [0, 1], as the rest of the JSON.
+nlohmann::json matrix_json(const ConfusionMatrix& m, const Ontology& ontology) {
+  nlohmann::json classes = nlohmann::json::object();
+  for (const auto& cls : ontology.occupancy_classes())
+    if (cls.id != kEmpty && cls.id != kIgnore) classes[cls.name] = number_or_null(m.class_iou(cls.id));
+  return {{"iou", number_or_null(m.geometry_iou())}, {"miou", number_or_null(m.miou(ontology.evaluated_ids()))},
+          {"per_class", classes}, {"voxels", m.total()}};
+}
+
+nlohmann::json rayiou_json(const RayIouCounts& rays, const std::string& origins, const Ontology& ontology) {
+  const std::vector<uint8_t> evaluated = ontology.evaluated_ids();
+  nlohmann::json classes = nlohmann::json::object();
+  for (const auto& cls : ontology.occupancy_classes())
+    if (cls.evaluated && cls.id != kEmpty && cls.id != kIgnore)
+      classes[cls.name] = {{"1m", number_or_null(rays.class_iou(0, cls.id))}, {"2m", number_or_null(rays.class_iou(1, cls.id))},
+                           {"4m", number_or_null(rays.class_iou(2, cls.id))}, {"truth_rays", rays.truth_rays(cls.id)},
+                           {"predicted_rays", rays.predicted_rays(cls.id)}};
+  return {{"rayiou", number_or_null(rays.rayiou(evaluated))}, {"1m", number_or_null(rays.rayiou(0, evaluated))},
+          {"2m", number_or_null(rays.rayiou(1, evaluated))}, {"4m", number_or_null(rays.rayiou(2, evaluated))},
+          {"per_class", classes}, {"rays", rays.rays()}, {"origins", origins}};
+}
+
+// The variants, the outside sums and RayIoU added to an eval JSON object.
+void add_extras(nlohmann::json& json, const EvalResult& r, const Ontology& ontology) {
+  if (r.has_outside) json["outside"] = matrix_json(r.outside, ontology);
+  if (!r.variants.empty()) {
+    nlohmann::json variants = nlohmann::json::object();
+    for (const VariantResult& v : r.variants) {
+      nlohmann::json entry;
+      if (v.absent()) {
+        entry = {{"absent", std::to_string(v.scans_without_mask) + " of the " + std::to_string(r.scans) + " truth scans have no " + v.missing_mask}};
+      } else {
+        entry = matrix_json(v.inside, ontology);
+        if (!v.variant.masks.empty()) entry["outside"] = matrix_json(v.outside, ontology);
+      }
+      entry["masks"] = v.variant.masks;
+      variants[v.variant.key] = entry;
+    }
+    json["variants"] = variants;
+  }
+  if (r.has_rayiou) json["rayiou"] = rayiou_json(r.rays, r.rayiou_origins, ontology);
+}
+}  // namespace
 
 std::string eval_json(const EvalResult& r, const Ontology& ontology) {
   auto number = [](double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); };
@@ -338,11 +638,32 @@ std::string eval_json(const EvalResult& r, const Ontology& ontology) {
     for (uint8_t p : ids) row.push_back(r.matrix.at(t, p));
     matrix.push_back(row);
   }
-  return nlohmann::json{{"scans", r.scans}, {"voxels", r.voxels}, {"geometry_iou", number(r.matrix.geometry_iou())},
-                        {"miou", number(r.matrix.miou(ontology.evaluated_ids()))},
-                        {"miou_classes", r.matrix.miou_class_count(ontology.evaluated_ids())}, {"class_iou", classes},
-                        {"confusion_ids", ids}, {"confusion", matrix}}
-      .dump(2);
+  nlohmann::json json{{"scans", r.scans}, {"voxels", r.voxels}, {"geometry_iou", number(r.matrix.geometry_iou())},
+                      {"miou", number(r.matrix.miou(ontology.evaluated_ids()))},
+                      {"miou_classes", r.matrix.miou_class_count(ontology.evaluated_ids())}, {"class_iou", classes},
+                      {"confusion_ids", ids}, {"confusion", matrix}};
+  add_extras(json, r, ontology);
+  return json.dump(2);
+}
+
+std::string per_scan_csv(const EvalResult& r) {
+  std::ostringstream out;
+  const auto cell = [&](double v) {
+    if (std::isnan(v)) return std::string();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6f", v);
+    return std::string(buf);
+  };
+  out << "sequence,stem";
+  if (r.variants.empty()) out << ",iou,miou,voxels";
+  for (const VariantResult& v : r.variants) out << ',' << v.variant.key << "_iou," << v.variant.key << "_miou," << v.variant.key << "_voxels";
+  out << ",rayiou,truth_occupied,predicted_occupied\n";
+  for (const ScanRow& row : r.rows) {
+    out << row.sequence << ',' << row.stem;
+    for (const ScanRow::Figures& f : row.variants) out << ',' << cell(f.iou) << ',' << cell(f.miou) << ',' << f.voxels;
+    out << ',' << cell(row.rayiou) << ',' << row.truth_occupied << ',' << row.predicted_occupied << '\n';
+  }
+  return out.str();
 }
 
 std::string eval_csv(const EvalResult& r, const Ontology& ontology) {

@@ -11,15 +11,39 @@
 #include "core/formats/occupancy_io.h"
 #include "core/metrics/confusion.h"
 #include "core/metrics/error_causes.h"
+#include "core/metrics/ray_iou.h"
 
 namespace wildocc {
 
 class Ontology;
 class Progress;
 
+// One way of choosing the voxels scored (docs/evaluation.md): every voxel,
+// or those where each of the truth's masks named is 1.
+struct EvalVariant {
+  std::string key;                 // none, lidar, camera, lidar_and_camera, or a mask's own name
+  std::vector<std::string> masks;  // empty: every voxel
+};
+// "all": none, lidar, camera and lidar_and_camera; else a comma list of
+// none, mask_lidar (lidar), mask_camera (camera), lidar_and_camera (both) or
+// any other mask's name (mask_lidar_hits, occluded). Throws Error on an
+// empty name or a repeated one.
+std::vector<EvalVariant> parse_eval_variants(const std::string& list);
+
 struct EvalOptions {
   std::optional<OccupancyFormat> truth_format, prediction_format;  // empty: from the extension
   std::string mask;   // name of a truth mask (e.g. mask_lidar); empty: none
+  // Several variants in one pass (--mask all): each scan read once, scored
+  // for each. A variant whose mask some truth scan lacks is reported absent
+  // (never scored as all ones); `mask` alone instead refuses such a scan.
+  std::vector<EvalVariant> variants;
+  // RayIoU (ray_iou.h) beside the voxel metrics, with origins from
+  // `sequence` (its poses), else the sequence found beside the truth
+  // (SEQ/wildocc_truth/ in SEQ, or the manifest.json of generate's folder),
+  // else the scan's own sensor origin only (and the result says so).
+  bool rayiou = false;
+  std::optional<std::filesystem::path> sequence;
+  bool per_scan = false;  // one row of figures per scan (EvalResult::rows)
   // A split list (pt_test.lst: "SCAN_PATH LABEL_PATH" lines): only its frames
   // are scored. Empty: every paired file.
   std::filesystem::path split;
@@ -40,8 +64,39 @@ struct EvalOptions {
   bool causes = false;
 };
 
+// A variant's sums: inside its mask, and outside it (how much of a score
+// comes from space nobody observed).
+struct VariantResult {
+  EvalVariant variant;
+  ConfusionMatrix inside, outside;
+  size_t scans_without_mask = 0;  // truth scans lacking one of its masks: then absent
+  std::string missing_mask;       // the first mask found missing
+  bool absent() const { return scans_without_mask > 0; }
+  void merge(const VariantResult& other);
+};
+
+// One scan's figures (--per-scan), in the order of EvalResult::variants (or
+// the single mask's).
+struct ScanRow {
+  std::string sequence, stem;
+  struct Figures {
+    double iou = 0, miou = 0;
+    uint64_t voxels = 0;
+  };
+  std::vector<Figures> variants;
+  double rayiou = 0;
+  uint64_t truth_occupied = 0, predicted_occupied = 0;
+};
+
 struct EvalResult {
   ConfusionMatrix matrix;
+  ConfusionMatrix outside;   // with EvalOptions::mask: the voxels outside it
+  bool has_outside = false;
+  std::vector<VariantResult> variants;  // EvalOptions::variants, in their order
+  RayIouCounts rays;                    // EvalOptions::rayiou
+  bool has_rayiou = false;
+  std::string rayiou_origins;           // where the query rays came from
+  std::vector<ScanRow> rows;            // EvalOptions::per_scan, in stem order
   ErrorCauseTable causes;  // filled with EvalOptions::causes
   size_t scans = 0;
   uint64_t voxels = 0;
@@ -77,5 +132,8 @@ std::string format_dataset_eval_table(const DatasetEvalResult& result, const Ont
 std::string dataset_eval_json(const DatasetEvalResult& result, const Ontology& ontology);
 std::string eval_json(const EvalResult& result, const Ontology& ontology);
 std::string eval_csv(const EvalResult& result, const Ontology& ontology);
+// --per-scan: a header and one line per scan (stem; each variant's IoU, mIoU
+// and voxels scored; RayIoU; the truth's and the prediction's occupied voxels).
+std::string per_scan_csv(const EvalResult& result);
 
 }  // namespace wildocc
