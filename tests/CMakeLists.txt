@@ -86,6 +86,9 @@ if(TARGET wildocc_offocc)
 endif()
 add_dependencies(test_cli wildocc)
 target_compile_definitions(test_cli PRIVATE WILDOCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the numpy reference scorer
+# eval --mask all --rayiou against an independent numpy computation (issue 37).
+add_test(NAME test_eval_numpy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_eval.py $<TARGET_FILE:wildocc>
+                                      ${CMAKE_CURRENT_BINARY_DIR}/check_eval)
 if(TARGET wildocc_offocc)
   wildocc_add_test(test_offocc core/test_offocc.cpp wildocc_offocc wildocc_offocc_model)
 endif()

@@ -57,6 +57,15 @@ bool walk_lattice(const LatticeSegment& s, const std::array<int, 3>& lo, const s
                               : ((v[x] + (s.step[x] > 0 ? 1 : 0)) * side - s.a[x]) / s.d[x];
     t_delta[x] = side / std::abs(s.d[x]);
   }
+  // Past the start, a boundary the segment meets at t_in itself is crossed
+  // already (a rounding may have put its point on the wrong side of it): no
+  // piece of the cell before it lies on the way.
+  if (t_in > 0) {
+    for (int x = 0; x < 3; ++x)
+      if (t_max[x] <= t_in + kLatticeTie) v[x] += s.step[x], t_max[x] += t_delta[x];
+    if (v[0] < lo[0] || v[1] < lo[1] || v[2] < lo[2] || v[0] >= lo[0] + n[0] || v[1] >= lo[1] + n[1] || v[2] >= lo[2] + n[2])
+      return true;
+  }
   for (;;) {
     const double next = std::min(std::min(t_max[0], t_max[1]), t_max[2]);
     if (!visit(std::array<int, 3>{v[0], v[1], v[2]}, t_in, std::min(next, t_out))) return false;

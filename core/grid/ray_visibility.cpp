@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "core/common/error.h"
+#include "core/grid/lattice_walk.h"
 #include "core/grid/voxel_traversal.h"
 
 namespace wildocc {
@@ -101,143 +102,75 @@ WorldVisibility::WorldVisibility(const GridSpec& grid, const std::vector<Eigen::
 
 WorldVisibility::~WorldVisibility() = default;
 
-namespace {
-// A segment in cell units, a + t·d for t in [0, 1], walked by both levels of
-// WorldVisibility::add. Its own DDA rather than traverse_voxels twice: the
-// blocks' level hands each block the span of t it holds, so the cells' level
-// starts there with no clipping of its own. 0.85 against 0.95 µs a ray (world
-// 101, 400 scans, one thread); bricks of 4³ cells as a third level halved the
-// cell steps but cost more in their setup (0.86 µs), and fetching the open
-// blocks' words ahead of the walk lost too (1.12 µs).
-// Boundaries closer than this along a ray (its t, from 0 to 1) are crossed
-// at once: t summed step by step drifts by an ulp or so, and a ray through an
-// edge or a corner would otherwise step one axis before the other, or a ray
-// ending on a boundary one cell past it (test_masks' rays through corners).
-constexpr double kTie = 1e-12;
-
-struct CellRay {
-  Eigen::Vector3d a, b, d;
-  std::array<int, 3> step;
-  CellRay(const Eigen::Vector3d& from, const Eigen::Vector3d& to) : a(from), b(to), d(to - from) {
-    for (int x = 0; x < 3; ++x) step[x] = d[x] > 0 ? 1 : d[x] < 0 ? -1 : 0;
-  }
-  // The index along axis x (lattice of `side` cells) of the piece of the ray
-  // just after t: on a boundary a ray going down is already below it; at its
-  // start it is where its point is (as traverse_voxels takes it).
-  int index_after(double t, int x, double side) const {
-    const double p = (a[x] + t * d[x]) / side;
-    return t > 0 && step[x] < 0 ? static_cast<int>(std::ceil(p)) - 1 : static_cast<int>(std::floor(p));
-  }
-  // The t at which the ray leaves lattice cell v along axis x (inf when it never does).
-  double leaves(int v, int x, double side) const {
-    if (step[x] == 0) return std::numeric_limits<double>::infinity();
-    return ((v + (step[x] > 0 ? 1 : 0)) * side - a[x]) / d[x];
-  }
-};
-
-// Steps v to the next lattice cell along every axis whose boundary comes at
-// t_next (an edge or a corner: all at once, as traverse_voxels does).
-inline void step_to(double t_next, const CellRay& r, double side, std::array<int, 3>& v, std::array<double, 3>& t_max) {
-  for (int x = 0; x < 3; ++x)
-    if (t_max[x] <= t_next + kTie) v[x] += r.step[x], t_max[x] += side / std::abs(r.d[x]);
-}
-}  // namespace
-
 size_t WorldVisibility::add(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   if (blocks_ == 0) return 0;
-  // Two levels: the blocks the segment crosses, then its cells in each block
-  // kept that is not yet full. Near the sensors most blocks soon are: every
-  // cell in them traversed, nothing left for a ray to add (a union: the cells
-  // marked do not depend on which rays came first). The cells are those
-  // traverse_voxels gives at the cells' resolution (test_masks compares them).
-  const CellRay r((from - origin_) / cell_, (to - origin_) / cell_);
-  // Clip to the table's box.
+  // Two levels (lattice_walk.h): the blocks the segment crosses, then its
+  // cells in each block kept that is not yet full. Near the sensors most
+  // blocks soon are: every cell in them traversed, nothing left for a ray to
+  // add (a union: the cells marked do not depend on which rays came first).
+  // The cells are those traverse_voxels gives at the cells' resolution
+  // (test_masks compares them). 0.85 against 0.95 µs a ray with
+  // traverse_voxels at both levels, which clipped again in every block
+  // (world 101, 400 scans, one thread); bricks of 4³ cells as a third level
+  // halved the cell steps but cost more in their setup (0.86 µs), and
+  // fetching the open blocks' words ahead of the walk lost too (1.12 µs).
+  const Eigen::Vector3d a = (from - origin_) / cell_, b = (to - origin_) / cell_;
+  const LatticeSegment s(a, b);
+  const std::array<int, 3> cells{cells_[0], cells_[1], cells_[2]};
   double t0 = 0, t1 = 1;
-  for (int x = 0; x < 3; ++x) {
-    const double hi = cells_[static_cast<size_t>(x)];
-    if (r.step[x] == 0) {
-      if (r.a[x] < 0 || r.a[x] >= hi) return 0;
-      continue;
-    }
-    double ta = -r.a[x] / r.d[x], tb = (hi - r.a[x]) / r.d[x];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-  }
-  const bool end_inside = t1 == 1 && (r.b.array() >= 0).all() &&
-                          (r.b.array() < Eigen::Array3d(cells_[0], cells_[1], cells_[2])).all();
-  if (t0 > t1 || (t0 == t1 && !end_inside)) return 0;
-  std::array<int, 3> end_cell{}, end_block{};
-  for (int x = 0; x < 3; ++x) end_cell[x] = static_cast<int>(std::floor(r.b[x])), end_block[x] = end_cell[x] >> kBlockBits;
+  const bool end_inside = (b.array() >= 0).all() && (b.array() < Eigen::Array3d(cells[0], cells[1], cells[2])).all();
+  const bool crosses = s.clip(cells, t0, t1);
+  if (!crosses && !end_inside) return 0;
 
-  size_t stepped = 0;
-  const double side = kBlockSide;
-  // Marks the ray's cells in block `v` while t runs from t_in to t_out (and
-  // its end cell when the block holds it).
-  const auto walk_block = [&](const std::array<int, 3>& v, double t_in, double t_out) {
-    const size_t index = (static_cast<size_t>(v[0]) * static_cast<size_t>(block_dims_[1]) + static_cast<size_t>(v[1])) *
-                             static_cast<size_t>(block_dims_[2]) + static_cast<size_t>(v[2]);
-    // The state table is small enough to stay in cache; the block's own words are not.
-    std::atomic_ref<uint8_t> state(block_state_[index]);
-    if (state.load(std::memory_order_relaxed) != kOpen) return;
-    uint64_t* words = &words_[(block_table_[index] - 1) * kBlockWords];
-    const auto mark = [&](int i, int j, int k) {
-      std::atomic_ref<uint64_t> word(words[word_of(i, j, k)]);
-      const uint64_t bit = bit_of(i, j, k);
-      // Read before writing: most cells are crossed by many rays.
-      if (!(word.load(std::memory_order_relaxed) & bit)) word.fetch_or(bit, std::memory_order_relaxed);
-    };
-    const std::array<int, 3> corner{v[0] * kBlockSide, v[1] * kBlockSide, v[2] * kBlockSide};
-    if (t_in < t_out || t_in == 0) {
-      // In the block's own cells, in scalars: the step below is the hot loop
-      // (50 a ray on a 400-scan window), written without branches on the axis.
-      int c[3];
-      double t_max[3];
-      for (int x = 0; x < 3; ++x) {
-        c[x] = std::clamp(r.index_after(t_in, x, 1.0), corner[x], corner[x] + kBlockMask);
-        t_max[x] = r.leaves(c[x], x, 1.0);
-        c[x] -= corner[x];
-      }
-      int i = c[0], j = c[1], k = c[2];
-      double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-      const int si = r.step[0], sj = r.step[1], sk = r.step[2];
-      const double dx = 1 / std::abs(r.d[0]), dy = 1 / std::abs(r.d[1]), dz = 1 / std::abs(r.d[2]);
-      for (;;) {
-        mark(i, j, k);
-        ++stepped;
-        const double next = std::min(std::min(tx, ty), tz);
-        if (next >= t_out - kTie) break;
-        const bool bx = tx <= next + kTie, by = ty <= next + kTie, bz = tz <= next + kTie;
-        i += bx ? si : 0, j += by ? sj : 0, k += bz ? sk : 0;
-        tx = bx ? tx + dx : tx, ty = by ? ty + dy : ty, tz = bz ? tz + dz : tz;
-        if ((i | j | k) & ~kBlockMask) break;  // out of the block (a rounding's safety)
-      }
-    }
-    // The end point's cell (half-open: the one its point lies in; the walk
-    // leaves it out when the end lies on a boundary, and it may lie in the
-    // block above).
-    if (end_inside && end_block == v) mark(end_cell[0] & kBlockMask, end_cell[1] & kBlockMask, end_cell[2] & kBlockMask);
+  const auto block_index = [&](int bx, int by, int bz) {
+    return (static_cast<size_t>(bx) * static_cast<size_t>(block_dims_[1]) + static_cast<size_t>(by)) *
+               static_cast<size_t>(block_dims_[2]) + static_cast<size_t>(bz);
+  };
+  // Sets a cell's bit (i, j, k: within its block); read before writing, most
+  // cells are crossed by many rays.
+  const auto mark = [](uint64_t* words, int i, int j, int k) {
+    std::atomic_ref<uint64_t> word(words[word_of(i, j, k)]);
+    const uint64_t bit = bit_of(i, j, k);
+    if (!(word.load(std::memory_order_relaxed) & bit)) word.fetch_or(bit, std::memory_order_relaxed);
+  };
+  // A block every cell of which was traversed becomes full.
+  const auto settle = [&](size_t index, uint64_t* words) {
     uint64_t all = ~uint64_t{0};
     for (size_t w = 0; w < kBlockWords; ++w) all &= std::atomic_ref<uint64_t>(words[w]).load(std::memory_order_relaxed);
-    if (all == ~uint64_t{0}) state.store(kFull, std::memory_order_relaxed);
+    if (all == ~uint64_t{0}) std::atomic_ref<uint8_t>(block_state_[index]).store(kFull, std::memory_order_relaxed);
   };
-
-  std::array<int, 3> v{};
-  std::array<double, 3> t_max{};
-  for (int x = 0; x < 3; ++x) {
-    v[x] = std::clamp(r.index_after(t0, x, side), 0, block_dims_[static_cast<size_t>(x)] - 1);
-    t_max[x] = r.leaves(v[x], x, side);
-  }
-  double t_in = t0;
-  for (;;) {
-    const double next = std::min({t_max[0], t_max[1], t_max[2]});
-    walk_block(v, t_in, std::min(next, t1));
-    if (next >= t1 - kTie) {
-      if (end_inside && end_block != v) walk_block(end_block, 1, 1);  // an end on a block's face
-      break;
+  // The state table is small enough to stay in cache; the blocks' own words are not.
+  const auto open_words = [&](size_t index) -> uint64_t* {
+    if (std::atomic_ref<uint8_t>(block_state_[index]).load(std::memory_order_relaxed) != kOpen) return nullptr;
+    return &words_[(block_table_[index] - 1) * kBlockWords];
+  };
+  size_t stepped = 0;
+  constexpr std::array<int, 3> kOneBlock{kBlockSide, kBlockSide, kBlockSide};
+  if (crosses)
+    walk_lattice<kBlockSide>(s, {0, 0, 0}, {block_dims_[0], block_dims_[1], block_dims_[2]}, t0, t1,
+                             [&](const std::array<int, 3>& block, double t_in, double t_out) {
+                               const size_t index = block_index(block[0], block[1], block[2]);
+                               uint64_t* words = open_words(index);
+                               if (!words) return true;
+                               const std::array<int, 3> corner{block[0] * kBlockSide, block[1] * kBlockSide,
+                                                               block[2] * kBlockSide};
+                               walk_lattice<1>(s, corner, kOneBlock, t_in, t_out, [&](const std::array<int, 3>& c, double, double) {
+                                 mark(words, c[0] & kBlockMask, c[1] & kBlockMask, c[2] & kBlockMask);
+                                 ++stepped;
+                                 return true;
+                               });
+                               settle(index, words);
+                               return true;
+                             });
+  // The end point's cell (half-open: the one its point lies in), which the
+  // walk leaves out when the end lies on a boundary.
+  if (end_inside) {
+    const int i = static_cast<int>(std::floor(b.x())), j = static_cast<int>(std::floor(b.y())), k = static_cast<int>(std::floor(b.z()));
+    const size_t index = block_index(i >> kBlockBits, j >> kBlockBits, k >> kBlockBits);
+    if (uint64_t* words = open_words(index)) {
+      mark(words, i & kBlockMask, j & kBlockMask, k & kBlockMask);
+      settle(index, words);
     }
-    step_to(next, r, side, v, t_max);
-    t_in = next;
-    if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] >= block_dims_[0] || v[1] >= block_dims_[1] || v[2] >= block_dims_[2]) break;
   }
   return stepped;
 }
