@@ -1,6 +1,7 @@
 // wildocc: the command line of WildOcc Studio. Thin: parses options and calls
 // core. The OFFOcc subcommands run in the wildocc-offocc helper beside this
 // executable (offocc_commands.h), so no other subcommand loads LibTorch.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -61,6 +62,11 @@ void add_offocc_listing(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Scans read one after another allocate the same few hundred kB again and
+  // again: kept in the heap instead of mapped and unmapped each time (eval of
+  // 80 scans spent a fifth of its time in page faults).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   if (const auto name = subcommand_of(argc, argv); name && wildocc::cli::is_offocc_command(name->c_str()))
     return run_offocc_helper(argc, argv);
   return wildocc::cli::run_cli(argc, argv, [&](CLI::App& app) {

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -89,23 +90,26 @@ std::string shape_string(const std::vector<size_t>& shape) {
   return s + ")";
 }
 
-NpyArray parse_npy(std::string_view bytes, const std::filesystem::path& origin) {
-  if (bytes.size() < 10 || std::memcmp(bytes.data(), kMagic, 6) != 0)
-    throw DataError(origin, "not a .npy file (bad magic)");
-  const int major = static_cast<unsigned char>(bytes[6]);
+namespace {
+// The header of a .npy whose first bytes are `head` (at least the magic, the
+// version, the header's length and the header) and whose size is `total`:
+// the array without its data, and where the data starts.
+std::pair<NpyArray, size_t> parse_npy_header(std::string_view head, size_t total, const std::filesystem::path& origin) {
+  if (head.size() < 10 || std::memcmp(head.data(), kMagic, 6) != 0) throw DataError(origin, "not a .npy file (bad magic)");
+  const int major = static_cast<unsigned char>(head[6]);
   size_t header_len = 0, offset = 0;
   if (major == 1) {
-    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+    header_len = static_cast<unsigned char>(head[8]) | (static_cast<size_t>(static_cast<unsigned char>(head[9])) << 8);
     offset = 10;
   } else if (major == 2 || major == 3) {
-    if (bytes.size() < 12) throw DataError(origin, "truncated .npy header");
-    for (int b = 0; b < 4; ++b) header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + b])) << (8 * b);
+    if (head.size() < 12) throw DataError(origin, "truncated .npy header");
+    for (int b = 0; b < 4; ++b) header_len |= static_cast<size_t>(static_cast<unsigned char>(head[8 + b])) << (8 * b);
     offset = 12;
   } else {
     throw DataError(origin, "unsupported .npy version " + std::to_string(major));
   }
-  if (offset + header_len > bytes.size()) throw DataError(origin, "truncated .npy header");
-  const std::string header(bytes.substr(offset, header_len));
+  if (offset + header_len > head.size()) throw DataError(origin, "truncated .npy header");
+  const std::string header(head.substr(offset, header_len));
   NpyArray array;
   array.dtype = parse_descr(header_value(header, "descr", origin), origin);
   array.fortran_order = header_value(header, "fortran_order", origin).find("True") < 6;
@@ -114,16 +118,47 @@ NpyArray parse_npy(std::string_view bytes, const std::filesystem::path& origin) 
     throw DataError(origin, "dtype '" + array.dtype + "' is not a little-endian plain type");
   const std::optional<size_t> needed = data_bytes_of(array.shape, checked_item_size(array.dtype, origin));
   if (!needed) throw DataError(origin, "shape " + shape_string(array.shape) + " of " + array.dtype + " overflows any size");
-  const size_t data_bytes = *needed;
   const size_t start = offset + header_len;
-  if (bytes.size() - start != data_bytes)
-    throw DataError(origin, "data is " + std::to_string(bytes.size() - start) + " bytes, shape " +
-                                shape_string(array.shape) + " of " + array.dtype + " needs " + std::to_string(data_bytes));
+  if (total - start != *needed)
+    throw DataError(origin, "data is " + std::to_string(total - start) + " bytes, shape " + shape_string(array.shape) +
+                                " of " + array.dtype + " needs " + std::to_string(*needed));
+  return {std::move(array), start};
+}
+}  // namespace
+
+NpyArray parse_npy(std::string_view bytes, const std::filesystem::path& origin) {
+  auto [array, start] = parse_npy_header(bytes, bytes.size(), origin);
   array.data.assign(bytes.begin() + static_cast<std::ptrdiff_t>(start), bytes.end());
   return array;
 }
 
-NpyArray read_npy(const std::filesystem::path& file) { return parse_npy(read_file(file), file); }
+// The header first, then the data straight into the array: one copy of the
+// bytes, not two (eval reads two .npy a scan).
+NpyArray read_npy(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!in || ec) throw DataError(file, "cannot read the file");
+  std::string head(static_cast<size_t>(std::min<uintmax_t>(size, 12)), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (head.size() >= 10 && std::memcmp(head.data(), kMagic, 6) == 0) {
+    const int major = static_cast<unsigned char>(head[6]);
+    size_t header_end = 10 + (static_cast<unsigned char>(head[8]) | (static_cast<size_t>(static_cast<unsigned char>(head[9])) << 8));
+    if (major != 1 && head.size() == 12) {
+      header_end = 12;
+      for (int b = 0; b < 4; ++b) header_end += static_cast<size_t>(static_cast<unsigned char>(head[8 + b])) << (8 * b);
+    }
+    const size_t have = head.size();
+    head.resize(static_cast<size_t>(std::min<uintmax_t>(size, header_end)));
+    in.read(head.data() + have, static_cast<std::streamsize>(head.size() - have));
+  }
+  auto [array, start] = parse_npy_header(head, static_cast<size_t>(size), file);
+  in.seekg(static_cast<std::streamoff>(start));
+  array.data.resize(static_cast<size_t>(size) - start);
+  in.read(array.data.data(), static_cast<std::streamsize>(array.data.size()));
+  if (!in) throw DataError(file, "truncated while reading its data");
+  return array;
+}
 
 std::string serialize_npy(const NpyArray& array) {
   std::string header = "{'descr': '" + array.dtype + "', 'fortran_order': " + (array.fortran_order ? "True" : "False") +

@@ -6,7 +6,8 @@ test_cli's eval_agrees_with_the_numpy_reference).
   eval_numpy.py GT_DIR PRED_DIR [X Y Z]     grid size, default the paper's 100 x 100 x 40
 
 Rows are [i, j, k, label] of the occupied voxels (label 0 = noise: ignored);
-every other voxel is empty (0). Truth 255 is dropped from every count, a
+every other voxel is empty (0). An Occ3D .npz holds a dense 'semantics' array
+(free = 17); only that array is read. Truth 255 is dropped from every count, a
 predicted 255 counts as empty. Geometry IoU on occupied vs empty; per-class
 IoU_c = cm[c][c] / (row_c + col_c - cm[c][c]); mIoU over classes 1-7.
 Prints one line: scans N geometry_iou G miou M (percent)."""
@@ -19,6 +20,10 @@ EMPTY, IGNORE, CLASSES = 0, 255, 256
 
 
 def dense(path, shape):
+    if path.endswith(".npz"):  # Occ3D: a dense 'semantics' array, free = 17
+        grid = np.load(path)["semantics"].reshape(-1).astype(np.int64)
+        grid[grid == 17] = 0
+        return grid
     rows = np.load(path)
     grid = np.zeros(shape[0] * shape[1] * shape[2], dtype=np.int64)
     labels = rows[:, 3].astype(np.int64)
@@ -32,13 +37,18 @@ def main():
         sys.exit(__doc__)
     gt, pred = sys.argv[1], sys.argv[2]
     shape = tuple(int(n) for n in sys.argv[3:6]) if len(sys.argv) == 6 else (100, 100, 40)
-    stems = sorted(f for f in os.listdir(gt) if f.endswith(".npy") and not f.endswith("_vote.npy"))
-    missing = [f for f in stems if not os.path.exists(os.path.join(pred, f))]
+    def grids(folder):
+        return {f[:-4]: os.path.join(folder, f) for f in os.listdir(folder)
+                if (f.endswith(".npy") or (f.endswith(".npz") and not f.endswith("_masks.npz") and not f.endswith("_vote.npz")))
+                and not f.endswith("_vote.npy")}
+    truths, preds = grids(gt), grids(pred)
+    stems = sorted(truths)
+    missing = [s for s in stems if s not in preds]
     if missing:
         sys.exit("no prediction for " + missing[0])
     cm = np.zeros(CLASSES * CLASSES, dtype=np.int64)
     for f in stems:
-        t, p = dense(os.path.join(gt, f), shape), dense(os.path.join(pred, f), shape)
+        t, p = dense(truths[f], shape), dense(preds[f], shape)
         keep = t != IGNORE
         p = np.where(p == IGNORE, EMPTY, p)
         cm += np.bincount(t[keep] * CLASSES + p[keep], minlength=CLASSES * CLASSES)
