@@ -173,6 +173,8 @@ class MainWindow : public QMainWindow {
   std::optional<QString> refused(const QString& title, const QString& message, bool interactive);
   void after_sequence_opened(const QString& folder);
   void after_labels_opened(bool interactive);
+  // The labels folder's per-scan CSV (eval --per-scan) beside each scan's name.
+  void show_per_scan_scores();
   QString not_editable() const;
   // main_window_editing.cpp
   bool settle_unsaved_edits(bool interactive = true);

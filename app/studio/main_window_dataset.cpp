@@ -14,12 +14,12 @@
 #include "app/studio/jobs/pipeline_controller.h"
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
-
 #include "app/studio/session/scan_cache.h"
 #include "app/studio/panels/class_panel.h"
 #include "app/studio/panels/review_panel.h"
 #include "app/studio/panels/sequence_panel.h"
 #include "app/studio/session/studio_session.h"
+#include "core/metrics/per_scan_scores.h"
 #include "core/rellis/dataset.h"
 #include "core/rellis/layout.h"
 
@@ -210,12 +210,28 @@ std::optional<QString> MainWindow::open_labels_folder(const QString& folder, boo
   return std::nullopt;
 }
 
+void MainWindow::show_per_scan_scores() {
+  QStringList notes;
+  try {
+    const auto csv = session_->labels_dir() ? find_per_scan_csv(*session_->labels_dir()) : std::nullopt;
+    if (csv && sequence()) {
+      const PerScanScores scores = read_per_scan_csv(*csv);
+      for (size_t i = 0; i < sequence()->size(); ++i)
+        notes << QString::fromStdString(scores.summary(sequence()->name(), layout::frame_name(sequence()->frame(i))));
+    }
+  } catch (const std::exception& e) {
+    report(tr("Reading the per-scan scores"), QString::fromStdString(e.what()));
+  }
+  sequence_panel_->set_notes(notes);
+}
+
 void MainWindow::after_labels_opened(bool interactive) {
   try {
     review_panel_->set_folder(session_->labels_dir());
   } catch (const std::exception& e) {
     status_->setText(tr("review progress starts empty: %1").arg(QString::fromStdString(e.what())));
   }
+  show_per_scan_scores();
   if (save_as_button_) save_as_button_->hide();
   LabelEditor::Resumed resumed;
   try {

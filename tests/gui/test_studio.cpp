@@ -2,6 +2,7 @@
 // keyboard, and renders a non-uniform 3D view with the class colours.
 #include <QtTest/QtTest>
 #include <QListWidget>
+#include <QMessageBox>
 #include <QTreeWidget>
 #include <QSettings>
 #include <QStandardPaths>
@@ -13,6 +14,7 @@
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
+#include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
 #include "core/synth/synth_sequence.h"
 #include "tests/support/test_support.h"
@@ -21,6 +23,7 @@
 #include "widgets/views/scene_view.h"
 
 using namespace wildocc;
+namespace fs = std::filesystem;
 
 class TestStudio : public QObject {
   Q_OBJECT
@@ -124,6 +127,32 @@ class TestStudio : public QObject {
         QVERIFY2(window.properties_text().contains("observed by neither"), qPrintable(window.properties_text()));
         break;
       }
+  }
+
+  // eval --per-scan's CSV in the labels folder: each scan's figures beside
+  // its name in the scan list; a malformed one is reported, the list kept.
+  void the_scan_list_shows_the_per_scan_scores_beside_the_labels() {
+    const fs::path labels = labels_.toStdString();
+    const std::string stem0 = layout::frame_name(Sequence::open(sequence_.toStdString()).frame(0));
+    test::write_bytes(labels / "per_scan.csv", "sequence,stem,none_iou,none_miou,none_voxels,rayiou,truth_occupied,predicted_occupied\n"
+                                               ",000000,0.9,0.8213,400000,0.9412,100,90\n,000001,0.5,,400000,,100,0\n");
+    {
+      MainWindow window;
+      window.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&window));
+      QVERIFY(!window.open_sequence(sequence_, false));
+      QCOMPARE(window.scan_list()->item(0)->text(), QString::fromStdString(stem0));
+      QVERIFY(!window.open_labels(labels_, false));
+      QCOMPARE(window.scan_list()->item(0)->text(), QString::fromStdString(stem0) + "   mIoU 82.1 · RayIoU 94.1");
+      QCOMPARE(window.scan_list()->item(1)->text(), QString("000001"));  // no mIoU, no RayIoU
+      test::write_bytes(labels / "per_scan.csv", "sequence,stem,none_iou\n,000000,zero\n");
+      QVERIFY(!window.open_labels(labels_, false));
+      QCOMPARE(window.scan_list()->item(0)->text(), QString::fromStdString(stem0));
+      bool told = false;
+      for (auto* box : window.findChildren<QMessageBox*>("notification")) told = told || box->text().contains("per-scan scores");
+      QVERIFY(told);
+    }
+    fs::remove(labels / "per_scan.csv");
   }
 
   void compares_labels_with_the_truth() {

@@ -28,8 +28,19 @@ void SequencePanel::set_scans(const QStringList& names) {
   const QSignalBlocker block_list(list_), block_timeline(timeline_);
   list_->clear();
   list_->addItems(names);
+  names_ = names;
   timeline_->setRange(0, std::max(0, static_cast<int>(names.size()) - 1));
 }
+
+void SequencePanel::set_notes(const QStringList& notes) {
+  for (int row = 0; row < list_->count() && row < names_.size(); ++row) {
+    const QString note = row < notes.size() ? notes[row] : QString();
+    list_->item(row)->setText(note.isEmpty() ? names_[row] : names_[row] + "   " + note);
+    list_->item(row)->setToolTip(note.isEmpty() ? QString() : tr("%1: %2 (from the labels folder's per-scan CSV, eval --per-scan)").arg(names_[row], note));
+  }
+}
+
+QString SequencePanel::item_text(int row) const { return row >= 0 && row < list_->count() ? list_->item(row)->text() : QString(); }
 
 void SequencePanel::set_current(int index) {
   const QSignalBlocker block_list(list_), block_timeline(timeline_);

@@ -12,6 +12,10 @@ class SequencePanel : public QWidget {
  public:
   explicit SequencePanel(QWidget* parent = nullptr);
   void set_scans(const QStringList& names);
+  // A note after each scan's name ("mIoU 82.1 · RayIoU 94.0", from the
+  // labels folder's per-scan CSV); an empty list clears them.
+  void set_notes(const QStringList& notes);
+  QString item_text(int row) const;
   // Shows `index` as current without emitting scan_chosen.
   void set_current(int index);
   QListWidget* list() const { return list_; }
@@ -21,6 +25,7 @@ class SequencePanel : public QWidget {
 
  private:
   QListWidget* list_ = nullptr;
+  QStringList names_;
   QSlider* timeline_ = nullptr;
 };
 
