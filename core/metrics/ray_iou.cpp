@@ -18,8 +18,13 @@ namespace {
 // field, centred); SparseOcc continues its pitches to nuScenes' 0.21 rad.
 constexpr double kUpperPitch = 16.6 * std::numbers::pi / 180;
 
-// Query rays pass over blocks of kBlock³ voxels where neither grid holds anything.
-constexpr int kBlock = 4;
+// Query rays pass over blocks of kBlock³ voxels where neither grid holds
+// anything, walking both grids at once (80 scans, 8.2 M rays walked: 17
+// block steps and 6.5 voxel steps a ray at 4³). CPU for RayIoU: 2.3 s at 8³,
+// 2.5 s at 4³, 2.9 s at 2³, 5.0 s at 16³; one level of 4³ through both grids
+// at once against 4³ and 16³ levels walked through the truth first and the
+// prediction only for the rays the truth stops: 2.5 against 3.6 s.
+constexpr int kBlock = 8;
 
 // A ray's first voxel that stops it in one grid: its label, and the t (along
 // the walked segment) where the ray enters it, which is its depth.
@@ -92,7 +97,7 @@ void RayIouCounts::add(const OccupancyGrid& truth, const OccupancyGrid& predicti
   const auto stops_prediction = [](uint8_t label) { return label != kEmpty && label != kIgnore; };
   // Blocks of kBlock³ voxels that hold a voxel either grid stops a ray at:
   // most of a query ray's way is empty air, passed over a block at a time
-  // (3.5 → see docs/evaluation.md, "Speed", for 80 scans).
+  // (docs/evaluation.md, "Speed").
   const std::array<int, 3> dims{g.dims[0], g.dims[1], g.dims[2]};
   const std::array<int, 3> blocks{(dims[0] + kBlock - 1) / kBlock, (dims[1] + kBlock - 1) / kBlock, (dims[2] + kBlock - 1) / kBlock};
   std::vector<uint8_t> busy(static_cast<size_t>(blocks[0]) * static_cast<size_t>(blocks[1]) * static_cast<size_t>(blocks[2]), 0);
