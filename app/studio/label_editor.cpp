@@ -217,6 +217,12 @@ LabelEditor::Preview LabelEditor::preview_propagation(size_t scan, size_t first,
   return preview;
 }
 
+void LabelEditor::release_unused(size_t keep) {
+  if (store_ && !stroke_) store_->release_clean(keep);
+}
+
+size_t LabelEditor::held_scans() const { return store_ ? store_->held() : 0; }
+
 bool LabelEditor::dirty() const {
   return store_ && store_->dirty();
 }

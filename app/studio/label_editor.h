@@ -88,6 +88,12 @@ class LabelEditor : public QObject {
   QUndoStack* undo_stack() const { return undo_; }
   bool dirty() const;
   std::vector<size_t> dirty_scans() const;
+  // Lets go of the scans without unsaved edits but the `keep` used last
+  // (EditedScans::release_clean); the undo history keeps working (its steps
+  // are deltas, and a scan released reads back from its files). Not during
+  // a stroke.
+  void release_unused(size_t keep);
+  size_t held_scans() const;
   // Writes every dirty scan (atomic; the automatic grid kept on first save),
   // then the undo history (core/editing/edit_history.h). On failure the files
   // not yet written are the old ones and every edit stays here (dirty).

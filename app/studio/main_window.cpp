@@ -37,6 +37,7 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  edited_scans_kept_ = static_cast<size_t>(std::max(1, QSettings().value("studio/edited_scans_kept", 20).toInt()));
   auto* views = new QSplitter(this);
   scene_view_ = new SceneView(views);
   compare_view_ = new SceneView(views);
@@ -399,6 +400,9 @@ void MainWindow::show_scan(int index) {
   if (!offocc_->load_folder_prediction(i, &no_prediction))
     status_->setText(status_->text() + " · " + no_prediction);
   load_grid();
+  // Scans only viewed (or edited and saved) leave the editor beyond the few
+  // used last: memory follows the unsaved edits, not the scans viewed.
+  editor_->release_unused(edited_scans_kept_);
   offocc_->update_table();
   update_edit_context();
   actions_->update_enabled();

@@ -221,6 +221,8 @@ class MainWindow : public QMainWindow {
   QPushButton* save_as_button_ = nullptr;
   QTimer* play_timer_ = nullptr;
   QComboBox* sequence_chooser_ = nullptr;
+  // Scans without unsaved edits the label editor keeps (setting studio/edited_scans_kept).
+  size_t edited_scans_kept_ = 20;
   QToolBar* dataset_bar_ = nullptr;
 
   VoxelSource source_ = VoxelSource::Truth;

@@ -19,6 +19,7 @@ bool EditedScans::has_file(size_t index) const {
 
 EditedScans::Scan& EditedScans::scan(size_t index) {
   if (index >= sequence_.size()) throw Error("scan " + std::to_string(index) + " is not in the sequence");
+  last_use_[index] = ++uses_;
   if (const auto found = scans_.find(index); found != scans_.end()) return *found->second;
   auto s = std::make_unique<Scan>();  // read whole before it enters: a read that throws leaves no entry
   const uint32_t frame = sequence_.frame(index);
@@ -56,6 +57,20 @@ std::vector<size_t> EditedScans::dirty_scans() const {
   for (const auto& [index, s] : scans_)
     if (s->dirty()) out.push_back(index);
   return out;
+}
+
+size_t EditedScans::release_clean(size_t keep) {
+  // The scans that may go, most recently used first.
+  std::vector<std::pair<uint64_t, size_t>> clean;
+  for (const auto& [index, s] : scans_)
+    if (!s->dirty() && !journaled_.count(index)) clean.emplace_back(last_use_[index], index);
+  if (clean.size() <= keep) return 0;
+  std::sort(clean.begin(), clean.end(), std::greater<>());
+  for (size_t n = keep; n < clean.size(); ++n) {
+    scans_.erase(clean[n].second);
+    last_use_.erase(clean[n].second);
+  }
+  return clean.size() - keep;
 }
 
 void EditedScans::save() {

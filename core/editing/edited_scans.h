@@ -15,6 +15,10 @@
 //   disk: a failure part-way leaves every edit dirty here, in the old folder.
 // - The journal removes only the journals it wrote itself: a crash journal
 //   left by an earlier studio stays until it is restored or discarded.
+// - Only scans with unsaved edits must stay: release_clean() lets go of the
+//   others but the most recently used (a viewed scan, or one edited and then
+//   saved or undone, reads back from its files, the same grid), so memory
+//   follows what is edited, not how many scans were viewed (issue 38).
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -54,6 +58,11 @@ class EditedScans {
 
   bool dirty() const;
   std::vector<size_t> dirty_scans() const;
+  // Lets go of every scan without unsaved edits (and without a journal of
+  // ours still on disk) but the `keep` used last; returns how many went.
+  // References from scan() to the scans released are then invalid.
+  size_t release_clean(size_t keep);
+  size_t held() const { return scans_.size(); }
   // Writes every dirty scan (edited_labels.h: atomic, automatic grid kept on first save).
   void save();
   // Copies every file of the folder (grids, side files, grid.yaml; not the
@@ -75,6 +84,8 @@ class EditedScans {
   GridSpec spec_;
   OccupancyFormat format_;
   std::map<size_t, std::unique_ptr<Scan>> scans_;
+  std::map<size_t, uint64_t> last_use_;  // a counter of scan() calls at each scan's last
+  uint64_t uses_ = 0;
   std::set<size_t> journaled_;  // scans whose journal this object wrote
 };
 

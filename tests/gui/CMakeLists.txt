@@ -6,6 +6,12 @@ add_test(NAME test_studio COMMAND test_studio)
 # Needs a real X display (Xvfb in CI): Qt's offscreen platform renders VTK grey.
 set_tests_properties(test_studio PROPERTIES LABELS gui)
 
+# Memory bounded by what is edited (issue 38).
+add_executable(test_studio_memory test_studio_memory.cpp)
+target_link_libraries(test_studio_memory PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+add_test(NAME test_studio_memory COMMAND test_studio_memory)
+set_tests_properties(test_studio_memory PROPERTIES LABELS gui)
+
 add_executable(test_screenshots test_screenshots.cpp)
 target_link_libraries(test_screenshots PRIVATE wildocc_widgets wildocc_test_support Qt5::Test)
 target_compile_definitions(test_screenshots PRIVATE WILDOCC_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/references")
