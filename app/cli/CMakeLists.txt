@@ -5,7 +5,7 @@ target_link_libraries(wildocc_cli_common PUBLIC wildocc_core CLI11::CLI11 PRIVAT
 target_compile_options(wildocc_cli_common PRIVATE -Wall -Wextra)
 
 # wildocc: every subcommand but OFFOcc's, which it hands to wildocc-offocc (offocc_commands.h).
-add_executable(wildocc main.cpp cmd_synth.cpp cmd_info.cpp cmd_convert.cpp cmd_generate.cpp cmd_eval.cpp cmd_bench.cpp)
+add_executable(wildocc main.cpp cmd_synth.cpp cmd_info.cpp cmd_convert.cpp cmd_generate.cpp cmd_eval.cpp cmd_bench.cpp cmd_review.cpp)
 target_link_libraries(wildocc PRIVATE wildocc_cli_common)
 target_compile_options(wildocc PRIVATE -Wall -Wextra)
 # Only the shared libraries a symbol is taken from: PCL and VTK list dozens more.

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     wildocc::cli::add_generate(app, argc, argv);
     wildocc::cli::add_eval(app);
     wildocc::cli::add_bench(app);
+    wildocc::cli::add_review(app);
     add_offocc_listing(app);
   });
 }

@@ -2,7 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdlib>
+#include <ctime>
 #include <stdexcept>
 
 #include "core/common/atomic_file.h"
@@ -13,7 +18,9 @@ namespace wildocc {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr const char* kFormat = "wildocc-review-1";
+// -2 added the scans' verdicts; -1 files (voxel marks only) are still read.
+constexpr const char* kFormat = "wildocc-review-2";
+constexpr const char* kFormatBefore = "wildocc-review-1";
 
 // A voxel index as the file stores it: a whole number 0 to 2^32 - 1. (A
 // float or a larger number converted as it is would be undefined behaviour:
@@ -61,6 +68,41 @@ size_t ReviewProgress::count(uint32_t frame, ReviewMark mark) const {
   return n;
 }
 
+const char* scan_status_name(ScanStatus status) {
+  switch (status) {
+    case ScanStatus::Accepted: return "accepted";
+    case ScanStatus::Rejected: return "rejected";
+    case ScanStatus::Unreviewed: break;
+  }
+  return "unreviewed";
+}
+
+ScanVerdict verdict_now(ScanStatus status, std::string user, std::string comment) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return {status, std::move(user), when, std::move(comment)};
+}
+
+std::string review_user() {
+  if (const char* name = std::getenv("WILDOCC_USER"); name && *name) return name;
+  if (const passwd* pw = getpwuid(getuid()); pw && pw->pw_name && *pw->pw_name) return pw->pw_name;
+  if (const char* name = std::getenv("USER"); name && *name) return name;
+  return "unknown";
+}
+
+void ReviewProgress::set_verdict(uint32_t frame, ScanVerdict verdict) {
+  if (verdict.status == ScanStatus::Unreviewed) verdicts_.erase(frame);
+  else verdicts_[frame] = std::move(verdict);
+}
+
+ScanVerdict ReviewProgress::verdict(uint32_t frame) const {
+  const auto it = verdicts_.find(frame);
+  return it == verdicts_.end() ? ScanVerdict{} : it->second;
+}
+
 fs::path review_progress_path(const fs::path& labels_dir) {
   return labels_dir / ".wildocc" / "review.json";
 }
@@ -73,6 +115,10 @@ void write_review_progress(const fs::path& file, const ReviewProgress& progress)
     for (const auto& [voxel, m] : marks) (m == ReviewMark::Done ? done : skipped).push_back(voxel);
     doc["scans"][layout::frame_name(frame)] = {{"done", done}, {"skipped", skipped}};
   }
+  nlohmann::json verdicts = nlohmann::json::object();
+  for (const auto& [frame, v] : progress.verdicts())
+    verdicts[layout::frame_name(frame)] = {{"status", scan_status_name(v.status)}, {"user", v.user}, {"when", v.when}, {"comment", v.comment}};
+  doc["verdicts"] = verdicts;
   write_file_atomically(file, doc.dump(1) + "\n");
 }
 
@@ -81,12 +127,25 @@ ReviewProgress read_review_progress(const fs::path& file) {
   if (!fs::exists(file)) return progress;
   try {
     const nlohmann::json doc = nlohmann::json::parse(read_file(file));
-    if (doc.value("format", "") != kFormat) throw DataError(file, std::string("not a ") + kFormat + " file");
+    const std::string format = doc.value("format", "");
+    if (format != kFormat && format != kFormatBefore) throw DataError(file, std::string("not a ") + kFormat + " file");
     for (const auto& [name, scan] : doc.at("scans").items()) {
       const uint32_t frame = frame_of(name);
       for (const auto& voxel : scan.at("done")) progress.mark(frame, voxel_index(voxel), ReviewMark::Done);
       for (const auto& voxel : scan.at("skipped")) progress.mark(frame, voxel_index(voxel), ReviewMark::Skipped);
     }
+    if (doc.contains("verdicts"))
+      for (const auto& [name, v] : doc.at("verdicts").items()) {
+        const std::string status = v.at("status").get<std::string>();
+        ScanVerdict verdict;
+        if (status == "accepted") verdict.status = ScanStatus::Accepted;
+        else if (status == "rejected") verdict.status = ScanStatus::Rejected;
+        else throw std::invalid_argument("scan " + name + ": status \"" + status + "\" is neither accepted nor rejected");
+        verdict.user = v.at("user").get<std::string>();
+        verdict.when = v.at("when").get<std::string>();
+        verdict.comment = v.at("comment").get<std::string>();
+        progress.set_verdict(frame_of(name), std::move(verdict));
+      }
   } catch (const DataError&) {
     throw;
   } catch (const std::exception& e) {
