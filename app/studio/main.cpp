@@ -36,6 +36,10 @@ struct StudioOptions {
   QCommandLineOption clip{"clip", "hide voxels outside the index box I0,J0,K0,I1,J1,K1 (inclusive)", "BOX"};
   QCommandLineOption coloring{"coloring", "colour points by class, intensity, height or scan (source scan)", "MODE"};
   QCommandLineOption predictions{"predictions", "a folder of OFFOcc predictions (wildocc infer --out) to overlay", "DIR"};
+  QCommandLineOption user{"user", "the reviewer's name in the scans' verdicts (default: WILDOCC_USER, else the OS user)", "NAME"};
+  QCommandLineOption review_sample{"review-sample", "step only through a spot-check sample of P % of the labels' scans "
+                                                    "(wildocc review sample's, with --seed)", "P"};
+  QCommandLineOption seed{"seed", "with --review-sample: the sample's seed", "S", "0"};
 
   void declare(QCommandLineParser& parser) const {
     parser.setApplicationDescription("WildOcc Studio: inspect RELLIS-3D sequences and their occupancy ground truth");
@@ -44,7 +48,7 @@ struct StudioOptions {
     parser.addPositionalArgument("INPUT", "sequence folder, or a dataset root (a folder of sequences), either [@split]; "
                                           "or a labels folder's manifest.json (opens its sequence with those labels)");
     parser.addOptions({scan, screenshot, labels, labels_format, sequence, calib_root, layer, hide_unobserved, compare, compare_labels,
-                       window_layer, clip, coloring, predictions});
+                       window_layer, clip, coloring, predictions, user, review_sample, seed});
   }
 };
 
@@ -124,9 +128,10 @@ int main(int argc, char** argv) {
   options.declare(parser);
   parser.process(app);
   const auto& [scan, screenshot, labels, labels_format, sequence, calib_root, layer, hide_unobserved, compare, compare_labels,
-               window_layer, clip, coloring, predictions] = options;
+               window_layer, clip, coloring, predictions, user, review_sample, seed] = options;
 
   wildocc::MainWindow window;
+  if (parser.isSet(user)) window.set_review_user(parser.value(user));
   const QStringList args = parser.positionalArguments();
   const bool batch = parser.isSet(screenshot);
   if (parser.isSet(labels_format)) {
@@ -182,6 +187,17 @@ int main(int argc, char** argv) {
     }
     if (chosen == "prediction") window.set_voxel_source(wildocc::VoxelSource::Prediction);
     if (chosen == "prediction-diff") window.set_voxel_source(wildocc::VoxelSource::PredictionDiff);
+    if (parser.isSet(review_sample)) {
+      bool ok = false;
+      const double percent = parser.value(review_sample).toDouble(&ok);
+      const qulonglong s = parser.value(seed).toULongLong(&ok ? &ok : nullptr);
+      if (!ok || !(percent > 0 && percent <= 100)) {
+        std::fprintf(stderr, "error: --review-sample %s --seed %s: expected a percent in (0, 100] and a whole seed\n",
+                     qPrintable(parser.value(review_sample)), qPrintable(parser.value(seed)));
+        return 1;
+      }
+      if (!window.set_review_sample(percent, s) && batch) return 1;
+    }
     if (parser.isSet(hide_unobserved)) window.set_hide_unobserved(true);
     if (parser.isSet(compare)) window.set_compare(true);
     if (parser.isSet(compare_labels))

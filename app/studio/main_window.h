@@ -11,10 +11,12 @@
 #include <array>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include "app/studio/label_editor.h"
 #include "app/studio/layers/voxel_layers.h"
 #include "app/studio/panels/clip_panel.h"
+#include "core/editing/review_progress.h"
 #include "core/formats/occupancy_io.h"
 #include "core/formats/vote_side_file.h"
 #include "core/grid/occupancy_grid.h"
@@ -104,6 +106,15 @@ class MainWindow : public QMainWindow {
   // Saves the edited labels (Ctrl+S); false with the error shown / returned.
   // On failure the files on disk stay the old ones and the edits stay here.
   bool save_labels(QString* error = nullptr);
+  // The review campaign (main_window_review.cpp): the shown scan accepted
+  // (its unsaved edits saved first) or rejected with a comment (asked in a
+  // dialog when not given); the next scan nobody reviewed; a spot-check
+  // sample the scan list and next_unreviewed keep to.
+  bool accept_scan();
+  bool reject_scan(std::optional<QString> comment = std::nullopt);
+  bool next_unreviewed();
+  bool set_review_sample(double percent, uint64_t seed);
+  void set_review_user(const QString& user) { review_user_ = user.toStdString(); }
   // Saves every scan of the folder, edited or not, into another folder and
   // goes on editing there (File › Save labels as…, offered when the journal fails).
   bool save_labels_as(const QString& folder, QString* error = nullptr);
@@ -221,6 +232,12 @@ class MainWindow : public QMainWindow {
   QPushButton* save_as_button_ = nullptr;
   QTimer* play_timer_ = nullptr;
   QComboBox* sequence_chooser_ = nullptr;
+  bool can_review();
+  bool give_verdict(const ScanVerdict& verdict);
+  bool in_review_sample(int scan) const;
+  void show_scan_statuses();
+  std::string review_user_ = review_user();
+  std::set<int> review_sample_;  // empty: every scan
   // Scans without unsaved edits the label editor keeps (setting studio/edited_scans_kept).
   size_t edited_scans_kept_ = 20;
   QToolBar* dataset_bar_ = nullptr;

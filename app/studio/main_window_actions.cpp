@@ -5,6 +5,7 @@
 #include <QFileDialog>
 #include <QMenu>
 #include <QMenuBar>
+#include <QInputDialog>
 #include <QMessageBox>
 #include <QSettings>
 #include <QTextBrowser>
@@ -199,6 +200,27 @@ void MainWindow::declare_view_actions() {
   });
   actions_->add({"scans.play", scans, tr("&Play / pause"), {key(Qt::Key_Space)}, {}, "media-playback-start"},
                 [this] { toggle_play(); });
+  actions_->separator(scans);
+  const auto has_labels = [this] { return session_->labels_dir().has_value(); };
+  actions_->add({"scans.accept", scans, tr("&Accept scan"), {key(Qt::CTRL | Qt::Key_Return)},
+                 tr("The scan passes review (its unsaved edits are saved first)"), "dialog-ok", false, {}, has_labels},
+                [this] { accept_scan(); });
+  actions_->add({"scans.reject", scans, tr("&Reject scan…"), {key(Qt::CTRL | Qt::Key_Backspace)},
+                 tr("The scan fails review: a comment says why"), "dialog-cancel", false, {}, has_labels},
+                [this] { reject_scan(); });
+  actions_->add({"scans.next_unreviewed", scans, tr("Next &unreviewed scan"), {key(Qt::CTRL | Qt::Key_Right)}, {}, "go-next", false,
+                 {}, has_labels},
+                [this] { next_unreviewed(); });
+  actions_->add({"scans.sample", scans, tr("Review a &sample…"), {}, tr("Step only through a reproducible spot-check sample"), {},
+                 false, {}, has_labels},
+                [this] {
+                  bool ok = false;
+                  const double percent = QInputDialog::getDouble(this, tr("Review a sample"), tr("Percent of the scans:"), 5, 0.1, 100, 1, &ok);
+                  if (!ok) return;
+                  const int seed = QInputDialog::getInt(this, tr("Review a sample"), tr("Seed (the same seed, the same scans):"), 0, 0,
+                                                        INT32_MAX, 1, &ok);
+                  if (ok) set_review_sample(percent, static_cast<uint64_t>(seed));
+                });
 
   QAction* points =
       actions_->add({"layers.points", layers, tr("Scan &points"), {key(Qt::Key_P)}, {}, {}, true},

@@ -232,6 +232,8 @@ void MainWindow::after_labels_opened(bool interactive) {
     status_->setText(tr("review progress starts empty: %1").arg(QString::fromStdString(e.what())));
   }
   show_per_scan_scores();
+  review_sample_.clear();
+  show_scan_statuses();
   if (save_as_button_) save_as_button_->hide();
   LabelEditor::Resumed resumed;
   try {

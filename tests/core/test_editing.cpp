@@ -10,6 +10,7 @@
 #include "core/common/atomic_file.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/propagation.h"
+#include "core/editing/review_campaign.h"
 #include "core/editing/review_progress.h"
 #include "core/editing/review_queue.h"
 #include "core/editing/voxel_edit.h"
@@ -352,6 +353,42 @@ class TestEditing : public QObject {
         QVERIFY2(std::string(e.what()).find("review.json") != std::string::npos, e.what());
       }
     }
+  }
+
+  // Scan verdicts round-trip (with the voxel marks, format -2; a -1 file is
+  // still read); a bad status is refused. A spot-check sample is the same
+  // for the same seed, one scan from each run of consecutive scans.
+  void review_verdicts_round_trip_and_samples_are_reproducible() {
+    QTemporaryDir dir;
+    const std::filesystem::path file = std::filesystem::path(dir.path().toStdString()) / "review.json";
+    ReviewProgress progress;
+    progress.mark(3, 17, ReviewMark::Done);
+    progress.set_verdict(3, verdict_now(ScanStatus::Rejected, "ana", "a \"wall\", cut off"));
+    progress.set_verdict(5, verdict_now(ScanStatus::Accepted, "bo"));
+    write_review_progress(file, progress);
+    const ReviewProgress back = read_review_progress(file);
+    QVERIFY(back == progress);
+    QCOMPARE(back.verdict(3).comment, std::string("a \"wall\", cut off"));
+    QCOMPARE(back.verdict(4).status, ScanStatus::Unreviewed);
+    QVERIFY(back.verdict(5).when.size() == 20 && back.verdict(5).when.back() == 'Z');
+    test::write_bytes(file, "{\"format\": \"wildocc-review-1\", \"scans\": {\"000001\": {\"done\": [4], \"skipped\": []}}}");
+    QCOMPARE(read_review_progress(file).mark_of(1, 4), ReviewMark::Done);
+    test::write_bytes(file, "{\"format\": \"wildocc-review-2\", \"scans\": {}, \"verdicts\": {\"000001\": {\"status\": \"maybe\", "
+                            "\"user\": \"a\", \"when\": \"\", \"comment\": \"\"}}}");
+    QVERIFY_EXCEPTION_THROWN(read_review_progress(file), DataError);
+
+    std::vector<std::string> stems;
+    for (int n = 0; n < 200; ++n) stems.push_back(std::to_string(100000 + n));
+    const auto a = review_sample(stems, 5, 11), b = review_sample(stems, 5, 11), c = review_sample(stems, 5, 12);
+    QCOMPARE(a.size(), size_t(10));
+    QVERIFY(a == b);
+    QVERIFY(a != c);
+    for (size_t s = 0; s < a.size(); ++s) {  // one from each run of 20
+      const int n = std::stoi(a[s]) - 100000;
+      QVERIFY(n >= static_cast<int>(20 * s) && n < static_cast<int>(20 * (s + 1)));
+    }
+    QCOMPARE(review_sample(stems, 0.1, 1).size(), size_t(1));
+    QVERIFY_EXCEPTION_THROWN(review_sample(stems, 0, 1), Error);
   }
 };
 

@@ -6,6 +6,12 @@ add_test(NAME test_studio COMMAND test_studio)
 # Needs a real X display (Xvfb in CI): Qt's offscreen platform renders VTK grey.
 set_tests_properties(test_studio PROPERTIES LABELS gui)
 
+# A review campaign through the real window (issue 39).
+add_executable(test_review_campaign test_review_campaign.cpp)
+target_link_libraries(test_review_campaign PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+add_test(NAME test_review_campaign COMMAND test_review_campaign)
+set_tests_properties(test_review_campaign PROPERTIES LABELS gui)
+
 # Memory bounded by what is edited (issue 38).
 add_executable(test_studio_memory test_studio_memory.cpp)
 target_link_libraries(test_studio_memory PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)

@@ -143,12 +143,19 @@ void ReviewPanel::mark(ReviewMark mark) {
   save_progress();
 }
 
-void ReviewPanel::save_progress() {
-  if (!folder_) return;
+bool ReviewPanel::set_verdict(uint32_t frame, const ScanVerdict& verdict) {
+  progress_.set_verdict(frame, verdict);
+  return save_progress();
+}
+
+bool ReviewPanel::save_progress() {
+  if (!folder_) return true;
   try {
     write_review_progress(review_progress_path(*folder_), progress_);
+    return true;
   } catch (const std::exception& e) {
     emit progress_not_saved(QString::fromStdString(e.what()));
+    return false;
   }
 }
 

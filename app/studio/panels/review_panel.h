@@ -46,6 +46,10 @@ class ReviewPanel : public QWidget {
   // The current voxel is done; moves to the next.
   void mark_done();
   const ReviewProgress& progress() const { return progress_; }
+  // A scan's verdict in the campaign (accept / reject), kept in the same
+  // review.json as the voxel marks (one owner for the file); false and
+  // progress_not_saved when it cannot be written (the verdict stays here).
+  bool set_verdict(uint32_t frame, const ScanVerdict& verdict);
 
  signals:
   void voxel_chosen(const VoxelIndex& voxel);
@@ -56,7 +60,7 @@ class ReviewPanel : public QWidget {
   void rebuild();
   void mark(ReviewMark mark);
   void update_label();
-  void save_progress();
+  bool save_progress();
 
   std::optional<std::filesystem::path> folder_;
   ReviewProgress progress_;
