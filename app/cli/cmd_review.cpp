@@ -3,6 +3,7 @@
 #include "app/cli/commands.h"
 #include "core/common/atomic_file.h"
 #include "core/common/error.h"
+#include "core/editing/prelabel.h"
 #include "core/editing/review_campaign.h"
 
 namespace wildocc::cli {
@@ -40,6 +41,27 @@ void add_review(CLI::App& app) {
     if (o->csv) write_file_atomically(*o->csv, review_report_csv(rows));
     else std::fputs(review_report_csv(rows).c_str(), stdout);
     std::fputs(review_summary(rows).c_str(), o->csv ? stdout : stderr);
+  });
+}
+
+// `wildocc prelabel LABELS --from PRED` (core/editing/prelabel.h).
+void add_prelabel(CLI::App& app) {
+  struct Options {
+    std::filesystem::path labels, from;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("prelabel", "fill a labels folder's empty voxels the LiDAR never saw (outside mask_lidar) with a "
+                                             "model's prediction; observed and hand-edited voxels are never changed");
+  cmd->add_option("labels", o->labels, "labels folder (generate's, with its masks)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--from", o->from, "folder of predictions (wildocc infer --out), paired by stem")->required()->check(CLI::ExistingDirectory);
+  cmd->callback([o] {
+    const PrelabelReport r = prelabel_folder(o->labels, o->from);
+    std::printf("%zu scans with a prediction, %zu changed: %llu voxels filled from the prediction (provenance: accepted "
+                "prediction); kept as they were: %llu the LiDAR saw, %llu edited by hand\n",
+                r.scans, r.scans_changed, static_cast<unsigned long long>(r.voxels_filled),
+                static_cast<unsigned long long>(r.kept_observed), static_cast<unsigned long long>(r.kept_hand));
+    for (const std::string& why : r.skipped) std::printf("skipped %s\n", why.c_str());
+    if (r.scans == 0) throw Error("prelabel: no scan of " + o->labels.string() + " has a prediction in " + o->from.string());
   });
 }
 

@@ -17,6 +17,7 @@ void add_generate(CLI::App& app, int argc, char** argv);  // argv: the command l
 void add_eval(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_review(CLI::App& app);  // sample, report
+void add_prelabel(CLI::App& app);
 void add_offocc(CLI::App& app);  // train, infer, baseline
 
 // --grid paper|wildocc-v1|wildocc-v2|FILE (YAML), default paper; shared by subcommands.

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
     wildocc::cli::add_eval(app);
     wildocc::cli::add_bench(app);
     wildocc::cli::add_review(app);
+    wildocc::cli::add_prelabel(app);
     add_offocc_listing(app);
   });
 }

@@ -9,12 +9,16 @@
 
 #include "core/common/atomic_file.h"
 #include "core/editing/edited_labels.h"
+#include "core/editing/prelabel.h"
 #include "core/editing/propagation.h"
 #include "core/editing/review_campaign.h"
 #include "core/editing/review_progress.h"
 #include "core/editing/review_queue.h"
 #include "core/editing/voxel_edit.h"
 #include "core/editing/voxel_selection.h"
+#include "core/formats/labels_folder.h"
+#include "core/formats/npy.h"
+#include "core/formats/npz.h"
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
 #include "tests/support/test_support.h"
@@ -389,6 +393,59 @@ class TestEditing : public QObject {
     }
     QCOMPARE(review_sample(stems, 0.1, 1).size(), size_t(1));
     QVERIFY_EXCEPTION_THROWN(review_sample(stems, 0, 1), Error);
+  }
+
+  // Pre-labels fill only voxels that are empty, unobserved and not edited by
+  // hand; every other voxel stays as it was (counted), the automatic grid is
+  // kept, the filled voxels are marked accepted prediction.
+  void prelabels_change_no_observed_or_hand_edited_voxel() {
+    QTemporaryDir tmp;
+    const std::filesystem::path labels = std::filesystem::path(tmp.path().toStdString()) / "labels",
+                                pred = std::filesystem::path(tmp.path().toStdString()) / "pred";
+    std::filesystem::create_directories(labels);
+    std::filesystem::create_directories(pred);
+    const GridSpec spec = GridSpec::paper_default();
+    const Ontology& ontology = Ontology::default_ontology();
+    OccupancyGrid grid(spec.dims), prediction(spec.dims);
+    std::vector<uint8_t> observed(grid.size(), 0);
+    std::mt19937 rng(5);
+    for (size_t v = 0; v < grid.size(); ++v) {
+      if (rng() % 10 == 0) grid.labels()[v] = 1;
+      observed[v] = rng() % 2;
+      if (rng() % 4 == 0) prediction.labels()[v] = static_cast<uint8_t>(1 + rng() % 7);
+    }
+    write_occupancy(labels / "000000.npy", grid, OccupancyFormat::WildOcc, spec, ontology);
+    write_npz(labels / "000000_masks.npz", {{"mask_lidar", make_npy("|u1", {100, 100, 40}, observed)}});
+    // A person cleared some voxels the prediction fills: they stay cleared.
+    std::vector<uint8_t> provenance(grid.size(), kFromVote);
+    for (size_t v = 0; v < grid.size(); v += 97) provenance[v] = kManualEdit;
+    save_edited_scan(labels, 0, spec, grid, provenance);
+    record_labels_folder(labels, OccupancyFormat::WildOcc, spec);
+    write_occupancy(pred / "000000.npy", prediction, OccupancyFormat::WildOcc, spec, ontology);
+    const PrelabelReport report = prelabel_folder(labels, pred);
+    const OccupancyGrid after = read_occupancy(labels / "000000.npy", OccupancyFormat::WildOcc, spec, ontology);
+    const std::vector<uint8_t> marks = read_provenance(labels, 0, grid.size());
+    size_t filled = 0, wrong = 0;
+    for (size_t v = 0; v < grid.size(); ++v) {
+      const bool may = grid.labels()[v] == kEmpty && !observed[v] && provenance[v] != kManualEdit && prediction.labels()[v] != kEmpty;
+      if (may) {
+        filled += after.labels()[v] == prediction.labels()[v] && marks[v] == kAcceptedPrediction;
+      } else {
+        wrong += after.labels()[v] != grid.labels()[v] || marks[v] != provenance[v];
+      }
+    }
+    qInfo("%llu voxels filled; kept %llu observed, %llu hand-edited", static_cast<unsigned long long>(report.voxels_filled),
+          static_cast<unsigned long long>(report.kept_observed), static_cast<unsigned long long>(report.kept_hand));
+    QCOMPARE(wrong, size_t(0));
+    QVERIFY(filled > 10000);
+    QCOMPARE(static_cast<size_t>(report.voxels_filled), filled);
+    QVERIFY(report.kept_observed > 10000 && report.kept_hand > 100);
+    QVERIFY(std::filesystem::exists(labels / "000000.auto.npy"));
+    // Without mask_lidar the scan is skipped, and said so.
+    std::filesystem::remove(labels / "000000_masks.npz");
+    const PrelabelReport none = prelabel_folder(labels, pred);
+    QCOMPARE(none.voxels_filled, uint64_t(0));
+    QCOMPARE(none.skipped.size(), size_t(1));
   }
 };
 
