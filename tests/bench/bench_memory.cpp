@@ -5,8 +5,6 @@
 // With EDIT=K, every K-th scan gets a box relabelled and the edits are saved
 // every 10 scans (the "editing and saving" run). KEEP=N: see below.
 //   bench_memory SEQUENCE_DIR LABELS_DIR [SCANS]
-#include <unistd.h>
-
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QSettings>
@@ -14,22 +12,14 @@
 #include <QTest>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
+#include "tests/support/test_support.h"
 #include "widgets/views/opengl_setup.h"
 
 using namespace wildocc;
 
-namespace {
-double rss_mb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   configure_opengl_surface();
@@ -53,7 +43,7 @@ int main(int argc, char** argv) {
   const int edit_every = std::getenv("EDIT") ? std::atoi(std::getenv("EDIT")) : 0;
   window.show_scan(0);
   QTest::qWait(300);
-  const double start = rss_mb();
+  const double start = test::resident_mb();
   std::printf("scans %d, edit every %d: RSS at start %.0f MB\n", n, edit_every, start);
   QElapsedTimer timer;
   double stepping = 0;
@@ -70,8 +60,8 @@ int main(int argc, char** argv) {
       if (edited % 10 == 0) window.save_labels();
     }
     if (s % 50 == 0 || s == n - 1)
-      std::printf("after %3d scans: RSS %.0f MB (+%.0f), editor holds %zu scans, %zu dirty; step %.1f ms mean\n", s, rss_mb(),
-                  rss_mb() - start, window.editor().held_scans(), window.editor().dirty_scans().size(), stepping / s);
+      std::printf("after %3d scans: RSS %.0f MB (+%.0f), editor holds %zu scans, %zu dirty; step %.1f ms mean\n", s, test::resident_mb(),
+                  test::resident_mb() - start, window.editor().held_scans(), window.editor().dirty_scans().size(), stepping / s);
   }
   return 0;
 }

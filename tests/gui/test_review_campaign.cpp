@@ -16,11 +16,8 @@
 #include "app/studio/main_window.h"
 #include "core/editing/review_campaign.h"
 #include "core/editing/review_progress.h"
-#include "core/formats/labels_folder.h"
-#include "core/formats/occupancy_io.h"
 #include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
-#include "core/synth/synth_sequence.h"
 #include "tests/support/test_support.h"
 
 using namespace wildocc;
@@ -50,17 +47,7 @@ class TestReviewCampaign : public QObject {
     qputenv("WILDOCC_USER", "ana");
     const fs::path seq = test::synthesize_plot(tmp_.path().toStdString(), kScans, 0, 0);
     sequence_ = QString::fromStdString(seq.string());
-    const fs::path labels = fs::path(tmp_.path().toStdString()) / "labels";
-    fs::create_directories(labels);
-    const Sequence s = Sequence::open(seq);
-    const GridSpec grid = GridSpec::paper_default();
-    for (size_t i = 0; i < s.size(); ++i) {
-      const std::string stem = layout::frame_name(s.frame(i));
-      write_occupancy(labels / (stem + ".npy"),
-                      read_occupancy(seq / synth::kTruthDir / (stem + ".npz"), OccupancyFormat::Occ3D, grid, s.ontology()),
-                      OccupancyFormat::WildOcc, grid, s.ontology());
-    }
-    record_labels_folder(labels, OccupancyFormat::WildOcc, grid);
+    const fs::path labels = test::labels_from_truth(seq, fs::path(tmp_.path().toStdString()) / "labels");
     labels_ = QString::fromStdString(labels.string());
   }
 

@@ -7,29 +7,15 @@
 #include <QSettings>
 #include <QStandardPaths>
 #include <filesystem>
-#include <fstream>
 
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
-#include "core/formats/labels_folder.h"
-#include "core/formats/occupancy_io.h"
-#include "core/ontology/ontology.h"
-#include "core/rellis/layout.h"
 #include "core/rellis/sequence.h"
-#include "core/synth/synth_sequence.h"
 #include "tests/support/test_support.h"
 
 using namespace wildocc;
 namespace fs = std::filesystem;
 
-namespace {
-double rss_mb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
-}
-}  // namespace
 
 class TestStudioMemory : public QObject {
   Q_OBJECT
@@ -46,16 +32,7 @@ class TestStudioMemory : public QObject {
     const fs::path seq = test::synthesize_plot(tmp_.path().toStdString(), kScans, 0, 0);
     sequence_ = QString::fromStdString(seq.string());
     // Labels: the synthetic truth of each scan, in the pipeline's format.
-    const fs::path labels = fs::path(tmp_.path().toStdString()) / "labels";
-    fs::create_directories(labels);
-    const Sequence s = Sequence::open(seq);
-    const GridSpec grid = GridSpec::paper_default();
-    for (size_t i = 0; i < s.size(); ++i) {
-      const std::string stem = layout::frame_name(s.frame(i));
-      const OccupancyGrid truth = read_occupancy(seq / synth::kTruthDir / (stem + ".npz"), OccupancyFormat::Occ3D, grid, s.ontology());
-      write_occupancy(labels / (stem + ".npy"), truth, OccupancyFormat::WildOcc, grid, s.ontology());
-    }
-    record_labels_folder(labels, OccupancyFormat::WildOcc, grid);
+    const fs::path labels = test::labels_from_truth(seq, fs::path(tmp_.path().toStdString()) / "labels");
     labels_ = QString::fromStdString(labels.string());
   }
 
@@ -67,14 +44,14 @@ class TestStudioMemory : public QObject {
     QVERIFY(!window.open_labels(labels_, false));
     window.show_scan(0);
     QApplication::processEvents();
-    const double start = rss_mb();
+    const double start = test::resident_mb();
     size_t most = 0;
     for (int s = 1; s < kScans; ++s) {
       window.show_scan(s);
       QApplication::processEvents();
       most = std::max(most, window.editor().held_scans());
     }
-    qInfo("RSS %.0f MB at the first scan, %.0f MB after %d; the editor held at most %zu scans", start, rss_mb(), kScans, most);
+    qInfo("RSS %.0f MB at the first scan, %.0f MB after %d; the editor held at most %zu scans", start, test::resident_mb(), kScans, most);
     QVERIFY2(most <= size_t(kKept), qPrintable(QString("held %1 scans").arg(most)));
 
     // An edit keeps its scan, however far the user steps away; saved, it goes.

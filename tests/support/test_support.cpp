@@ -8,6 +8,10 @@
 #include <sstream>
 
 #include "core/common/folder_lock.h"
+#include "core/formats/labels_folder.h"
+#include "core/formats/occupancy_io.h"
+#include "core/rellis/layout.h"
+#include "core/rellis/sequence.h"
 #include "core/rellis/poses.h"
 #include "core/common/progress.h"
 #include "core/ontology/ontology.h"
@@ -67,6 +71,27 @@ fs::path synthesize_plot(const fs::path& root, int scans, int image_width, int i
   SilentProgress quiet;
   synth::synthesize(root, config, Ontology::default_ontology(), quiet);
   return root / config.sequence_name;
+}
+
+fs::path labels_from_truth(const fs::path& sequence, const fs::path& out) {
+  fs::create_directories(out);
+  const Sequence s = Sequence::open(sequence);
+  const GridSpec grid = GridSpec::paper_default();
+  for (size_t i = 0; i < s.size(); ++i) {
+    const std::string stem = layout::frame_name(s.frame(i));
+    write_occupancy(out / (stem + ".npy"),
+                    read_occupancy(sequence / synth::kTruthDir / (stem + ".npz"), OccupancyFormat::Occ3D, grid, s.ontology()),
+                    OccupancyFormat::WildOcc, grid, s.ontology());
+  }
+  record_labels_folder(out, OccupancyFormat::WildOcc, grid);
+  return out;
+}
+
+double resident_mb() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
 }
 
 fs::path synthesize_release(const fs::path& out, int sequences, int scans, int image_width, int image_height) {

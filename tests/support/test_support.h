@@ -28,6 +28,12 @@ std::filesystem::path synthesize_plot(const std::filesystem::path& root, int sca
 // A stand-in of the release (synth --layout release): `sequences` sequences of
 // `scans` scans at 1024 columns under out/Rellis-3D, extrinsics under
 // out/Rellis_3D. Returns out/Rellis-3D.
+// A labels folder of the synthetic sequence SEQ's exact truth, in the
+// pipeline's format (NNNNNN.npy and grid.yaml): what the studio's tests edit.
+std::filesystem::path labels_from_truth(const std::filesystem::path& sequence, const std::filesystem::path& out);
+// This process's resident set size (/proc/self/statm), in MB.
+double resident_mb();
+
 std::filesystem::path synthesize_release(const std::filesystem::path& out, int sequences, int scans,
                                          int image_width = 96, int image_height = 60);
 // A program run to its end as a user runs it: exit code (−2 for a crash) and
