@@ -113,12 +113,15 @@ void RayIouCounts::add(const OccupancyGrid& truth, const OccupancyGrid& predicti
       }
   // Long enough to leave the grid from any origin near it.
   const double reach = 2 * (g.max() - g.min).norm();
+  std::vector<Eigen::Vector3d> units;  // once, not once an origin
+  units.reserve(directions.size());
+  for (const Eigen::Vector3f& d : directions) units.push_back(d.cast<double>().normalized());
   for (const Eigen::Vector3d& o : origins) {
     const double far = reach + (o - 0.5 * (g.min + g.max())).norm();
     const Eigen::Vector3d a = (o - g.min) / g.voxel_size;
-    for (const Eigen::Vector3f& d : directions) {
-      const Eigen::Vector3d u = d.cast<double>().normalized();
-      const LatticeSegment s(a, a + (far / g.voxel_size) * u);
+    const double length = far / g.voxel_size;
+    for (const Eigen::Vector3d& u : units) {
+      const LatticeSegment s(a, a + length * u);
       double t0 = 0, t1 = 1;
       if (!s.clip(dims, t0, t1)) continue;
       Hit t_hit, p_hit;
