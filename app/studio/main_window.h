@@ -115,6 +115,9 @@ class MainWindow : public QMainWindow {
   bool next_unreviewed();
   bool set_review_sample(double percent, uint64_t seed);
   void set_review_user(const QString& user) { review_user_ = user.toStdString(); }
+  // Which scans the scan list shows (Scans › Show).
+  enum class ReviewFilter { All, Unreviewed, Rejected };
+  void set_review_filter(ReviewFilter filter);
   // Saves every scan of the folder, edited or not, into another folder and
   // goes on editing there (File › Save labels as…, offered when the journal fails).
   bool save_labels_as(const QString& folder, QString* error = nullptr);
@@ -238,6 +241,7 @@ class MainWindow : public QMainWindow {
   void show_scan_statuses();
   std::string review_user_ = review_user();
   std::set<int> review_sample_;  // empty: every scan
+  ReviewFilter review_filter_ = ReviewFilter::All;
   // Scans without unsaved edits the label editor keeps (setting studio/edited_scans_kept).
   size_t edited_scans_kept_ = 20;
   QToolBar* dataset_bar_ = nullptr;

@@ -211,6 +211,14 @@ void MainWindow::declare_view_actions() {
   actions_->add({"scans.next_unreviewed", scans, tr("Next &unreviewed scan"), {key(Qt::CTRL | Qt::Key_Right)}, {}, "go-next", false,
                  {}, has_labels},
                 [this] { next_unreviewed(); });
+  const QString show = scans + "/" + tr("Sho&w");
+  QAction* all = actions_->add({"scans.show.all", show, tr("&All scans"), {}, {}, {}, true, "review filter"},
+                               [this] { set_review_filter(ReviewFilter::All); });
+  all->setChecked(true);
+  actions_->add({"scans.show.unreviewed", show, tr("&Unreviewed scans"), {}, {}, {}, true, "review filter"},
+                [this] { set_review_filter(ReviewFilter::Unreviewed); });
+  actions_->add({"scans.show.rejected", show, tr("&Rejected scans"), {}, {}, {}, true, "review filter"},
+                [this] { set_review_filter(ReviewFilter::Rejected); });
   actions_->add({"scans.sample", scans, tr("Review a &sample…"), {}, tr("Step only through a reproducible spot-check sample"), {},
                  false, {}, has_labels},
                 [this] {

@@ -100,6 +100,11 @@ bool MainWindow::set_review_sample(double percent, uint64_t seed) {
   return true;
 }
 
+void MainWindow::set_review_filter(ReviewFilter filter) {
+  review_filter_ = filter;
+  show_scan_statuses();
+}
+
 bool MainWindow::in_review_sample(int scan) const { return review_sample_.empty() || review_sample_.count(scan); }
 
 void MainWindow::show_scan_statuses() {
@@ -118,7 +123,10 @@ void MainWindow::show_scan_statuses() {
     } else {
       item->setIcon(QIcon());
     }
-    item->setHidden(!in_review_sample(row));
+    const bool shown = review_filter_ == ReviewFilter::All ||
+                       (review_filter_ == ReviewFilter::Unreviewed && v.status == ScanStatus::Unreviewed) ||
+                       (review_filter_ == ReviewFilter::Rejected && v.status == ScanStatus::Rejected);
+    item->setHidden(!in_review_sample(row) || !shown);
   }
 }
 

@@ -89,9 +89,19 @@ class TestReviewCampaign : public QObject {
         QTest::keyClick(&window, Qt::Key_Right, Qt::ControlModifier);
       }
       QTest::keyClick(&window, Qt::Key_Return, Qt::ControlModifier);
-      int hidden = 0;
-      for (int row = 0; row < window.scan_list()->count(); ++row) hidden += window.scan_list()->item(row)->isHidden();
-      QCOMPARE(hidden, kScans - 3);
+      const auto hidden_rows = [&] {
+        int hidden = 0;
+        for (int row = 0; row < window.scan_list()->count(); ++row) hidden += window.scan_list()->item(row)->isHidden();
+        return hidden;
+      };
+      QCOMPARE(hidden_rows(), kScans - 3);
+      // Scans › Show › Rejected: of the sample, none is rejected; without a sample, scan 1.
+      window.set_review_filter(MainWindow::ReviewFilter::Rejected);
+      QCOMPARE(hidden_rows(), kScans);
+      QVERIFY(window.open_labels(labels_, false) == std::nullopt);  // reopened: the sample is gone
+      window.set_review_filter(MainWindow::ReviewFilter::Rejected);
+      QCOMPARE(hidden_rows(), kScans - 1);
+      QVERIFY(!window.scan_list()->item(1)->isHidden());
     }
     // On disk: the verdicts, read back by core and in the report.
     const ReviewProgress progress = read_review_progress(review_progress_path(labels));
