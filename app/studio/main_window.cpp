@@ -7,6 +7,7 @@
 #include <QListWidget>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QApplication>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -38,6 +39,7 @@ namespace fs = std::filesystem;
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   edited_scans_kept_ = static_cast<size_t>(std::max(1, QSettings().value("studio/edited_scans_kept", 20).toInt()));
+  qApp->installEventFilter(this);  // review time: every key, click and wheel turn (record_activity)
   auto* views = new QSplitter(this);
   scene_view_ = new SceneView(views);
   compare_view_ = new SceneView(views);
@@ -364,6 +366,7 @@ void MainWindow::show_scan(int index) {
   const Sequence* seq = sequence();
   if (!seq || index < 0 || index >= static_cast<int>(seq->size())) return;
   edit_tools_->finish_stroke();  // a scan switch keeps every edit
+  flush_review_time();             // the time spent on the scan left
   session_->set_current_scan(index);
   sequence_panel_->set_current(index);
   const auto i = static_cast<size_t>(index);
@@ -522,6 +525,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     job_->cancel();
     job_->wait();
   }
+  flush_review_time();
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState());

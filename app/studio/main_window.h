@@ -115,6 +115,13 @@ class MainWindow : public QMainWindow {
   bool next_unreviewed();
   bool set_review_sample(double percent, uint64_t seed);
   void set_review_user(const QString& user) { review_user_ = user.toStdString(); }
+  // Active review time (issue 39, item 3): each key, click or wheel turn in
+  // the focused window adds the time since the one before to the shown
+  // scan, unless that pause was over a minute; written to review.json when
+  // the scan changes, the labels folder changes or the window closes.
+  // `now_ms`: milliseconds since the epoch (tests pass their own).
+  void record_activity(qint64 now_ms);
+  void flush_review_time();
   // Which scans the scan list shows (Scans › Show).
   enum class ReviewFilter { All, Unreviewed, Rejected };
   void set_review_filter(ReviewFilter filter);
@@ -242,6 +249,8 @@ class MainWindow : public QMainWindow {
   std::string review_user_ = review_user();
   std::set<int> review_sample_;  // empty: every scan
   ReviewFilter review_filter_ = ReviewFilter::All;
+  qint64 last_activity_ms_ = -1, pending_review_ms_ = 0;
+  bool eventFilter(QObject* watched, QEvent* event) override;
   // Scans without unsaved edits the label editor keeps (setting studio/edited_scans_kept).
   size_t edited_scans_kept_ = 20;
   QToolBar* dataset_bar_ = nullptr;

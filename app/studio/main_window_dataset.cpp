@@ -143,6 +143,7 @@ std::optional<QString> MainWindow::switch_sequence(int index, bool interactive) 
 
 std::optional<QString> MainWindow::open_single_sequence(const QString& folder, bool interactive) {
   if (!settle_unsaved_edits(interactive)) return tr("cancelled: unsaved edits (save or discard them first)");
+  flush_review_time();
   try {
     session_->open_sequence(folder.toStdString());
   } catch (const std::exception& e) {
@@ -200,6 +201,7 @@ std::optional<QString> MainWindow::open_labels_folder(const QString& folder, boo
     return refused(tr("Cannot open labels"), QString::fromStdString(e.what()), interactive);
   }
   if (!settle_unsaved_edits(interactive)) return tr("cancelled: unsaved edits (save or discard them first)");
+  flush_review_time();  // into the folder it was spent on
   try {
     session_->open_labels(folder.toStdString());
   } catch (const std::exception& e) {

@@ -2,6 +2,8 @@
 // review campaign"): accept / reject the shown scan, step to the next scan
 // nobody reviewed, and a spot-check sample the scan list and the steps keep
 // to. The verdicts live in the review panel's review.json.
+#include <QDateTime>
+#include <QEvent>
 #include <QInputDialog>
 #include <QLabel>
 #include <QListWidget>
@@ -103,6 +105,31 @@ bool MainWindow::set_review_sample(double percent, uint64_t seed) {
 void MainWindow::set_review_filter(ReviewFilter filter) {
   review_filter_ = filter;
   show_scan_statuses();
+}
+
+void MainWindow::record_activity(qint64 now_ms) {
+  if (!sequence() || !session_->labels_dir() || current_scan() < 0) return;
+  constexpr qint64 kLongestPause = 60'000;  // a longer one is time away, not review
+  if (last_activity_ms_ >= 0 && now_ms > last_activity_ms_ && now_ms - last_activity_ms_ <= kLongestPause)
+    pending_review_ms_ += now_ms - last_activity_ms_;
+  last_activity_ms_ = now_ms;
+}
+
+void MainWindow::flush_review_time() {
+  last_activity_ms_ = -1;  // the next scan's time starts with its first action
+  if (pending_review_ms_ <= 0 || !sequence() || !session_->labels_dir() || current_scan() < 0) {
+    pending_review_ms_ = 0;
+    return;
+  }
+  review_panel_->add_seconds(frame_of_scan(*sequence(), current_scan()), static_cast<double>(pending_review_ms_) / 1000);
+  pending_review_ms_ = 0;
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  const QEvent::Type t = event->type();
+  if ((t == QEvent::KeyPress || t == QEvent::MouseButtonPress || t == QEvent::Wheel) && isActiveWindow())
+    record_activity(QDateTime::currentMSecsSinceEpoch());
+  return QMainWindow::eventFilter(watched, event);
 }
 
 bool MainWindow::in_review_sample(int scan) const { return review_sample_.empty() || review_sample_.count(scan); }

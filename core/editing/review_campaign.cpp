@@ -92,6 +92,7 @@ std::vector<ReviewRow> review_rows(const fs::path& labels) {
     std::tie(row.hand_voxels, row.prediction_voxels) = provenance_counts(labels / (stem + "_provenance.npz"));
     row.queue_done = progress.count(frame, ReviewMark::Done);
     row.queue_skipped = progress.count(frame, ReviewMark::Skipped);
+    row.seconds = progress.seconds(frame);
     if (scores) {
       row.miou = scores->value("", stem, miou_column);
       row.rayiou = scores->value("", stem, "rayiou");
@@ -103,10 +104,10 @@ std::vector<ReviewRow> review_rows(const fs::path& labels) {
 
 std::string review_report_csv(const std::vector<ReviewRow>& rows) {
   std::ostringstream out;
-  out << "stem,status,reviewer,when,comment,hand_voxels,prediction_voxels,queue_done,queue_skipped,miou,rayiou\n";
+  out << "stem,status,reviewer,when,comment,seconds,hand_voxels,prediction_voxels,queue_done,queue_skipped,miou,rayiou\n";
   for (const ReviewRow& r : rows)
     out << r.stem << ',' << scan_status_name(r.verdict.status) << ',' << csv_cell(r.verdict.user) << ',' << r.verdict.when << ','
-        << csv_cell(r.verdict.comment) << ',' << r.hand_voxels << ',' << r.prediction_voxels << ',' << r.queue_done << ','
+        << csv_cell(r.verdict.comment) << ',' << fixed(r.seconds, 1) << ',' << r.hand_voxels << ',' << r.prediction_voxels << ',' << r.queue_done << ','
         << r.queue_skipped << ',' << (r.miou ? fixed(*r.miou, 6) : "") << ',' << (r.rayiou ? fixed(*r.rayiou, 6) : "") << '\n';
   return out.str();
 }
@@ -114,7 +115,10 @@ std::string review_report_csv(const std::vector<ReviewRow>& rows) {
 std::string review_summary(const std::vector<ReviewRow>& rows) {
   size_t accepted = 0, rejected = 0;
   uint64_t hand = 0, prediction = 0;
+  double spent = 0, spent_on_reviewed = 0;
   for (const ReviewRow& r : rows) {
+    spent += r.seconds;
+    if (r.verdict.status != ScanStatus::Unreviewed) spent_on_reviewed += r.seconds;
     accepted += r.verdict.status == ScanStatus::Accepted;
     rejected += r.verdict.status == ScanStatus::Rejected;
     hand += r.hand_voxels;
@@ -125,7 +129,10 @@ std::string review_summary(const std::vector<ReviewRow>& rows) {
   return std::to_string(rows.size()) + " scans: " + std::to_string(reviewed) + " reviewed (" + fixed(share, 1) + " %), " +
          std::to_string(accepted) + " accepted, " + std::to_string(rejected) + " rejected, " +
          std::to_string(rows.size() - reviewed) + " unreviewed; " + std::to_string(hand) + " voxels changed by hand, " +
-         std::to_string(prediction) + " from accepted predictions\n";
+         std::to_string(prediction) + " from accepted predictions; " + fixed(spent / 3600, 1) + " h spent, " +
+         (reviewed ? fixed(spent_on_reviewed / static_cast<double>(reviewed) * static_cast<double>(rows.size() - reviewed) / 3600, 1) + " h projected for the rest"
+                   : std::string("no reviewed scan to project from")) +
+         "\n";
 }
 
 }  // namespace wildocc

@@ -30,12 +30,14 @@ struct ReviewRow {
   ScanVerdict verdict;
   uint64_t hand_voxels = 0, prediction_voxels = 0;  // from NNNNNN_provenance.npz
   size_t queue_done = 0, queue_skipped = 0;          // the vote review queue's marks
+  double seconds = 0;                                // active review time (the studio's)
   std::optional<double> miou, rayiou;                // from eval --per-scan's CSV in the folder
 };
 std::vector<ReviewRow> review_rows(const std::filesystem::path& labels);
-// stem,status,reviewer,when,comment,hand_voxels,prediction_voxels,queue_done,queue_skipped,miou,rayiou
+// stem,status,reviewer,when,comment,seconds,hand_voxels,prediction_voxels,queue_done,queue_skipped,miou,rayiou
 std::string review_report_csv(const std::vector<ReviewRow>& rows);
-// "80 scans: 12 reviewed (15.0 %), 10 accepted, 2 rejected, 68 unreviewed; 3,412 voxels changed by hand, ..."
+// "80 scans: 12 reviewed (15.0 %), 10 accepted, 2 rejected, 68 unreviewed; 3412 voxels changed by hand, ...;
+// 0.4 h spent, 2.1 h projected for the rest (the reviewed scans' mean time each)"
 std::string review_summary(const std::vector<ReviewRow>& rows);
 
 }  // namespace wildocc

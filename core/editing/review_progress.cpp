@@ -5,6 +5,7 @@
 #include <pwd.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <ctime>
@@ -103,6 +104,15 @@ ScanVerdict ReviewProgress::verdict(uint32_t frame) const {
   return it == verdicts_.end() ? ScanVerdict{} : it->second;
 }
 
+void ReviewProgress::add_seconds(uint32_t frame, double seconds) {
+  if (seconds > 0 && std::isfinite(seconds)) seconds_[frame] += seconds;
+}
+
+double ReviewProgress::seconds(uint32_t frame) const {
+  const auto it = seconds_.find(frame);
+  return it == seconds_.end() ? 0.0 : it->second;
+}
+
 fs::path review_progress_path(const fs::path& labels_dir) {
   return labels_dir / ".wildocc" / "review.json";
 }
@@ -119,6 +129,9 @@ void write_review_progress(const fs::path& file, const ReviewProgress& progress)
   for (const auto& [frame, v] : progress.verdicts())
     verdicts[layout::frame_name(frame)] = {{"status", scan_status_name(v.status)}, {"user", v.user}, {"when", v.when}, {"comment", v.comment}};
   doc["verdicts"] = verdicts;
+  nlohmann::json times = nlohmann::json::object();
+  for (const auto& [frame, seconds] : progress.times()) times[layout::frame_name(frame)] = seconds;
+  doc["seconds"] = times;
   write_file_atomically(file, doc.dump(1) + "\n");
 }
 
@@ -145,6 +158,11 @@ ReviewProgress read_review_progress(const fs::path& file) {
         verdict.when = v.at("when").get<std::string>();
         verdict.comment = v.at("comment").get<std::string>();
         progress.set_verdict(frame_of(name), std::move(verdict));
+      }
+    if (doc.contains("seconds"))
+      for (const auto& [name, seconds] : doc.at("seconds").items()) {
+        if (!seconds.is_number() || !(seconds.get<double>() >= 0)) throw std::invalid_argument("scan " + name + ": seconds " + seconds.dump());
+        progress.add_seconds(frame_of(name), seconds.get<double>());
       }
   } catch (const DataError&) {
     throw;

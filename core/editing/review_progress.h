@@ -42,11 +42,16 @@ class ReviewProgress {
   void set_verdict(uint32_t frame, ScanVerdict verdict);
   ScanVerdict verdict(uint32_t frame) const;
   const std::map<uint32_t, ScanVerdict>& verdicts() const { return verdicts_; }
+  // Active review time spent on a scan, in seconds (the studio adds to it).
+  void add_seconds(uint32_t frame, double seconds);
+  double seconds(uint32_t frame) const;
+  const std::map<uint32_t, double>& times() const { return seconds_; }
   bool operator==(const ReviewProgress&) const = default;
 
  private:
   std::map<uint32_t, std::map<uint32_t, ReviewMark>> marks_;
   std::map<uint32_t, ScanVerdict> verdicts_;
+  std::map<uint32_t, double> seconds_;
 };
 
 std::filesystem::path review_progress_path(const std::filesystem::path& labels_dir);

@@ -117,6 +117,29 @@ class TestReviewCampaign : public QObject {
     QVERIFY(csv.find(",trees cut off at the top,") != std::string::npos);
     QVERIFY(review_summary(review_rows(labels)).find("rejected") != std::string::npos);
   }
+
+  // Active time: the gaps between actions on the shown scan, a pause over a
+  // minute left out, written when the scan changes; the report sums it.
+  void records_the_active_time_spent_on_each_scan() {
+    const fs::path labels = labels_.toStdString();
+    const Sequence seq = Sequence::open(sequence_.toStdString());
+    const double before = read_review_progress(review_progress_path(labels)).seconds(seq.frame(5));
+    {
+      MainWindow window;
+      window.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&window));
+      QVERIFY(!window.open_sequence(sequence_, false));
+      QVERIFY(!window.open_labels(labels_, false));
+      window.show_scan(5);
+      for (const qint64 t : {1000, 11000, 21000, 201000, 206000}) window.record_activity(t);  // 10 + 10 + (180: away) + 5
+      window.show_scan(6);
+    }
+    const double after = read_review_progress(review_progress_path(labels)).seconds(seq.frame(5));
+    QCOMPARE(after - before, 25.0);
+    const std::string csv = review_report_csv(review_rows(labels));
+    QVERIFY(review_summary(review_rows(labels)).find(" h spent") != std::string::npos);
+    QVERIFY2(csv.find(layout::frame_name(seq.frame(5)) + ",unreviewed,,,," + "25.0,") != std::string::npos, csv.c_str());
+  }
 };
 
 QTEST_MAIN(TestReviewCampaign)

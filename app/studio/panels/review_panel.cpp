@@ -148,6 +148,11 @@ bool ReviewPanel::set_verdict(uint32_t frame, const ScanVerdict& verdict) {
   return save_progress();
 }
 
+bool ReviewPanel::add_seconds(uint32_t frame, double seconds) {
+  progress_.add_seconds(frame, seconds);
+  return save_progress();
+}
+
 bool ReviewPanel::save_progress() {
   if (!folder_) return true;
   try {

@@ -50,6 +50,8 @@ class ReviewPanel : public QWidget {
   // review.json as the voxel marks (one owner for the file); false and
   // progress_not_saved when it cannot be written (the verdict stays here).
   bool set_verdict(uint32_t frame, const ScanVerdict& verdict);
+  // Active review time spent on a scan, added to what the file holds.
+  bool add_seconds(uint32_t frame, double seconds);
 
  signals:
   void voxel_chosen(const VoxelIndex& voxel);
