@@ -16,7 +16,7 @@ void add_convert(CLI::App& app);
 void add_generate(CLI::App& app, int argc, char** argv);  // argv: the command line a part records
 void add_eval(CLI::App& app);
 void add_bench(CLI::App& app);
-void add_review(CLI::App& app);  // sample, report
+void add_review(CLI::App& app);  // sample, report, checkout, merge
 void add_prelabel(CLI::App& app);
 void add_offocc(CLI::App& app);  // train, infer, baseline
 

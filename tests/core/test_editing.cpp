@@ -14,6 +14,7 @@
 #include "core/editing/review_campaign.h"
 #include "core/editing/review_progress.h"
 #include "core/editing/review_queue.h"
+#include "core/editing/review_report_html.h"
 #include "core/editing/voxel_edit.h"
 #include "core/editing/voxel_selection.h"
 #include "core/formats/labels_folder.h"
@@ -393,6 +394,60 @@ class TestEditing : public QObject {
     }
     QCOMPARE(review_sample(stems, 0.1, 1).size(), size_t(1));
     QVERIFY_EXCEPTION_THROWN(review_sample(stems, 0, 1), Error);
+  }
+
+  // The HTML report: one self-contained page (no script, nothing fetched),
+  // a strip of one rect a scan in order, coloured by status, with a tooltip;
+  // the table; every user text escaped.
+  void the_html_report_shows_each_scan_and_escapes_user_text() {
+    QTemporaryDir tmp;
+    const fs::path labels = fs::path(tmp.path().toStdString()) / "labels";
+    fs::create_directories(labels);
+    const GridSpec g = small();
+    for (uint32_t frame : {3u, 4u, 7u})
+      write_occupancy(edited_path(labels, frame), two_blobs(g), OccupancyFormat::WildOcc, g,
+                      Ontology::default_ontology());
+    ReviewProgress progress;
+    progress.set_verdict(4, {ScanStatus::Rejected, "ana & 'bo'", "2026-12-24T09:40:00Z", "<b>&\"x\""});
+    progress.set_verdict(7, {ScanStatus::Accepted, "bo", "2026-12-24T09:45:00Z", ""});
+    progress.add_seconds(4, 125);
+    write_review_progress(review_progress_path(labels), progress);
+    const std::string html = review_report_html(review_rows(labels), "<my labels>");
+    const auto count = [&](const std::string& text) {
+      size_t n = 0;
+      for (size_t at = html.find(text); at != std::string::npos; at = html.find(text, at + 1)) ++n;
+      return n;
+    };
+    QCOMPARE(count("<rect "), size_t(3));
+    // In the scans' order: 000003 unreviewed, 000004 rejected, 000007 accepted.
+    QVERIFY(html.find("<rect x=\"0\" y=\"0\" width=\"1\" height=\"1\" fill=\"#b8b8b8\"><title>000003: "
+                      "unreviewed</title></rect>") != std::string::npos);
+    QVERIFY(html.find("<rect x=\"1\" y=\"0\" width=\"1\" height=\"1\" fill=\"#d0312d\"><title>000004: "
+                      "rejected by ana &amp; "
+                      "&#39;bo&#39; (2026-12-24T09:40:00Z): &lt;b&gt;&amp;&quot;x&quot;</title></rect>") !=
+            std::string::npos);
+    QVERIFY(
+        html.find(
+            "<rect x=\"2\" y=\"0\" width=\"1\" height=\"1\" fill=\"#2e9e44\"><title>000007: accepted by bo "
+            "(2026-12-24T09:45:00Z)</title></rect>") != std::string::npos);
+    QVERIFY2(html.find("<b>&\"x\"") == std::string::npos, "an unescaped comment");
+    QCOMPARE(count("&lt;b&gt;&amp;&quot;x&quot;"), size_t(2));  // the tooltip and the table
+    QVERIFY(html.find("<title>Review campaign: &lt;my labels&gt;</title>") != std::string::npos);
+    QVERIFY(html.find(review_summary(review_rows(labels)).substr(0, 20)) != std::string::npos);
+    QCOMPARE(count("<tr class="), size_t(3));
+    QVERIFY(html.find("<td>000004</td><td class=\"s\">rejected</td><td>ana &amp; "
+                      "&#39;bo&#39;</td><td>2026-12-24T09:40:00Z</td>"
+                      "<td class=\"n\">2:05</td>") != std::string::npos);
+    QVERIFY(html.find("mIoU") == std::string::npos);  // no per_scan.csv: no score columns
+    for (const char* external : {"<script", "src=", "href=", "<link", "url("})
+      QVERIFY2(html.find(external) == std::string::npos, external);
+    // With eval --per-scan's CSV in the folder, the scores where a scan has them.
+    test::write_bytes(labels / "per_scan.csv", "sequence,stem,miou,rayiou\n,000004,0.5,0.75\n");
+    const std::string scored = review_report_html(review_rows(labels), "labels");
+    QVERIFY(scored.find("<th>mIoU</th><th>RayIoU</th>") != std::string::npos);
+    QVERIFY(scored.find("<td class=\"n\">0.500</td><td class=\"n\">0.750</td></tr>") != std::string::npos);
+    QVERIFY(scored.find("<td class=\"n\"></td><td class=\"n\"></td></tr>") !=
+            std::string::npos);  // 000003, 000007
   }
 
   // Pre-labels fill only voxels that are empty, unobserved and not edited by
