@@ -61,6 +61,7 @@ wildocc_add_test(test_range_normals core/test_range_normals.cpp)
 wildocc_add_test(test_grid_diff core/test_grid_diff.cpp)
 wildocc_add_test(test_editing core/test_editing.cpp)
 wildocc_add_test(test_edit_safety core/test_edit_safety.cpp)
+wildocc_add_test(test_scan_locks core/test_scan_locks.cpp)
 wildocc_add_test(test_review_merge core/test_review_merge.cpp)
 add_dependencies(test_review_merge wildocc)  # `wildocc review merge` exits non-zero on a conflict
 wildocc_add_test(test_dataset core/test_dataset.cpp)

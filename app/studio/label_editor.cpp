@@ -11,6 +11,8 @@
 #include "core/editing/edited_labels.h"
 #include "core/editing/edited_scans.h"
 #include "core/editing/propagation.h"
+#include "core/editing/review_progress.h"
+#include "core/editing/scan_locks.h"
 #include "core/formats/occupancy_io.h"
 #include "core/rellis/sequence.h"
 
@@ -60,24 +62,34 @@ LabelEditor::LabelEditor(QObject* parent) : QObject(parent) {
   journal_timer_->setInterval(kJournalDelayMs);
   connect(journal_timer_, &QTimer::timeout, this, &LabelEditor::write_journals);
   connect(undo_, &QUndoStack::cleanChanged, this, [this] { emit dirty_changed(dirty()); });
+  heartbeat_timer_ = new QTimer(this);
+  heartbeat_timer_->setInterval(ScanLocks::kHeartbeatSeconds * 1000);
+  connect(heartbeat_timer_, &QTimer::timeout, this, &LabelEditor::heartbeat);
+  user_ = review_user();
 }
 
 LabelEditor::~LabelEditor() = default;
 
 void LabelEditor::open(const Sequence& sequence, const fs::path& labels_dir, const GridSpec& spec,
-                       OccupancyFormat format) {
+                       OccupancyFormat format, bool shared) {
   format_ = format;
   close();
   sequence_ = &sequence;
   dir_ = labels_dir;
   spec_ = spec;
   store_ = std::make_unique<EditedScans>(sequence, labels_dir, spec, format);
+  if (shared) {
+    store_->share_with_labellers(user_, "wildocc-studio");
+    heartbeat_timer_->start();
+  }
 }
 
 void LabelEditor::close() {
   journal_timer_->stop();
+  heartbeat_timer_->stop();
   undo_->clear();
-  store_.reset();
+  claimed_frames_.clear();
+  store_.reset();  // its scan locks go with it
   stroke_.reset();
   dir_.reset();
   sequence_ = nullptr;
@@ -112,7 +124,81 @@ void LabelEditor::apply_edit(size_t scan, const VoxelEdit& edit, const std::vect
   emit changed(scan);
 }
 
+// Takes the scan's lock before it changes. A scan someone else saved since it
+// was read here was just read again: the edit in hand was made on the old
+// grid, so it is refused, and the undo steps made on that grid go.
+void LabelEditor::claim(size_t scan) {
+  if (!store_) throw Error("no labels folder is open for editing");
+  if (!store_->shared()) return;
+  std::optional<ScanLockHolder> stale;
+  const bool reread = store_->claim(scan, &stale);  // throws ScanHeld naming the holder
+  claimed_frames_.insert(sequence_->frame(scan));
+  if (stale)
+    emit lock_notice(tr("scan %1 was held by %2, who is gone (process ended, or silent over %3 s): taken over")
+                         .arg(sequence_->frame(scan))
+                         .arg(QString::fromStdString(stale->describe()))
+                         .arg(ScanLocks::stale_after_seconds()));
+  if (!reread) return;
+  drop_history_of(scan);
+  emit changed(scan);
+  throw Error(tr("scan %1 was saved by another labeller since it was shown here: it shows their labels now; "
+                 "look again and redo the edit")
+                  .arg(sequence_->frame(scan))
+                  .toStdString());
+}
+
+void LabelEditor::drop_history_of(size_t scan) {
+  for (int n = 0; n < undo_->count(); ++n) {
+    const auto* command = dynamic_cast<const EditCommand*>(undo_->command(n));
+    if (!command) continue;
+    for (const auto& p : command->parts())
+      if (p.scan == scan) {
+        undo_->clear();  // QUndoStack cannot drop one step; the edits themselves stay (dirty() is the grids')
+        emit dirty_changed(dirty());
+        return;
+      }
+  }
+}
+
+void LabelEditor::claim_parts_of(int command_index) {
+  if (command_index < 0 || command_index >= undo_->count()) return;
+  if (const auto* command = dynamic_cast<const EditCommand*>(undo_->command(command_index)))
+    for (const auto& p : command->parts()) claim(p.scan);
+}
+
+bool LabelEditor::refresh(size_t scan) {
+  if (!store_ || !store_->refresh(scan)) return false;
+  drop_history_of(scan);
+  emit changed(scan);
+  return true;
+}
+
+std::optional<ScanLockHolder> LabelEditor::other_holder(size_t scan) const {
+  return store_ ? store_->other_holder(scan) : std::nullopt;
+}
+
+// A timer slot: nothing escapes it.
+void LabelEditor::heartbeat() {
+  if (!store_ || !store_->locks()) return;
+  try {
+    store_->release_clean_locks();
+    for (uint32_t frame : store_->locks()->heartbeat())
+      emit lock_notice(tr("scan %1: its lock was taken over by another labeller while this studio was away; "
+                             "your edits of it stay here, and File › Save labels as… keeps them")
+                              .arg(frame));
+  } catch (const std::exception& e) {
+    emit journal_failed(QString::fromStdString(e.what()));
+  }
+}
+
 bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text, uint8_t provenance) {
+  try {
+    for (const auto& [scan, edit] : edits)
+      if (!edit.empty()) claim(scan);
+  } catch (...) {
+    if (store_) store_->release_clean_locks();  // the scans claimed before the refusal stay unchanged
+    throw;
+  }
   std::vector<EditCommand::Part> parts;
   for (auto& [scan, edit] : edits) {
     if (edit.empty()) continue;
@@ -130,6 +216,7 @@ bool LabelEditor::apply(std::map<size_t, VoxelEdit> edits, const QString& text, 
 
 void LabelEditor::begin_stroke(size_t scan, uint8_t provenance) {
   state(scan);
+  claim(scan);
   stroke_ = Stroke{scan, {}};
   stroke_source_ = provenance;
   stroke_provenance_ = state(scan).provenance;
@@ -182,12 +269,20 @@ void LabelEditor::end_stroke_in_progress() {
 
 void LabelEditor::undo() {
   end_stroke_in_progress();  // the stroke is the newest step: undo takes it back whole
+  claim_parts_of(undo_->index() - 1);
   undo_->undo();
 }
 
 void LabelEditor::redo() {
   end_stroke_in_progress();  // a new step clears the redo tail, as after any edit
+  claim_parts_of(undo_->index());
   undo_->redo();
+}
+
+void LabelEditor::go_to(int index) {
+  end_stroke_in_progress();
+  while (undo_->index() > index && undo_->canUndo()) undo();
+  while (undo_->index() < index && undo_->canRedo()) redo();
 }
 
 std::optional<VoxelEdit> LabelEditor::last_edit_of(size_t scan) const {
@@ -256,10 +351,43 @@ void LabelEditor::write_history() {
     history.steps.push_back(std::move(step));
   }
   try {
-    write_edit_history(edit_history_path(*dir_), history);
+    if (store_->shared())
+      store_->locks()->under_guard(
+          [&] { write_edit_history(edit_history_path(*dir_), merged_history(std::move(history))); });
+    else
+      write_edit_history(edit_history_path(*dir_), history);
   } catch (const std::exception& e) {
     emit journal_failed(QString::fromStdString(e.what()));
   }
+}
+
+// history.bin shared by several labellers: this editor's steps for the scans
+// it changed, everyone else's (as on disk now) for the rest. Best effort: a
+// history that no longer matches the saved grids is not restored at the next
+// open (restore_history), and no label depends on it.
+EditHistory LabelEditor::merged_history(EditHistory ours) const {
+  EditHistory disk;
+  try {
+    disk = read_edit_history(edit_history_path(*dir_), spec_.voxel_count());
+  } catch (const std::exception&) {  // none yet, or unreadable: ours alone
+  }
+  const auto touches_ours = [&](const EditStep& step) {
+    return std::any_of(step.parts.begin(), step.parts.end(),
+                       [&](const EditStep::Part& p) { return claimed_frames_.count(p.frame) > 0; });
+  };
+  EditHistory merged;
+  for (EditStep& step : disk.steps)
+    if (!touches_ours(step)) {
+      for (const auto& p : step.parts)
+        if (disk.saved_hash.count(p.frame)) merged.saved_hash[p.frame] = disk.saved_hash[p.frame];
+      merged.steps.push_back(std::move(step));
+    }
+  for (EditStep& step : ours.steps)
+    if (touches_ours(step)) {
+      for (const auto& p : step.parts) merged.saved_hash[p.frame] = ours.saved_hash[p.frame];
+      merged.steps.push_back(std::move(step));
+    }
+  return merged;
 }
 
 QString LabelEditor::restore_history() {
@@ -293,6 +421,13 @@ size_t LabelEditor::save_as(const fs::path& folder) {
   end_stroke_in_progress();
   const size_t scans = store_->save_as(folder);  // throws with nothing changed here
   dir_ = folder;
+  if (!store_->shared()) {  // a read-only folder's edits, now in a folder of ours: locked as any other
+    store_->share_with_labellers(user_, "wildocc-studio");
+    heartbeat_timer_->start();
+  }
+  for (int n = 0; n < undo_->count(); ++n)  // the new folder's history is all ours
+    if (const auto* command = dynamic_cast<const EditCommand*>(undo_->command(n)))
+      for (const auto& p : command->parts()) claimed_frames_.insert(sequence_->frame(p.scan));
   undo_->setClean();
   emit dirty_changed(false);
   write_history();
@@ -348,6 +483,7 @@ size_t LabelEditor::restore(QStringList* skipped) {
   for (size_t scan : pending_recovery()) {
     const fs::path file = journal_path(*dir_, sequence_->frame(scan));
     try {
+      claim(scan);  // a crash journal of a dead holder is taken over; a live holder's is refused
       EditedScans::Scan& s = state(scan);
       const Journal journal = read_journal(file, s.saved.size());
       if (journal.base_hash != grid_hash(s.saved)) {

@@ -18,6 +18,12 @@
 //   nothing saved until every file of the new folder is written, and only
 //   then moves editing there and drops the old folder's journals of those
 //   edits. A failure leaves every unsaved edit here, dirty, in the old folder.
+// - Several labellers on one folder (open(..., shared)): every change of a
+//   scan (an edit, a stroke, an undo, a redo, a restored journal) first takes
+//   that scan's lock (core/editing/scan_locks.h); a scan another labeller
+//   holds refuses it with the holder's name (ScanHeld), and one saved by
+//   someone else since it was shown is shown again as saved (the edit made
+//   on the old grid is refused, and undo steps on it are dropped).
 #include <QObject>
 #include <QString>
 #include <QStringList>
@@ -25,7 +31,9 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 
+#include "core/editing/edit_history.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/edited_scans.h"
 #include "core/editing/voxel_edit.h"
@@ -49,8 +57,16 @@ class LabelEditor : public QObject {
   // Edits of a labels folder of `sequence`; forgets the previous folder's
   // state (the caller asks to save first).
   // `format`: how the folder's files are read and saved (its grid.yaml's, or --labels-format).
+  // `shared`: the folder is held shared (the studio's way): scans are locked one by one.
   void open(const Sequence& sequence, const std::filesystem::path& labels_dir, const GridSpec& spec,
-            OccupancyFormat format = OccupancyFormat::WildOcc);
+            OccupancyFormat format = OccupancyFormat::WildOcc, bool shared = false);
+  // The name in this editor's scan locks (the reviewer's, review_user() by default).
+  void set_user(const std::string& user) { user_ = user; }
+  // Another labeller holding the scan, if any.
+  std::optional<ScanLockHolder> other_holder(size_t scan) const;
+  // Shows a clean scan as it is on disk now (another labeller may have saved
+  // it); true when it changed. Undo steps on the old grid are dropped.
+  bool refresh(size_t scan);
   void close();
   bool is_open() const { return dir_.has_value(); }
   const std::optional<std::filesystem::path>& folder() const { return dir_; }
@@ -75,6 +91,9 @@ class LabelEditor : public QObject {
   // Undo and redo, after ending a stroke in progress (the Edit menu's actions call these).
   void undo();
   void redo();
+  // Undoes or redoes step by step to the stack's `index` (the Undo history
+  // dock's click), each step taking its scans' locks; stops at a refusal.
+  void go_to(int index);
 
   // The newest undo step that changed only `scan`, for "apply to window".
   std::optional<VoxelEdit> last_edit_of(size_t scan) const;
@@ -140,9 +159,18 @@ class LabelEditor : public QObject {
   // mount): emitted once per failing streak. The edits stay in memory and the
   // journal is tried again; `message` names the file and the reason.
   void journal_failed(const QString& message);
+  // About the scans' locks, for the user: a stale holder's lock taken over
+  // (a killed studio, a dead host), or ours lost while this studio was away
+  // longer than the timeout (its edits stay in memory; Save refuses them).
+  void lock_notice(const QString& message);
 
  private:
   EditedScans::Scan& state(size_t scan);
+  void claim(size_t scan);
+  void claim_parts_of(int command_index);
+  void drop_history_of(size_t scan);
+  void heartbeat();
+  EditHistory merged_history(EditHistory ours) const;
   void schedule_journal();
   friend class EditCommand;
   void apply_edit(size_t scan, const VoxelEdit& edit, const std::vector<uint8_t>& provenance_after,
@@ -158,6 +186,9 @@ class LabelEditor : public QObject {
   std::unique_ptr<EditedScans> store_;  // the grids; core/editing/edited_scans.h
   QUndoStack* undo_ = nullptr;
   QTimer* journal_timer_ = nullptr;
+  QTimer* heartbeat_timer_ = nullptr;
+  std::string user_;
+  std::set<uint32_t> claimed_frames_;  // frames this editor changed since open: its share of history.bin
   bool journal_failing_ = false;
   struct Stroke {
     size_t scan;

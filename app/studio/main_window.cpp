@@ -24,6 +24,7 @@
 #include "app/studio/layers/window_layers.h"
 #include "app/studio/panels/camera_panel.h"
 #include "app/studio/panels/class_panel.h"
+#include "app/studio/panels/history_clicks.h"
 #include "app/studio/panels/review_panel.h"
 #include "app/studio/panels/sequence_panel.h"
 #include "app/studio/session/scan_cache.h"
@@ -82,6 +83,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     actions_->update_enabled();
   });
   connect(editor_, &LabelEditor::journal_failed, this, &MainWindow::on_journal_failed);
+  connect(editor_, &LabelEditor::lock_notice, this, [this](const QString& message) {
+    status_->setText(message);
+    notify(tr("Scan locks"), message);
+  });
   edit_tools_ = new EditTools(*scene_view_, *editor_, this);
   edit_tools_->set_prediction_source([this]() -> const OccupancyGrid* {
     return session_->has_scan() ? offocc_->prediction(static_cast<size_t>(current_scan())) : nullptr;
@@ -162,6 +167,7 @@ void MainWindow::build_docks() {
   auto* history = new QUndoView(editor_->undo_stack(), this);
   history->setEmptyLabel(tr("<opened>"));
   history->setFocusPolicy(Qt::NoFocus);
+  new HistoryClicks(history, *editor_, [this](const QString& message) { status_->setText(message); });
   QDockWidget* history_dock = add_dock(tr("Undo history"), "history", history, Qt::RightDockWidgetArea);
   review_panel_ = new ReviewPanel(this);
   connect(review_panel_, &ReviewPanel::voxel_chosen, this, [this](const VoxelIndex& v) {
@@ -402,6 +408,7 @@ void MainWindow::show_scan(int index) {
   QString no_prediction;
   if (!offocc_->load_folder_prediction(i, &no_prediction))
     status_->setText(status_->text() + " · " + no_prediction);
+  show_scan_holder(i);
   load_grid();
   // Scans only viewed (or edited and saved) leave the editor beyond the few
   // used last: memory follows the unsaved edits, not the scans viewed.
@@ -409,6 +416,18 @@ void MainWindow::show_scan(int index) {
   offocc_->update_table();
   update_edit_context();
   actions_->update_enabled();
+}
+
+// Several labellers on the folder: the scan as saved now (another may have
+// saved it since it was read here), and who holds it if not us.
+void MainWindow::show_scan_holder(size_t scan) {
+  try {
+    if (editor_->refresh(scan)) status_->setText(status_->text() + tr(" · saved by another labeller since: reloaded"));
+    if (const auto holder = editor_->other_holder(scan))
+      status_->setText(status_->text() + tr(" · read-only: being edited by %1").arg(QString::fromStdString(holder->describe())));
+  } catch (const std::exception& e) {
+    status_->setText(status_->text() + " · " + QString::fromStdString(e.what()));
+  }
 }
 
 void MainWindow::set_window_layer(int layer, bool on) {

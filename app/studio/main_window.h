@@ -114,7 +114,8 @@ class MainWindow : public QMainWindow {
   bool reject_scan(std::optional<QString> comment = std::nullopt);
   bool next_unreviewed();
   bool set_review_sample(double percent, uint64_t seed);
-  void set_review_user(const QString& user) { review_user_ = user.toStdString(); }
+  // The name in verdicts and in the scans' locks (before a labels folder opens).
+  void set_review_user(const QString& user);
   // Active review time (issue 39, item 3): each key, click or wheel turn in
   // the focused window adds the time since the one before to the shown
   // scan, unless that pause was over a minute; written to review.json when
@@ -131,6 +132,8 @@ class MainWindow : public QMainWindow {
   // "Apply to window": carries the current scan's last edit to the other
   // scans of its window; `confirm` asks first. Returns the number of voxels changed.
   size_t apply_last_edit_to_window(bool confirm);
+  // Edit › Pre-label from prediction on the shown scan; returns the voxels filled.
+  size_t prelabel_current_scan();
   // The clipping box's shown voxels take the Edit panel's class, or are cleared.
   bool edit_box(bool clear);
   // The clipping box's shown voxels take OFFOcc's prediction (provenance: accepted prediction).
@@ -179,6 +182,7 @@ class MainWindow : public QMainWindow {
   QString properties_text() const;
 
  private:
+  void show_scan_holder(size_t scan);
   // main_window_actions.cpp
   void declare_actions();
   void declare_file_actions();

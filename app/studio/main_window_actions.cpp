@@ -165,6 +165,16 @@ void MainWindow::declare_edit_actions() {
                  {},
                  editable},
                 [this] { accept_prediction_in_box(); });
+  actions_->add({"edit.prelabel",
+                 edit,
+                 tr("Pre-&label from prediction"),
+                 {},
+                 {},
+                 {},
+                 false,
+                 {},
+                 editable},
+                [this] { prelabel_current_scan(); });
   actions_->separator(edit);
   actions_->add(
       {"review.next", edit + "/" + tr("Re&view"), tr("Next uncertain voxel"), {key(Qt::Key_BracketRight)}},

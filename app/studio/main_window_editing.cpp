@@ -17,6 +17,7 @@
 #include "app/studio/panels/class_panel.h"
 #include "app/studio/panels/review_panel.h"
 #include "app/studio/session/studio_session.h"
+#include "core/editing/prelabel.h"
 #include "core/editing/voxel_selection.h"
 #include "core/pipeline/generate.h"
 #include "widgets/views/scene_view.h"
@@ -55,7 +56,8 @@ bool MainWindow::save_labels(QString* error) {
 
 bool MainWindow::save_labels_as(const QString& folder, QString* error) {
   try {
-    FolderLock lock = FolderLock::acquire(folder.toStdString(), "wildocc-studio");  // before anything is written
+    FolderLock lock = FolderLock::acquire(folder.toStdString(), "wildocc-studio",
+                                          LockMode::Shared);  // before anything is written
     const size_t scans = editor_->save_as(folder.toStdString());
     // The copy is the folder being edited now; nothing is re-read.
     session_->relocate_labels(folder.toStdString(), std::move(lock));
@@ -182,6 +184,40 @@ bool MainWindow::accept_prediction_in_box() {
   }
   const auto [lo, hi] = clip_panel_->spun_box();
   return edit_tools_->accept_prediction_in_box(lo, hi);
+}
+
+// Edit › Pre-label from prediction: the shown scan's empty voxels the LiDAR
+// never saw, not edited by hand, take OFFOcc's class (core/editing/prelabel.h),
+// as one undo step with provenance "accepted prediction", journaled as any edit.
+size_t MainWindow::prelabel_current_scan() {
+  if (source_ != VoxelSource::Labels || !session_->editable() || !session_->has_scan()) {
+    status_->setText(not_editable());
+    return 0;
+  }
+  const auto scan = static_cast<size_t>(current_scan());
+  const OccupancyGrid* predicted = offocc_->prediction(scan);
+  const OccupancyGrid* masks = scan_masks();
+  const std::vector<uint8_t>* observed = masks ? masks->mask("mask_lidar") : nullptr;
+  if (!predicted || !observed) {
+    status_->setText(!predicted ? tr("Pre-label: no OFFOcc prediction for this scan: Pipeline › Run OFFOcc (Ctrl+Shift+P), "
+                                     "or --predictions DIR")
+                                : tr("Pre-label: the labels have no mask_lidar for this scan (wildocc generate writes it): "
+                                     "what the LiDAR saw is unknown, so nothing is filled"));
+    return 0;
+  }
+  const OccupancyGrid& labels = editor_->grid(scan);
+  const std::vector<uint8_t>& provenance = editor_->provenance(scan);
+  VoxelEdit edit = prelabel_edit(labels, *observed, provenance, *predicted);
+  const PrelabelKept kept = prelabel_kept(labels, *observed, provenance, *predicted);
+  const size_t filled = edit.size();
+  editor_->apply({{scan, std::move(edit)}}, tr("Pre-label from prediction: %1").arg(counted(filled, tr("voxel"), tr("voxels"))),
+                 kAcceptedPrediction);
+  status_->setText(tr("pre-labelled: %1 filled from the prediction (one undo step); kept as they were: %2 the LiDAR saw, "
+                      "%3 edited by hand")
+                       .arg(counted(filled, tr("voxel"), tr("voxels")))
+                       .arg(kept.observed)
+                       .arg(kept.hand));
+  return filled;
 }
 
 size_t MainWindow::apply_last_edit_to_window(bool confirm) {

@@ -19,6 +19,11 @@
 
 namespace wildocc {
 
+void MainWindow::set_review_user(const QString& user) {
+  review_user_ = user.toStdString();
+  editor_->set_user(review_user_);
+}
+
 namespace {
 uint32_t frame_of_scan(const Sequence& seq, int scan) { return seq.frame(static_cast<size_t>(scan)); }
 }  // namespace

@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 struct FolderLock::Held {
   fs::path folder;
   int fd = -1;
+  LockMode mode = LockMode::Exclusive;
+  std::string program;
   ~Held() {
     if (fd >= 0) ::close(fd);  // closing the descriptor releases the flock
   }
@@ -135,7 +137,15 @@ std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std
                                                   LockMode mode, const std::string& name) {
   const std::string key = key_of(dir) + "/" + name;
   std::lock_guard guard(registry_mutex);
-  if (auto held = registry()[key].lock()) return FolderLock(held);
+  if (auto held = registry()[key].lock()) {
+    // Held shared here (the studio's labels, open to other labellers too):
+    // an exclusive use cannot know that nobody else shares it, so it waits.
+    if (held->mode == LockMode::Shared && mode == LockMode::Exclusive) {
+      if (holder) *holder = LockHolder{static_cast<long>(::getpid()), host_name(), held->program + " (shared with other labellers)", ""};
+      return std::nullopt;
+    }
+    return FolderLock(held);
+  }
   const fs::path file = lock_file(dir, name);
   const LockFile opened = open_lock_file(dir, file);
   const int fd = opened.fd;
@@ -153,6 +163,8 @@ std::optional<FolderLock> FolderLock::try_acquire(const fs::path& dir, const std
   auto held = std::make_shared<Held>();
   held->folder = dir;
   held->fd = fd;
+  held->mode = mode;
+  held->program = program;
   if (opened.writable) write_holder(fd, file, program);  // a read-only lock file keeps the last holder's name
   registry()[key] = held;
   return FolderLock(held);
@@ -171,8 +183,10 @@ std::optional<LockHolder> FolderLock::holder_of(const fs::path& dir, const std::
   const int fd = ::open(lock_file(dir, name).c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   std::optional<LockHolder> holder;
-  if (::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) holder = parse_holder(read_descriptor(fd));
-  ::close(fd);  // a shared lock taken only to look is dropped at once
+  // Exclusive, so that a shared holder (a studio) shows too; a lock taken
+  // only to look is dropped at once.
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) holder = parse_holder(read_descriptor(fd));
+  ::close(fd);
   return holder;
 }
 

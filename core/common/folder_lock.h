@@ -5,8 +5,9 @@
 // dead process) is taken over by the next writer with no guessing about pids;
 // on NFS, flock is carried by the lock manager across hosts. The file names
 // the holder (pid, host, program, since when) for the refusal message.
-// Within one process the lock is shared: the studio holding a labels folder
-// may run the pipeline into it.
+// Within one process the lock is shared, but for an exclusive use of a folder
+// held shared here (the studio, whose labels other labellers may edit at
+// once): that is refused like another process's hold.
 // Shared mode: the parts of a sharded `wildocc generate` (each writes only its
 // own windows' files) hold the folder together, and still keep out a whole run
 // or the studio, which take it exclusively. A named lock (DIR/.wildocc/NAME)

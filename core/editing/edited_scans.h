@@ -19,12 +19,20 @@
 //   others but the most recently used (a viewed scan, or one edited and then
 //   saved or undone, reads back from its files, the same grid), so memory
 //   follows what is edited, not how many scans were viewed (issue 38).
+// - With several labellers on the folder (share_with_labellers), a scan is
+//   changed only once its lock is ours (claim(): core/editing/scan_locks.h),
+//   and the lock goes as soon as the scan is clean again and its journal is
+//   gone; a scan another labeller saved meanwhile is read again first, so
+//   nobody edits, and then saves over, a grid that is no longer on disk.
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
+#include <string>
 #include <vector>
 
+#include "core/editing/scan_locks.h"
 #include "core/editing/voxel_edit.h"
 #include "core/formats/occupancy_io.h"
 #include "core/grid/grid_spec.h"
@@ -40,6 +48,7 @@ class EditedScans {
     OccupancyGrid saved, current;
     std::vector<uint8_t> saved_provenance, provenance;
     bool dirty() const { return current != saved || provenance != saved_provenance; }
+    std::string stamp;  // the files' size and time when read: tells a save by someone else
   };
 
   EditedScans(const Sequence& sequence, std::filesystem::path dir, GridSpec spec, OccupancyFormat format);
@@ -52,6 +61,22 @@ class EditedScans {
   bool has_file(size_t index) const;
   // The pipeline's grid (NNNNNN.auto.npy once saved, else the grid as last saved).
   OccupancyGrid automatic_grid(size_t index);
+
+  // Several labellers at once: scans are locked one by one (claim), not the whole folder.
+  void share_with_labellers(const std::string& user, const std::string& program);
+  bool shared() const { return locks_ != nullptr; }
+  ScanLocks* locks() const { return locks_.get(); }
+  // Takes the scan's lock before it changes (nothing to do when not shared);
+  // throws ScanHeld naming the holder. Returns true when the scan had to be
+  // read again because someone else saved it since it was read here.
+  // `taken_over`: set to the stale holder whose lock was taken, if any.
+  bool claim(size_t index, std::optional<ScanLockHolder>* taken_over = nullptr);
+  // Reads a clean scan again when its files changed on disk since; true when it did.
+  bool refresh(size_t index);
+  // Lets go of the locks of the scans that are clean and have no journal of ours.
+  void release_clean_locks();
+  // Who else holds the scan, if anyone.
+  std::optional<ScanLockHolder> other_holder(size_t index) const;
 
   // Applies (or reverts) an edit; the changed voxels take `provenance` (one per change).
   void apply(size_t index, const VoxelEdit& edit, const std::vector<uint8_t>& provenance, bool forward);
@@ -74,7 +99,8 @@ class EditedScans {
   size_t save_as(const std::filesystem::path& folder);
   // Journals of the dirty scans written, those of clean scans removed. Throws on a write that fails.
   void write_journals();
-  // Scans with a journal in the folder (left by a studio that did not save).
+  // Scans with a journal in the folder left by a studio that did not save
+  // (a scan another live labeller holds is theirs, not left).
   std::vector<size_t> journaled_scans() const;
   void remove_journals();
 
@@ -87,6 +113,10 @@ class EditedScans {
   std::map<size_t, uint64_t> last_use_;  // a counter of scan() calls at each scan's last
   uint64_t uses_ = 0;
   std::set<size_t> journaled_;  // scans whose journal this object wrote
+  std::unique_ptr<ScanLocks> locks_;
+  std::string lock_user_, lock_program_;
+  std::unique_ptr<Scan> read_scan(size_t index) const;
+  std::string stamp_of(size_t index) const;
 };
 
 }  // namespace wildocc

@@ -24,19 +24,20 @@ VoxelEdit prelabel_edit(const OccupancyGrid& labels, const std::vector<uint8_t>&
   return edit;
 }
 
-namespace {
-// Voxels where the prediction differs and the rule keeps the labels: seen, or edited by hand.
-void count_kept(const OccupancyGrid& labels, const std::vector<uint8_t>& observed, const std::vector<uint8_t>& provenance,
-                const OccupancyGrid& prediction, PrelabelReport& r) {
+PrelabelKept prelabel_kept(const OccupancyGrid& labels, const std::vector<uint8_t>& observed,
+                           const std::vector<uint8_t>& provenance, const OccupancyGrid& prediction) {
+  PrelabelKept kept;
   const auto& l = labels.labels();
   const auto& p = prediction.labels();
   for (size_t v = 0; v < l.size(); ++v) {
     if (p[v] == kIgnore || p[v] == l[v]) continue;
-    if (provenance[v] == kManualEdit) ++r.kept_hand;
-    else if (observed[v]) ++r.kept_observed;
+    if (provenance[v] == kManualEdit) ++kept.hand;
+    else if (observed[v]) ++kept.observed;
   }
+  return kept;
 }
 
+namespace {
 fs::path grid_file(const fs::path& dir, const std::string& stem) {
   for (const char* ext : {".npy", ".npz"})
     if (fs::exists(dir / (stem + ext))) return dir / (stem + ext);
@@ -68,7 +69,9 @@ PrelabelReport prelabel_folder(const fs::path& labels, const fs::path& predictio
     no_masks.masks.emplace();
     const OccupancyGrid prediction =
         read_occupancy(predicted, prediction_format.value_or(*guess_format(predicted)), spec, ontology, no_masks);
-    count_kept(grid, *observed, provenance, prediction, report);
+    const PrelabelKept kept = prelabel_kept(grid, *observed, provenance, prediction);
+    report.kept_observed += kept.observed;
+    report.kept_hand += kept.hand;
     const VoxelEdit edit = prelabel_edit(grid, *observed, provenance, prediction);
     if (edit.empty()) continue;
     edit.apply(grid);

@@ -21,6 +21,14 @@ namespace wildocc {
 VoxelEdit prelabel_edit(const OccupancyGrid& labels, const std::vector<uint8_t>& observed, const std::vector<uint8_t>& provenance,
                         const OccupancyGrid& prediction);
 
+// Voxels where the prediction differs (and is not 255) but the rule keeps the
+// labels: `observed` ones the LiDAR saw, `hand` ones a person edited.
+struct PrelabelKept {
+  uint64_t observed = 0, hand = 0;
+};
+PrelabelKept prelabel_kept(const OccupancyGrid& labels, const std::vector<uint8_t>& observed,
+                           const std::vector<uint8_t>& provenance, const OccupancyGrid& prediction);
+
 struct PrelabelReport {
   size_t scans = 0, scans_changed = 0;
   uint64_t voxels_filled = 0;

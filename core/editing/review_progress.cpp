@@ -1,5 +1,7 @@
 #include "core/editing/review_progress.h"
 
+#include "core/editing/scan_locks.h"
+
 #include <nlohmann/json.hpp>
 
 #include <pwd.h>
@@ -170,6 +172,39 @@ ReviewProgress read_review_progress(const fs::path& file) {
     throw DataError(file, std::string("malformed review progress: ") + e.what());
   }
   return progress;
+}
+
+}  // namespace wildocc
+
+namespace wildocc {
+
+namespace {
+template <class Map>
+void take_entry(Map& into, const Map& from, uint32_t frame) {
+  if (const auto found = from.find(frame); found != from.end()) into[frame] = found->second;
+  else into.erase(frame);
+}
+}  // namespace
+
+ReviewProgress ReviewProgress::with_scans_of(const ReviewProgress& ours, const std::set<uint32_t>& frames) const {
+  ReviewProgress merged = *this;
+  for (uint32_t frame : frames) {
+    take_entry(merged.marks_, ours.marks_, frame);
+    take_entry(merged.verdicts_, ours.verdicts_, frame);
+    take_entry(merged.seconds_, ours.seconds_, frame);
+  }
+  return merged;
+}
+
+ReviewProgress merge_review_progress(const std::filesystem::path& labels_dir, const ReviewProgress& ours,
+                                     const std::set<uint32_t>& frames) {
+  ReviewProgress merged;
+  with_folder_guard(labels_dir, [&] {
+    const std::filesystem::path file = review_progress_path(labels_dir);
+    merged = read_review_progress(file).with_scans_of(ours, frames);
+    write_review_progress(file, merged);
+  });
+  return merged;
 }
 
 }  // namespace wildocc

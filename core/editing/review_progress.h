@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 
 namespace wildocc {
@@ -47,6 +48,10 @@ class ReviewProgress {
   double seconds(uint32_t frame) const;
   const std::map<uint32_t, double>& times() const { return seconds_; }
   bool operator==(const ReviewProgress&) const = default;
+  // This progress with `frames` taken from `ours` (marks, verdict, time; an
+  // absent entry there removes this one's): how a labeller's changes go into
+  // the review file that other labellers of the folder write too.
+  ReviewProgress with_scans_of(const ReviewProgress& ours, const std::set<uint32_t>& frames) const;
 
  private:
   std::map<uint32_t, std::map<uint32_t, ReviewMark>> marks_;
@@ -59,5 +64,10 @@ std::filesystem::path review_progress_path(const std::filesystem::path& labels_d
 void write_review_progress(const std::filesystem::path& file, const ReviewProgress& progress);
 // Empty progress when the file does not exist; DataError naming the file when it is not ours or is malformed.
 ReviewProgress read_review_progress(const std::filesystem::path& file);
+// Several labellers on one folder: under the folder's guard lock
+// (core/editing/scan_locks.h), reads the file, puts `ours`'s `frames` into it,
+// writes it atomically and returns what it now holds (everyone's).
+ReviewProgress merge_review_progress(const std::filesystem::path& labels_dir, const ReviewProgress& ours,
+                                     const std::set<uint32_t>& frames);
 
 }  // namespace wildocc

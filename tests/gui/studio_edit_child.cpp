@@ -1,11 +1,18 @@
 // A studio that a test kills: `studio_edit_child edit SEQ LABELS` makes an
 // edit through the real window and its journal timer, prints JOURNALED when
 // the journal is on disk, and runs on; `studio_edit_child save SEQ LABELS`
-// saves two alternating edits of scan 0 over and over, printing SAVED n.
+// saves two alternating edits of scan 0 over and over, printing SAVED n;
+// `studio_edit_child hold SEQ LABELS SCAN` edits scan SCAN and keeps it
+// unsaved (its lock held: a second labeller), printing HELD, then saves when
+// a line "save" comes on stdin, prints SAVED and exits.
 #include <QApplication>
+#include <QSocketNotifier>
 #include <QTimer>
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
@@ -19,8 +26,8 @@ using namespace wildocc;
 int main(int argc, char** argv) {
   configure_opengl_surface();
   QApplication app(argc, argv);
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: studio_edit_child edit|save SEQ LABELS\n");
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "usage: studio_edit_child edit|save SEQ LABELS | hold SEQ LABELS SCAN\n");
     return 2;
   }
   const std::string mode = argv[1];
@@ -30,9 +37,26 @@ int main(int argc, char** argv) {
   const GridSpec spec = GridSpec::paper_default();
   // Scan 0, every occupied voxel in the nearer half: relabelled to "other", or back.
   const auto box = select_box(spec, {0, 0, 0}, {49, 99, 39});
+  const size_t scan = argc == 5 ? std::stoul(argv[4]) : 0;
   const auto edit_to = [&](uint8_t label) {
-    editor.apply({{0, make_label_edit(editor.grid(0), box, label, {}, true)}}, "child edit");
+    editor.apply({{scan, make_label_edit(editor.grid(scan), box, label, {}, true)}}, "child edit");
   };
+  if (mode == "hold") {
+    edit_to(8);
+    std::printf("HELD\n");
+    std::fflush(stdout);
+    auto* input = new QSocketNotifier(STDIN_FILENO, QSocketNotifier::Read, &app);
+    QObject::connect(input, &QSocketNotifier::activated, [&] {
+      char line[64] = {};
+      if (::read(STDIN_FILENO, line, sizeof line - 1) <= 0 || std::string(line).rfind("save", 0) == 0) {
+        const bool saved = window.save_labels();
+        std::printf(saved ? "SAVED\n" : "NOT SAVED\n");
+        std::fflush(stdout);
+        app.exit(saved ? 0 : 1);
+      }
+    });
+    return app.exec();
+  }
   if (mode == "edit") {
     edit_to(8);
     const auto journal = journal_path(argv[3], window.sequence()->frame(0));

@@ -7,6 +7,7 @@
 // provenance on disk.
 #include <QtTest/QtTest>
 
+#include <QAction>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTreeWidget>
@@ -15,12 +16,14 @@
 #include <functional>
 #include <set>
 
+#include "app/studio/actions/action_registry.h"
 #include "app/studio/edit_tools.h"
 #include "app/studio/label_editor.h"
 #include "app/studio/main_window.h"
 #include "core/common/progress.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/voxel_selection.h"
+#include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
 #include "core/pipeline/generate.h"
 #include "core/rellis/sequence.h"
@@ -505,6 +508,59 @@ class TestEditVisibility : public QObject {
     const auto on_disk = read_provenance(labels.toStdString(), frame, accepted.size());
     for (size_t v = 0; v < on_disk.size(); ++v)
       QCOMPARE(on_disk[v], uint8_t(changed.count(static_cast<uint32_t>(v)) ? kAcceptedPrediction : kFromVote));
+  }
+
+  // Edit › Pre-label from prediction (issue 39, item 7), with a prediction
+  // that fills every voxel: only empty voxels outside mask_lidar that nobody
+  // edited by hand take it, as one undo step, "accepted prediction"; the
+  // test counts the observed and hand-edited voxels it changed: none.
+  void pre_labels_change_no_observed_or_hand_edited_voxel() {
+    const QString labels = fresh_labels();
+    MainWindow window;
+    open(window, labels);
+    QWidget* widget = view_widget(window);
+    QTest::keyClick(&window, Qt::Key_E);  // erase by hand first: empty voxels with provenance "manual edit"
+    window.edit_tools().set_radius(4);
+    QPoint at;
+    for (int y = widget->height() / 3; y < widget->height() - 20 && at.isNull(); y += 7)
+      for (int x = 40; x < widget->width() - 60 && at.isNull(); x += 7)
+        if (window.scene_view()->pick({x, y})) at = {x, y};
+    QVERIFY(!at.isNull());
+    drag_through(widget, {at, at + QPoint(40, 0)});
+    QTest::keyClick(&window, Qt::Key_Escape);
+    const OccupancyGrid before = window.editor().grid(0);
+    const std::vector<uint8_t> provenance = window.editor().provenance(0);
+    QVERIFY(std::count(provenance.begin(), provenance.end(), uint8_t(kManualEdit)) > 0);
+    const OccupancyGrid on_disk = read_occupancy(edited_path(labels.toStdString(), window.sequence()->frame(0)),
+                                                 OccupancyFormat::WildOcc, kSpec, Ontology::default_ontology());
+    const std::vector<uint8_t>* observed = on_disk.mask("mask_lidar");
+    QVERIFY(observed);
+
+    OccupancyGrid everything(before.dims());
+    std::fill(everything.labels().begin(), everything.labels().end(), class_id("mud"));
+    window.set_prediction(0, everything);
+    window.set_voxel_source(VoxelSource::Labels);
+    window.actions().find("edit.prelabel")->trigger();
+    const OccupancyGrid after = window.editor().grid(0);
+    size_t filled = 0, observed_changed = 0, hand_changed = 0, missed = 0;
+    for (size_t v = 0; v < after.size(); ++v) {
+      const bool changed = after.labels()[v] != before.labels()[v];
+      observed_changed += changed && (*observed)[v];
+      hand_changed += changed && provenance[v] == kManualEdit;
+      const bool fillable = before.labels()[v] == kEmpty && !(*observed)[v] && provenance[v] != kManualEdit;
+      missed += fillable != changed;
+      filled += changed;
+      if (changed) QCOMPARE(window.editor().provenance(0)[v], uint8_t(kAcceptedPrediction));
+    }
+    qInfo("pre-label: %zu voxels filled; observed changed %zu, hand-edited changed %zu", filled, observed_changed,
+          hand_changed);
+    QVERIFY(filled > 1000);
+    QCOMPARE(observed_changed, size_t(0));
+    QCOMPARE(hand_changed, size_t(0));
+    QCOMPARE(missed, size_t(0));
+    QVERIFY2(window.status_text().contains(QString("%1 voxels filled").arg(filled)), qPrintable(window.status_text()));
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // one undo step
+    QVERIFY(window.editor().grid(0) == before);
   }
 };
 

@@ -328,6 +328,75 @@ class TestLabelEditing : public QObject {
     QVERIFY(p && std::abs(p->x() - w->width() / 2.0) < 3 && std::abs(p->y() - w->height() / 2.0) < 3);
   }
 
+  // Two studios on one folder (issue 39, item 5): a second studio process
+  // (bob) holds scan 1 with unsaved edits; this window (ana) sees it
+  // read-only with bob named, its brush refused, and edits and saves scan 0
+  // meanwhile. Bob saves: both edits are on disk, this window shows bob's
+  // labels on scan 1 and edits over them. A killed holder's scan is taken over.
+  void two_studios_edit_different_scans_of_one_folder() {
+    const QString labels = fresh_labels();
+    const fs::path dir = labels.toStdString();
+    QProcess bob;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("WILDOCC_USER", "bob");
+    bob.setProcessEnvironment(env);
+    bob.start(WILDOCC_EDIT_CHILD, {"hold", sequence_, labels, "1"});
+    QVERIFY(bob.waitForStarted(-1));
+    QByteArray out;
+    while (!out.contains("HELD") && bob.waitForReadyRead(-1)) out += bob.readAllStandardOutput();
+    QVERIFY2(out.contains("HELD"), out.constData());
+
+    qputenv("WILDOCC_USER", "ana");
+    MainWindow window;
+    window.set_review_user("ana");
+    open(window, labels);
+    window.show_scan(1);
+    QVERIFY2(window.status_text().contains("read-only: being edited by bob"), qPrintable(window.status_text()));
+    const OccupancyGrid before = window.editor().grid(1);
+    QSignalSpy told(&window.edit_tools(), &EditTools::message);
+    QVERIFY(paint_a_stroke(window));
+    QVERIFY(window.editor().grid(1) == before);
+    QVERIFY(!told.isEmpty() && told.back().front().toString().contains("being edited by bob"));
+
+    window.show_scan(0);
+    QVERIFY(paint_a_stroke(window));
+    const OccupancyGrid painted = window.editor().grid(0);
+    QVERIFY(window.save_labels());
+    bob.write("save\n");
+    QVERIFY(bob.waitForFinished(-1));
+    QCOMPARE(bob.exitCode(), 0);
+    const OccupancyGrid bobs = grid_on_disk(edited_path(dir, 1));
+    QVERIFY(bobs != before);
+    QVERIFY(grid_on_disk(edited_path(dir, 0)) == painted);  // ana's save kept, bob's did not touch it
+
+    window.show_scan(1);  // read again: bob saved it since
+    QVERIFY(window.editor().grid(1) == bobs);
+    QVERIFY(paint_a_stroke(window));
+    const OccupancyGrid both = window.editor().grid(1);
+    QVERIFY(both != bobs);
+    QVERIFY(window.save_labels());
+    QVERIFY(grid_on_disk(edited_path(dir, 1)) == both);
+    QVERIFY(grid_on_disk(edited_path(dir, 0)) == painted);
+
+    // A holder killed with its edits unsaved: its scan is taken over, with a notice.
+    QProcess killed;
+    killed.setProcessEnvironment(env);
+    killed.start(WILDOCC_EDIT_CHILD, {"hold", sequence_, labels, "2"});
+    QVERIFY(killed.waitForStarted(-1));
+    out.clear();
+    while (!out.contains("HELD") && killed.waitForReadyRead(-1)) out += killed.readAllStandardOutput();
+    killed.kill();
+    killed.waitForFinished(-1);
+    QSignalSpy notices(&window.editor(), &LabelEditor::lock_notice);
+    window.show_scan(2);
+    QVERIFY(!window.status_text().contains("read-only"));
+    QVERIFY(paint_a_stroke(window));
+    QVERIFY(window.editor().grid(2) != grid_on_disk(edited_path(dir, 2)));
+    QCOMPARE(notices.count(), 1);
+    QVERIFY(notices.front().front().toString().contains("taken over"));
+    QVERIFY(window.save_labels());
+  }
+
   void edits_of_a_killed_studio_are_restored() {
     const QString labels = fresh_labels();
     const OccupancyGrid saved = read_occupancy(edited_path(labels.toStdString(), 0), OccupancyFormat::WildOcc,

@@ -52,12 +52,16 @@ ReviewPanel::ReviewPanel(QWidget* parent) : QWidget(parent) {
 void ReviewPanel::set_folder(const std::optional<std::filesystem::path>& labels_dir) {
   folder_ = labels_dir;
   progress_ = {};
+  touched_.clear();
   clear_scan();
   if (folder_) progress_ = read_review_progress(review_progress_path(*folder_));
 }
 
 void ReviewPanel::keep_in(const std::filesystem::path& labels_dir) {
   folder_ = labels_dir;
+  for (const auto& entry : progress_.scans()) touched_.insert(entry.first);  // the new folder's file is ours alone
+  for (const auto& entry : progress_.verdicts()) touched_.insert(entry.first);
+  for (const auto& entry : progress_.times()) touched_.insert(entry.first);
   save_progress();
 }
 
@@ -136,6 +140,7 @@ void ReviewPanel::mark_done() {
 
 void ReviewPanel::mark(ReviewMark mark) {
   progress_.mark(frame_, queue_[static_cast<size_t>(position_)].voxel, mark);
+  touched_.insert(frame_);
   if (QListWidgetItem* item = list_->item(position_)) {
     const QString text = item->text().section("  ·", 0, 0);
     item->setText(text + (mark == ReviewMark::Done ? tr("  · done") : tr("  · skipped")));
@@ -145,18 +150,21 @@ void ReviewPanel::mark(ReviewMark mark) {
 
 bool ReviewPanel::set_verdict(uint32_t frame, const ScanVerdict& verdict) {
   progress_.set_verdict(frame, verdict);
+  touched_.insert(frame);
   return save_progress();
 }
 
 bool ReviewPanel::add_seconds(uint32_t frame, double seconds) {
   progress_.add_seconds(frame, seconds);
+  touched_.insert(frame);
   return save_progress();
 }
 
 bool ReviewPanel::save_progress() {
   if (!folder_) return true;
   try {
-    write_review_progress(review_progress_path(*folder_), progress_);
+    // Read, merged and written under the folder's guard: another labeller's verdicts on other scans stay.
+    progress_ = merge_review_progress(*folder_, progress_, touched_);
     return true;
   } catch (const std::exception& e) {
     emit progress_not_saved(QString::fromStdString(e.what()));

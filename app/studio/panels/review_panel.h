@@ -7,6 +7,7 @@
 #include <QWidget>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "core/editing/review_progress.h"
@@ -66,6 +67,9 @@ class ReviewPanel : public QWidget {
 
   std::optional<std::filesystem::path> folder_;
   ReviewProgress progress_;
+  // Scans whose marks, verdict or time this studio changed: its share of the
+  // review file that other labellers of the folder write too.
+  std::set<uint32_t> touched_;
   uint32_t frame_ = 0;
   std::optional<VoteSideFile> vote_;
   GridSpec spec_;

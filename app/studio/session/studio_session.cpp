@@ -96,7 +96,9 @@ void StudioSession::open_labels(const fs::path& folder) {
   // A folder without a recorded grid is on the sequence's, never on the last folder's.
   grid_spec_ =
       labels_format_ != OccupancyFormat::WildOccV1 && recorded.grid ? *recorded.grid : sequence_grid_spec_;
-  if (sequence_ && !read_only_reason_) editor_.open(*sequence_, folder, grid_spec_, labels_format_);
+  // Held shared (several labellers, each scan locked as it is edited) when the lock was taken.
+  if (sequence_ && !read_only_reason_)
+    editor_.open(*sequence_, folder, grid_spec_, labels_format_, labels_lock_.has_value());
   if (read_only_reason_) editor_.close();
   emit labels_opened();
 }
@@ -118,7 +120,7 @@ void StudioSession::take_labels_lock(const fs::path& folder) {
   }
   LockHolder holder;
   try {
-    labels_lock_ = FolderLock::try_acquire(folder, "wildocc-studio", &holder);
+    labels_lock_ = FolderLock::try_acquire(folder, "wildocc-studio", &holder, LockMode::Shared);
   } catch (const DataError& e) {  // writable, yet no lock: editing would race a second editor's saves
     read_only_reason_ = std::string("no lock can be had on this folder: ") + e.what();
     return;
