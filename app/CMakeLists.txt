@@ -1,4 +1,5 @@
 add_subdirectory(cli)
+add_subdirectory(python)
 if(WILDOCC_BUILD_GUI)
   add_subdirectory(studio)
   add_subdirectory(render)

@@ -32,6 +32,13 @@ done
 "$top/packaging/with-display.sh" /usr/bin/wildocc-studio world/00000 --scan 2 --labels labels --screenshot studio.png
 "$top/packaging/with-display.sh" /usr/bin/wildocc-studio labels/manifest.json --scan 2 --screenshot from-manifest.png
 ls -la ./*.png
+# python3-wildocc from /usr/lib/python3/dist-packages alone: no PYTHONPATH, run from this empty folder.
+if ls "$build"/packages/python3-wildocc_*.deb >/dev/null 2>&1; then
+  env -u PYTHONPATH /usr/bin/python3 -c "
+import wildocc
+assert wildocc.__file__.startswith('/usr/lib/python3/dist-packages/wildocc/'), wildocc.__file__
+print('python3-wildocc:', wildocc.evaluate('world/00000/wildocc_truth', 'labels')['miou'])"
+fi
 # Nothing of the build or source tree was read: the run worked from /usr alone.
 man -w wildocc-generate >/dev/null && man -w wildocc-studio >/dev/null
 bash -c 'source /usr/share/bash-completion/completions/wildocc && COMP_WORDS=(wildocc gene) COMP_CWORD=1 && _wildocc && [[ "${COMPREPLY[*]}" == generate ]]'

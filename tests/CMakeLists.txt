@@ -91,6 +91,13 @@ endif()
 add_dependencies(test_cli wildocc)
 target_compile_definitions(test_cli PRIVATE WILDOCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the numpy reference scorer
 # eval --mask all --rayiou against an independent numpy computation (issue 37).
+# The Python module against the CLI and numpy (pytest; python3-pytest, python3-torch for its dataset part).
+if(TARGET wildocc_python)
+  add_test(NAME test_python_module COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                                           ${CMAKE_CURRENT_SOURCE_DIR}/python/test_wildocc_module.py)
+  set_tests_properties(test_python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WILDOCC_CLI=$<TARGET_FILE:wildocc>;PYTHONDONTWRITEBYTECODE=1")
+endif()
 add_test(NAME test_eval_numpy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_eval.py $<TARGET_FILE:wildocc>
                                       ${CMAKE_CURRENT_BINARY_DIR}/check_eval)
 if(TARGET wildocc_offocc)

@@ -248,6 +248,102 @@ void fill_row(ScanRow& row, const std::vector<VariantResult>& variants, const Co
   row.predicted_occupied = pred.occupied_count();
 }
 
+// A folder's (or a list's) scans scored pair by pair, from several threads,
+// each into sums of its own (integers: the totals are the same whatever
+// order scans come in). A scan's own sums are kept apart only for its
+// --per-scan row. A bad pair still stops the run with its own message.
+class PairScorer {
+ public:
+  PairScorer(const EvalOptions& o, const GridSpec& grid, const Ontology& ontology)
+      : o_(o), grid_(grid), several_(!o.variants.empty()), evaluated_(ontology.evaluated_ids()),
+        thread_sums_([this] { return fresh(); }) {}
+
+  // The truth masks the scoring reads (none other need decompressing).
+  std::set<std::string> truth_masks() const {
+    std::set<std::string> names;
+    for (const EvalVariant& v : o_.variants) names.insert(v.masks.begin(), v.masks.end());
+    if (!o_.mask.empty()) names.insert(o_.mask);
+    if (o_.causes) names.insert(kObservedMask);
+    return names;
+  }
+
+  // One pair; `row` (when set) takes the scan's own figures.
+  void add(const std::string& stem, const fs::path& truth_file, const OccupancyGrid& truth, const OccupancyGrid& pred,
+           const std::vector<Eigen::Vector3d>& origins, const std::vector<Eigen::Vector3f>& directions, ScanRow* row) {
+    Sums& sums = thread_sums_.local();
+    if (!row) return score(truth_file, truth, pred, origins, directions, sums);
+    Sums scan = fresh();
+    score(truth_file, truth, pred, origins, directions, scan);
+    row->stem = stem;
+    fill_row(*row, scan.variants, scan.matrix, scan.rays, o_.rayiou, truth, pred, evaluated_);
+    merge(sums, scan);
+  }
+
+  void total_into(EvalResult& result) {
+    Sums total = fresh();
+    for (const Sums& sums : thread_sums_) merge(total, sums);
+    result.matrix = several_ ? total.variants.front().inside : total.matrix;
+    result.outside = total.outside;
+    result.variants = std::move(total.variants);
+    if (o_.causes) result.causes = total.causes;
+    result.rays = total.rays;
+    result.voxels = total.voxels;
+    result.has_outside = !several_ && !o_.mask.empty();
+  }
+
+ private:
+  struct Sums {
+    ConfusionMatrix matrix, outside;
+    ErrorCauseTable causes;
+    std::vector<VariantResult> variants;
+    RayIouCounts rays;
+    uint64_t voxels = 0;
+  };
+  Sums fresh() const {
+    Sums sums;
+    for (const EvalVariant& v : o_.variants) sums.variants.push_back({v, {}, {}, 0, {}});
+    return sums;
+  }
+  void score(const fs::path& truth_file, const OccupancyGrid& truth, const OccupancyGrid& pred,
+             const std::vector<Eigen::Vector3d>& origins, const std::vector<Eigen::Vector3f>& directions, Sums& into) const {
+    const uint64_t before = (several_ ? into.variants.front().inside : into.matrix).total();
+    if (several_) {
+      for (VariantResult& v : into.variants) score_variant(truth, pred, v);
+    } else {
+      const std::vector<uint8_t>* mask = nullptr;
+      if (!o_.mask.empty() && !(mask = truth.mask(o_.mask))) throw DataError(truth_file, "has no mask '" + o_.mask + "'");
+      if (o_.causes) {
+        const std::vector<uint8_t>* observed = truth.mask(kObservedMask);
+        if (!observed)
+          throw DataError(truth_file, std::string("has no ") + kObservedMask +
+                                          ": --causes needs the synthetic world's truth (SEQ/wildocc_truth/)");
+        into.causes.add(truth, pred, *observed, mask);
+      }
+      into.matrix.add(truth, pred, mask);
+      if (mask) {
+        const std::vector<uint8_t> outside = inverted(*mask);
+        into.outside.add(truth, pred, &outside);
+      }
+    }
+    if (o_.rayiou) into.rays.add(truth, pred, grid_, origins, directions);
+    into.voxels += (several_ ? into.variants.front().inside : into.matrix).total() - before;
+  }
+  static void merge(Sums& into, const Sums& from) {
+    into.matrix.merge(from.matrix);
+    into.outside.merge(from.outside);
+    for (size_t v = 0; v < from.variants.size(); ++v) into.variants[v].merge(from.variants[v]);
+    into.causes.merge(from.causes);
+    into.rays.merge(from.rays);
+    into.voxels += from.voxels;
+  }
+
+  const EvalOptions& o_;
+  const GridSpec& grid_;
+  const bool several_;
+  const std::vector<uint8_t> evaluated_;
+  tbb::enumerable_thread_specific<Sums> thread_sums_;
+};
+
 EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, const EvalOptions& o,
                          const std::optional<std::set<std::string>>& stems, const Ontology& ontology, Progress& progress) {
   if (o.mask == "invalid")  // a mask selects what is scored; the invalid voxels already read as ignore
@@ -271,8 +367,6 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
     if (!preds.count(stem)) throw DataError(file, "no prediction with stem " + stem + " in " + pred_dir.string());
   EvalResult result;
   result.split_frames_missing = missing;
-  const bool several = !o.variants.empty();
-  const std::vector<uint8_t> evaluated = ontology.evaluated_ids();
   // RayIoU's query rays and where they start (ray_iou.h).
   std::optional<Sequence> sequence;
   std::vector<Eigen::Vector3f> directions;
@@ -284,64 +378,12 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
                                      : "the scan's own LiDAR origin only (no sequence found beside the truth: --seq SEQ adds its neighbours')";
   }
   progress.begin("eval " + pred_dir.filename().string(), preds.size());
-  // Scans are read and counted a few at a time, each thread into sums of
-  // its own (integers: the totals are the same whatever order scans come
-  // in). A scan's own sums are kept apart only for its --per-scan row.
-  // A bad file still stops the run with its own message.
-  struct Sums {
-    ConfusionMatrix matrix, outside;
-    ErrorCauseTable causes;
-    std::vector<VariantResult> variants;
-    RayIouCounts rays;
-    uint64_t voxels = 0;
-  };
-  const auto fresh_sums = [&] {
-    Sums sums;
-    for (const EvalVariant& v : o.variants) sums.variants.push_back({v, {}, {}, 0, {}});
-    return sums;
-  };
-  // One scan into `into`.
-  const auto score = [&](const std::string& stem, const fs::path& truth_file, const OccupancyGrid& truth, const OccupancyGrid& pred,
-                         Sums& into) {
-    const uint64_t before = (several ? into.variants.front().inside : into.matrix).total();
-    if (several) {
-      for (VariantResult& v : into.variants) score_variant(truth, pred, v);
-    } else {
-      const std::vector<uint8_t>* mask = nullptr;
-      if (!o.mask.empty() && !(mask = truth.mask(o.mask))) throw DataError(truth_file, "has no mask '" + o.mask + "'");
-      if (o.causes) {
-        const std::vector<uint8_t>* observed = truth.mask(kObservedMask);
-        if (!observed)
-          throw DataError(truth_file, std::string("has no ") + kObservedMask +
-                                          ": --causes needs the synthetic world's truth (SEQ/wildocc_truth/)");
-        into.causes.add(truth, pred, *observed, mask);
-      }
-      into.matrix.add(truth, pred, mask);
-      if (mask) {
-        const std::vector<uint8_t> outside = inverted(*mask);
-        into.outside.add(truth, pred, &outside);
-      }
-    }
-    if (o.rayiou) into.rays.add(truth, pred, grid, rayiou_origins_for(sequence, stem, grid), directions);
-    into.voxels += (several ? into.variants.front().inside : into.matrix).total() - before;
-  };
-  const auto merge = [&](Sums& into, const Sums& from) {
-    into.matrix.merge(from.matrix);
-    into.outside.merge(from.outside);
-    for (size_t v = 0; v < from.variants.size(); ++v) into.variants[v].merge(from.variants[v]);
-    into.causes.merge(from.causes);
-    into.rays.merge(from.rays);
-    into.voxels += from.voxels;
-  };
+  PairScorer scorer(o, grid, ontology);
   // Only the masks scored are read (a compressed mask costs about as much as
   // the labels); a prediction's, never.
   OccupancyIoOptions truth_reading, prediction_reading;
-  truth_reading.masks.emplace();
+  truth_reading.masks = scorer.truth_masks();
   prediction_reading.masks.emplace();
-  for (const EvalVariant& v : o.variants) truth_reading.masks->insert(v.masks.begin(), v.masks.end());
-  if (!o.mask.empty()) truth_reading.masks->insert(o.mask);
-  if (o.causes) truth_reading.masks->insert(kObservedMask);
-  tbb::enumerable_thread_specific<Sums> thread_sums(fresh_sums);
   std::vector<std::pair<std::string, fs::path>> pairs(preds.begin(), preds.end());
   if (o.per_scan) result.rows.resize(pairs.size());
   constexpr size_t kBatch = 32;
@@ -355,27 +397,14 @@ EvalResult evaluate_pair(const fs::path& truth_dir, const fs::path& pred_dir, co
           read_occupancy(truth_file, truth_format.value_or(*guess_format(truth_file)), grid, ontology, truth_reading);
       const OccupancyGrid pred =
           read_occupancy(pred_file, pred_format.value_or(*guess_format(pred_file)), grid, ontology, prediction_reading);
-      Sums& sums = thread_sums.local();
-      if (!o.per_scan) return score(stem, truth_file, truth, pred, sums);
-      Sums scan = fresh_sums();
-      score(stem, truth_file, truth, pred, scan);
-      ScanRow& row = result.rows[n];
-      row.stem = stem;
-      fill_row(row, scan.variants, scan.matrix, scan.rays, o.rayiou, truth, pred, evaluated);
-      merge(sums, scan);
+      scorer.add(stem, truth_file, truth, pred,
+                 o.rayiou ? rayiou_origins_for(sequence, stem, grid) : std::vector<Eigen::Vector3d>{}, directions,
+                 o.per_scan ? &result.rows[n] : nullptr);
     });
     result.scans += end - begin;
     progress.advance(result.scans);
   }
-  Sums total = fresh_sums();
-  for (const Sums& sums : thread_sums) merge(total, sums);
-  result.matrix = several ? total.variants.front().inside : total.matrix;
-  result.outside = total.outside;
-  result.variants = std::move(total.variants);
-  if (o.causes) result.causes = total.causes;
-  result.rays = total.rays;
-  result.voxels = total.voxels;
-  result.has_outside = !several && !o.mask.empty();
+  scorer.total_into(result);
   progress.end();
   return result;
 }
@@ -413,6 +442,33 @@ EvalResult evaluate_folders(const fs::path& truth_dir, const fs::path& pred_dir,
   std::optional<std::set<std::string>> stems;
   if (!o.split.empty()) stems = split_stems_for_folders(o.split, read_split_list(o.split), truth_dir, pred_dir);
   return evaluate_pair(truth_dir, pred_dir, o, stems, ontology, progress);
+}
+
+EvalResult evaluate_grids(const std::vector<OccupancyGrid>& truth, const std::vector<OccupancyGrid>& pred,
+                          const EvalOptions& o, const GridSpec& grid, const Ontology& ontology) {
+  if (truth.size() != pred.size())
+    throw Error("eval: " + std::to_string(truth.size()) + " truth grids but " + std::to_string(pred.size()) + " predictions");
+  if (o.causes) throw Error("eval: the error causes need the truth's folder (its mask_observed): score folders");
+  for (size_t n = 0; n < truth.size(); ++n)
+    if (truth[n].dims() != grid.dims || pred[n].dims() != grid.dims)
+      throw Error("eval: grid " + std::to_string(n) + " is not of the grid's shape " + grid.describe());
+  EvalResult result;
+  std::vector<Eigen::Vector3f> directions;
+  if (o.rayiou) {
+    directions = rayiou_directions();
+    result.has_rayiou = true;
+    result.rayiou_origins = "the scan's own LiDAR origin only (grids given as arrays carry no poses)";
+  }
+  PairScorer scorer(o, grid, ontology);
+  if (o.per_scan) result.rows.resize(truth.size());
+  const std::vector<Eigen::Vector3d> origins{own_sensor_origin(grid)};
+  tbb::parallel_for(size_t{0}, truth.size(), [&](size_t n) {
+    scorer.add(std::to_string(n), "grid " + std::to_string(n), truth[n], pred[n], origins, directions,
+               o.per_scan ? &result.rows[n] : nullptr);
+  });
+  result.scans = truth.size();
+  scorer.total_into(result);
+  return result;
 }
 
 namespace {

@@ -109,6 +109,14 @@ struct EvalResult {
 EvalResult evaluate_folders(const std::filesystem::path& truth, const std::filesystem::path& prediction,
                             const EvalOptions& options, const Ontology& ontology, Progress& progress);
 
+// Grids in memory (the Python module's arrays), paired by position, all on
+// `grid`; scored as evaluate_folders scores files. A truth grid's masks are
+// its own (OccupancyGrid::set_mask). RayIoU's origins: each scan's own
+// sensor origin (no poses). Rows are named by position ("0", "1", ...).
+// Throws Error for lists of two lengths or a grid of another shape.
+EvalResult evaluate_grids(const std::vector<OccupancyGrid>& truth, const std::vector<OccupancyGrid>& pred,
+                          const EvalOptions& options, const GridSpec& grid, const Ontology& ontology);
+
 // Dataset-wide: `truth` and `prediction` may each be one folder of grids or a
 // dataset's folders, one per sequence: OUT/<seq>/ of `generate ROOT`, or a
 // root whose <seq>/wildocc_truth/ holds the truth. Sequences are paired by

@@ -67,6 +67,18 @@ GridSpec coarser(const GridSpec& grid, int stride) {
 }
 }  // namespace
 
+GridSpec model_grid_of_labels(const fs::path& labels) {
+  const LabelsFolder folder = read_labels_folder(labels);
+  if (folder.format == OccupancyFormat::WildOccV1 || !folder.grid) return GridSpec::paper_default();
+  return *folder.grid;
+}
+
+GridSpec model_grid_of(const std::vector<DataSource>& sources) {
+  for (const auto& s : sources)
+    if (s.labels) return model_grid_of_labels(*s.labels);
+  return GridSpec::paper_default();
+}
+
 OffoccDataset::OffoccDataset(const std::vector<DataSource>& sources, const OffoccConfig& config, const GridSpec& grid)
     : config_(config), grid_(grid), volume_(coarser(grid, config.volume_stride)), sources_(sources) {
   if (std::array<int, 3>{grid.dims[0], grid.dims[1], grid.dims[2]} != config.grid)

@@ -55,6 +55,12 @@ struct DataSource {
   bool from_root = false;  // selected from a dataset root: outputs go to OUT/<name>/
 };
 
+// The model's grid: the labels folder's, except that published wildocc-v1
+// labels are read into the paper's grid (the same voxels, in the ego frame);
+// of several sources, the first with labels; the paper's grid without any.
+GridSpec model_grid_of_labels(const std::filesystem::path& labels);
+GridSpec model_grid_of(const std::vector<DataSource>& sources);
+
 class OffoccDataset {
  public:
   // Each labels folder is read on the grid its grid.yaml records, moved into

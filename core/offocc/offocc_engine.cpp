@@ -71,19 +71,9 @@ void keep_large_allocations_on_the_heap() {
 
 torch::Device pick_device() { return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU); }
 
-// The model's grid: the labels folder's, except that published wildocc-v1
-// labels are read into the paper's grid (the same voxels, in the ego frame).
-GridSpec grid_of_labels(const fs::path& labels) {
-  const LabelsFolder folder = read_labels_folder(labels);
-  if (folder.format == OccupancyFormat::WildOccV1 || !folder.grid) return GridSpec::paper_default();
-  return *folder.grid;
-}
+GridSpec grid_of_labels(const fs::path& labels) { return model_grid_of_labels(labels); }
 
-GridSpec grid_of(const std::vector<DataSource>& sources) {
-  for (const auto& s : sources)
-    if (s.labels) return grid_of_labels(*s.labels);
-  return GridSpec::paper_default();
-}
+GridSpec grid_of(const std::vector<DataSource>& sources) { return model_grid_of(sources); }
 
 template <typename T>
 torch::Tensor tensor_of(const std::vector<T>& values, std::vector<int64_t> shape, torch::Dtype dtype) {

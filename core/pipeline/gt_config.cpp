@@ -40,50 +40,60 @@ GtConfig GtConfig::paper_depths() {
   return c;
 }
 
+namespace {
+// Every key but the grid (which GridSpec reads from the file itself), onto `c`.
+// The keys a config file (or a setting) may name, besides grid.
+constexpr const char* kConfigKeys[] = {"window", "mode", "ground_classes", "thin_ground", "thin_non_ground", "surface_thin_ground", "surface_thin_non_ground", "surface_thin_classes", "own_mesh_classes", "crop_margin", "normal_k", "normals", "depth_ground", "depth_non_ground", "depth_single", "cell_ground", "cell_non_ground", "cell_single", "cell_own_mesh", "tile", "tile_margin", "tile_non_ground", "occupy_points", "unlabelled_points", "trim", "trim_distance_ground", "trim_distance_non_ground", "trim_density_quantile", "trim_density_quantile_non_ground", "min_piece_faces", "voxelize", "vote", "k", "masks", "hold_out_every", "memory_cap_gb"};
+
+void read_config_keys(const YAML::Node& y, GtConfig& c) {
+  auto get = [&](const char* key, auto& field) {
+    if (y[key]) field = y[key].as<std::decay_t<decltype(field)>>();
+  };
+  get("window", c.window);
+  if (y["mode"]) c.mode = parse_mode(y["mode"].as<std::string>());
+  get("ground_classes", c.ground_classes);
+  get("thin_ground", c.thin_ground);
+  get("thin_non_ground", c.thin_non_ground);
+  get("surface_thin_ground", c.surface_thin_ground);
+  get("surface_thin_non_ground", c.surface_thin_non_ground);
+  get("surface_thin_classes", c.surface_thin_classes);
+  get("own_mesh_classes", c.own_mesh_classes);
+  get("crop_margin", c.crop_margin);
+  get("normal_k", c.normal_k);
+  get("normals", c.normals);
+  // A depth asked for is the depth used, unless the file names its cell too (below).
+  if (y["depth_ground"]) c.use_depth_ground(y["depth_ground"].as<int>());
+  if (y["depth_non_ground"]) c.use_depth_non_ground(y["depth_non_ground"].as<int>());
+  if (y["depth_single"]) c.use_depth_single(y["depth_single"].as<int>());
+  get("cell_ground", c.cell_ground);
+  get("cell_non_ground", c.cell_non_ground);
+  get("cell_single", c.cell_single);
+  get("cell_own_mesh", c.cell_own_mesh);
+  get("tile", c.tile);
+  get("tile_margin", c.tile_margin);
+  get("tile_non_ground", c.tile_non_ground);
+  get("occupy_points", c.occupy_points);
+  get("unlabelled_points", c.unlabelled_points);
+  get("trim", c.trim);
+  get("trim_distance_ground", c.trim_distance_ground);
+  get("trim_distance_non_ground", c.trim_distance_non_ground);
+  get("trim_density_quantile", c.trim_density_quantile);
+  get("trim_density_quantile_non_ground", c.trim_density_quantile_non_ground);
+  get("min_piece_faces", c.min_piece_faces);
+  if (y["voxelize"]) c.voxelize = y["voxelize"].as<std::string>() == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
+  if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
+  get("k", c.k);
+  get("masks", c.masks);
+  get("hold_out_every", c.hold_out_every);
+  get("memory_cap_gb", c.memory_cap_gb);
+}
+}  // namespace
+
 GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
   GtConfig c;
   try {
     const YAML::Node y = YAML::LoadFile(file.string());
-    auto get = [&](const char* key, auto& field) {
-      if (y[key]) field = y[key].as<std::decay_t<decltype(field)>>();
-    };
-    get("window", c.window);
-    if (y["mode"]) c.mode = parse_mode(y["mode"].as<std::string>());
-    get("ground_classes", c.ground_classes);
-    get("thin_ground", c.thin_ground);
-    get("thin_non_ground", c.thin_non_ground);
-    get("surface_thin_ground", c.surface_thin_ground);
-    get("surface_thin_non_ground", c.surface_thin_non_ground);
-    get("surface_thin_classes", c.surface_thin_classes);
-    get("own_mesh_classes", c.own_mesh_classes);
-    get("crop_margin", c.crop_margin);
-    get("normal_k", c.normal_k);
-    get("normals", c.normals);
-    // A depth asked for is the depth used, unless the file names its cell too (below).
-    if (y["depth_ground"]) c.use_depth_ground(y["depth_ground"].as<int>());
-    if (y["depth_non_ground"]) c.use_depth_non_ground(y["depth_non_ground"].as<int>());
-    if (y["depth_single"]) c.use_depth_single(y["depth_single"].as<int>());
-    get("cell_ground", c.cell_ground);
-    get("cell_non_ground", c.cell_non_ground);
-    get("cell_single", c.cell_single);
-    get("cell_own_mesh", c.cell_own_mesh);
-    get("tile", c.tile);
-    get("tile_margin", c.tile_margin);
-    get("tile_non_ground", c.tile_non_ground);
-    get("occupy_points", c.occupy_points);
-    get("unlabelled_points", c.unlabelled_points);
-    get("trim", c.trim);
-    get("trim_distance_ground", c.trim_distance_ground);
-    get("trim_distance_non_ground", c.trim_distance_non_ground);
-    get("trim_density_quantile", c.trim_density_quantile);
-    get("trim_density_quantile_non_ground", c.trim_density_quantile_non_ground);
-    get("min_piece_faces", c.min_piece_faces);
-    if (y["voxelize"]) c.voxelize = y["voxelize"].as<std::string>() == "vertices" ? VoxelizeMode::Vertices : VoxelizeMode::Faces;
-    if (y["vote"]) c.vote = parse_vote(y["vote"].as<std::string>());
-    get("k", c.k);
-    get("masks", c.masks);
-    get("hold_out_every", c.hold_out_every);
-    get("memory_cap_gb", c.memory_cap_gb);
+    read_config_keys(y, c);
     if (y["grid"]) c.grid = GridSpec::from_yaml_file(file);
     c.check();
     c.to_json();  // throws for text that is not UTF-8 (tests/fuzz/findings/fuzz_gt_config)
@@ -93,6 +103,25 @@ GtConfig GtConfig::from_yaml_file(const std::filesystem::path& file) {
     throw DataError(file, std::string("invalid config YAML: ") + e.what());
   } catch (const Error& e) {
     throw DataError(file, e.what());
+  }
+  return c;
+}
+
+GtConfig GtConfig::with_settings(const std::string& yaml) const {
+  GtConfig c = *this;
+  try {
+    const YAML::Node y = YAML::Load(yaml);
+    if (!y.IsMap() && !y.IsNull()) throw Error("settings: a map of config keys to values");
+    if (y["grid"]) throw Error("settings: the grid comes from a grid.yaml or a config file, not a setting");
+    for (const auto& entry : y) {
+      const std::string key = entry.first.as<std::string>();
+      if (std::none_of(std::begin(kConfigKeys), std::end(kConfigKeys), [&](const char* k) { return key == k; }))
+        throw Error("settings: no config key '" + key + "' (resources/configs/generate.yaml lists them)");
+    }
+    read_config_keys(y, c);
+    c.check();
+  } catch (const YAML::Exception& e) {
+    throw Error(std::string("settings: ") + e.what());
   }
   return c;
 }

@@ -159,6 +159,10 @@ struct GtConfig {
   // A depth named without its cell size sets that cell to 0 (the depth is
   // used; depth_non_ground: the own meshes' cell too).
   static GtConfig from_yaml_file(const std::filesystem::path& file);
+  // This config with the keys of `yaml` (a map, as in a config file; JSON is
+  // YAML too) set: the Python module's generate(**settings). Throws Error for
+  // a key the config does not have, the grid, or a value out of range.
+  GtConfig with_settings(const std::string& yaml) const;
   std::string to_json() const;
   // What a scan's side file and the manifests record of the run that wrote
   // them: 16 hex digits of FNV-1a (64 bits) over to_json(), the ontology's
