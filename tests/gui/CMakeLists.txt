@@ -90,3 +90,7 @@ add_executable(test_scan_cache test_scan_cache.cpp)
 target_link_libraries(test_scan_cache PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
 add_test(NAME test_scan_cache COMMAND test_scan_cache)
 wildocc_lift_qtest_watchdog()
+
+# packaging/make-doc-images.sh runs and writes every picture the docs link to (issue 42).
+add_test(NAME test_doc_images COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_images.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(test_doc_images PROPERTIES LABELS gui)

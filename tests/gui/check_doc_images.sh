@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# packaging/make-doc-images.sh runs and writes every picture docs/ links to
+# (not their pixels: those change with the look).   check_doc_images.sh BUILD_DIR
+set -euo pipefail
+top=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+"$top/packaging/make-doc-images.sh" "$1" "$out"
+for image in $(grep -oh 'images/[a-z-]*\.png' "$top/README.md" "$top"/docs/*.md | sort -u); do
+  [[ -s "$out/${image#images/}" ]] || { echo "FAIL: the script wrote no ${image#images/}" >&2; exit 1; }
+  echo "ok: ${image#images/}"
+done
