@@ -1,6 +1,7 @@
 add_subdirectory(cli)
 add_subdirectory(python)
 if(WILDOCC_BUILD_GUI)
+  add_subdirectory(plot)
   add_subdirectory(studio)
   add_subdirectory(render)
 endif()

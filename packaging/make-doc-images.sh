@@ -2,8 +2,8 @@
 # The pictures of docs/images/, made by the project from a small synthetic
 # world (20 scans): the studio comparing generated labels with the truth, the
 # pipeline's window layers (aggregate, ground and non-ground meshes), the
-# difference and error-cause layers, a prediction overlay, and the same scan
-# with no X server. Run it again when the look changes; test_doc_images
+# difference and error-cause layers, a prediction overlay, the same scan with
+# no X server, and the CLI's charts (eval --plot, bench generate --plot). Run it again when the look changes; test_doc_images
 # checks that it runs (not the pixels).
 #   packaging/make-doc-images.sh [BUILD_DIR] [OUT_DIR]   (default build/, docs/images/)
 set -euo pipefail
@@ -29,4 +29,6 @@ studio "$seq" --scan $scan --labels "$work/labels" --predictions "$work/lidar-co
   --screenshot "$out/prediction-overlay.png"
 env -u DISPLAY "$build/app/render/wildocc-render" "$seq" --scan $scan --layer labels --labels "$work/labels" \
   --out "$out/render-labels.png" >/dev/null
+"$cli" eval --gt "$seq/wildocc_truth" --pred "$work/labels" --quiet --plot "$out/eval-plot.png" >/dev/null
+"$cli" bench generate --work "$work/bench" --scans 20 --plot "$out/bench-generate-plot.png" >/dev/null 2>&1
 du -ch "$out"/*.png | tail -1

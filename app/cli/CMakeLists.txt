@@ -1,4 +1,5 @@
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 # What both executables share: the scaffolding (--threads, errors) and --grid / --ontology.
 add_library(wildocc_cli_common STATIC cli_app.cpp cli_app.h cli_common.cpp commands.h)
 target_link_libraries(wildocc_cli_common PUBLIC wildocc_core CLI11::CLI11 PRIVATE wildocc_version)
@@ -6,7 +7,7 @@ target_compile_options(wildocc_cli_common PRIVATE -Wall -Wextra)
 
 # wildocc: every subcommand but OFFOcc's, which it hands to wildocc-offocc (offocc_commands.h).
 add_executable(wildocc main.cpp cmd_synth.cpp cmd_info.cpp cmd_convert.cpp cmd_generate.cpp cmd_eval.cpp cmd_bench.cpp cmd_review.cpp)
-target_link_libraries(wildocc PRIVATE wildocc_cli_common)
+target_link_libraries(wildocc PRIVATE wildocc_cli_common nlohmann_json::nlohmann_json)
 target_compile_options(wildocc PRIVATE -Wall -Wextra)
 # Only the shared libraries a symbol is taken from: PCL and VTK list dozens more.
 target_link_options(wildocc PRIVATE -Wl,--as-needed)

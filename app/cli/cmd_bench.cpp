@@ -4,6 +4,7 @@
 // against the synthetic truth over worlds × window lengths × settings, mean ±
 // spread. Benchmarks: they print figures and assert nothing.
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/cli/commands.h"
@@ -24,6 +25,7 @@ struct BenchOptions {
   int scans = 200;
   std::optional<std::string> mode;
   std::optional<int> depth_ground, depth_non_ground;
+  std::optional<std::filesystem::path> plot;
 };
 
 void run_generate(const BenchOptions& o) {
@@ -58,6 +60,15 @@ void run_generate(const BenchOptions& o) {
   }
   std::printf("amortized: %.2f scans/s (%.1f s for %zu scans)\n", r.scans_written / r.seconds, r.seconds, r.scans_written);
   std::printf("vote: %.2f M voxels/s (%zu voxels)\n", r.voxels_voted / r.vote_seconds / 1e6, r.voxels_voted);
+  if (o.plot) {  // the stages' seconds summed over the windows, as bars
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& w : r.windows)
+      for (const auto& [stage, seconds] : w.seconds) stages[stage] = stages.value(stage, 0.0) + seconds;
+    char title[160];
+    std::snprintf(title, sizeof title, "wildocc generate, %zu synthetic scans: %.2f scans/s", seq.size(), r.scans_written / r.seconds);
+    write_plot("stages", nlohmann::json{{"title", title}, {"stages", stages}}.dump(), *o.plot);
+    std::printf("plot: %s\n", o.plot->c_str());
+  }
 }
 
 struct AccuracyOptions {
@@ -241,6 +252,7 @@ void add_bench(CLI::App& app) {
   generate->add_option("--mode", o->mode, "c2f or single")->check(CLI::IsMember({"c2f", "single"}));
   generate->add_option("--depth-ground", o->depth_ground, "Poisson depth of the ground mesh (instead of the default cell size)");
   generate->add_option("--depth-non-ground", o->depth_non_ground, "Poisson depth of the non-ground meshes (instead of the default cell size)");
+  generate->add_option("--plot", o->plot, "also draw the stage times as bars into a PNG");
   generate->callback([o] { run_generate(*o); });
   auto a = std::make_shared<AccuracyOptions>();
   auto* accuracy = bench->add_subcommand(

@@ -20,7 +20,7 @@ struct EvalCliOptions {
   std::optional<std::string> truth_format, prediction_format;
   std::string mask;
   std::optional<std::string> grid;
-  std::optional<std::filesystem::path> ontology, json, csv, split, sequence, per_scan;
+  std::optional<std::filesystem::path> ontology, json, csv, split, sequence, per_scan, plot;
   bool quiet = false, causes = false, allow_missing = false, rayiou = false;
 };
 
@@ -69,6 +69,9 @@ void run(const EvalCliOptions& o) {
   if (o.json) write_file_atomically(*o.json, dataset_eval_json(result, ontology));
   if (o.csv) write_file_atomically(*o.csv, eval_csv(result.overall, ontology));
   if (o.per_scan) write_file_atomically(*o.per_scan, per_scan_csv(result.overall));
+  if (o.plot)
+    write_plot("eval", dataset_eval_json(result, ontology), *o.plot,
+               o.predictions.front().filename().string() + " against " + o.truth->filename().string());
 }
 }  // namespace
 
@@ -115,6 +118,7 @@ void add_eval(CLI::App& app) {
                 "wrong class); the truth must be the synthetic world's (its mask_lidar)");
   cmd->add_option("--json", o->json, "also write the metrics and the confusion matrix as JSON");
   cmd->add_option("--csv", o->csv, "also write the metrics as CSV");
+  cmd->add_option("--plot", o->plot, "also draw the per-class IoU bars and the row-normalised confusion matrix as a PNG");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
   cmd->callback([o] { run(*o); });
 }
