@@ -13,6 +13,8 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "core/common/system_names.h"
+
 namespace wildocc {
 namespace fs = std::filesystem;
 
@@ -35,20 +37,9 @@ std::map<std::string, std::weak_ptr<FolderLock::Held>>& registry() {
   return held;
 }
 
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
+std::string utc_now() { return utc_iso8601_now(); }
 
-std::string host_name() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof name - 1) != 0) return "unknown host";
-  return name;
-}
+std::string host_name() { return this_host_name(); }
 
 std::string read_descriptor(int fd) {
   std::string text;

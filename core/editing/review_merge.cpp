@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/common/fnv1a.h"
 #include "core/common/folder_lock.h"
+#include "core/common/system_names.h"
 #include "core/editing/edited_labels.h"
 #include "core/editing/review_campaign.h"
 #include "core/editing/review_progress.h"
@@ -68,14 +69,7 @@ std::optional<ScanContent> read_content(const Folder& f, uint32_t frame) {
   return c;
 }
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char when[32];
-  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return when;
-}
+std::string utc_now() { return utc_iso8601_now(); }
 
 std::string hex(uint64_t v) {
   char buf[17];

@@ -1,5 +1,6 @@
 #include "core/editing/review_progress.h"
 
+#include "core/common/system_names.h"
 #include "core/editing/scan_locks.h"
 
 #include <nlohmann/json.hpp>
@@ -81,12 +82,7 @@ const char* scan_status_name(ScanStatus status) {
 }
 
 ScanVerdict verdict_now(ScanStatus status, std::string user, std::string comment) {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char when[32];
-  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return {status, std::move(user), when, std::move(comment)};
+  return {status, std::move(user), utc_iso8601_now(), std::move(comment)};
 }
 
 std::string review_user() {

@@ -13,6 +13,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/folder_lock.h"
+#include "core/common/system_names.h"
 #include "core/rellis/layout.h"
 
 namespace wildocc {
@@ -26,20 +27,7 @@ int64_t now_seconds() {
   return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-std::string utc_text(int64_t seconds) {
-  const std::time_t t = static_cast<std::time_t>(seconds);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
-std::string this_host() {
-  char name[256] = {};
-  if (::gethostname(name, sizeof name - 1) != 0) return "unknown host";
-  return name;
-}
+std::string utc_text(int64_t seconds) { return utc_iso8601(static_cast<std::time_t>(seconds)); }
 
 std::string new_token() {
   std::random_device entropy;
@@ -94,7 +82,7 @@ ScanLocks::ScanLocks(fs::path labels_dir, std::string user, std::string program)
     : dir_(std::move(labels_dir)),
       user_(std::move(user)),
       program_(std::move(program)),
-      host_(this_host()),
+      host_(this_host_name()),
       token_(new_token()),
       pid_(static_cast<long>(::getpid())) {}
 
