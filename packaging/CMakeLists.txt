@@ -114,7 +114,7 @@ set(CPACK_DEBIAN_STUDIO_PACKAGE_NAME wildocc-studio)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-wildocc)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= 3.11), python3 (<< 3.12), python3-numpy")
 set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS "python3-torch")
-set(CPACK_DEBIAN_PYTHON_DESCRIPTION "WildOcc from Python: occupancy grids, evaluation, ground truth on numpy arrays\n import wildocc (pybind11 over the engine); wildocc.torch.OccupancyDataset for PyTorch.")
+set(CPACK_DEBIAN_PYTHON_DESCRIPTION "WildOcc from Python: occupancy grids, evaluation, ground truth\n import wildocc: the engine on numpy arrays; wildocc.torch for PyTorch.")
 set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
 # Loaded at run time, not linked: Mesa's drivers (llvmpipe, EGL for wildocc-render), a font.
 # (libOSMesa is linked: dpkg-shlibdeps adds libosmesa6.)

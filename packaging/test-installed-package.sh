@@ -23,7 +23,8 @@ done
 /usr/bin/wildocc --version
 /usr/bin/wildocc synth --out world --scans 6 --columns 1024 --image-size 160x96 -q 2>/dev/null || /usr/bin/wildocc synth --out world --scans 6 --columns 1024 --image-size 160x96
 /usr/bin/wildocc generate world/00000 --out labels --window 6 -q
-/usr/bin/wildocc eval --gt world/00000/wildocc_truth --pred labels -q | grep -E "geometry IoU|mIoU"
+/usr/bin/wildocc eval --gt world/00000/wildocc_truth --pred labels -q --plot eval.png | grep -E "geometry IoU|mIoU"
+[[ -s eval.png ]] || { echo "FAIL: eval --plot wrote no picture (its helper: /usr/libexec/wildocc/wildocc-plot)" >&2; exit 1; }
 /usr/bin/wildocc train --help >/dev/null  # the OFFOcc helper answers through the CLI
 for gl in egl osmesa; do  # headless through either OpenGL context
   env -u DISPLAY /usr/bin/wildocc-render world/00000 --scan 3 --layer labels --labels labels --gl $gl --out render-$gl.png

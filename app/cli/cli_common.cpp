@@ -26,10 +26,14 @@ const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontolo
 }
 
 namespace {
+// Beside this executable (the build tree), else in the package's
+// libexec folder (/usr/libexec/wildocc: a helper, not a command of its own).
 std::filesystem::path plot_helper() {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return (ec ? std::filesystem::path(".") : self.parent_path()) / "wildocc-plot";
+  const std::filesystem::path bin = ec ? std::filesystem::path(".") : self.parent_path();
+  const std::filesystem::path beside = bin / "wildocc-plot", installed = bin.parent_path() / "libexec/wildocc/wildocc-plot";
+  return std::filesystem::exists(beside) || !std::filesystem::exists(installed) ? beside : installed;
 }
 }  // namespace
 
