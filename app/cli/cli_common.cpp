@@ -25,13 +25,17 @@ const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontolo
   return *loaded;
 }
 
+std::filesystem::path this_executable_folder() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path(".") : self.parent_path();
+}
+
 namespace {
 // Beside this executable (the build tree), else in the package's
 // libexec folder (/usr/libexec/wildocc: a helper, not a command of its own).
 std::filesystem::path plot_helper() {
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::filesystem::path bin = ec ? std::filesystem::path(".") : self.parent_path();
+  const std::filesystem::path bin = this_executable_folder();
   const std::filesystem::path beside = bin / "wildocc-plot", installed = bin.parent_path() / "libexec/wildocc/wildocc-plot";
   return std::filesystem::exists(beside) || !std::filesystem::exists(installed) ? beside : installed;
 }

@@ -25,6 +25,8 @@ GridSpec grid_from(const std::optional<std::string>& grid);
 inline constexpr const char* kGridHelp = "grid: paper (default), wildocc-v1, wildocc-v2 or a grid YAML file";
 // --ontology FILE or the built-in one. The returned reference lives for the run.
 const Ontology& ontology_from(const std::optional<std::filesystem::path>& ontology_file);
+// The folder of the running executable, where its helpers are built (wildocc-offocc, wildocc-plot).
+std::filesystem::path this_executable_folder();
 // --plot: the wildocc-plot helper beside this executable draws `kind` (eval,
 // stages) from `json` into `png` (written atomically); Qt stays out of the CLI.
 void write_plot(const std::string& kind, const std::string& json, const std::filesystem::path& png, const std::string& title = {});

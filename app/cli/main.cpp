@@ -33,11 +33,7 @@ std::optional<std::string> subcommand_of(int argc, char** argv) {
   return std::nullopt;
 }
 
-fs::path offocc_helper() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return (ec ? fs::path(".") : self.parent_path()) / "wildocc-offocc";
-}
+fs::path offocc_helper() { return wildocc::cli::this_executable_folder() / "wildocc-offocc"; }
 
 // Replaces this process with the helper, same arguments; returns only when
 // it cannot (a build without LibTorch has no helper).
