@@ -31,4 +31,9 @@ env -u DISPLAY "$build/app/render/wildocc-render" "$seq" --scan $scan --layer la
   --out "$out/render-labels.png" >/dev/null
 "$cli" eval --gt "$seq/wildocc_truth" --pred "$work/labels" --quiet --plot "$out/eval-plot.png" >/dev/null
 "$cli" bench generate --work "$work/bench" --scans 20 --plot "$out/bench-generate-plot.png" >/dev/null 2>&1
+# 256 colours are plenty for flat-shaded voxels and charts, and take the eight
+# pictures from 1.1 MB to about 0.36 MB (pngquant, Debian's); look at them after.
+for image in "$out"/*.png; do
+  pngquant --quality 60-90 --speed 1 --strip --force --output "$image" "$image"
+done
 du -ch "$out"/*.png | tail -1
