@@ -9,9 +9,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 # The synthetic camera's JPEGs: libjpeg-turbo itself (camera_render.cpp says why not imgcodecs).
 find_package(JPEG REQUIRED)
-# PCL's config pulls in VTK, whose config needs MPI::MPI_C (see MEASURED.md).
-find_package(MPI COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+# binary_compressed PCD's LZF (liblzf-dev). PCL is not linked: its io library
+# brings VTK into every program (formats/cloud_io.cpp).
+find_package(liblzf REQUIRED)
 # Open3D's Poisson: 2x faster than PCL's at depth 13 in half the memory, and it
 # returns densities for trimming (MEASURED.md).
 find_package(Open3D REQUIRED GLOBAL)
@@ -34,9 +34,8 @@ target_include_directories(wildocc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(wildocc_core PRIVATE -Wall -Wextra)
 target_link_libraries(wildocc_core
   PUBLIC Eigen3::Eigen wildocc_resources
-  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP JPEG::JPEG ${PCL_LIBRARIES}
+  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP JPEG::JPEG liblzf::liblzf
           Open3D::Open3D nanoflann::nanoflann wildocc_mesh_pieces)
-target_include_directories(wildocc_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 add_subdirectory(offocc)
 set(WILDOCC_HAVE_TORCH ${WILDOCC_HAVE_TORCH} PARENT_SCOPE)

@@ -1,9 +1,9 @@
 #pragma once
 // Point clouds and triangle meshes as PLY and PCD, the files CloudCompare,
 // MeshLab and ParaView open. Written binary (little-endian PLY, binary PCD)
-// by PCL; read by the project's own readers (ply_reader, pcd_reader), which
-// also take ASCII, big-endian PLY and binary_compressed PCD. PCL's headers
-// stay in the .cpp files.
+// and read by the project's own writers and readers (ply_reader, pcd_reader;
+// the readers also take ASCII, big-endian PLY and binary_compressed PCD).
+// Why not PCL's: cloud_io.cpp and docs/reliability.md.
 #include <array>
 #include <cstdint>
 #include <filesystem>

@@ -1,6 +1,6 @@
 #include "core/formats/pcd_reader.h"
 
-#include <pcl/io/lzf.h>
+#include <lzf.h>  // liblzf, the LZF of PCL's binary_compressed
 
 #include <cstring>
 #include <fstream>
@@ -114,7 +114,7 @@ void read_compressed(std::istream& in, PointTable& t, size_t left, const fs::pat
   std::vector<char> compressed(packed);
   if (!in.read(compressed.data(), static_cast<std::streamsize>(packed))) throw DataError(file, "PCD body could not be read");
   std::vector<uint8_t> fields(raw);
-  const unsigned got = pcl::lzfDecompress(compressed.data(), static_cast<unsigned>(packed), fields.data(), static_cast<unsigned>(raw));
+  const unsigned got = lzf_decompress(compressed.data(), static_cast<unsigned>(packed), fields.data(), static_cast<unsigned>(raw));
   if (got != raw) throw DataError(file, "PCD body is not valid LZF data");
   size_t block = 0;
   for (const Column& c : t.columns) {

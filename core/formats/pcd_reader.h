@@ -5,7 +5,8 @@
 // dereferenced null on a header-only file (finding F3), threw
 // std::length_error from its body parser (F7) and, uninstrumented, left a
 // heap corruption that ASan reported 3 606 inputs later (docs/reliability.md).
-// PCL's LZF decompressor, which bounds-checks both buffers, is kept.
+// LZF is liblzf's lzf_decompress (PCL's own is a copy of it), which
+// bounds-checks both buffers.
 #include <filesystem>
 
 #include "core/formats/point_table.h"

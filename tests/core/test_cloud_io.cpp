@@ -1,11 +1,14 @@
-// PLY and PCD clouds and PLY meshes: written through PCL and read back intact
-// by the project's own readers (core/formats/ply_reader, pcd_reader), which
-// also read every encoding PCL and hand-made files use, and refuse malformed
-// ones with a message naming the problem.
+// PLY and PCD clouds and PLY meshes: written by the project's own writers
+// (core/formats/cloud_io) and read back intact by its own readers
+// (ply_reader, pcd_reader) and by PCL's, the files other tools open; the
+// readers also read every encoding PCL and hand-made files use, and refuse
+// malformed ones with a message naming the problem.
 #include <QtTest/QtTest>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
+#include <pcl/PolygonMesh.h>
+#include <pcl/conversions.h>
 #include <pcl/point_types.h>
 
 #include <bit>
@@ -111,6 +114,60 @@ class TestCloudIo : public QObject {
     QCOMPARE(r.vertices, m.vertices);
     QCOMPARE(r.faces, m.faces);
     QCOMPARE(r.vertex_colors, m.vertex_colors);
+  }
+
+  // What the project writes is what PCL reads (as CloudCompare, MeshLab and
+  // Open3D do): every attribute of a cloud, through PLY and PCD, and a mesh's
+  // vertices, colours and faces.
+  void pcl_reads_what_the_writers_write() {
+    const PointCloud c = sample_cloud();
+    for (const char* name : {"p.ply", "p.pcd"}) {
+      write_point_cloud(path(name), c);
+      pcl::PointCloud<pcl::PointXYZRGBL> read;
+      const int rc = std::string(name).ends_with(".pcd") ? pcl::io::loadPCDFile(path(name).string(), read)
+                                                          : pcl::io::loadPLYFile(path(name).string(), read);
+      QCOMPARE(rc, 0);
+      QCOMPARE(read.size(), c.size());
+      for (size_t i = 0; i < c.size(); ++i) {
+        const auto& p = read[i];
+        const bool same = c.positions[i] == std::array<float, 3>{p.x, p.y, p.z} && c.colors[i] == Rgb{p.r, p.g, p.b} &&
+                          p.label == c.labels[i];
+        if (!same) QFAIL((std::string(name) + ": point " + std::to_string(i) + " differs in PCL's reading").c_str());
+      }
+    }
+    TriangleMesh m;
+    m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    m.faces = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}};
+    m.vertex_colors = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {9, 9, 9}};
+    write_mesh(path("pm.ply"), m);
+    pcl::PolygonMesh mesh;
+    QCOMPARE(pcl::io::loadPLYFile(path("pm.ply").string(), mesh), 0);
+    pcl::PointCloud<pcl::PointXYZRGB> vertices;
+    pcl::fromPCLPointCloud2(mesh.cloud, vertices);
+    QCOMPARE(vertices.size(), m.vertices.size());
+    for (size_t v = 0; v < m.vertices.size(); ++v) {
+      QCOMPARE((std::array<float, 3>{vertices[v].x, vertices[v].y, vertices[v].z}), m.vertices[v]);
+      QCOMPARE((Rgb{vertices[v].r, vertices[v].g, vertices[v].b}), m.vertex_colors[v]);
+    }
+    QCOMPARE(mesh.polygons.size(), m.faces.size());
+    for (size_t f = 0; f < m.faces.size(); ++f)
+      QCOMPARE((std::array<uint32_t, 3>{static_cast<uint32_t>(mesh.polygons[f].vertices[0]), static_cast<uint32_t>(mesh.polygons[f].vertices[1]),
+                                        static_cast<uint32_t>(mesh.polygons[f].vertices[2])}),
+               m.faces[f]);
+  }
+
+  void a_face_past_the_vertices_is_refused() {
+    TriangleMesh m;
+    m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.faces = {{0, 1, 3}};
+    bool refused = false;
+    try {
+      write_mesh(path("bad.ply"), m);
+    } catch (const Error& e) {
+      refused = std::string(e.what()).find("vertex 3 of 3") != std::string::npos;
+    }
+    QVERIFY(refused);
+    QVERIFY(!fs::exists(path("bad.ply")));
   }
 
   // PCL writes PCD as ASCII, binary and LZF-compressed binary, PLY as ASCII
