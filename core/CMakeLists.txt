@@ -24,6 +24,7 @@ file(GLOB_RECURSE WILDOCC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 # OFFOcc is its own pair of targets (LibTorch), below.
 list(FILTER WILDOCC_CORE_SOURCES EXCLUDE REGEX "/offocc/")
 list(FILTER WILDOCC_CORE_SOURCES EXCLUDE REGEX "/mesh_components.cpp$")
+list(FILTER WILDOCC_CORE_SOURCES EXCLUDE REGEX "/open3d_poisson/")
 add_library(wildocc_mesh_pieces STATIC pipeline/mesh_components.cpp)
 set_target_properties(wildocc_mesh_pieces PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(wildocc_mesh_pieces PRIVATE ${PROJECT_SOURCE_DIR})
@@ -35,7 +36,23 @@ target_compile_options(wildocc_core PRIVATE -Wall -Wextra)
 target_link_libraries(wildocc_core
   PUBLIC Eigen3::Eigen wildocc_resources
   PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json PkgConfig::LIBZIP JPEG::JPEG liblzf::liblzf
-          Open3D::Open3D nanoflann::nanoflann wildocc_mesh_pieces)
+          nanoflann::nanoflann wildocc_mesh_pieces ${CMAKE_DL_LIBS})
+
+# Open3D's Poisson as a plugin, loaded at the first solve (core/common/
+# plugin_library.h): linked into core, Open3D and its 17 VTK libraries were
+# mapped by every program and `import wildocc` (issue 40).
+include(GNUInstallDirs)
+set(WILDOCC_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/wildocc)
+add_library(wildocc_open3d_poisson MODULE pipeline/open3d_poisson/open3d_poisson.cpp)
+set_target_properties(wildocc_open3d_poisson PROPERTIES OUTPUT_NAME wildocc_open3d_poisson
+  LIBRARY_OUTPUT_DIRECTORY ${WILDOCC_PLUGIN_DIR} CXX_VISIBILITY_PRESET hidden)
+target_include_directories(wildocc_open3d_poisson PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(wildocc_open3d_poisson PRIVATE Eigen3::Eigen Open3D::Open3D)
+install(TARGETS wildocc_open3d_poisson LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/wildocc COMPONENT wildocc)
+target_compile_definitions(wildocc_core PRIVATE WILDOCC_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  WILDOCC_BUILD_PLUGIN_DIR="${WILDOCC_PLUGIN_DIR}" WILDOCC_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/wildocc")
+# Whatever links core may reconstruct: the plugin is built with it.
+add_dependencies(wildocc_core wildocc_open3d_poisson)
 
 add_subdirectory(offocc)
 set(WILDOCC_HAVE_TORCH ${WILDOCC_HAVE_TORCH} PARENT_SCOPE)

@@ -38,7 +38,11 @@ if ls "$build"/packages/python3-wildocc_*.deb >/dev/null 2>&1; then
   env -u PYTHONPATH /usr/bin/python3 -c "
 import wildocc
 assert wildocc.__file__.startswith('/usr/lib/python3/dist-packages/wildocc/'), wildocc.__file__
-print('python3-wildocc:', wildocc.evaluate('world/00000/wildocc_truth', 'labels')['miou'])"
+print('python3-wildocc:', wildocc.evaluate('world/00000/wildocc_truth', 'labels')['miou'])
+# generate loads the installed Poisson plugin (/usr/lib/<arch>/wildocc) and writes the CLI's bytes.
+wildocc.generate('world/00000', 'pylabels', window=6)
+assert open('pylabels/000003.npy', 'rb').read() == open('labels/000003.npy', 'rb').read()
+print('python3-wildocc: generate wrote the CLI\'s grids')"
 fi
 # Nothing of the build or source tree was read: the run worked from /usr alone.
 man -w wildocc-generate >/dev/null && man -w wildocc-studio >/dev/null

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "core/common/error.h"
+#include "core/common/plugin_library.h"
 #include "core/pipeline/reconstruct.h"
 
 namespace wildocc {
@@ -82,13 +83,21 @@ class QuietOutput {
 // run (6 of 30 grids of a 30-scan window differed; one thread: 0), and it was
 // 2x slower with the other core busy. Quiet 2-core VM, same window: ground
 // 1.8-2.1 s vs 1.5-1.7 s, non-ground 5.5-5.7 s vs 5.2-5.3 s.
-PoissonSolve solve(const open3d::geometry::PointCloud& cloud, int depth) {
+PoissonSolve solve(const OrientedPoints& cloud, int depth, PoissonEntry entry) {
   const auto t = Clock::now();
-  auto [mesh, densities] = open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(
-      cloud, static_cast<size_t>(depth), 0, kPoissonScale, /*linear_fit=*/false, /*n_threads=*/1);
-  PoissonSolve out{std::move(mesh), std::move(densities), 0};
+  PoissonSolve out;
+  entry(cloud, depth, kPoissonScale, out.mesh, out.densities);
   out.seconds = std::chrono::duration<double>(Clock::now() - t).count();
   return out;
+}
+
+// Open3D, and the 17 VTK libraries it links, are mapped at the first solve,
+// not when the program starts: `wildocc eval` and `import wildocc` never
+// reconstruct (issue 40). In the parent, before any child is forked, so each
+// child has it already.
+PoissonEntry poisson_entry() {
+  static const PoissonEntry entry = reinterpret_cast<PoissonEntry>(plugin_symbol(kPoissonPlugin, kPoissonEntry));
+  return entry;
 }
 
 bool write_all(int fd, const void* data, size_t bytes) {
@@ -117,7 +126,7 @@ bool read_all(int fd, void* data, size_t bytes) {
 
 // The child's message: a status byte, then either the seconds, the three
 // counts and the arrays, or an error's length and text.
-[[noreturn]] void run_child(int fd, const open3d::geometry::PointCloud& cloud, int depth) {
+[[noreturn]] void run_child(int fd, const OrientedPoints& cloud, int depth, PoissonEntry entry) {
   // Poisson's chatter and warnings (QuietOutput); a failure comes back down
   // the pipe or as the signal that ended the child.
   const int null = ::open("/dev/null", O_WRONLY);
@@ -126,12 +135,12 @@ bool read_all(int fd, void* data, size_t bytes) {
     ::dup2(null, STDERR_FILENO);
   }
   try {
-    const PoissonSolve s = solve(cloud, depth);
+    const PoissonSolve s = solve(cloud, depth, entry);
     const uint8_t ok = 1;
-    const uint64_t counts[3] = {s.mesh->vertices_.size(), s.mesh->triangles_.size(), s.densities.size()};
+    const uint64_t counts[3] = {s.mesh.vertices.size(), s.mesh.triangles.size(), s.densities.size()};
     const bool sent = write_all(fd, &ok, 1) && write_all(fd, &s.seconds, sizeof s.seconds) && write_all(fd, counts, sizeof counts) &&
-                      write_all(fd, s.mesh->vertices_.data(), counts[0] * sizeof(Eigen::Vector3d)) &&
-                      write_all(fd, s.mesh->triangles_.data(), counts[1] * sizeof(Eigen::Vector3i)) &&
+                      write_all(fd, s.mesh.vertices.data(), counts[0] * sizeof(Eigen::Vector3d)) &&
+                      write_all(fd, s.mesh.triangles.data(), counts[1] * sizeof(Eigen::Vector3i)) &&
                       write_all(fd, s.densities.data(), counts[2] * sizeof(double));
     ::_exit(sent ? 0 : 3);
   } catch (const std::exception& e) {
@@ -146,9 +155,10 @@ bool read_all(int fd, void* data, size_t bytes) {
 
 }  // namespace
 
-PoissonSolve solve_poisson(const open3d::geometry::PointCloud& cloud, int depth) {
+PoissonSolve solve_poisson(const OrientedPoints& cloud, int depth) {
+  const PoissonEntry entry = poisson_entry();
   const QuietOutput quiet;
-  return solve(cloud, depth);
+  return solve(cloud, depth, entry);
 }
 
 // Children are started one at a time: a child forked while another's pipe is
@@ -156,7 +166,8 @@ PoissonSolve solve_poisson(const open3d::geometry::PointCloud& cloud, int depth)
 // process would wait for the second child's exit to see the first one's death.
 std::mutex starting_children;
 
-PoissonChild::PoissonChild(const open3d::geometry::PointCloud& cloud, int depth, std::string what) : what_(std::move(what)) {
+PoissonChild::PoissonChild(const OrientedPoints& cloud, int depth, std::string what) : what_(std::move(what)) {
+  const PoissonEntry entry = poisson_entry();  // here, so that a missing plugin is this process's error
   const std::lock_guard<std::mutex> one_at_a_time(starting_children);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(what_ + ": no pipe for the Poisson child process: " + std::strerror(errno));
@@ -176,7 +187,7 @@ PoissonChild::PoissonChild(const open3d::geometry::PointCloud& cloud, int depth,
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(4);  // the parent died before prctl
     ::close(fds[0]);
-    run_child(fds[1], cloud, depth);
+    run_child(fds[1], cloud, depth, entry);
   }
   ::close(fds[1]);
   fd_ = fds[0];
@@ -194,7 +205,6 @@ PoissonChild::~PoissonChild() {
 
 PoissonSolve PoissonChild::collect() {
   PoissonSolve out;
-  out.mesh = std::make_shared<open3d::geometry::TriangleMesh>();
   uint8_t ok = 0;
   uint64_t counts[3] = {0, 0, 0};
   std::string failure;
@@ -202,11 +212,11 @@ PoissonSolve PoissonChild::collect() {
   if (received && ok == 1) {
     received = read_all(fd_, &out.seconds, sizeof out.seconds) && read_all(fd_, counts, sizeof counts);
     if (received) {
-      out.mesh->vertices_.resize(counts[0]);
-      out.mesh->triangles_.resize(counts[1]);
+      out.mesh.vertices.resize(counts[0]);
+      out.mesh.triangles.resize(counts[1]);
       out.densities.resize(counts[2]);
-      received = read_all(fd_, out.mesh->vertices_.data(), counts[0] * sizeof(Eigen::Vector3d)) &&
-                 read_all(fd_, out.mesh->triangles_.data(), counts[1] * sizeof(Eigen::Vector3i)) &&
+      received = read_all(fd_, out.mesh.vertices.data(), counts[0] * sizeof(Eigen::Vector3d)) &&
+                 read_all(fd_, out.mesh.triangles.data(), counts[1] * sizeof(Eigen::Vector3i)) &&
                  read_all(fd_, out.densities.data(), counts[2] * sizeof(double));
     }
   } else if (received) {

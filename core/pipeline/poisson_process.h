@@ -2,11 +2,12 @@
 // Open3D's screened Poisson solve, in this process or in a child process.
 // PoissonRecon keeps its state in globals, so two solves cannot run in one
 // process at once; a forked child runs one beside this process's (the
-// coarse ground mesh beside the fine non-ground one, reconstruct.h). Internal
-// to the pipeline: it includes Open3D.
-#include <open3d/geometry/PointCloud.h>
-#include <open3d/geometry/TriangleMesh.h>
+// coarse ground mesh beside the fine non-ground one, reconstruct.h). Open3D
+// itself is loaded only for the first solve (open3d_poisson/, below): a
+// program that reconstructs nothing never maps it.
 #include <sys/types.h>
+
+#include <Eigen/Core>
 
 #include <cstddef>
 #include <memory>
@@ -15,15 +16,32 @@
 
 namespace wildocc {
 
+// Poisson's input: points with the normals it integrates (oriented).
+struct OrientedPoints {
+  std::vector<Eigen::Vector3d> points, normals;
+};
+
+struct PoissonMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+};
+
 struct PoissonSolve {
-  std::shared_ptr<open3d::geometry::TriangleMesh> mesh;  // vertices and triangles only
-  std::vector<double> densities;                         // per vertex
+  PoissonMesh mesh;
+  std::vector<double> densities;  // per vertex
   double seconds = 0;
 };
 
 // On one thread: with Open3D's default (every core) the mesh changes from run
 // to run. Poisson's chatter on stdout and stderr is silenced meanwhile.
-PoissonSolve solve_poisson(const open3d::geometry::PointCloud& cloud, int depth);
+PoissonSolve solve_poisson(const OrientedPoints& cloud, int depth);
+
+// The entry point of the Open3D plugin (libwildocc_open3d_poisson.so): the
+// solve itself, on one thread, Open3D's output as it gives it.
+using PoissonEntry = void (*)(const OrientedPoints& cloud, int depth, double scale, PoissonMesh& mesh,
+                              std::vector<double>& densities);
+inline constexpr const char* kPoissonPlugin = "libwildocc_open3d_poisson.so";
+inline constexpr const char* kPoissonEntry = "wildocc_open3d_poisson_solve";
 
 // The same solve in a forked child process, started by the constructor; the
 // child computes nothing else (no TBB, no OpenMP team of more than one
@@ -31,7 +49,7 @@ PoissonSolve solve_poisson(const open3d::geometry::PointCloud& cloud, int depth)
 // solve_poisson gives.
 class PoissonChild {
  public:
-  PoissonChild(const open3d::geometry::PointCloud& cloud, int depth, std::string what);
+  PoissonChild(const OrientedPoints& cloud, int depth, std::string what);
   ~PoissonChild();  // a child never collected is killed and reaped
   PoissonChild(const PoissonChild&) = delete;
   PoissonChild& operator=(const PoissonChild&) = delete;
@@ -46,7 +64,7 @@ class PoissonChild {
 
 // One solve of solve_poisson_all.
 struct PoissonTask {
-  const open3d::geometry::PointCloud* cloud = nullptr;
+  const OrientedPoints* cloud = nullptr;
   int depth = 8;
   std::string what;  // for errors
   double cost = 0;   // the larger start first (e.g. points); only the order of starts

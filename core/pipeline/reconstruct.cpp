@@ -1,8 +1,5 @@
 #include "core/pipeline/reconstruct.h"
 
-#include <open3d/geometry/PointCloud.h>
-#include <open3d/geometry/TriangleMesh.h>
-#include <open3d/utility/Logging.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -34,26 +31,26 @@ std::string gigabytes(double bytes) {
   return buf;
 }
 
-void orient_toward_sensors(open3d::geometry::PointCloud& cloud, const std::vector<Eigen::Vector3f>& origins) {
-  tbb::parallel_for(size_t{0}, cloud.points_.size(), [&](size_t i) {
-    const Eigen::Vector3d to_sensor = origins[i].cast<double>() - cloud.points_[i];
-    if (cloud.normals_[i].dot(to_sensor) < 0) cloud.normals_[i] = -cloud.normals_[i];
+void orient_toward_sensors(OrientedPoints& cloud, const std::vector<Eigen::Vector3f>& origins) {
+  tbb::parallel_for(size_t{0}, cloud.points.size(), [&](size_t i) {
+    const Eigen::Vector3d to_sensor = origins[i].cast<double>() - cloud.points[i];
+    if (cloud.normals[i].dot(to_sensor) < 0) cloud.normals[i] = -cloud.normals[i];
   });
 }
 
 // Keeps the faces whose every vertex passes `keep_vertex` and whose centroid
 // passes `keep_face`; drops unreferenced vertices.
-TriangleMesh filtered_mesh(const open3d::geometry::TriangleMesh& mesh, const std::vector<uint8_t>& keep_face) {
+TriangleMesh filtered_mesh(const PoissonMesh& mesh, const std::vector<uint8_t>& keep_face) {
   TriangleMesh out;
-  std::vector<int64_t> remap(mesh.vertices_.size(), -1);
-  for (size_t f = 0; f < mesh.triangles_.size(); ++f) {
+  std::vector<int64_t> remap(mesh.vertices.size(), -1);
+  for (size_t f = 0; f < mesh.triangles.size(); ++f) {
     if (!keep_face[f]) continue;
     std::array<uint32_t, 3> face{};
     for (int c = 0; c < 3; ++c) {
-      const auto v = static_cast<size_t>(mesh.triangles_[f][c]);
+      const auto v = static_cast<size_t>(mesh.triangles[f][c]);
       if (remap[v] < 0) {
         remap[v] = static_cast<int64_t>(out.vertices.size());
-        const Eigen::Vector3d& p = mesh.vertices_[v];
+        const Eigen::Vector3d& p = mesh.vertices[v];
         out.vertices.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
       }
       face[static_cast<size_t>(c)] = static_cast<uint32_t>(remap[v]);
@@ -63,10 +60,10 @@ TriangleMesh filtered_mesh(const open3d::geometry::TriangleMesh& mesh, const std
   return out;
 }
 
-Eigen::Vector3d face_centroid(const open3d::geometry::TriangleMesh& mesh, size_t f) {
-  const Eigen::Vector3i& tri = mesh.triangles_[f];
-  return (mesh.vertices_[static_cast<size_t>(tri[0])] + mesh.vertices_[static_cast<size_t>(tri[1])] +
-          mesh.vertices_[static_cast<size_t>(tri[2])]) / 3.0;
+Eigen::Vector3d face_centroid(const PoissonMesh& mesh, size_t f) {
+  const Eigen::Vector3i& tri = mesh.triangles[f];
+  return (mesh.vertices[static_cast<size_t>(tri[0])] + mesh.vertices[static_cast<size_t>(tri[1])] +
+          mesh.vertices[static_cast<size_t>(tri[2])]) / 3.0;
 }
 }  // namespace
 
@@ -112,22 +109,22 @@ double cell_of_depth(const std::vector<Eigen::Vector3f>& points, int depth) {
 namespace {
 // `given`: normals estimated before (range image), Zero where there is none;
 // only those points get the k-NN plane fit.
-open3d::geometry::PointCloud oriented_cloud(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
+OrientedPoints oriented_cloud(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& origins,
                                             int normal_k, const std::vector<Eigen::Vector3f>* given) {
-  open3d::geometry::PointCloud cloud;
-  cloud.points_.resize(points.size());
-  for (size_t i = 0; i < points.size(); ++i) cloud.points_[i] = points[i].cast<double>();
+  OrientedPoints cloud;
+  cloud.points.resize(points.size());
+  for (size_t i = 0; i < points.size(); ++i) cloud.points[i] = points[i].cast<double>();
   if (!given) {
-    cloud.normals_ = plane_normals(points, static_cast<size_t>(normal_k));
+    cloud.normals = plane_normals(points, static_cast<size_t>(normal_k));
   } else {
     if (given->size() != points.size()) throw Error("normals given for " + std::to_string(given->size()) + " of " + std::to_string(points.size()) + " points");
     std::vector<size_t> missing;
     for (size_t i = 0; i < points.size(); ++i)
       if ((*given)[i].squaredNorm() < 0.5f) missing.push_back(i);
-    cloud.normals_ = missing.empty() ? std::vector<Eigen::Vector3d>(points.size())
+    cloud.normals = missing.empty() ? std::vector<Eigen::Vector3d>(points.size())
                                      : plane_normals(points, static_cast<size_t>(normal_k), &missing);
     for (size_t i = 0; i < points.size(); ++i)
-      if ((*given)[i].squaredNorm() >= 0.5f) cloud.normals_[i] = (*given)[i].cast<double>();
+      if ((*given)[i].squaredNorm() >= 0.5f) cloud.normals[i] = (*given)[i].cast<double>();
   }
   orient_toward_sensors(cloud, origins);
   return cloud;
@@ -148,9 +145,9 @@ void check_memory(const SurfaceResult& r, const PoissonSettings& s, size_t point
 }
 
 // Which faces survive the density quantile and the distance to the input points.
-std::vector<uint8_t> faces_to_keep(const open3d::geometry::TriangleMesh& mesh, const std::vector<double>& densities,
+std::vector<uint8_t> faces_to_keep(const PoissonMesh& mesh, const std::vector<double>& densities,
                                    const std::vector<Eigen::Vector3f>& points, const PoissonSettings& s) {
-  std::vector<uint8_t> keep(mesh.triangles_.size(), 1);
+  std::vector<uint8_t> keep(mesh.triangles.size(), 1);
   if ((s.trim == "density" || s.trim == "both") && !densities.empty()) {
     std::vector<double> sorted = densities;
     const auto nth = static_cast<size_t>(s.density_quantile * static_cast<double>(sorted.size() - 1));
@@ -158,7 +155,7 @@ std::vector<uint8_t> faces_to_keep(const open3d::geometry::TriangleMesh& mesh, c
     const double threshold = sorted[nth];
     for (size_t f = 0; f < keep.size(); ++f)
       for (int c = 0; c < 3; ++c)
-        if (densities[static_cast<size_t>(mesh.triangles_[f][c])] < threshold) keep[f] = 0;
+        if (densities[static_cast<size_t>(mesh.triangles[f][c])] < threshold) keep[f] = 0;
   }
   // A distance of 0 is no distance trim (it would drop every face not centred on an input point).
   if ((s.trim == "distance" || s.trim == "both") && s.trim_distance > 0) {
@@ -180,8 +177,8 @@ SurfaceResult trimmed(const PoissonSolve& solved, const std::vector<Eigen::Vecto
   result.depth = depth;
   result.cell = cell_of_depth(points, depth);
   result.seconds_poisson = solved.seconds;
-  const auto& mesh = *solved.mesh;
-  result.faces_untrimmed = mesh.triangles_.size();
+  const auto& mesh = solved.mesh;
+  result.faces_untrimmed = mesh.triangles.size();
   const auto t = Clock::now();
   std::vector<uint8_t> keep = faces_to_keep(mesh, solved.densities, points, s);
   if (inside)
@@ -389,7 +386,7 @@ struct PreparedJob {
   std::vector<Tile> tiles;
   std::vector<std::vector<Eigen::Vector3f>> tile_points;
   std::vector<int> tile_depth;
-  std::vector<open3d::geometry::PointCloud> tile_cloud;
+  std::vector<OrientedPoints> tile_cloud;
   std::vector<double> tile_bytes, tile_cell;
   double seconds_normals = 0;
   bool tiled = false;  // more than one tile
@@ -422,9 +419,8 @@ PreparedJob prepare(const SurfaceJob& job) {
     p.tile_cell[n] = cell_of_depth(points, estimate.depth);
     check_memory(estimate, s, points.size(), whole ? job.what : job.what + " (a tile)");
   }
-  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   const auto t = Clock::now();
-  open3d::geometry::PointCloud all = oriented_cloud(job.points, job.origins, s.normal_k, job.normals);
+  OrientedPoints all = oriented_cloud(job.points, job.origins, s.normal_k, job.normals);
   p.seconds_normals = seconds_since(t);
   p.tile_cloud.resize(p.tiles.size());
   if (whole) {
@@ -434,8 +430,8 @@ PreparedJob prepare(const SurfaceJob& job) {
   for (size_t n = 0; n < p.tiles.size(); ++n) {
     if (p.tile_points[n].size() < kFewestSurfacePoints) continue;
     for (size_t i : p.tiles[n].members) {
-      p.tile_cloud[n].points_.push_back(all.points_[i]);
-      p.tile_cloud[n].normals_.push_back(all.normals_[i]);
+      p.tile_cloud[n].points.push_back(all.points[i]);
+      p.tile_cloud[n].normals.push_back(all.normals[i]);
     }
   }
   return p;
@@ -509,7 +505,7 @@ std::vector<SurfaceResult> reconstruct_surfaces(const std::vector<SurfaceJob>& j
       // Poisson's time follows the octree's finest nodes: ~ the surface's
       // area (the points, thinned to a spacing) over the cell squared.
       const double cell = std::max(prepared[j].tile_cell[n], 1e-6);
-      const double cost = static_cast<double>(cloud.points_.size()) / (cell * cell);
+      const double cost = static_cast<double>(cloud.points.size()) / (cell * cell);
       tasks.push_back({&cloud, prepared[j].tile_depth[n], what, cost});
       bytes.push_back(prepared[j].tile_bytes[n]);
     }

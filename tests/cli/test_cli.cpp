@@ -77,14 +77,15 @@ class TestCli : public QObject {
   }
 
   // Start-up: wildocc itself loads neither LibTorch (its OFFOcc subcommands
-  // run in the wildocc-offocc helper) nor OpenCV's imgcodecs (README, Start-up).
+  // run in the wildocc-offocc helper) nor OpenCV's imgcodecs (README, Start-up),
+  // nor Open3D, PCL or VTK (the Poisson plugin is loaded by generate alone).
   void the_cli_loads_neither_libtorch_nor_imgcodecs() {
     QProcess readelf;
     readelf.start("readelf", {"--dynamic", qEnvironmentVariable("WILDOCC_CLI")});
     QVERIFY2(readelf.waitForFinished(-1) && readelf.exitCode() == 0, "readelf (binutils) failed");
     const QString needed = QString::fromUtf8(readelf.readAllStandardOutput());
     QVERIFY2(needed.contains("(NEEDED)"), qPrintable(needed));
-    for (const char* heavy : {"libtorch", "libc10", "libopencv"})
+    for (const char* heavy : {"libtorch", "libc10", "libopencv", "libOpen3D", "libpcl", "libvtk"})
       QVERIFY2(!needed.contains(heavy), qPrintable(QString("wildocc links ") + heavy + ":\n" + needed));
     const Result help = run({"--help"});
     QVERIFY2(help.code == 0 && help.output.contains("train") && help.output.contains("ablate"), qPrintable(help.output));

@@ -12,6 +12,7 @@
 
 #include "core/common/atomic_file.h"
 #include "core/common/folder_lock.h"
+#include "core/common/plugin_library.h"
 #include "core/common/progress.h"
 #include "core/formats/npz.h"
 #include "core/formats/occupancy_io.h"
@@ -100,6 +101,25 @@ class TestPipeline : public QObject {
  private slots:
   void initTestCase() {
     seq_ = test::synthesize_plot(path("world"), 6);
+  }
+
+  // The Poisson plugin is found from this build's tree, WILDOCC_PLUGIN_DIR
+  // first; a plugin nowhere is an error naming every folder looked in.
+  void plugins_are_found_in_the_build_and_a_missing_one_is_named() {
+    QVERIFY(plugin_symbol("libwildocc_open3d_poisson.so", "wildocc_open3d_poisson_solve") != nullptr);
+    qputenv("WILDOCC_PLUGIN_DIR", QByteArray::fromStdString(path("plugins").string()));
+    const std::string searched = plugin_search_path();
+    QVERIFY2(searched.starts_with(path("plugins").string() + ":"), searched.c_str());
+    std::string message;
+    try {
+      plugin_symbol("libwildocc_absent.so", "entry");
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    qunsetenv("WILDOCC_PLUGIN_DIR");
+    QVERIFY2(message.find("cannot load libwildocc_absent.so") != std::string::npos, message.c_str());
+    QVERIFY2(message.find(path("plugins").string() + "/libwildocc_absent.so: not there") != std::string::npos, message.c_str());
+    QVERIFY2(message.find("/lib/wildocc/libwildocc_absent.so: not there") != std::string::npos, message.c_str());
   }
 
   void vote_takes_the_majority_and_breaks_ties_by_the_nearest_point() {

@@ -50,10 +50,10 @@ def files_of(folder):
     return sorted(p.relative_to(folder) for p in folder.rglob("*") if p.is_file())
 
 
-def test_import_loads_neither_torch_nor_qt():
-    # VTK still comes in, through PCL's io library (PCD files): see docs/python.md, "Import".
+def test_import_loads_neither_torch_qt_nor_vtk():
+    # Nor Open3D (which links VTK) nor PCL: the Poisson plugin is loaded at the first generate.
     code = ("import sys, wildocc; maps = open('/proc/self/maps').read(); "
-            "bad = [n for n in ('libtorch', 'libc10', 'libQt5') if n in maps]; "
+            "bad = [n for n in ('libtorch', 'libc10', 'libQt5', 'libvtk', 'libOpen3D', 'libpcl') if n in maps]; "
             "print(bad, 'torch' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout.strip()
     assert out == "[] False", out
