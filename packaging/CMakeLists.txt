@@ -125,6 +125,8 @@ set(CPACK_DEBIAN_OFFOCC_PACKAGE_DEPENDS "wildocc (= ${PROJECT_VERSION})")
 set(CPACK_DEBIAN_STUDIO_PACKAGE_DEPENDS "wildocc (= ${PROJECT_VERSION}), libgl1-mesa-dri, fonts-dejavu-core")
 set(CPACK_DEBIAN_WILDOCC_DESCRIPTION "WildOcc command line: generate, convert and score occupancy ground truth\n The wildocc CLI and wildocc-render (offscreen screenshots).")
 set(CPACK_DEBIAN_OFFOCC_DESCRIPTION "WildOcc OFFOcc helper: train and run the occupancy network (LibTorch)")
+# wildocc-offocc: the OFFOcc plugin behind Pipeline › Run OFFOcc (core/offocc/offocc_plugin.h).
+set(CPACK_DEBIAN_STUDIO_PACKAGE_RECOMMENDS "wildocc-offocc")
 set(CPACK_DEBIAN_STUDIO_DESCRIPTION "WildOcc Studio: inspect and correct occupancy ground truth (Qt5, VTK)")
 set(CPACK_DEBIAN_WILDOCC_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_STUDIO_PACKAGE_SECTION science)

@@ -13,6 +13,9 @@ target_link_libraries(wildocc-studio PRIVATE wildocc_studio_ui)
 target_link_libraries(wildocc_studio_ui PRIVATE wildocc_version)
 target_link_libraries(wildocc-studio PRIVATE wildocc_version)
 install(TARGETS wildocc-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT studio)
-if(TARGET wildocc_offocc)
-  target_link_libraries(wildocc_studio_ui PUBLIC wildocc_offocc)
+# OFFOcc runs in its plugin (core/offocc/offocc_plugin.h), built beside the
+# studio when LibTorch is there; the studio itself links no LibTorch.
+target_link_libraries(wildocc_studio_ui PUBLIC wildocc_offocc_data)
+if(TARGET wildocc_offocc_plugin)
+  add_dependencies(wildocc_studio_ui wildocc_offocc_plugin)
 endif()

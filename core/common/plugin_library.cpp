@@ -47,7 +47,7 @@ std::string plugin_search_path() {
   return path;
 }
 
-void* plugin_symbol(const std::string& file, const char* symbol) {
+void* plugin_symbol(const std::string& file, const char* symbol, const char* package) {
   static std::mutex loading;
   const std::lock_guard<std::mutex> one_at_a_time(loading);
   std::string reasons;
@@ -67,7 +67,7 @@ void* plugin_symbol(const std::string& file, const char* symbol) {
     if (void* address = dlsym(library, symbol)) return address;
     reasons += "\n  " + candidate.string() + ": no " + symbol;
   }
-  throw Error("cannot load " + file + ", the engine this needs (install the wildocc package, or build the project):" + reasons);
+  throw Error("cannot load " + file + ", the engine this needs (install the " + package + " package, or build the project):" + reasons);
 }
 
 }  // namespace wildocc

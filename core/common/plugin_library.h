@@ -14,8 +14,8 @@ namespace wildocc {
 std::string plugin_search_path();
 
 // `symbol` of plugin `file` (e.g. "libwildocc_open3d_poisson.so"), loading it
-// once; throws Error naming the folders searched and dlopen's reason when it
-// is not found or does not load.
-void* plugin_symbol(const std::string& file, const char* symbol);
+// once; throws Error naming the Debian package that ships it, the folders
+// searched and dlopen's reason when it is not found or does not load.
+void* plugin_symbol(const std::string& file, const char* symbol, const char* package);
 
 }  // namespace wildocc

@@ -9,7 +9,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_library(wildocc_offocc_data STATIC offocc_config.cpp offocc_config.h dataset.cpp dataset.h)
+add_library(wildocc_offocc_data STATIC offocc_config.cpp offocc_config.h dataset.cpp dataset.h offocc_plugin.cpp offocc_plugin.h)
 target_link_libraries(wildocc_offocc_data PUBLIC wildocc_core PRIVATE TBB::tbb ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(wildocc_offocc_data SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 set_target_properties(wildocc_offocc_data PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -26,4 +26,15 @@ target_link_libraries(wildocc_offocc PUBLIC wildocc_core wildocc_offocc_data PRI
   nlohmann_json::nlohmann_json)
 target_include_directories(wildocc_offocc SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(wildocc_offocc PUBLIC WILDOCC_HAVE_TORCH=1)
+set_target_properties(wildocc_offocc wildocc_offocc_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Inference for the studio as a plugin (offocc_plugin.h): the studio links no
+# LibTorch, which took 0.55 s of its start-up. The static libraries' symbols
+# stay inside it (--exclude-libs), so none of them can stand in for the
+# program's own copies.
+add_library(wildocc_offocc_plugin MODULE plugin/offocc_plugin.cpp)
+set_target_properties(wildocc_offocc_plugin PROPERTIES OUTPUT_NAME wildocc_offocc_plugin
+  LIBRARY_OUTPUT_DIRECTORY ${WILDOCC_PLUGIN_DIR} CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(wildocc_offocc_plugin PRIVATE wildocc_offocc)
+target_link_options(wildocc_offocc_plugin PRIVATE -Wl,--exclude-libs,ALL)
+install(TARGETS wildocc_offocc_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/wildocc COMPONENT offocc)
 set(WILDOCC_HAVE_TORCH ON PARENT_SCOPE)

@@ -96,7 +96,7 @@ PoissonSolve solve(const OrientedPoints& cloud, int depth, PoissonEntry entry) {
 // reconstruct (issue 40). In the parent, before any child is forked, so each
 // child has it already.
 PoissonEntry poisson_entry() {
-  static const PoissonEntry entry = reinterpret_cast<PoissonEntry>(plugin_symbol(kPoissonPlugin, kPoissonEntry));
+  static const PoissonEntry entry = reinterpret_cast<PoissonEntry>(plugin_symbol(kPoissonPlugin, kPoissonEntry, "wildocc"));
   return entry;
 }
 

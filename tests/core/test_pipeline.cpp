@@ -106,18 +106,19 @@ class TestPipeline : public QObject {
   // The Poisson plugin is found from this build's tree, WILDOCC_PLUGIN_DIR
   // first; a plugin nowhere is an error naming every folder looked in.
   void plugins_are_found_in_the_build_and_a_missing_one_is_named() {
-    QVERIFY(plugin_symbol("libwildocc_open3d_poisson.so", "wildocc_open3d_poisson_solve") != nullptr);
+    QVERIFY(plugin_symbol("libwildocc_open3d_poisson.so", "wildocc_open3d_poisson_solve", "wildocc") != nullptr);
     qputenv("WILDOCC_PLUGIN_DIR", QByteArray::fromStdString(path("plugins").string()));
     const std::string searched = plugin_search_path();
     QVERIFY2(searched.starts_with(path("plugins").string() + ":"), searched.c_str());
     std::string message;
     try {
-      plugin_symbol("libwildocc_absent.so", "entry");
+      plugin_symbol("libwildocc_absent.so", "entry", "wildocc-absent");
     } catch (const Error& e) {
       message = e.what();
     }
     qunsetenv("WILDOCC_PLUGIN_DIR");
-    QVERIFY2(message.find("cannot load libwildocc_absent.so") != std::string::npos, message.c_str());
+    QVERIFY2(message.find("cannot load libwildocc_absent.so, the engine this needs (install the wildocc-absent package") != std::string::npos,
+             message.c_str());
     QVERIFY2(message.find(path("plugins").string() + "/libwildocc_absent.so: not there") != std::string::npos, message.c_str());
     QVERIFY2(message.find("/lib/wildocc/libwildocc_absent.so: not there") != std::string::npos, message.c_str());
   }

@@ -54,6 +54,9 @@ set_tests_properties(test_edit_visibility PROPERTIES LABELS gui)
 # OFFOcc's overlay in the studio (the Run OFFOcc part needs LibTorch).
 add_executable(test_offocc_overlay test_offocc_overlay.cpp)
 target_link_libraries(test_offocc_overlay PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
+if(TARGET wildocc_offocc)  # it trains the checkpoint the studio's run (the OFFOcc plugin) then uses
+  target_link_libraries(test_offocc_overlay PRIVATE wildocc_offocc)
+endif()
 target_compile_definitions(test_offocc_overlay PRIVATE WILDOCC_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/references")
 add_test(NAME test_offocc_overlay COMMAND test_offocc_overlay)
 set_tests_properties(test_offocc_overlay PROPERTIES LABELS gui)

@@ -57,6 +57,16 @@ class TestReleaseStudio : public QObject {
     QVERIFY2(render.code == 0 && render.output.contains("--labels-format"), qPrintable(render.output));
   }
 
+  // Start-up (docs/studio.md): the studio links neither LibTorch (OFFOcc runs
+  // in its plugin) nor Open3D or PCL (the Poisson plugin), whose loading took
+  // 0.55 s of every start before its first line of main.
+  void the_studio_links_neither_libtorch_nor_open3d() {
+    const Run readelf = run("readelf", {"--dynamic", WILDOCC_STUDIO});
+    QVERIFY2(readelf.code == 0 && readelf.output.contains("(NEEDED)"), qPrintable(readelf.output));
+    for (const char* heavy : {"libtorch", "libc10", "libOpen3D", "libpcl"})
+      QVERIFY2(!readelf.output.contains(heavy), qPrintable(QString("wildocc-studio links ") + heavy + ":\n" + readelf.output));
+  }
+
   void opens_a_root_with_a_sequence_chooser_and_labels_that_follow() {
     MainWindow window;
     QVERIFY(!window.open_sequence(q(root_) + "@pt_test.lst", false));

@@ -1,5 +1,7 @@
 #include "widgets/views/scene_view.h"
 
+#include <cstdio>
+
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkCommand.h>
@@ -22,6 +24,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "core/common/process_clock.h"
 #include "core/grid/grid_spec.h"
 
 namespace wildocc {
@@ -78,7 +81,17 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   impl_->layers.renderer()->AddObserver(vtkCommand::EndEvent, this, &SceneView::count_render);
 }
 
-void SceneView::count_render() { ++impl_->renders; }
+void SceneView::count_render() {
+  ++impl_->renders;
+  // WILDOCC_STARTUP_TIMES=1: when the first frame with voxels was drawn on
+  // screen, from the process's start (docs/studio.md, Start-up).
+  static const bool report = qEnvironmentVariableIsSet("WILDOCC_STARTUP_TIMES");
+  static bool reported = false;
+  if (report && !reported && isVisible() && impl_->layers.voxel_quad_count() > 0) {
+    reported = true;
+    std::fprintf(stderr, "startup: first voxel frame %.3f s after the process started\n", seconds_since_process_start());
+  }
+}
 size_t SceneView::render_count() const { return impl_->renders; }
 
 void SceneView::set_interacting(bool interacting) {

@@ -12,9 +12,7 @@
 #include "core/ontology/ontology.h"
 #include "core/rellis/layout.h"
 #include "widgets/jobs/background_job.h"
-#ifdef WILDOCC_HAVE_TORCH
-#include "core/offocc/offocc_engine.h"
-#endif
+#include "core/offocc/offocc_plugin.h"
 
 namespace wildocc {
 
@@ -102,8 +100,9 @@ void OffoccController::add_prediction(size_t scan, OccupancyGrid prediction) {
   update_table();
 }
 
+// The run happens in the OFFOcc plugin (offocc_plugin.h), loaded at the
+// first: the studio links no LibTorch, which took 0.55 s of every start.
 bool OffoccController::run(QString* why) {
-#ifdef WILDOCC_HAVE_TORCH
   const QString checkpoint = QSettings().value("offocc/checkpoint").toString();
   if (checkpoint.isEmpty()) {
     *why = tr("choose an OFFOcc checkpoint first: Pipeline › Choose OFFOcc checkpoint");
@@ -118,7 +117,7 @@ bool OffoccController::run(QString* why) {
   job_.start(tr("Running OFFOcc"), [result, ckpt = checkpoint.toStdString(), root = session_.seq().root(),
                                     scan](Progress& progress) {
     progress.begin("OFFOcc forward", 1);
-    *result = predict_scan(ckpt, root, scan);
+    *result = predict_scan_in_plugin(ckpt, root, scan);
     progress.end();
   });
   auto connection = std::make_shared<QMetaObject::Connection>();
@@ -135,10 +134,6 @@ bool OffoccController::run(QString* why) {
                           }
                         });
   return true;
-#else
-  *why = tr("this studio was built without LibTorch: install libtorch-dev and rebuild");
-  return false;
-#endif
 }
 
 double OffoccController::iou(uint8_t cls, bool all_scans) const {
