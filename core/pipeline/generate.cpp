@@ -302,7 +302,10 @@ nlohmann::json window_entry(const WindowReport& w, const std::string& config_has
           {"config_hash", config_hash}};
   if (!w.pieces_dropped.empty()) entry["pieces_dropped"] = w.pieces_dropped;
   entry["unlabelled_points"] = w.unlabelled_points;
-  if (!w.masks.empty()) entry["masks"] = w.masks;
+  if (!w.masks.empty()) {
+    entry["masks"] = w.masks;
+    entry["scans_traversed_ahead"] = w.scans_traversed_ahead;  // by the idle-class thread; varies run to run
+  }
   nlohmann::json by_class = nlohmann::json::object();  // occupancy id → voxels written
   for (const auto& [id, count] : w.voxels_by_class) by_class[std::to_string(id)] = count;
   entry["voxels_by_class"] = by_class;
@@ -469,6 +472,13 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       normals = window_range_normals(seq, cloud);
       w.seconds["normals"] = since(t);  // the k-NN fallback adds to it
     }
+    // The window's rays, every return of every scan, traversed once
+    // (lidar_masks.h), begun now on a thread of the idle class: it takes the
+    // core the Poisson solves leave idle while their last one finishes. At
+    // normal priority beside them it lost (world 101, 400 scans: the ground's
+    // solve went from 21 to 63 s, the window took 123 s).
+    std::optional<VisibilityAhead> visibility_ahead;
+    if (c.masks) visibility_ahead.emplace(seq, first, last, todo, c, progress, /*start_thread=*/true);
     const MeshIndex mesh(reconstruct_window(cloud, normals, c, thin_by_raw_id, own_mesh_of_raw_id, cap, w, intermediate));
     w.faces = mesh.mesh().faces.size();
     const PointTileIndex occupying(points_that_occupy(cloud, c.occupy_points));
@@ -476,15 +486,12 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     const LabelledPoints labelled(cloud, seq.ontology(), c.unlabelled_points == "vote");
     w.seconds["vote_index"] = since(t);
 
-    // The window's rays, every return of every scan, traversed once
-    // (lidar_masks.h). Not beside the reconstruction: tried, it gained
-    // nothing, the Poisson solves keep both cores busy (world 101, 400 scans:
-    // the ground's solve went from 21 to 63 s, the window took 123 s).
     std::unique_ptr<WorldVisibility> visibility;
     if (c.masks) {
       t = Clock::now();
-      visibility = window_visibility(seq, first, last, todo, c, progress);
+      visibility = visibility_ahead->finish();
       w.seconds["masks"] = since(t);  // the per-scan carry-over and the camera add their share below
+      w.scans_traversed_ahead = visibility_ahead->scans_done_ahead();
       w.masks[kMaskLidar] = "written";
       w.masks[kMaskCamera] = camera ? "written: pixel step " + std::to_string(camera->pixel_step()) + " along u and v, " +
                                           std::to_string(camera->rays()) + " rays"

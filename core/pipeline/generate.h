@@ -45,6 +45,9 @@ struct WindowReport {
   // What the masks files hold (with masks on): each array written, or why
   // not ("mask_camera" → "not written: no camera extrinsics (transforms.yaml)").
   std::map<std::string, std::string> masks;
+  // Of the window's scans, how many the idle-class thread had traversed for
+  // mask_lidar before the reconstruction ended (lidar_masks.h, VisibilityAhead).
+  size_t scans_traversed_ahead = 0;
   double peak_rss_gb = 0;
 };
 

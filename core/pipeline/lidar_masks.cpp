@@ -1,5 +1,8 @@
 #include "core/pipeline/lidar_masks.h"
 
+#include <pthread.h>
+#include <sched.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <atomic>
@@ -46,25 +49,70 @@ Eigen::Isometry3d world_from_ego(const Sequence& seq, size_t scan, const GridSpe
 std::unique_ptr<WorldVisibility> window_visibility(const Sequence& seq, size_t first, size_t last,
                                                    const std::vector<size_t>& grid_scans, const GtConfig& c,
                                                    Progress& progress) {
+  return VisibilityAhead(seq, first, last, grid_scans, c, progress, /*start_thread=*/false).finish();
+}
+
+namespace {
+bool make_this_thread_idle_class() {
+  sched_param none{};
+  return pthread_setschedparam(pthread_self(), SCHED_IDLE, &none) == 0;
+}
+}  // namespace
+
+VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last, const std::vector<size_t>& grid_scans,
+                                 const GtConfig& c, Progress& progress, bool start_thread)
+    : sequence_(seq), config_(c), progress_(progress), first_(first), last_(last), next_(first) {
   std::vector<Eigen::Isometry3d> grids;
   grids.reserve(grid_scans.size());
   for (size_t i : grid_scans) grids.push_back(world_from_ego(seq, i, c.grid));
-  auto visibility = std::make_unique<WorldVisibility>(c.grid, grids, kMaskCellPerVoxel * c.grid.voxel_size);
-  progress.begin("masks " + std::to_string(first) + "-" + std::to_string(last - 1), last - first);
-  std::atomic<size_t> done{0};
-  std::mutex progress_mutex;
-  tbb::parallel_for(first, last, [&](size_t i) {
-    if (progress.cancelled()) return;
-    std::vector<LidarRay> rays;
-    append_scan_rays(read_scan(seq.scan_path(i), std::nullopt), seq.poses()[i], c, rays);
-    for (const LidarRay& ray : rays) visibility->add(ray);
-    const std::lock_guard lock(progress_mutex);
-    progress.advance(++done);
+  visibility_ = std::make_unique<WorldVisibility>(c.grid, grids, kMaskCellPerVoxel * c.grid.voxel_size);
+  const bool second_core = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1;
+  if (!start_thread || !second_core) return;
+  thread_ = std::thread([this] {
+    if (!make_this_thread_idle_class()) return;  // at normal priority it would slow the solves (3x, measured)
+    try {
+      while (!stop_ && !progress_.cancelled() && traverse_next()) {
+      }
+    } catch (...) {
+      failed_ = std::current_exception();
+    }
   });
-  progress.end();
-  progress.check_cancelled();
-  visibility->finish();
-  return visibility;
+}
+
+VisibilityAhead::~VisibilityAhead() { stop_thread(); }
+
+void VisibilityAhead::stop_thread() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+bool VisibilityAhead::traverse_next() {
+  const size_t i = next_++;
+  if (i >= last_) return false;
+  std::vector<LidarRay> rays;
+  append_scan_rays(read_scan(sequence_.scan_path(i), std::nullopt), sequence_.poses()[i], config_, rays);
+  for (const LidarRay& ray : rays) visibility_->add(ray);
+  ++done_;
+  return true;
+}
+
+std::unique_ptr<WorldVisibility> VisibilityAhead::finish() {
+  done_ahead_ = done_;
+  // The thread stops after the scan it holds; the rest go to every core.
+  stop_ = true;
+  progress_.begin("masks " + std::to_string(first_) + "-" + std::to_string(last_ - 1), last_ - first_);
+  std::mutex progress_mutex;
+  tbb::parallel_for(first_, last_, [&](size_t) {
+    if (progress_.cancelled() || !traverse_next()) return;
+    const std::lock_guard lock(progress_mutex);
+    progress_.advance(done_);
+  });
+  stop_thread();
+  progress_.end();
+  if (failed_) std::rethrow_exception(failed_);
+  progress_.check_cancelled();
+  visibility_->finish();
+  return std::move(visibility_);
 }
 
 }  // namespace wildocc

@@ -9,9 +9,12 @@
 // kMaskCellPerVoxel voxels (ray_visibility.h), and each scan's grid takes a
 // voxel as observed when its centre's cell was traversed; measured against
 // exact traversal in each grid in docs/ground-truth-pipeline.md.
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "core/grid/ray_visibility.h"
@@ -57,5 +60,43 @@ Eigen::Isometry3d world_from_ego(const Sequence& sequence, size_t scan, const Gr
 std::unique_ptr<WorldVisibility> window_visibility(const Sequence& sequence, size_t first, size_t last,
                                                    const std::vector<size_t>& grid_scans, const GtConfig& config,
                                                    Progress& progress);
+
+// The same traversal begun early: made before the reconstruction, it starts
+// one thread of Linux's idle scheduling class (SCHED_IDLE: it runs only on a
+// core nothing else of normal priority wants), which takes scans one by one
+// while the Poisson solves' child processes run — the solves leave a core
+// idle while the last of them finishes, and the parent waits. finish() then
+// does the scans left on every core. The cells are a union, so the masks are
+// the same bytes whoever traversed which scan. Without a second core (a
+// thread budget of one) or SCHED_IDLE, no thread is started.
+class VisibilityAhead {
+ public:
+  VisibilityAhead(const Sequence& sequence, size_t first, size_t last, const std::vector<size_t>& grid_scans,
+                  const GtConfig& config, Progress& progress, bool start_thread);
+  ~VisibilityAhead();  // stops the thread (after its scan) and waits for it
+  VisibilityAhead(const VisibilityAhead&) = delete;
+  VisibilityAhead& operator=(const VisibilityAhead&) = delete;
+
+  // Every scan traversed (the thread's and the rest, in parallel), then
+  // WorldVisibility::finish(); rethrows a failure of the thread's.
+  std::unique_ptr<WorldVisibility> finish();
+  size_t scans_done_ahead() const { return done_ahead_; }  // by the thread, when finish() began
+  size_t scans_done() const { return done_; }
+
+ private:
+  bool traverse_next();  // one scan not yet claimed; false when none is left
+  void stop_thread();
+
+  const Sequence& sequence_;
+  const GtConfig& config_;
+  Progress& progress_;
+  size_t first_, last_;
+  std::unique_ptr<WorldVisibility> visibility_;
+  std::atomic<size_t> next_{0}, done_{0};
+  std::atomic<bool> stop_{false};
+  size_t done_ahead_ = 0;
+  std::thread thread_;
+  std::exception_ptr failed_;
+};
 
 }  // namespace wildocc

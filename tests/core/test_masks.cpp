@@ -4,6 +4,10 @@
 // written by generate beside each scan's labels (NNNNNN_masks.npz).
 #include <algorithm>
 #include <QtTest/QtTest>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cmath>
 #include <random>
@@ -341,6 +345,26 @@ class TestMasks : public QObject {
       const double iou = mask_iou(truth[i], visibility->mask(g, world_from_ego(seq, i, g), kMaskSamplesPerAxis));
       qInfo("scan %zu: generate's mask_lidar against the truth's: IoU %.4f", i, iou);
       QVERIFY(iou > 0.9);
+    }
+  }
+
+  // The traversal begun ahead on its idle-class thread (VisibilityAhead, what
+  // generate runs beside the Poisson solves) gives every grid the mask the
+  // plain traversal gives, however many scans the thread took.
+  void the_traversal_begun_ahead_gives_the_same_masks() {
+    const fs::path seq_root = test::synthesize_plot(path("ahead-world"), 3);
+    const Sequence seq = Sequence::open(seq_root);
+    const GtConfig c = cheap_config();
+    const auto plain = window_visibility(seq, 0, seq.size(), {0, 1, 2}, c, quiet_);
+    const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    VisibilityAhead ahead(seq, 0, seq.size(), {0, 1, 2}, c, quiet_, /*start_thread=*/true);
+    while (ahead.scans_done() < 1) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // this core idle: the thread runs
+    const auto early = ahead.finish();
+    QVERIFY(ahead.scans_done_ahead() >= 1);
+    for (size_t i = 0; i < seq.size(); ++i) {
+      const Eigen::Isometry3d pose = world_from_ego(seq, i, c.grid);
+      QVERIFY2(early->mask(c.grid, pose, kMaskSamplesPerAxis) == plain->mask(c.grid, pose, kMaskSamplesPerAxis),
+               qPrintable(QString("grid %1").arg(i)));
     }
   }
 
