@@ -50,7 +50,8 @@ target_include_directories(wildocc_open3d_poisson PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(wildocc_open3d_poisson PRIVATE Eigen3::Eigen Open3D::Open3D)
 install(TARGETS wildocc_open3d_poisson LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/wildocc COMPONENT wildocc)
 target_compile_definitions(wildocc_core PRIVATE WILDOCC_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  WILDOCC_BUILD_PLUGIN_DIR="${WILDOCC_PLUGIN_DIR}" WILDOCC_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/wildocc")
+  WILDOCC_BUILD_PLUGIN_DIR="${WILDOCC_PLUGIN_DIR}" WILDOCC_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/wildocc"
+  WILDOCC_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 # Whatever links core may reconstruct: the plugin is built with it.
 add_dependencies(wildocc_core wildocc_open3d_poisson)
 

@@ -29,13 +29,38 @@ bool lies_under(const fs::path& file, const fs::path& folder) {
   return !folder.empty() && end == folder.end();
 }
 
+// An installation's plugins lie in <prefix>/<libdir>/wildocc, and the
+// program in <prefix>/bin (the CLI, the studio) or deeper (the Python module
+// in <prefix>/lib/python3/dist-packages/wildocc): the nearest folder of an
+// ancestor that has one is that installation's. The prefix the build was
+// configured with comes last (a package's prefix may differ from it:
+// /usr against /usr/local).
+std::vector<fs::path> installed_folders(const fs::path& object) {
+  std::vector<fs::path> folders;
+  for (fs::path up = object.parent_path(); !up.empty(); up = up.parent_path()) {
+    const fs::path candidate = up / WILDOCC_INSTALL_LIBDIR / "wildocc";
+    std::error_code ec;
+    if (fs::is_directory(candidate, ec)) {
+      folders.push_back(candidate);
+      break;
+    }
+    if (up == up.root_path()) break;
+  }
+  if (folders.empty() || folders.front() != fs::path(WILDOCC_INSTALL_PLUGIN_DIR)) folders.emplace_back(WILDOCC_INSTALL_PLUGIN_DIR);
+  return folders;
+}
+
 std::vector<fs::path> search_folders() {
   std::vector<fs::path> folders;
   if (const char* dir = std::getenv("WILDOCC_PLUGIN_DIR"); dir && *dir) folders.emplace_back(dir);
   std::error_code ec;
   const fs::path build = fs::weakly_canonical(WILDOCC_BUILD_DIR, ec);
-  if (!ec && lies_under(this_object(), build)) folders.emplace_back(WILDOCC_BUILD_PLUGIN_DIR);
-  else folders.emplace_back(WILDOCC_INSTALL_PLUGIN_DIR);
+  const fs::path object = this_object();
+  if (!ec && lies_under(object, build)) {
+    folders.emplace_back(WILDOCC_BUILD_PLUGIN_DIR);
+  } else {
+    for (fs::path& folder : installed_folders(object)) folders.push_back(std::move(folder));
+  }
   return folders;
 }
 

@@ -8,8 +8,10 @@ namespace wildocc {
 
 // The folders searched for a plugin, in order: $WILDOCC_PLUGIN_DIR when set;
 // the build tree's plugin folder when the code asking lives in that build
-// tree (its tests, its CLI, its Python module); the installed one
-// (<libdir>/wildocc). Only the build that made a program serves it, so a
+// tree (its tests, its CLI, its Python module); else the installed one:
+// <prefix>/<libdir>/wildocc of the nearest ancestor folder of the program
+// that has one (/usr/bin/wildocc: /usr/lib/wildocc), then the configured
+// prefix's. Only the build that made a program serves it, so a
 // build never loads an installed package's plugin of another version.
 std::string plugin_search_path();
 
