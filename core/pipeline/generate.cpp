@@ -452,6 +452,13 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
     w.first = first;
     w.last = last;
     const fs::path intermediate = c.save_intermediate ? out / "intermediate" / ("window_" + layout::frame_name(seq.frame(first))) : fs::path();
+    // The window's rays, every return of every scan, traversed once
+    // (lidar_masks.h), begun now on a thread of the idle class: it takes
+    // what the aggregation, the normals and the Poisson solves leave of the
+    // cores. At normal priority beside the solves it lost (world 101, 400
+    // scans: the ground's solve went from 21 to 63 s, the window took 123 s).
+    std::optional<VisibilityAhead> visibility_ahead;
+    if (c.masks) visibility_ahead.emplace(seq, first, last, todo, c, progress, /*start_thread=*/true);
     auto t = Clock::now();
     const AggregatedCloud cloud = next_cloud.valid() ? next_cloud.get() : aggregate_window(seq, first, last, c, progress);
     w.seconds["aggregate"] = since(t);  // what was left of it when read ahead
@@ -472,13 +479,6 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       normals = window_range_normals(seq, cloud);
       w.seconds["normals"] = since(t);  // the k-NN fallback adds to it
     }
-    // The window's rays, every return of every scan, traversed once
-    // (lidar_masks.h), begun now on a thread of the idle class: it takes the
-    // core the Poisson solves leave idle while their last one finishes. At
-    // normal priority beside them it lost (world 101, 400 scans: the ground's
-    // solve went from 21 to 63 s, the window took 123 s).
-    std::optional<VisibilityAhead> visibility_ahead;
-    if (c.masks) visibility_ahead.emplace(seq, first, last, todo, c, progress, /*start_thread=*/true);
     const MeshIndex mesh(reconstruct_window(cloud, normals, c, thin_by_raw_id, own_mesh_of_raw_id, cap, w, intermediate));
     w.faces = mesh.mesh().faces.size();
     const PointTileIndex occupying(points_that_occupy(cloud, c.occupy_points));
