@@ -66,24 +66,29 @@ VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last,
   grids.reserve(grid_scans.size());
   for (size_t i : grid_scans) grids.push_back(world_from_ego(seq, i, c.grid));
   visibility_ = std::make_unique<WorldVisibility>(c.grid, grids, kMaskCellPerVoxel * c.grid.voxel_size);
-  const bool second_core = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1;
-  if (!start_thread || !second_core) return;
-  thread_ = std::thread([this] {
-    if (!make_this_thread_idle_class()) return;  // at normal priority it would slow the solves (3x, measured)
-    try {
-      while (!stop_ && !progress_.cancelled() && traverse_next()) {
+  const size_t cores = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  if (!start_thread || cores < 2) return;
+  // One a core: the window's 400 scans all traversed before the solves end,
+  // where one thread had reached 358-362 (docs/ground-truth-pipeline.md).
+  for (size_t n = 0; n < cores; ++n)
+    threads_.emplace_back([this] {
+      if (!make_this_thread_idle_class()) return;  // at normal priority it would slow the solves (3x, measured)
+      try {
+        while (!stop_ && !progress_.cancelled() && traverse_next()) {
+        }
+      } catch (...) {
+        const std::lock_guard lock(failed_mutex_);
+        if (!failed_) failed_ = std::current_exception();
       }
-    } catch (...) {
-      failed_ = std::current_exception();
-    }
-  });
+    });
 }
 
 VisibilityAhead::~VisibilityAhead() { stop_thread(); }
 
 void VisibilityAhead::stop_thread() {
   stop_ = true;
-  if (thread_.joinable()) thread_.join();
+  for (std::thread& thread : threads_)
+    if (thread.joinable()) thread.join();
 }
 
 bool VisibilityAhead::traverse_next() {

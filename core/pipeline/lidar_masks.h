@@ -14,6 +14,7 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -61,26 +62,27 @@ std::unique_ptr<WorldVisibility> window_visibility(const Sequence& sequence, siz
                                                    const std::vector<size_t>& grid_scans, const GtConfig& config,
                                                    Progress& progress);
 
-// The same traversal begun early: made before the reconstruction, it starts
-// one thread of Linux's idle scheduling class (SCHED_IDLE: it runs only on a
-// core nothing else of normal priority wants), which takes scans one by one
-// while the Poisson solves' child processes run — the solves leave a core
-// idle while the last of them finishes, and the parent waits. finish() then
-// does the scans left on every core. The cells are a union, so the masks are
+// The same traversal begun early: made before the window's aggregation, it
+// starts threads of Linux's idle scheduling class (SCHED_IDLE: they run only
+// on a core nothing else of normal priority wants), one a core of the thread
+// budget, which take scans one by one while the aggregation, the normals and
+// the Poisson solves' child processes run — those leave cores idle (the last
+// solve alone, the parent waiting). finish() then does the scans left on
+// every core. The cells are a union, so the masks are
 // the same bytes whoever traversed which scan. Without a second core (a
 // thread budget of one) or SCHED_IDLE, no thread is started.
 class VisibilityAhead {
  public:
   VisibilityAhead(const Sequence& sequence, size_t first, size_t last, const std::vector<size_t>& grid_scans,
                   const GtConfig& config, Progress& progress, bool start_thread);
-  ~VisibilityAhead();  // stops the thread (after its scan) and waits for it
+  ~VisibilityAhead();  // stops the threads (after their scans) and waits for them
   VisibilityAhead(const VisibilityAhead&) = delete;
   VisibilityAhead& operator=(const VisibilityAhead&) = delete;
 
   // Every scan traversed (the thread's and the rest, in parallel), then
-  // WorldVisibility::finish(); rethrows a failure of the thread's.
+  // WorldVisibility::finish(); rethrows a failure of the threads'.
   std::unique_ptr<WorldVisibility> finish();
-  size_t scans_done_ahead() const { return done_ahead_; }  // by the thread, when finish() began
+  size_t scans_done_ahead() const { return done_ahead_; }  // by the threads, when finish() began
   size_t scans_done() const { return done_; }
 
  private:
@@ -95,7 +97,8 @@ class VisibilityAhead {
   std::atomic<size_t> next_{0}, done_{0};
   std::atomic<bool> stop_{false};
   size_t done_ahead_ = 0;
-  std::thread thread_;
+  std::vector<std::thread> threads_;
+  std::mutex failed_mutex_;
   std::exception_ptr failed_;
 };
 
