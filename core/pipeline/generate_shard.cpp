@@ -43,9 +43,10 @@ constexpr double kPoissonSaturationPoints = 5e6;  // ...this many points
 constexpr double kBaseMemoryGb = 0.50;
 constexpr double kMemoryGbAt13M = 0.28;  // above the base, growing as the square root of the points
 constexpr size_t kBytesPerRawPoint = 16;  // KITTI .bin: x, y, z, intensity as float32
-// The masks stage (issue 36): world 101's 400-scan window (52.4 M records, 24.2 M rays) took 37-38 s
-// more CPU with masks than without (two runs each, a loaded VM), about 19 s of wall on 2 cores.
-constexpr double kMaskSecondsPerRawPoint = 19.0 / 52.4e6;
+// The masks (issue 36): world 101's 400-scan window (52.4 M records, 24.2 M rays) took 9.5 s more
+// wall with masks than without on 2 cores (54.7 against 45.3 s, the mean of three runs each, their
+// traversal begun ahead on idle-class threads: docs/ground-truth-pipeline.md); 19 s before that.
+constexpr double kMaskSecondsPerRawPoint = 9.5 / 52.4e6;
 
 std::optional<size_t> env_number(const char* name) {
   const char* text = std::getenv(name);
