@@ -225,9 +225,14 @@ std::vector<uint8_t> WorldVisibility::mask(const GridSpec& grid, const Eigen::Is
     return (static_cast<size_t>(bx) * static_cast<size_t>(block_dims_[1]) + static_cast<size_t>(by)) *
                static_cast<size_t>(block_dims_[2]) + static_cast<size_t>(bz);
   };
+  // Samples nearest the centre first: an observed voxel is most often
+  // decided by them (the answer is the same in any order: any sample).
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.squaredNorm() < b.squaredNorm(); });
   const auto sample = [&](const Eigen::Vector3d& u) {
-    const Eigen::Vector3d f = u.array().floor();
-    const int i = static_cast<int>(f.x()), j = static_cast<int>(f.y()), k = static_cast<int>(f.z());
+    // Truncation is the floor here: every sample lies in a kept block's
+    // neighbourhood, a block of room inside the cells' origin (u >= 0).
+    const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
     const size_t index = index_of(i >> kBlockBits, j >> kBlockBits, k >> kBlockBits);
     const uint8_t state = block_state_[index];
     if (state == kFull) return true;
