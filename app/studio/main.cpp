@@ -113,16 +113,8 @@ ManifestInput read_manifest_input(const QString& file) {
 
 }  // namespace
 
-namespace {
-// WILDOCC_STARTUP_TIMES=1: the moments of start-up on stderr (docs/studio.md, Start-up).
-void startup_time(const char* moment) {
-  static const bool report = qEnvironmentVariableIsSet("WILDOCC_STARTUP_TIMES");
-  if (report) std::fprintf(stderr, "startup: %s %.3f s after the process started\n", moment, wildocc::seconds_since_process_start());
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  startup_time("main entered");
+  wildocc::report_startup_moment("main entered");
   const StudioOptions options;
   if (asks_for_help_or_version(argc, argv)) {
     QCoreApplication app(argc, argv);
@@ -141,9 +133,9 @@ int main(int argc, char** argv) {
   const auto& [scan, screenshot, labels, labels_format, sequence, calib_root, layer, hide_unobserved, compare, compare_labels,
                window_layer, clip, coloring, predictions, user, review_sample, seed] = options;
 
-  startup_time("application made");
+  wildocc::report_startup_moment("application made");
   wildocc::MainWindow window;
-  startup_time("window made");
+  wildocc::report_startup_moment("window made");
   if (parser.isSet(user)) window.set_review_user(parser.value(user));
   const QStringList args = parser.positionalArguments();
   const bool batch = parser.isSet(screenshot);
@@ -169,7 +161,7 @@ int main(int argc, char** argv) {
     manifest_labels = from.labels;
   }
   if (!input.isEmpty()) {
-    startup_time("opening the sequence");
+    wildocc::report_startup_moment("opening the sequence");
     if (auto error = window.open_sequence(input, !batch, parser.value(sequence))) {
       std::fprintf(stderr, "error: %s\n", qPrintable(*error));
       if (batch) return 1;
@@ -248,10 +240,10 @@ int main(int argc, char** argv) {
     }
   }
   if (batch) return wildocc::write_screenshot(window, parser.value(screenshot)) ? 0 : 2;
-  startup_time("files opened");
+  wildocc::report_startup_moment("files opened");
   window.restore_settings();
   window.show();
-  startup_time("shown");
-  QTimer::singleShot(0, [] { startup_time("event loop running"); });
+  wildocc::report_startup_moment("shown");
+  QTimer::singleShot(0, [] { wildocc::report_startup_moment("event loop running"); });
   return app.exec();
 }

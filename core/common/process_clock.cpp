@@ -3,6 +3,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -26,6 +28,11 @@ double seconds_since_process_start() {
   if (clock_gettime(CLOCK_BOOTTIME, &now) != 0) return 0;
   const double boot_seconds = static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
   return boot_seconds - static_cast<double>(start_ticks) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+void report_startup_moment(const char* moment) {
+  static const bool report = std::getenv("WILDOCC_STARTUP_TIMES") != nullptr;
+  if (report) std::fprintf(stderr, "startup: %s %.3f s after the process started\n", moment, seconds_since_process_start());
 }
 
 }  // namespace wildocc

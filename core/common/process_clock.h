@@ -8,4 +8,8 @@ namespace wildocc {
 // /proc cannot say.
 double seconds_since_process_start();
 
+// With WILDOCC_STARTUP_TIMES set, one line on stderr: "startup: MOMENT T s
+// after the process started" (docs/studio.md, Start-up); else nothing.
+void report_startup_moment(const char* moment);
+
 }  // namespace wildocc

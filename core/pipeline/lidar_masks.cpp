@@ -83,9 +83,9 @@ VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last,
     });
 }
 
-VisibilityAhead::~VisibilityAhead() { stop_thread(); }
+VisibilityAhead::~VisibilityAhead() { stop_threads(); }
 
-void VisibilityAhead::stop_thread() {
+void VisibilityAhead::stop_threads() {
   stop_ = true;
   for (std::thread& thread : threads_)
     if (thread.joinable()) thread.join();
@@ -103,7 +103,7 @@ bool VisibilityAhead::traverse_next() {
 
 std::unique_ptr<WorldVisibility> VisibilityAhead::finish() {
   done_ahead_ = done_;
-  // The thread stops after the scan it holds; the rest go to every core.
+  // The threads stop after the scans they hold; the rest go to every core.
   stop_ = true;
   progress_.begin("masks " + std::to_string(first_) + "-" + std::to_string(last_ - 1), last_ - first_);
   std::mutex progress_mutex;
@@ -112,7 +112,7 @@ std::unique_ptr<WorldVisibility> VisibilityAhead::finish() {
     const std::lock_guard lock(progress_mutex);
     progress_.advance(done_);
   });
-  stop_thread();
+  stop_threads();
   progress_.end();
   if (failed_) std::rethrow_exception(failed_);
   progress_.check_cancelled();

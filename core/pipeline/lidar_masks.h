@@ -79,7 +79,7 @@ class VisibilityAhead {
   VisibilityAhead(const VisibilityAhead&) = delete;
   VisibilityAhead& operator=(const VisibilityAhead&) = delete;
 
-  // Every scan traversed (the thread's and the rest, in parallel), then
+  // Every scan traversed (the threads' and the rest, in parallel), then
   // WorldVisibility::finish(); rethrows a failure of the threads'.
   std::unique_ptr<WorldVisibility> finish();
   size_t scans_done_ahead() const { return done_ahead_; }  // by the threads, when finish() began
@@ -87,7 +87,7 @@ class VisibilityAhead {
 
  private:
   bool traverse_next();  // one scan not yet claimed; false when none is left
-  void stop_thread();
+  void stop_threads();
 
   const Sequence& sequence_;
   const GtConfig& config_;

@@ -1,7 +1,5 @@
 #include "widgets/views/scene_view.h"
 
-#include <cstdio>
-
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkCommand.h>
@@ -83,13 +81,11 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
 
 void SceneView::count_render() {
   ++impl_->renders;
-  // WILDOCC_STARTUP_TIMES=1: when the first frame with voxels was drawn on
-  // screen, from the process's start (docs/studio.md, Start-up).
-  static const bool report = qEnvironmentVariableIsSet("WILDOCC_STARTUP_TIMES");
+  // The first frame with voxels drawn on screen (WILDOCC_STARTUP_TIMES).
   static bool reported = false;
-  if (report && !reported && isVisible() && impl_->layers.voxel_quad_count() > 0) {
+  if (!reported && isVisible() && impl_->layers.voxel_quad_count() > 0) {
     reported = true;
-    std::fprintf(stderr, "startup: first voxel frame %.3f s after the process started\n", seconds_since_process_start());
+    report_startup_moment("first voxel frame");
   }
 }
 size_t SceneView::render_count() const { return impl_->renders; }
