@@ -1,7 +1,6 @@
 // wildocc: the command line of WildOcc Studio. Thin: parses options and calls
 // core. The OFFOcc subcommands run in the wildocc-offocc helper beside this
 // executable (offocc_commands.h), so no other subcommand loads LibTorch.
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -14,6 +13,7 @@
 #include "app/cli/cli_app.h"
 #include "app/cli/commands.h"
 #include "app/cli/offocc_commands.h"
+#include "core/common/heap_policy.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -61,8 +61,7 @@ int main(int argc, char** argv) {
   // Scans read one after another allocate the same few hundred kB again and
   // again: kept in the heap instead of mapped and unmapped each time (eval of
   // 80 scans spent a fifth of its time in page faults).
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  wildocc::keep_freed_memory_on_the_heap(size_t{64} << 20, size_t{256} << 20);
   if (const auto name = subcommand_of(argc, argv); name && wildocc::cli::is_offocc_command(name->c_str()))
     return run_offocc_helper(argc, argv);
   return wildocc::cli::run_cli(argc, argv, [&](CLI::App& app) {

@@ -1,13 +1,13 @@
 // Torch first: Qt's keywords (none here) and torch's do not mix (MEASURED.md).
 #include <torch/torch.h>
 
+#include "core/common/heap_policy.h"
 #include "core/common/thread_budget.h"
 #include "core/offocc/distributed_training.h"
 #include "core/offocc/offocc_engine.h"
 
 #include <tbb/parallel_for.h>
 
-#include <malloc.h>
 
 #include <chrono>
 #include <cstdio>
@@ -64,10 +64,7 @@ void use_threads(int threads) {
   torch::set_num_threads(threads > 0 ? threads : thread_budget());
 }
 
-void keep_large_allocations_on_the_heap() {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
+void keep_large_allocations_on_the_heap() { keep_freed_memory_on_the_heap(size_t{32} << 20, size_t{1} << 30); }
 
 torch::Device pick_device() { return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU); }
 

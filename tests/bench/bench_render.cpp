@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cmath>
 #include <random>
+#include <sys/resource.h>
 
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
@@ -26,6 +27,27 @@ static double frame_ms(SceneView& view, int frames) {
   timer.start();
   for (int f = 0; f < frames; ++f) view.render_frame();
   return static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
+}
+
+// Frames as an interactive user asks for them, apart in time rather than back
+// to back: the mean time and the page faults a frame (after one frame that
+// uploads what changed, as frame_ms).
+static std::pair<double, double> spaced_frame_ms(SceneView& view, int frames, int gap_ms) {
+  view.render_frame();
+  double ms = 0;
+  long faults = 0;
+  for (int f = 0; f < frames; ++f) {
+    QTest::qSleep(gap_ms);
+    rusage before{}, after{};
+    getrusage(RUSAGE_SELF, &before);
+    QElapsedTimer timer;
+    timer.start();
+    view.render_frame();
+    ms += static_cast<double>(timer.nsecsElapsed()) / 1e6;
+    getrusage(RUSAGE_SELF, &after);
+    faults += after.ru_minflt - before.ru_minflt;
+  }
+  return {ms / frames, static_cast<double>(faults) / frames};
 }
 
 // About 200 k voxels of what a volumetric label of an off-road scene holds:
@@ -83,6 +105,9 @@ int main(int argc, char** argv) {
   std::printf("truth grid: %zu occupied voxels, %zu exposed faces in %zu quads: %.1f ms a frame at 1280x800\n",
               truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10));
   view.set_points_visible(true);
+  const auto [spaced_ms, spaced_faults] = spaced_frame_ms(view, 10, 100);
+  std::printf("  with the scan's %zu points, frames 100 ms apart: %.1f ms a frame, %.0f page faults a frame\n",
+              view.point_count(), spaced_ms, spaced_faults);
   std::printf("  with the scan's %zu points: %.1f ms a frame\n", view.point_count(), frame_ms(view, 10));
 
   // A dense grid with a scene's structure: the truth made solid below its

@@ -88,6 +88,10 @@ set_tests_properties(test_work_kept PROPERTIES LABELS gui)
 add_executable(test_scene_layers test_scene_layers.cpp)
 target_link_libraries(test_scene_layers PRIVATE wildocc_widgets wildocc_test_support Qt5::Test)
 add_test(NAME test_scene_layers COMMAND test_scene_layers)
+# configure_opengl_surface keeps a frame's freed blocks on the heap (page faults counted; no display).
+add_executable(test_render_heap test_render_heap.cpp)
+target_link_libraries(test_render_heap PRIVATE wildocc_widgets Qt5::Test)
+add_test(NAME test_render_heap COMMAND test_render_heap)
 # The studio's scan cache and read-ahead (no display).
 add_executable(test_scan_cache test_scan_cache.cpp)
 target_link_libraries(test_scan_cache PRIVATE wildocc_studio_ui wildocc_test_support Qt5::Test)
