@@ -6,8 +6,8 @@
 // time, 15-17 ms kept). Which frames hit it depends on where the blocks land
 // in the heap, so this test replays the pattern itself: blocks freed at the
 // heap's top and asked for again. It counts page faults, not time.
-#include <QtTest/QtTest>
 #include <sys/resource.h>
+#include <QtTest/QtTest>
 
 #include <cstdlib>
 #include <cstring>

@@ -1,8 +1,8 @@
 #include "widgets/views/opengl_setup.h"
 
-#include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkOpenGLRenderWindow.h>
+#include <QSurfaceFormat>
 
 #include "core/common/heap_policy.h"
 
