@@ -3,7 +3,6 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
-#include <vtkCellData.h>
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkMatrix4x4.h>
@@ -116,7 +115,7 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->renderer->AddActor(impl_->actor);
   impl_->voxel_mapper->SetInputData(impl_->voxels);
   impl_->voxel_mapper->SetColorModeToDirectScalars();
-  impl_->voxel_mapper->SetScalarModeToUseCellData();
+  impl_->voxel_mapper->SetScalarModeToUsePointData();
   impl_->voxel_actor->SetMapper(impl_->voxel_mapper);
   // Exposed faces close every shown region (a hidden or outside neighbour
   // exposes its face), so culling back faces drops nothing visible; it halved
@@ -125,13 +124,13 @@ SceneLayers::SceneLayers() : impl_(std::make_unique<Impl>()) {
   impl_->renderer->AddActor(impl_->voxel_actor);
   impl_->coarse_mapper->SetInputData(impl_->coarse_voxels);
   impl_->coarse_mapper->SetColorModeToDirectScalars();
-  impl_->coarse_mapper->SetScalarModeToUseCellData();
+  impl_->coarse_mapper->SetScalarModeToUsePointData();
   impl_->coarse_actor->SetMapper(impl_->coarse_mapper);
   impl_->coarse_actor->SetVisibility(false);
   impl_->renderer->AddActor(impl_->coarse_actor);
   impl_->focus_mapper->SetInputData(impl_->focus_voxels);
   impl_->focus_mapper->SetColorModeToDirectScalars();
-  impl_->focus_mapper->SetScalarModeToUseCellData();
+  impl_->focus_mapper->SetScalarModeToUsePointData();
   impl_->focus_actor->SetMapper(impl_->focus_mapper);
   impl_->focus_actor->SetVisibility(false);
   impl_->focus_actor->GetProperty()->BackfaceCullingOn();
@@ -330,7 +329,12 @@ void SceneLayers::rebuild_colors() {
 
 namespace {
 // One quad per face of the listed chunks, coloured by its voxel's label.
-// The arrays are written in place, not cell by cell.
+// The arrays are written in place, not cell by cell. The colour is on the
+// quad's four corners, not on the cell: with cell colours VTK's fragment
+// shader fetches each fragment's colour from a texture buffer by primitive id,
+// which under llvmpipe cost the random half-full grid 180-181 ms a frame
+// against 145-154 ms (bench_render, three runs each; the same picture: the
+// four corners hold the same colour).
 size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vector<size_t>& chunks,
                   const Palette& palette) {
   size_t count = 0;
@@ -343,7 +347,7 @@ size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vecto
   connectivity->SetNumberOfValues(static_cast<vtkIdType>(4 * count));
   vtkNew<vtkUnsignedCharArray> colors;
   colors->SetNumberOfComponents(3);
-  colors->SetNumberOfTuples(static_cast<vtkIdType>(count));
+  colors->SetNumberOfTuples(static_cast<vtkIdType>(4 * count));
   float* p = xyz->GetPointer(0);
   unsigned char* rgb = colors->GetPointer(0);
   vtkIdType f = 0;
@@ -353,7 +357,7 @@ size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vecto
     for (uint8_t label : chunk.labels) {
       offsets->SetValue(f, 4 * f);
       for (vtkIdType n = 0; n < 4; ++n) connectivity->SetValue(4 * f + n, 4 * f + n);
-      rgb = std::copy(palette[label].begin(), palette[label].end(), rgb);
+      for (int corner = 0; corner < 4; ++corner) rgb = std::copy(palette[label].begin(), palette[label].end(), rgb);
       ++f;
     }
   }
@@ -364,7 +368,7 @@ size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vecto
   quads->SetData(offsets, connectivity);
   data->SetPoints(points);
   data->SetPolys(quads);
-  data->GetCellData()->SetScalars(colors);
+  data->GetPointData()->SetScalars(colors);
   data->Modified();
   return count;
 }
