@@ -8,7 +8,6 @@
 
 #include <tbb/parallel_for.h>
 
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>

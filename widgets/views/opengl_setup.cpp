@@ -14,8 +14,8 @@ void configure_opengl_surface() {
   QSurfaceFormat format = QVTKOpenGLNativeWidget::defaultFormat();
   format.setSamples(0);
   QSurfaceFormat::setDefaultFormat(format);
-  // llvmpipe allocates and frees ~10 MB of small blocks a frame for a scan's
-  // 68 k points; glibc trimmed the heap's top after each, and the next frame
+  // llvmpipe allocates and frees ~10 MB of blocks a frame for a scan's 68 k
+  // points; glibc trimmed the heap's top after each, and the next frame
   // faulted it in again: 2,630 page faults and 40 ms a frame (10 ms once
   // glibc's own threshold grew, after 14 back-to-back frames, never while the
   // frames came 100 ms apart). Kept, every frame is the fast one (bench_render).
