@@ -4,8 +4,10 @@
 #include <sched.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 
@@ -62,10 +64,10 @@ bool make_this_thread_idle_class() {
 VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last, const std::vector<size_t>& grid_scans,
                                  const GtConfig& c, Progress& progress, bool start_thread)
     : sequence_(seq), config_(c), progress_(progress), first_(first), last_(last), next_(first) {
-  std::vector<Eigen::Isometry3d> grids;
-  grids.reserve(grid_scans.size());
-  for (size_t i : grid_scans) grids.push_back(world_from_ego(seq, i, c.grid));
-  visibility_ = std::make_unique<WorldVisibility>(c.grid, grids, kMaskCellPerVoxel * c.grid.voxel_size);
+  grids_.reserve(grid_scans.size());
+  for (size_t i : grid_scans) grids_.push_back(world_from_ego(seq, i, c.grid));
+  visibility_ = std::make_unique<WorldVisibility>(c.grid, grids_, kMaskCellPerVoxel * c.grid.voxel_size);
+  masks_ahead_.resize(grids_.size());
   const size_t cores = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   if (!start_thread || cores < 2) return;
   // One a core: the window's 400 scans all traversed before the solves end,
@@ -76,6 +78,7 @@ VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last,
       try {
         while (!stop_ && !progress_.cancelled() && traverse_next()) {
         }
+        carry_over_ahead();
       } catch (...) {
         const std::lock_guard lock(failed_mutex_);
         if (!failed_) failed_ = std::current_exception();
@@ -101,6 +104,40 @@ bool VisibilityAhead::traverse_next() {
   return true;
 }
 
+void VisibilityAhead::finish_visibility() {
+  std::call_once(finished_, [this] { visibility_->finish(); });
+}
+
+// On a thread of the idle class, in an arena of one: WorldVisibility's own
+// parallel loops would otherwise hand their work to TBB's workers, which run
+// at normal priority beside the solves.
+void VisibilityAhead::carry_over_ahead() {
+  const size_t scans = last_ - first_;
+  while (done_ < scans) {  // another thread's last scans
+    if (stop_ || progress_.cancelled()) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  tbb::task_arena alone(1);
+  alone.execute([this] { finish_visibility(); });
+  for (size_t n = next_grid_++; n < grids_.size() && !stop_ && !progress_.cancelled(); n = next_grid_++) {
+    const std::vector<uint8_t> mask =
+        alone.execute([&] { return visibility_->mask(config_.grid, grids_[n], kMaskSamplesPerAxis); });
+    std::vector<uint64_t> bits((mask.size() + 63) / 64, 0);
+    for (size_t v = 0; v < mask.size(); ++v) bits[v / 64] |= uint64_t{mask[v] != 0} << (v % 64);
+    masks_ahead_[n] = std::move(bits);
+    ++masks_done_;
+  }
+}
+
+std::vector<uint8_t> VisibilityAhead::take_mask(size_t n) {
+  if (n >= masks_ahead_.size() || masks_ahead_[n].empty()) return {};
+  std::vector<uint8_t> mask(config_.grid.voxel_count());
+  const std::vector<uint64_t> bits = std::move(masks_ahead_[n]);
+  masks_ahead_[n] = {};
+  for (size_t v = 0; v < mask.size(); ++v) mask[v] = static_cast<uint8_t>((bits[v / 64] >> (v % 64)) & 1);
+  return mask;
+}
+
 std::unique_ptr<WorldVisibility> VisibilityAhead::finish() {
   done_ahead_ = done_;
   // The threads stop after the scans they hold; the rest go to every core.
@@ -116,7 +153,7 @@ std::unique_ptr<WorldVisibility> VisibilityAhead::finish() {
   progress_.end();
   if (failed_) std::rethrow_exception(failed_);
   progress_.check_cancelled();
-  visibility_->finish();
+  finish_visibility();
   return std::move(visibility_);
 }
 

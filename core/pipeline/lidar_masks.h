@@ -69,8 +69,12 @@ std::unique_ptr<WorldVisibility> window_visibility(const Sequence& sequence, siz
 // the Poisson solves' child processes run — those leave cores idle (the last
 // solve alone, the parent waiting). finish() then does the scans left on
 // every core. The cells are a union, so the masks are
-// the same bytes whoever traversed which scan. Without a second core (a
-// thread budget of one) or SCHED_IDLE, no thread is started.
+// the same bytes whoever traversed which scan. When every scan is traversed
+// before finish() (the 400-scan window: 2.3 s before), the threads go on to
+// the carry-over of the grids, in order, kept as bits for take_mask(): what
+// the grids' loop would compute, computed in time the solves leave idle.
+// Without a second core (a thread budget of one) or SCHED_IDLE, no thread is
+// started.
 class VisibilityAhead {
  public:
   VisibilityAhead(const Sequence& sequence, size_t first, size_t last, const std::vector<size_t>& grid_scans,
@@ -84,9 +88,17 @@ class VisibilityAhead {
   std::unique_ptr<WorldVisibility> finish();
   size_t scans_done_ahead() const { return done_ahead_; }  // by the threads, when finish() began
   size_t scans_done() const { return done_; }
+  size_t masks_done_ahead() const { return masks_done_; }  // grids' carry-over the threads computed
+  // After finish(): grid n's (grid_scans[n]'s) mask_lidar, as
+  // WorldVisibility::mask(grid, world_from_ego, kMaskSamplesPerAxis) gives
+  // it, when the threads computed it (and not taken before); empty
+  // otherwise. Calls for different grids may run at once.
+  std::vector<uint8_t> take_mask(size_t n);
 
  private:
   bool traverse_next();  // one scan not yet claimed; false when none is left
+  void carry_over_ahead();  // after the last scan: the grids' masks, one by one
+  void finish_visibility();  // WorldVisibility::finish(), once
   void stop_threads();
 
   const Sequence& sequence_;
@@ -94,6 +106,10 @@ class VisibilityAhead {
   Progress& progress_;
   size_t first_, last_;
   std::unique_ptr<WorldVisibility> visibility_;
+  std::vector<Eigen::Isometry3d> grids_;  // world_from_ego of each grid
+  std::vector<std::vector<uint64_t>> masks_ahead_;  // per grid: its mask as bits, or empty
+  std::atomic<size_t> next_grid_{0}, masks_done_{0};
+  std::once_flag finished_;
   std::atomic<size_t> next_{0}, done_{0};
   std::atomic<bool> stop_{false};
   size_t done_ahead_ = 0;
