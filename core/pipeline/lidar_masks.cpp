@@ -113,8 +113,9 @@ void VisibilityAhead::finish_visibility() {
 // at normal priority beside the solves.
 void VisibilityAhead::carry_over_ahead() {
   const size_t scans = last_ - first_;
-  while (done_ < scans) {  // another thread's last scans
-    if (stop_ || progress_.cancelled()) return;
+  for (;;) {  // another thread may still hold the last scans
+    if (stop_ || progress_.cancelled()) return;  // finish() does the rest
+    if (done_ >= scans) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   tbb::task_arena alone(1);
