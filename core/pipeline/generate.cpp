@@ -526,7 +526,8 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
         std::map<std::string, std::vector<uint8_t>> masks;
         if (visibility) {
           masks[kMaskLidar] = visibility_ahead->take_mask(n);
-          if (masks[kMaskLidar].empty()) masks[kMaskLidar] = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
+          if (masks[kMaskLidar].empty())
+            masks[kMaskLidar] = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
         }
         if (visibility && camera) masks[kMaskCamera] = camera->mask(occupied_voxels(c.grid, vote.voxels));
         const double mask_seconds = since(t_scan);

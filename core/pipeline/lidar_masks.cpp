@@ -113,8 +113,9 @@ void VisibilityAhead::finish_visibility() {
 // at normal priority beside the solves.
 void VisibilityAhead::carry_over_ahead() {
   const size_t scans = last_ - first_;
-  for (;;) {  // another thread may still hold the last scans
-    if (stop_ || progress_.cancelled()) return;  // finish() does the rest
+  // Another thread may still hold the last scans; finish() does the rest.
+  for (;;) {
+    if (stop_ || progress_.cancelled()) return;
     if (done_ >= scans) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

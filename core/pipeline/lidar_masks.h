@@ -97,7 +97,7 @@ class VisibilityAhead {
 
  private:
   bool traverse_next();  // one scan not yet claimed; false when none is left
-  void carry_over_ahead();  // after the last scan: the grids' masks, one by one
+  void carry_over_ahead();   // after the last scan: the grids' masks, one by one
   void finish_visibility();  // WorldVisibility::finish(), once
   void stop_threads();
 
@@ -106,7 +106,7 @@ class VisibilityAhead {
   Progress& progress_;
   size_t first_, last_;
   std::unique_ptr<WorldVisibility> visibility_;
-  std::vector<Eigen::Isometry3d> grids_;  // world_from_ego of each grid
+  std::vector<Eigen::Isometry3d> grids_;            // world_from_ego of each grid
   std::vector<std::vector<uint64_t>> masks_ahead_;  // per grid: its mask as bits, or empty
   std::atomic<size_t> next_grid_{0}, masks_done_{0};
   std::once_flag finished_;

@@ -3,13 +3,13 @@
 // dense random grid, time to switch scans (read scan + grid, rebuild layers),
 // and time to pick the voxel under the cursor.
 //   bench_render SEQUENCE_DIR     (a synthetic sequence with wildocc_truth/)
+#include <sys/resource.h>
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QTest>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <random>
-#include <sys/resource.h>
 
 #include "core/formats/occupancy_io.h"
 #include "core/ontology/ontology.h"
@@ -106,8 +106,9 @@ int main(int argc, char** argv) {
               truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10));
   view.set_points_visible(true);
   const auto [spaced_ms, spaced_faults] = spaced_frame_ms(view, 10, 100);
-  std::printf("  with the scan's %zu points, frames 100 ms apart: %.1f ms a frame, %.0f page faults a frame\n",
-              view.point_count(), spaced_ms, spaced_faults);
+  std::printf(
+      "  with the scan's %zu points, frames 100 ms apart: %.1f ms a frame, %.0f page faults a frame\n",
+      view.point_count(), spaced_ms, spaced_faults);
   std::printf("  with the scan's %zu points: %.1f ms a frame\n", view.point_count(), frame_ms(view, 10));
 
   // A dense grid with a scene's structure: the truth made solid below its

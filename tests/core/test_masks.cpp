@@ -378,12 +378,14 @@ class TestMasks : public QObject {
     const auto plain = window_visibility(seq, 0, seq.size(), {0, 1, 2}, c, quiet_);
     const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     VisibilityAhead ahead(seq, 0, seq.size(), {0, 1, 2}, c, quiet_, /*start_thread=*/true);
-    while (ahead.masks_done_ahead() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // this core idle: the threads run
+    while (ahead.masks_done_ahead() < 3)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));  // this core idle: the threads run
     const auto visibility = ahead.finish();
     QCOMPARE(ahead.masks_done_ahead(), size_t(3));
     for (size_t n = 0; n < seq.size(); ++n) {
       const std::vector<uint8_t> taken = ahead.take_mask(n);
-      const std::vector<uint8_t> own = plain->mask(c.grid, world_from_ego(seq, n, c.grid), kMaskSamplesPerAxis);
+      const std::vector<uint8_t> own =
+          plain->mask(c.grid, world_from_ego(seq, n, c.grid), kMaskSamplesPerAxis);
       QVERIFY2(std::count(own.begin(), own.end(), 1) > 0, "a grid with no observed voxel proves nothing");
       QVERIFY2(taken == own, qPrintable(QString("grid %1").arg(n)));
       QVERIFY(ahead.take_mask(n).empty());

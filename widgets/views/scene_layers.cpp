@@ -357,7 +357,8 @@ size_t fill_faces(vtkPolyData* data, const ChunkedFaces& faces, const std::vecto
     for (uint8_t label : chunk.labels) {
       offsets->SetValue(f, 4 * f);
       for (vtkIdType n = 0; n < 4; ++n) connectivity->SetValue(4 * f + n, 4 * f + n);
-      for (int corner = 0; corner < 4; ++corner) rgb = std::copy(palette[label].begin(), palette[label].end(), rgb);
+      for (int corner = 0; corner < 4; ++corner)
+        rgb = std::copy(palette[label].begin(), palette[label].end(), rgb);
       ++f;
     }
   }
