@@ -305,7 +305,6 @@ nlohmann::json window_entry(const WindowReport& w, const std::string& config_has
   if (!w.masks.empty()) {
     entry["masks"] = w.masks;
     entry["scans_traversed_ahead"] = w.scans_traversed_ahead;  // by the idle-class thread; varies run to run
-    entry["masks_carried_over_ahead"] = w.masks_carried_over_ahead;  // the same
   }
   nlohmann::json by_class = nlohmann::json::object();  // occupancy id → voxels written
   for (const auto& [id, count] : w.voxels_by_class) by_class[std::to_string(id)] = count;
@@ -493,7 +492,6 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
       visibility = visibility_ahead->finish();
       w.seconds["masks"] = since(t);  // the per-scan carry-over and the camera add their share below
       w.scans_traversed_ahead = visibility_ahead->scans_done_ahead();
-      w.masks_carried_over_ahead = visibility_ahead->masks_done_ahead();
       w.masks[kMaskLidar] = "written";
       w.masks[kMaskCamera] = camera ? "written: pixel step " + std::to_string(camera->pixel_step()) + " along u and v, " +
                                           std::to_string(camera->rays()) + " rays"
@@ -524,11 +522,7 @@ GenerateReport generate_ground_truth(const Sequence& seq, const fs::path& out, c
         const double this_vote_seconds = since(t_scan);
         t_scan = Clock::now();
         std::map<std::string, std::vector<uint8_t>> masks;
-        if (visibility) {
-          masks[kMaskLidar] = visibility_ahead->take_mask(n);
-          if (masks[kMaskLidar].empty())
-            masks[kMaskLidar] = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
-        }
+        if (visibility) masks[kMaskLidar] = visibility->mask(c.grid, world_from_ego, kMaskSamplesPerAxis);
         if (visibility && camera) masks[kMaskCamera] = camera->mask(occupied_voxels(c.grid, vote.voxels));
         const double mask_seconds = since(t_scan);
         t_scan = Clock::now();

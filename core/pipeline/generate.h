@@ -48,7 +48,6 @@ struct WindowReport {
   // Of the window's scans, how many the idle-class thread had traversed for
   // mask_lidar before the reconstruction ended (lidar_masks.h, VisibilityAhead).
   size_t scans_traversed_ahead = 0;
-  size_t masks_carried_over_ahead = 0;  // grids whose mask_lidar the idle-class threads computed
   double peak_rss_gb = 0;
 };
 

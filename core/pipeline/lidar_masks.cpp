@@ -4,10 +4,8 @@
 #include <sched.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <mutex>
 
@@ -64,10 +62,10 @@ bool make_this_thread_idle_class() {
 VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last, const std::vector<size_t>& grid_scans,
                                  const GtConfig& c, Progress& progress, bool start_thread)
     : sequence_(seq), config_(c), progress_(progress), first_(first), last_(last), next_(first) {
-  grids_.reserve(grid_scans.size());
-  for (size_t i : grid_scans) grids_.push_back(world_from_ego(seq, i, c.grid));
-  visibility_ = std::make_unique<WorldVisibility>(c.grid, grids_, kMaskCellPerVoxel * c.grid.voxel_size);
-  masks_ahead_.resize(grids_.size());
+  std::vector<Eigen::Isometry3d> grids;
+  grids.reserve(grid_scans.size());
+  for (size_t i : grid_scans) grids.push_back(world_from_ego(seq, i, c.grid));
+  visibility_ = std::make_unique<WorldVisibility>(c.grid, grids, kMaskCellPerVoxel * c.grid.voxel_size);
   const size_t cores = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   if (!start_thread || cores < 2) return;
   // One a core: the window's 400 scans all traversed before the solves end,
@@ -78,7 +76,6 @@ VisibilityAhead::VisibilityAhead(const Sequence& seq, size_t first, size_t last,
       try {
         while (!stop_ && !progress_.cancelled() && traverse_next()) {
         }
-        carry_over_ahead();
       } catch (...) {
         const std::lock_guard lock(failed_mutex_);
         if (!failed_) failed_ = std::current_exception();
@@ -97,65 +94,47 @@ void VisibilityAhead::stop_threads() {
 bool VisibilityAhead::traverse_next() {
   const size_t i = next_++;
   if (i >= last_) return false;
+  if (!traverse_scan(i, /*interruptible=*/true)) {
+    const std::lock_guard lock(abandoned_mutex_);
+    abandoned_.push_back(i);
+    return false;
+  }
+  return true;
+}
+
+bool VisibilityAhead::traverse_scan(size_t i, bool interruptible) {
   std::vector<LidarRay> rays;
   append_scan_rays(read_scan(sequence_.scan_path(i), std::nullopt), sequence_.poses()[i], config_, rays);
-  for (const LidarRay& ray : rays) visibility_->add(ray);
+  for (size_t r = 0; r < rays.size(); ++r) {
+    if (interruptible && r % kRaysBetweenStopChecks == 0 && stop_) return false;
+    visibility_->add(rays[r]);
+  }
   ++done_;
   return true;
 }
 
-void VisibilityAhead::finish_visibility() {
-  std::call_once(finished_, [this] { visibility_->finish(); });
-}
-
-// On a thread of the idle class, in an arena of one: WorldVisibility's own
-// parallel loops would otherwise hand their work to TBB's workers, which run
-// at normal priority beside the solves.
-void VisibilityAhead::carry_over_ahead() {
-  const size_t scans = last_ - first_;
-  // Another thread may still hold the last scans; finish() does the rest.
-  for (;;) {
-    if (stop_ || progress_.cancelled()) return;
-    if (done_ >= scans) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  tbb::task_arena alone(1);
-  alone.execute([this] { finish_visibility(); });
-  for (size_t n = next_grid_++; n < grids_.size() && !stop_ && !progress_.cancelled(); n = next_grid_++) {
-    const std::vector<uint8_t> mask =
-        alone.execute([&] { return visibility_->mask(config_.grid, grids_[n], kMaskSamplesPerAxis); });
-    std::vector<uint64_t> bits((mask.size() + 63) / 64, 0);
-    for (size_t v = 0; v < mask.size(); ++v) bits[v / 64] |= uint64_t{mask[v] != 0} << (v % 64);
-    masks_ahead_[n] = std::move(bits);
-    ++masks_done_;
-  }
-}
-
-std::vector<uint8_t> VisibilityAhead::take_mask(size_t n) {
-  if (n >= masks_ahead_.size() || masks_ahead_[n].empty()) return {};
-  std::vector<uint8_t> mask(config_.grid.voxel_count());
-  const std::vector<uint64_t> bits = std::move(masks_ahead_[n]);
-  masks_ahead_[n] = {};
-  for (size_t v = 0; v < mask.size(); ++v) mask[v] = static_cast<uint8_t>((bits[v / 64] >> (v % 64)) & 1);
-  return mask;
-}
-
 std::unique_ptr<WorldVisibility> VisibilityAhead::finish() {
+  // The threads stop within kRaysBetweenStopChecks rays, leaving the scan they
+  // held to the list: at the idle class, a whole scan could wait long for a
+  // core another process keeps busy (seen: test_masks under ASan beside a
+  // build, over 300 s in the join). The cells are a union, so rays of an
+  // abandoned scan traversed twice change nothing.
+  stop_threads();
   done_ahead_ = done_;
-  // The threads stop after the scans they hold; the rest go to every core.
-  stop_ = true;
+  std::vector<size_t> rest = abandoned_;
+  for (size_t i = next_.exchange(last_); i < last_; ++i) rest.push_back(i);
   progress_.begin("masks " + std::to_string(first_) + "-" + std::to_string(last_ - 1), last_ - first_);
   std::mutex progress_mutex;
-  tbb::parallel_for(first_, last_, [&](size_t) {
-    if (progress_.cancelled() || !traverse_next()) return;
+  tbb::parallel_for(size_t{0}, rest.size(), [&](size_t n) {
+    if (progress_.cancelled()) return;
+    traverse_scan(rest[n], /*interruptible=*/false);
     const std::lock_guard lock(progress_mutex);
     progress_.advance(done_);
   });
-  stop_threads();
   progress_.end();
   if (failed_) std::rethrow_exception(failed_);
   progress_.check_cancelled();
-  finish_visibility();
+  visibility_->finish();
   return std::move(visibility_);
 }
 

@@ -67,14 +67,11 @@ std::unique_ptr<WorldVisibility> window_visibility(const Sequence& sequence, siz
 // on a core nothing else of normal priority wants), one a core of the thread
 // budget, which take scans one by one while the aggregation, the normals and
 // the Poisson solves' child processes run — those leave cores idle (the last
-// solve alone, the parent waiting). finish() then does the scans left on
-// every core. The cells are a union, so the masks are
-// the same bytes whoever traversed which scan. When every scan is traversed
-// before finish() (the 400-scan window: 2.3 s before), the threads go on to
-// the carry-over of the grids, in order, kept as bits for take_mask(): what
-// the grids' loop would compute, computed in time the solves leave idle.
-// Without a second core (a thread budget of one) or SCHED_IDLE, no thread is
-// started.
+// solve alone, the parent waiting). finish() stops them within a thousand
+// rays and does the scans left (and any a thread left half done) on every
+// core. The cells are a union, so the masks are
+// the same bytes whoever traversed which scan. Without a second core (a
+// thread budget of one) or SCHED_IDLE, no thread is started.
 class VisibilityAhead {
  public:
   VisibilityAhead(const Sequence& sequence, size_t first, size_t last, const std::vector<size_t>& grid_scans,
@@ -88,32 +85,29 @@ class VisibilityAhead {
   std::unique_ptr<WorldVisibility> finish();
   size_t scans_done_ahead() const { return done_ahead_; }  // by the threads, when finish() began
   size_t scans_done() const { return done_; }
-  size_t masks_done_ahead() const { return masks_done_; }  // grids' carry-over the threads computed
-  // After finish(): grid n's (grid_scans[n]'s) mask_lidar, as
-  // WorldVisibility::mask(grid, world_from_ego, kMaskSamplesPerAxis) gives
-  // it, when the threads computed it (and not taken before); empty
-  // otherwise. Calls for different grids may run at once.
-  std::vector<uint8_t> take_mask(size_t n);
+  size_t scans_abandoned() const { return abandoned_.size(); }  // left half done by a stopped thread (after finish())
 
  private:
-  bool traverse_next();  // one scan not yet claimed; false when none is left
-  void carry_over_ahead();   // after the last scan: the grids' masks, one by one
-  void finish_visibility();  // WorldVisibility::finish(), once
+  // One scan not yet claimed; false when none is left or when stop_ came
+  // first (the scan is then in abandoned_ for finish()).
+  bool traverse_next();
+  // Scan i's rays; false (and not counted done) when interruptible and stop_
+  // was set before its last rays.
+  bool traverse_scan(size_t i, bool interruptible);
   void stop_threads();
+  static constexpr size_t kRaysBetweenStopChecks = 1024;  // about 1 ms of a thread's traversal
 
   const Sequence& sequence_;
   const GtConfig& config_;
   Progress& progress_;
   size_t first_, last_;
   std::unique_ptr<WorldVisibility> visibility_;
-  std::vector<Eigen::Isometry3d> grids_;            // world_from_ego of each grid
-  std::vector<std::vector<uint64_t>> masks_ahead_;  // per grid: its mask as bits, or empty
-  std::atomic<size_t> next_grid_{0}, masks_done_{0};
-  std::once_flag finished_;
   std::atomic<size_t> next_{0}, done_{0};
   std::atomic<bool> stop_{false};
   size_t done_ahead_ = 0;
   std::vector<std::thread> threads_;
+  std::mutex abandoned_mutex_;
+  std::vector<size_t> abandoned_;  // scans a thread left when stopped
   std::mutex failed_mutex_;
   std::exception_ptr failed_;
 };

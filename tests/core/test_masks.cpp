@@ -368,28 +368,28 @@ class TestMasks : public QObject {
     }
   }
 
-  // Once every scan is traversed the threads go on to the grids' carry-over:
-  // what take_mask hands out is each grid's mask as the traversal's own
-  // mask() gives it, once.
-  void the_carry_over_begun_ahead_gives_the_same_masks() {
-    const fs::path seq_root = test::synthesize_plot(path("carry-world"), 3);
+  // finish() as soon as one scan is done stops the threads inside the scans
+  // they hold: those are traversed again in full, and the masks are the same.
+  void a_traversal_stopped_within_its_scans_gives_the_same_masks() {
+    const fs::path seq_root = test::synthesize_plot(path("stopped-world"), 3);
     const Sequence seq = Sequence::open(seq_root);
     const GtConfig c = cheap_config();
     const auto plain = window_visibility(seq, 0, seq.size(), {0, 1, 2}, c, quiet_);
     const tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    VisibilityAhead ahead(seq, 0, seq.size(), {0, 1, 2}, c, quiet_, /*start_thread=*/true);
-    while (ahead.masks_done_ahead() < 3)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));  // this core idle: the threads run
-    const auto visibility = ahead.finish();
-    QCOMPARE(ahead.masks_done_ahead(), size_t(3));
-    for (size_t n = 0; n < seq.size(); ++n) {
-      const std::vector<uint8_t> taken = ahead.take_mask(n);
-      const std::vector<uint8_t> own =
-          plain->mask(c.grid, world_from_ego(seq, n, c.grid), kMaskSamplesPerAxis);
-      QVERIFY2(std::count(own.begin(), own.end(), 1) > 0, "a grid with no observed voxel proves nothing");
-      QVERIFY2(taken == own, qPrintable(QString("grid %1").arg(n)));
-      QVERIFY(ahead.take_mask(n).empty());
+    size_t abandoned = 0;
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      VisibilityAhead ahead(seq, 0, seq.size(), {0, 1, 2}, c, quiet_, /*start_thread=*/true);
+      while (ahead.scans_done() < 1) std::this_thread::sleep_for(std::chrono::microseconds(200));  // this core idle: the threads run
+      const auto stopped = ahead.finish();
+      abandoned += ahead.scans_abandoned();
+      QCOMPARE(ahead.scans_done(), seq.size());
+      for (size_t i = 0; i < seq.size(); ++i) {
+        const Eigen::Isometry3d pose = world_from_ego(seq, i, c.grid);
+        QVERIFY2(stopped->mask(c.grid, pose, kMaskSamplesPerAxis) == plain->mask(c.grid, pose, kMaskSamplesPerAxis),
+                 qPrintable(QString("attempt %1, grid %2").arg(attempt).arg(i)));
+      }
     }
+    qInfo("scans a thread left half traversed, over the attempts: %zu", abandoned);
   }
 
   // The camera on the scene: a wall of occupied voxels 4 m ahead
