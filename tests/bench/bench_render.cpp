@@ -3,11 +3,15 @@
 // dense random grid, time to switch scans (read scan + grid, rebuild layers),
 // and time to pick the voxel under the cursor.
 //   bench_render SEQUENCE_DIR     (a synthetic sequence with wildocc_truth/)
+// BENCH_RENDER_SIZE=WxH renders at another size (the fragments' share of a
+// frame), BENCH_RENDER_RANDOM_FRAMES=N times N frames of the random grid.
 #include <sys/resource.h>
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QTest>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <random>
 
@@ -27,6 +31,13 @@ static double frame_ms(SceneView& view, int frames) {
   timer.start();
   for (int f = 0; f < frames; ++f) view.render_frame();
   return static_cast<double>(timer.nsecsElapsed()) / 1e6 / frames;
+}
+
+// BENCH_RENDER_RANDOM_FRAMES=N times N frames of the random grid (default 3):
+// enough of them for a profiler to see where its frame goes.
+static int random_frames() {
+  const char* n = std::getenv("BENCH_RENDER_RANDOM_FRAMES");
+  return n ? std::max(1, std::atoi(n)) : 3;
 }
 
 // Frames as an interactive user asks for them, apart in time rather than back
@@ -93,7 +104,9 @@ int main(int argc, char** argv) {
   const Ontology& ontology = Ontology::default_ontology();
   const GridSpec spec;
   SceneView view;
-  view.resize(1280, 800);
+  int width = 1280, height = 800;
+  if (const char* size = std::getenv("BENCH_RENDER_SIZE")) std::sscanf(size, "%dx%d", &width, &height);
+  view.resize(width, height);
   view.show();
   if (!QTest::qWaitForWindowExposed(&view)) return 1;
 
@@ -102,8 +115,8 @@ int main(int argc, char** argv) {
   view.show_scan(seq.load_scan(scan_index), spec, ontology);
   view.show_voxels(&truth, spec, occupancy_palette(ontology));
   view.set_points_visible(false);
-  std::printf("truth grid: %zu occupied voxels, %zu exposed faces in %zu quads: %.1f ms a frame at 1280x800\n",
-              truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10));
+  std::printf("truth grid: %zu occupied voxels, %zu exposed faces in %zu quads: %.1f ms a frame at %dx%d\n",
+              truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10), width, height);
   view.set_points_visible(true);
   const auto [spaced_ms, spaced_faults] = spaced_frame_ms(view, 10, 100);
   std::printf(
@@ -138,7 +151,7 @@ int main(int argc, char** argv) {
   for (auto& l : dense.labels()) l = rng() % 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
   view.show_voxels(&dense, spec, occupancy_palette(ontology));
   std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces in %zu quads: %.1f ms a frame\n",
-              dense.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 3));
+              dense.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, random_frames()));
   view.set_interacting(true);
   std::printf("  while the camera moves (its coarse stand-in, %zu faces): %.1f ms a frame\n", view.layers().light_face_count(),
               frame_ms(view, 10));
@@ -162,8 +175,8 @@ int main(int argc, char** argv) {
   view.grab_frame();
   int hits = 0, picks = 0;
   timer.restart();
-  for (int y = 0; y < 800; y += 40)
-    for (int x = 0; x < 1280; x += 40, ++picks) hits += view.pick({x, y}).has_value();
+  for (int y = 0; y < height; y += 40)
+    for (int x = 0; x < width; x += 40, ++picks) hits += view.pick({x, y}).has_value();
   std::printf("pick: %.3f ms each (%d picks, %d on a voxel)\n", static_cast<double>(timer.nsecsElapsed()) / 1e6 / picks,
               picks, hits);
   return 0;
