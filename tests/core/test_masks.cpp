@@ -211,19 +211,13 @@ class TestMasks : public QObject {
       for (size_t n = 1; n < cuts.size(); ++n)
         if (cuts[n] - cuts[n - 1] > 1e-9) take(a + 0.5 * (cuts[n - 1] + cuts[n]) * (b - a));
     }
-    for (const LidarRay& r : rays) {
-      WorldVisibility w1(g, {Eigen::Isometry3d::Identity()}, g.voxel_size);
-      w1.add(r); w1.finish();
-      auto m = w1.mask(g, Eigen::Isometry3d::Identity(), 1);
-      for (size_t v = 0; v < m.size(); ++v) if (m[v] && !expected[v]) { auto [i,j,k]=g.unravel(v); qInfo("ray %f %f %f -> %f %f %f extra %d %d %d", r.from.x(), r.from.y(), r.from.z(), r.to.x(), r.to.y(), r.to.z(), i,j,k); }
-    }
     WorldVisibility world(g, {Eigen::Isometry3d::Identity()}, g.voxel_size);
     for (const LidarRay& r : rays) world.add(r);
     world.finish();
     const std::vector<uint8_t> carried = world.mask(g, Eigen::Isometry3d::Identity(), 1);
     QVERIFY(count(expected) > 300);
     size_t differ = 0;
-    for (size_t v = 0; v < expected.size(); ++v) { differ += expected[v] != carried[v]; if (expected[v] != carried[v]) { auto [i,j,k]=g.unravel(v); qInfo("diff %d %d %d expected %d", i,j,k, expected[v]); } }
+    for (size_t v = 0; v < expected.size(); ++v) differ += expected[v] != carried[v];
     QCOMPARE(differ, size_t(0));
   }
 
