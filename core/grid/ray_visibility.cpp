@@ -44,6 +44,23 @@ void for_each_centre(const GridSpec& grid, const Eigen::Isometry3d& world_from_e
     for (int k = 0; k < grid.dims[2]; ++k) at(i, j, k, Eigen::Vector3d(column + step.col(2) * k));
   }
 }
+
+// Whether any cell of the box [lo, hi] (cells, inclusive) that lies in block
+// `block` is set in its words (word z, bit x | y << 3: word_of, bit_of).
+bool box_traversed_in_block(const uint64_t* words, const std::array<int, 3>& block, const std::array<int, 3>& lo,
+                            const std::array<int, 3>& hi) {
+  int from[3], to[3];
+  for (int a = 0; a < 3; ++a) {
+    from[a] = std::max(lo[a] - block[a] * kBlockSide, 0);
+    to[a] = std::min(hi[a] - block[a] * kBlockSide, kBlockSide - 1);
+  }
+  const uint64_t row = ((uint64_t{1} << (to[0] - from[0] + 1)) - 1) << from[0];
+  uint64_t plane = 0;
+  for (int y = from[1]; y <= to[1]; ++y) plane |= row << (kBlockSide * y);
+  for (int z = from[2]; z <= to[2]; ++z)
+    if (words[z] & plane) return true;
+  return false;
+}
 }  // namespace
 
 WorldVisibility::WorldVisibility(const GridSpec& grid, const std::vector<Eigen::Isometry3d>& world_from_ego, double cell)
@@ -252,17 +269,28 @@ std::vector<uint8_t> WorldVisibility::mask(const GridSpec& grid, const Eigen::Is
         return;
       }
       if (!(around & 2)) return;
-      // The blocks the voxel's box meets (one or two along each axis; every
+      // The cells of the voxel's box (one or two blocks along each axis; every
       // voxel centre lies in a kept block, and a block of room surrounds them):
-      // all full, observed; none traversed, not; else the samples decide.
-      const Eigen::Vector3d lo = ((u - reach) / kBlockSide).array().floor(), hi = ((u + reach) / kBlockSide).array().floor();
+      // all in full blocks, observed; none traversed, not (no sample can fall
+      // outside them); else the samples decide. Testing the box's cells against
+      // the blocks' words spares most unobserved voxels their 64 samples: 84 % of
+      // the samples were theirs (world 101, 80 scans).
+      const Eigen::Vector3d cell_lo = (u - reach).array().floor(), cell_hi = (u + reach).array().floor();
+      const std::array<int, 3> c_lo{static_cast<int>(cell_lo.x()), static_cast<int>(cell_lo.y()), static_cast<int>(cell_lo.z())};
+      const std::array<int, 3> c_hi{static_cast<int>(cell_hi.x()), static_cast<int>(cell_hi.y()), static_cast<int>(cell_hi.z())};
       bool all_full = true, any_traversed = false;
-      for (int bx = static_cast<int>(lo.x()); bx <= static_cast<int>(hi.x()); ++bx)
-        for (int by = static_cast<int>(lo.y()); by <= static_cast<int>(hi.y()); ++by)
-          for (int bz = static_cast<int>(lo.z()); bz <= static_cast<int>(hi.z()); ++bz) {
-            const uint8_t state = block_state_[index_of(bx, by, bz)];
-            all_full = all_full && state == kFull;
-            any_traversed = any_traversed || state == kFull || state == kPartial;
+      for (int bx = c_lo[0] >> kBlockBits; bx <= c_hi[0] >> kBlockBits; ++bx)
+        for (int by = c_lo[1] >> kBlockBits; by <= c_hi[1] >> kBlockBits; ++by)
+          for (int bz = c_lo[2] >> kBlockBits; bz <= c_hi[2] >> kBlockBits; ++bz) {
+            const size_t index = index_of(bx, by, bz);
+            const uint8_t state = block_state_[index];
+            if (state == kFull) {
+              any_traversed = true;
+              continue;
+            }
+            all_full = false;
+            if (state != kPartial || any_traversed) continue;
+            any_traversed = box_traversed_in_block(&words_[(block_table_[index] - 1) * kBlockWords], {bx, by, bz}, c_lo, c_hi);
           }
       bool observed = all_full;
       if (!all_full && any_traversed)
