@@ -25,27 +25,23 @@ namespace fs = std::filesystem;
 
 namespace {
 // The cost model, fitted to windows measured on the 2-core VM with the
-// default config (paper depths, occupy_points all, surface thinning 0.12 m),
-// points counted from the scan files as the plan counts them (docs/cluster.md,
-// "The plan's estimates"):
-//   scans x points per scan      seconds   peak RSS
-//   100 x 131,072                  26.7     0.37-0.70 GB  (four windows of world seed 101, a niced fuzzer beside)
-//   400 x 131,072                  35.0     0.66 GB       (quiet)
-// The memory base covers the next window's scans read ahead beside the
-// current window (the later 100-scan windows peaked 0.1 GB above the first).
-// Poisson at a set depth costs about the same for any window past a few
-// million points (its octree is bounded by the depth, not by the points), so
-// small windows cost more per scan; every scan's own grid costs a little.
-constexpr double kSecondsPerWindow = 3.0;
-constexpr double kSecondsPerScan = 0.028;
-constexpr double kPoissonSeconds = 21.0;          // normals + Poisson at the default depths, once past...
-constexpr double kPoissonSaturationPoints = 5e6;  // ...this many points
+// default config (cells 0.15 / 0.08 m by size, the trees' own mesh; issue 14),
+// 131,072-record scans of world 101, one sitting (2026-12-24; docs/cluster.md,
+// "The plan's estimates"), seconds a window without masks:
+//   80 x 1 window 12.6   100 x 4 windows 14.7 each   200 x 2 windows 23.5 each   400 x 1 window 45.1
+// The Poisson solves dominate and their octrees follow the window's surface at
+// the set cells, so the time grows with the scans (least squares: 4.2 s + 0.101 s
+// a scan, within 1 s of each); it was a saturating term while the depths were
+// fixed (the paper's 8 / 10), whose octree a few million points filled.
+constexpr double kSecondsPerWindow = 4.2;
+constexpr double kSecondsPerScan = 0.101;
 constexpr double kBaseMemoryGb = 0.50;
 constexpr double kMemoryGbAt13M = 0.28;  // above the base, growing as the square root of the points
 constexpr size_t kBytesPerRawPoint = 16;  // KITTI .bin: x, y, z, intensity as float32
 // The masks (issue 36): world 101's 400-scan window (52.4 M records, 24.2 M rays) took 9.5 s more
 // wall with masks than without on 2 cores (54.7 against 45.3 s, the mean of three runs each, their
 // traversal begun ahead on idle-class threads: docs/ground-truth-pipeline.md); 19 s before that.
+// Refitted windows of 80–400 scans (2026-12-24): 0.177–0.194 µs a record.
 constexpr double kMaskSecondsPerRawPoint = 9.5 / 52.4e6;
 
 std::optional<size_t> env_number(const char* name) {
@@ -152,10 +148,7 @@ std::optional<Shard> shard_from_environment() {
   return Shard{*id - min, *count};
 }
 
-double estimated_window_seconds(double raw_points, size_t scans) {
-  return kSecondsPerWindow + static_cast<double>(scans) * kSecondsPerScan +
-         kPoissonSeconds * std::min(1.0, raw_points / kPoissonSaturationPoints);
-}
+double estimated_window_seconds(size_t scans) { return kSecondsPerWindow + static_cast<double>(scans) * kSecondsPerScan; }
 double estimated_mask_seconds(double raw_points) { return kMaskSecondsPerRawPoint * std::max(0.0, raw_points); }
 double estimated_window_memory_gb(double raw_points) {
   return kBaseMemoryGb + kMemoryGbAt13M * std::sqrt(std::max(0.0, raw_points) / 13.1e6);
@@ -198,7 +191,7 @@ RunPlan plan_run(const DatasetSelection& d, const GtConfig& c, const Ontology& o
         if (chosen.count(i)) w.frames.push_back(seq.frame(i));
       if (w.frames.empty()) continue;  // a split can leave a window with nothing to write
       w.raw_points = estimated_raw_points(seq, w.first, w.last);
-      w.seconds = estimated_window_seconds(w.raw_points, w.frames.size()) + (c.masks ? estimated_mask_seconds(w.raw_points) : 0.0);
+      w.seconds = estimated_window_seconds(w.frames.size()) + (c.masks ? estimated_mask_seconds(w.raw_points) : 0.0);
       w.memory_gb = estimated_window_memory_gb(w.raw_points);
       plan.windows.push_back(std::move(w));
     }

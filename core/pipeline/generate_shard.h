@@ -50,8 +50,8 @@ struct RunPlan {
 };
 
 // The cost model behind the estimates, measured on the 2-core VM with the
-// default config (docs/ground-truth-pipeline.md, "Sharded runs").
-double estimated_window_seconds(double raw_points, size_t scans);
+// default config and 131,072-record scans (docs/cluster.md, "The plan's estimates").
+double estimated_window_seconds(size_t scans);
 // The masks stage (GtConfig::masks) on top: the window's rays traversed and carried over.
 double estimated_mask_seconds(double raw_points);
 double estimated_window_memory_gb(double raw_points);
