@@ -17,6 +17,9 @@ Eigen::Vector3d vertex(const TriangleMesh& m, uint32_t v) {
 void mark(std::vector<uint8_t>& occupied, size_t v) {
   std::atomic_ref<uint8_t>(occupied[v]).store(1, std::memory_order_relaxed);
 }
+bool marked(std::vector<uint8_t>& occupied, size_t v) {
+  return std::atomic_ref<uint8_t>(occupied[v]).load(std::memory_order_relaxed) != 0;
+}
 }  // namespace
 
 MeshIndex::MeshIndex(const TriangleMesh& mesh) : mesh_(mesh) {
@@ -193,12 +196,18 @@ void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_wor
       first[s] = static_cast<int>(std::max(lowest[axis], 0.0));
       last[s] = static_cast<int>(std::min(highest[axis], static_cast<double>(g.dims[s] - 1)));
     }
+    // A voxel some other face marked already needs no test: the voxels are a
+    // union of the faces', whichever face or thread came first, and a surface
+    // voxel holds a dozen faces of the fine mesh (world 101, 400 scans:
+    // voxelize 7.1–7.2 → 4.1–4.2 s, the same files).
     const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5);
     for (int i = first[0]; i <= last[0]; ++i)
       for (int j = first[1]; j <= last[1]; ++j)
-        for (int k = first[2]; k <= last[2]; ++k)
-          if (triangle_overlaps_box(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), half, qa, qb, qc))
-            mark(occupied, g.linear_index(i, j, k));
+        for (int k = first[2]; k <= last[2]; ++k) {
+          const size_t v = g.linear_index(i, j, k);
+          if (!marked(occupied, v) && triangle_overlaps_box(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), half, qa, qb, qc))
+            mark(occupied, v);
+        }
   });
 }
 
