@@ -26,22 +26,24 @@ namespace fs = std::filesystem;
 namespace {
 // The cost model, fitted to windows measured on the 2-core VM with the
 // default config (cells 0.15 / 0.08 m by size, the trees' own mesh; issue 14),
-// 131,072-record scans of world 101, one sitting (2026-12-24; docs/cluster.md,
-// "The plan's estimates"), seconds a window without masks:
-//   80 x 1 window 12.6   100 x 4 windows 14.7 each   200 x 2 windows 23.5 each   400 x 1 window 45.1
+// 131,072-record scans of world 101, one sitting (2026-12-24, e9f6990;
+// docs/cluster.md, "The plan's estimates"), seconds a window without masks:
+//   80 x 1 window 12.6   100 x 4 windows 14.3 each   200 x 2 windows 22.7 each   400 x 1 window 41.9
 // The Poisson solves dominate and their octrees follow the window's surface at
-// the set cells, so the time grows with the scans (least squares: 4.2 s + 0.101 s
-// a scan, within 1 s of each); it was a saturating term while the depths were
+// the set cells, so the time grows with the scans (least squares: 5.0 s + 0.092 s
+// a scan, within 0.7 s of each); it was a saturating term while the depths were
 // fixed (the paper's 8 / 10), whose octree a few million points filled.
-constexpr double kSecondsPerWindow = 4.2;
-constexpr double kSecondsPerScan = 0.101;
+constexpr double kSecondsPerWindow = 5.0;
+constexpr double kSecondsPerScan = 0.092;
+// The memory base covers the next window's scans read ahead beside the
+// current window (the later 100-scan windows peaked 0.1 GB above the first).
 constexpr double kBaseMemoryGb = 0.50;
 constexpr double kMemoryGbAt13M = 0.28;  // above the base, growing as the square root of the points
 constexpr size_t kBytesPerRawPoint = 16;  // KITTI .bin: x, y, z, intensity as float32
 // The masks (issue 36): world 101's 400-scan window (52.4 M records, 24.2 M rays) took 9.5 s more
 // wall with masks than without on 2 cores (54.7 against 45.3 s, the mean of three runs each, their
 // traversal begun ahead on idle-class threads: docs/ground-truth-pipeline.md); 19 s before that.
-// Refitted windows of 80–400 scans (2026-12-24): 0.177–0.194 µs a record.
+// Windows of 80–400 scans measured again (2026-12-24): 0.17–0.23 µs a record.
 constexpr double kMaskSecondsPerRawPoint = 9.5 / 52.4e6;
 
 std::optional<size_t> env_number(const char* name) {
