@@ -47,8 +47,8 @@ void for_each_centre(const GridSpec& grid, const Eigen::Isometry3d& world_from_e
 
 // Whether any cell of the box [lo, hi] (cells, inclusive) that lies in block
 // `block` is set in its words (word z, bit x | y << 3: word_of, bit_of).
-bool box_traversed_in_block(const uint64_t* words, const std::array<int, 3>& block, const std::array<int, 3>& lo,
-                            const std::array<int, 3>& hi) {
+bool box_traversed_in_block(const uint64_t* words, const std::array<int, 3>& block,
+                            const std::array<int, 3>& lo, const std::array<int, 3>& hi) {
   int from[3], to[3];
   for (int a = 0; a < 3; ++a) {
     from[a] = std::max(lo[a] - block[a] * kBlockSide, 0);
@@ -276,8 +276,10 @@ std::vector<uint8_t> WorldVisibility::mask(const GridSpec& grid, const Eigen::Is
       // the blocks' words spares most unobserved voxels their 64 samples: 84 % of
       // the samples were theirs (world 101, 80 scans).
       const Eigen::Vector3d cell_lo = (u - reach).array().floor(), cell_hi = (u + reach).array().floor();
-      const std::array<int, 3> c_lo{static_cast<int>(cell_lo.x()), static_cast<int>(cell_lo.y()), static_cast<int>(cell_lo.z())};
-      const std::array<int, 3> c_hi{static_cast<int>(cell_hi.x()), static_cast<int>(cell_hi.y()), static_cast<int>(cell_hi.z())};
+      const std::array<int, 3> c_lo{static_cast<int>(cell_lo.x()), static_cast<int>(cell_lo.y()),
+                                    static_cast<int>(cell_lo.z())};
+      const std::array<int, 3> c_hi{static_cast<int>(cell_hi.x()), static_cast<int>(cell_hi.y()),
+                                    static_cast<int>(cell_hi.z())};
       bool all_full = true, any_traversed = false;
       for (int bx = c_lo[0] >> kBlockBits; bx <= c_hi[0] >> kBlockBits; ++bx)
         for (int by = c_lo[1] >> kBlockBits; by <= c_hi[1] >> kBlockBits; ++by)
@@ -290,7 +292,8 @@ std::vector<uint8_t> WorldVisibility::mask(const GridSpec& grid, const Eigen::Is
             }
             all_full = false;
             if (state != kPartial || any_traversed) continue;
-            any_traversed = box_traversed_in_block(&words_[(block_table_[index] - 1) * kBlockWords], {bx, by, bz}, c_lo, c_hi);
+            any_traversed = box_traversed_in_block(&words_[(block_table_[index] - 1) * kBlockWords],
+                                                   {bx, by, bz}, c_lo, c_hi);
           }
       bool observed = all_full;
       if (!all_full && any_traversed)

@@ -150,7 +150,9 @@ std::optional<Shard> shard_from_environment() {
   return Shard{*id - min, *count};
 }
 
-double estimated_window_seconds(size_t scans) { return kSecondsPerWindow + static_cast<double>(scans) * kSecondsPerScan; }
+double estimated_window_seconds(size_t scans) {
+  return kSecondsPerWindow + static_cast<double>(scans) * kSecondsPerScan;
+}
 double estimated_mask_seconds(double raw_points) { return kMaskSecondsPerRawPoint * std::max(0.0, raw_points); }
 double estimated_window_memory_gb(double raw_points) {
   return kBaseMemoryGb + kMemoryGbAt13M * std::sqrt(std::max(0.0, raw_points) / 13.1e6);
@@ -193,7 +195,8 @@ RunPlan plan_run(const DatasetSelection& d, const GtConfig& c, const Ontology& o
         if (chosen.count(i)) w.frames.push_back(seq.frame(i));
       if (w.frames.empty()) continue;  // a split can leave a window with nothing to write
       w.raw_points = estimated_raw_points(seq, w.first, w.last);
-      w.seconds = estimated_window_seconds(w.frames.size()) + (c.masks ? estimated_mask_seconds(w.raw_points) : 0.0);
+      w.seconds =
+          estimated_window_seconds(w.frames.size()) + (c.masks ? estimated_mask_seconds(w.raw_points) : 0.0);
       w.memory_gb = estimated_window_memory_gb(w.raw_points);
       plan.windows.push_back(std::move(w));
     }

@@ -205,7 +205,8 @@ void voxelize_mesh(const MeshIndex& index, const Eigen::Isometry3d& ego_from_wor
       for (int j = first[1]; j <= last[1]; ++j)
         for (int k = first[2]; k <= last[2]; ++k) {
           const size_t v = g.linear_index(i, j, k);
-          if (!marked(occupied, v) && triangle_overlaps_box(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), half, qa, qb, qc))
+          if (!marked(occupied, v) &&
+              triangle_overlaps_box(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), half, qa, qb, qc))
             mark(occupied, v);
         }
   });

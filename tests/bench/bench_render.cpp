@@ -11,8 +11,8 @@
 #include <QTest>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "core/formats/occupancy_io.h"
@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   view.show_voxels(&truth, spec, occupancy_palette(ontology));
   view.set_points_visible(false);
   std::printf("truth grid: %zu occupied voxels, %zu exposed faces in %zu quads: %.1f ms a frame at %dx%d\n",
-              truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10), width, height);
+              truth.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, 10),
+              width, height);
   view.set_points_visible(true);
   const auto [spaced_ms, spaced_faults] = spaced_frame_ms(view, 10, 100);
   std::printf(
@@ -151,7 +152,8 @@ int main(int argc, char** argv) {
   for (auto& l : dense.labels()) l = rng() % 2 ? static_cast<uint8_t>(1 + rng() % 8) : 0;
   view.show_voxels(&dense, spec, occupancy_palette(ontology));
   std::printf("random half-full 100x100x40 grid: %zu voxels, %zu faces in %zu quads: %.1f ms a frame\n",
-              dense.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(), frame_ms(view, random_frames()));
+              dense.occupied_count(), view.voxel_face_count(), view.voxel_quad_count(),
+              frame_ms(view, random_frames()));
   view.set_interacting(true);
   std::printf("  while the camera moves (its coarse stand-in, %zu faces): %.1f ms a frame\n", view.layers().light_face_count(),
               frame_ms(view, 10));
